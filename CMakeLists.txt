@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.18)
+project(lenswave VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(LENSWAVE_NATIVE "Optimise for the CPU of the build machine" ON)
+option(LENSWAVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LENSWAVE_TESTS "Build the tests" ON)
+option(LENSWAVE_BENCH "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra)
+if(LENSWAVE_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(LENSWAVE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Debian's OpenImageIO CMake config names /usr/include/opencv4 even without
+# OpenCV installed; its pkg-config file does not.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
+find_package(CLI11 CONFIG REQUIRED)
+
+add_subdirectory(wavelet)
+add_subdirectory(io)
+add_subdirectory(cli)
+if(LENSWAVE_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LENSWAVE_BENCH)
+  add_subdirectory(bench)
+endif()

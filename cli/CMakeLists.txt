@@ -1,0 +1,9 @@
+# The lenswave command-line program: thin glue over io/ and wavelet/.
+add_executable(lenswave
+  main.cpp
+  cmd_bench.cpp
+  cmd_build.cpp
+  cmd_filters.cpp
+  cmd_reconstruct.cpp
+  cmd_roi.cpp)
+target_link_libraries(lenswave PRIVATE lenswave_io CLI11::CLI11)

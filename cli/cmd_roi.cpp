@@ -1,0 +1,40 @@
+#include <cstdio>
+
+#include "cli/commands.h"
+#include "io/image_io.h"
+#include "io/io_error.h"
+#include "io/transform_jobs.h"
+
+namespace lw::cli {
+
+bool parse_pair(const std::string& s, int* x, int* y) {
+  char tail = 0;
+  return std::sscanf(s.c_str(), "%d,%d%c", x, y, &tail) == 2;
+}
+
+void add_roi(CLI::App& app) {
+  auto* cmd = app.add_subcommand("roi", "Reconstruct one query window of the context image, R levels up");
+  auto in = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto at = std::make_shared<std::string>();
+  auto req = std::make_shared<RoiRequest>();
+  cmd->add_option("IN", *in, "Transform (.exr) made by 'lenswave build'")->required();
+  cmd->add_option("--context-level", req->level, "Level D of the context image the window sits on")->required();
+  cmd->add_option("--at", *at, "X,Y: the window's top-left corner in level-D samples")->required();
+  cmd->add_option("--size", req->width, "Window side in level-D samples (default 32)")->check(CLI::Range(1, 1 << 20));
+  cmd->add_option("--levels", req->levels_up, "R: levels to reconstruct (0..D); the result is (size*2^R)^2 at level D-R")
+      ->required();
+  cmd->add_option("-o,--output", *out, "Output image: float32 .exr or .tif, or any format in the original pixel type")
+      ->required();
+  cmd->callback([=] {
+    RoiRequest r = *req;
+    r.height = r.width;
+    if (!parse_pair(*at, &r.x, &r.y)) throw IoError(*in, "--at wants X,Y (two integers), got '" + *at + "'");
+    const TransformData t = read_transform(*in);
+    Image img = reconstruct_roi(t, r, *in);
+    const PixelType original = parse_pixel_type(t.header.pixel_type);
+    write_image(*out, img, format_holds_float(*out) ? PixelType::kFloat : original);
+  });
+}
+
+}  // namespace lw::cli

@@ -1,0 +1,16 @@
+// The subcommands of `lenswave`; each file adds one to the app.
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace lw::cli {
+
+void add_filters(CLI::App& app);
+void add_build(CLI::App& app);
+void add_reconstruct(CLI::App& app);
+void add_roi(CLI::App& app);
+void add_bench(CLI::App& app);
+
+// Parses "X,Y" (the --at option).
+bool parse_pair(const std::string& s, int* x, int* y);
+
+}  // namespace lw::cli

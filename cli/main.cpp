@@ -1,0 +1,27 @@
+// lenswave: the command-line front end. Thin glue over io/ and wavelet/;
+// every error is one line "lenswave: <command>: <file>: <reason>".
+#include <cstdio>
+#include <exception>
+
+#include "cli/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Lenswave: balanced wavelet transforms of large images for focus+context viewing."};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Help for every command");
+  lw::cli::add_filters(app);
+  lw::cli::add_build(app);
+  lw::cli::add_reconstruct(app);
+  lw::cli::add_roi(app);
+  lw::cli::add_bench(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    const char* cmd = app.get_subcommands().empty() ? "" : app.get_subcommands()[0]->get_name().c_str();
+    std::fprintf(stderr, "lenswave: %s: %s\n", cmd, e.what());
+    return 1;
+  }
+  return 0;
+}

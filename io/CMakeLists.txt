@@ -1,0 +1,9 @@
+# Files to arrays and back: OpenImageIO for images, OpenEXR for transforms.
+add_library(lenswave_io STATIC
+  atomic_file.cpp
+  image.cpp
+  image_io.cpp
+  transform_file.cpp
+  transform_jobs.cpp)
+target_include_directories(lenswave_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lenswave_io PUBLIC lenswave_wavelet PkgConfig::OIIO PkgConfig::OPENEXR)

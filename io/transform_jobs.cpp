@@ -1,0 +1,179 @@
+#include "io/transform_jobs.h"
+
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/io_error.h"
+#include "wavelet/error.h"
+#include "wavelet/integer_exactness.h"
+#include "wavelet/layouts.h"
+#include "wavelet/padding.h"
+#include "wavelet/sizing.h"
+
+namespace lw {
+namespace {
+
+const FilterSet& filter_or_default(const std::string& name) {
+  return find_filter_set(name.empty() ? default_filter_name() : name);
+}
+
+// Bilinear-family resize of one plane through OIIO (the seed resamples to m * 2^L).
+std::vector<float> resize_plane(const float* src, int w, int h, int nw, int nh) {
+  OIIO::ImageBuf in(OIIO::ImageSpec(w, h, 1, OIIO::TypeDesc::FLOAT), const_cast<float*>(src));
+  OIIO::ImageBuf out(OIIO::ImageSpec(nw, nh, 1, OIIO::TypeDesc::FLOAT));
+  OIIO::ImageBufAlgo::resize(out, in);
+  std::vector<float> r(static_cast<size_t>(nw) * nh);
+  out.get_pixels(OIIO::ROI(0, nw, 0, nh), OIIO::TypeDesc::FLOAT, r.data());
+  return r;
+}
+
+int bits_of(PixelType t) { return t == PixelType::kUInt8 ? 8 : 16; }
+
+}  // namespace
+
+int default_levels(int width, int height, const std::string& filter, PixelType type) {
+  const FilterSet& f = filter_or_default(filter);
+  const BalancedScheme& s = BalancedScheme::of(f);
+  int levels = max_levels(width, height, s);
+  while (levels > 1 && (std::min(width, height) >> levels) < 16) --levels;
+  if (is_integer(type)) {
+    const int limit = exact_levels_limit(f, bits_of(type));
+    if (limit >= 0) levels = std::min(levels, limit);
+  }
+  return levels;
+}
+
+TransformData build_transform(const Image& img, const BuildOptions& o, const std::string& source) {
+  try {
+    const FilterSet& f = filter_or_default(o.filter);
+    const BalancedScheme& s = BalancedScheme::of(f);
+    const Layout layout = parse_layout(o.layout);
+    const int levels = o.levels < 0 ? default_levels(img.width, img.height, f.name, img.pixel_type) : o.levels;
+    const int most = max_levels(img.width, img.height, s);
+    if (levels > most)
+      throw WaveletError("build", std::to_string(levels) + " levels are more than a " + std::to_string(img.width) +
+                                      "x" + std::to_string(img.height) + " image allows with filter " + f.name +
+                                      " (at most " + std::to_string(most) + ")");
+    if (is_integer(img.pixel_type)) check_integer_exactness(f, bits_of(img.pixel_type), levels);
+    if (o.fit != "pad" && o.fit != "resample")
+      throw WaveletError("build", "unknown fit '" + o.fit + "' (known: pad, resample)");
+    for (int c = 0; c < img.channels(); ++c) {
+      const float* p = img.plane(c);
+      const size_t n = static_cast<size_t>(img.width) * img.height;
+      for (size_t i = 0; i < n; ++i)
+        if (!std::isfinite(p[i]))
+          throw WaveletError("build", "pixel " + std::to_string(i % img.width) + "," + std::to_string(i / img.width) +
+                                          " of channel " + img.channel_names[c] + " is NaN or infinite");
+    }
+
+    TransformData t;
+    TransformHeader& h = t.header;
+    h.filter = f.name;
+    h.levels = levels;
+    h.layout = layout_name(layout);
+    h.original_width = img.width;
+    h.original_height = img.height;
+    h.fit = o.fit;
+    h.pixel_type = pixel_type_name(img.pixel_type);
+    h.channels = img.channel_names;
+    h.tile_size = o.tile_size;
+    if (o.fit == "pad") {
+      h.padded_width = padded_length(img.width, levels);
+      h.padded_height = padded_length(img.height, levels);
+    } else {
+      // Nearest m * 2^L, at least the scheme's minimum coarse length.
+      const auto fit = [&](int n) {
+        const int m = std::max(s.level(levels).min_coarse, static_cast<int>(std::lround(n / std::ldexp(1.0, levels))));
+        return m << levels;
+      };
+      h.padded_width = fit(img.width);
+      h.padded_height = fit(img.height);
+    }
+    const int W = h.padded_width, H = h.padded_height;
+    t.planes.resize(static_cast<size_t>(W) * H * img.channels());
+    BalancedTransform2D<float> engine(s, {o.threads});
+    for (int c = 0; c < img.channels(); ++c) {
+      PlaneView<float> dst{t.plane(c), W, W, H};
+      if (o.fit == "pad") {
+        pad_replicate(PlaneView<const float>{img.plane(c), img.width, img.width, img.height}, dst);
+      } else {
+        const std::vector<float> r = resize_plane(img.plane(c), img.width, img.height, W, H);
+        std::copy(r.begin(), r.end(), dst.data);
+      }
+      if (layout == Layout::kBalanced) engine.decompose(dst, levels);
+      else decompose(dst, s, levels, layout, {o.threads});
+    }
+    return t;
+  } catch (const WaveletError& e) {
+    throw IoError(source, e.reason());
+  }
+}
+
+Image reconstruct_level(const TransformData& t, int level, int threads, const std::string& source) {
+  try {
+    const TransformHeader& h = t.header;
+    const BalancedScheme& s = BalancedScheme::of(h.filter);
+    const Layout layout = parse_layout(h.layout);
+    if (level < 0 || level > h.levels)
+      throw WaveletError("reconstruct", "level " + std::to_string(level) + " is outside 0.." + std::to_string(h.levels));
+    const int W = h.padded_width, H = h.padded_height;
+    Image img;
+    img.channel_names = h.channels;
+    img.pixel_type = parse_pixel_type(h.pixel_type);
+    // Crop to the samples that cover the original image at this level.
+    const bool pad = h.fit == "pad";
+    const int cw = pad ? (h.original_width + (1 << level) - 1) >> level : W >> level;
+    const int ch = pad ? (h.original_height + (1 << level) - 1) >> level : H >> level;
+    const bool back_to_original = !pad && level == 0;
+    img.width = back_to_original ? h.original_width : cw;
+    img.height = back_to_original ? h.original_height : ch;
+    img.planes.resize(static_cast<size_t>(img.width) * img.height * h.channels.size());
+    std::vector<float> work(static_cast<size_t>(W) * H);
+    BalancedTransform2D<float> engine(s, {threads});
+    for (int c = 0; c < img.channels(); ++c) {
+      std::copy(t.plane(c), t.plane(c) + work.size(), work.begin());
+      PlaneView<float> p{work.data(), W, W, H};
+      if (layout == Layout::kBalanced) engine.reconstruct(p, h.levels, level);
+      else reconstruct(p, s, h.levels, level, layout, {threads});
+      if (back_to_original) {
+        const std::vector<float> r = resize_plane(work.data(), W, H, img.width, img.height);
+        std::copy(r.begin(), r.end(), img.plane(c));
+      } else {
+        crop(PlaneView<const float>{work.data(), W, W, H}, PlaneView<float>{img.plane(c), img.width, img.width, img.height});
+      }
+    }
+    return img;
+  } catch (const WaveletError& e) {
+    throw IoError(source, e.reason());
+  } catch (const std::invalid_argument& e) {
+    throw IoError(source, e.what());
+  }
+}
+
+Image reconstruct_roi(const TransformData& t, const RoiRequest& req, const std::string& source) {
+  try {
+    const TransformHeader& h = t.header;
+    if (h.layout != "balanced") throw WaveletError("roi", "query windows need a balanced-layout transform");
+    const BalancedScheme& s = BalancedScheme::of(h.filter);
+    const int W = h.padded_width, H = h.padded_height;
+    RoiReconstructor<float> roi(s, W, H, h.levels);
+    roi.check(req);
+    Image img;
+    img.channel_names = h.channels;
+    img.pixel_type = PixelType::kFloat;
+    img.width = req.width << req.levels_up;
+    img.height = req.height << req.levels_up;
+    img.planes.resize(static_cast<size_t>(img.width) * img.height * h.channels.size());
+    for (int c = 0; c < img.channels(); ++c) {
+      PlaneSource<float> src(PlaneView<const float>{t.plane(c), W, W, H});
+      roi.reconstruct(src, req, PlaneView<float>{img.plane(c), img.width, img.width, img.height});
+    }
+    return img;
+  } catch (const WaveletError& e) {
+    throw IoError(source, e.reason());
+  }
+}
+
+}  // namespace lw

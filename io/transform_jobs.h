@@ -1,0 +1,36 @@
+// File-level jobs on whole images: an Image to its stored transform and back.
+// Glue between io/ (files) and wavelet/ (arrays); the CLI and viewer call it.
+#pragma once
+#include <string>
+
+#include "io/image.h"
+#include "io/transform_file.h"
+#include "wavelet/roi.h"
+
+namespace lw {
+
+struct BuildOptions {
+  std::string filter;          // empty: the default (short-quadratic)
+  int levels = -1;             // -1: default_levels()
+  std::string fit = "pad";     // "pad" (lossless) or "resample" (to m * 2^L, as the seed)
+  std::string layout = "balanced";
+  int threads = 0;             // 0: all cores
+  int tile_size = 64;
+};
+
+// The default depth: as deep as the size and (for integer data) float32
+// exactness allow, keeping the coarse image's short side >= 16 samples.
+int default_levels(int width, int height, const std::string& filter, PixelType type);
+
+// Pads (or resamples), checks and transforms every channel. `source` names
+// the input in error messages. Throws IoError.
+TransformData build_transform(const Image& img, const BuildOptions& options, const std::string& source);
+
+// The approximation at `level` (0: the image at its original size), cropped
+// to the part covering the original image. Values in the input's units.
+Image reconstruct_level(const TransformData& t, int level, int threads, const std::string& source);
+
+// A query window: see RoiRequest. Float values in the input's units.
+Image reconstruct_roi(const TransformData& t, const RoiRequest& req, const std::string& source);
+
+}  // namespace lw

@@ -1,0 +1,15 @@
+# The pure-compute core: arrays in, arrays out. No GL, no image files.
+add_library(lenswave_wavelet STATIC
+  balanced_scheme.cpp
+  balanced_transform.cpp
+  dense_matrix.cpp
+  extension.cpp
+  filter_tables.cpp
+  integer_exactness.cpp
+  layouts.cpp
+  line_kernels.cpp
+  parallel.cpp
+  roi.cpp
+  sizing.cpp)
+target_include_directories(lenswave_wavelet PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lenswave_wavelet PUBLIC Threads::Threads)
