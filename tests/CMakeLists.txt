@@ -1,1 +1,30 @@
-# tests
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test file per module, mirroring the source tree.
+add_executable(wavelet_tests
+  wavelet/balanced_scheme_test.cpp
+  wavelet/balanced_transform_test.cpp
+  wavelet/extension_test.cpp
+  wavelet/filter_set_test.cpp
+  wavelet/integer_exactness_test.cpp
+  wavelet/layouts_test.cpp
+  wavelet/parallel_test.cpp
+  wavelet/roi_test.cpp
+  wavelet/sizing_test.cpp)
+target_link_libraries(wavelet_tests PRIVATE lenswave_wavelet GTest::gtest_main)
+gtest_discover_tests(wavelet_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(io_tests
+  io/image_io_test.cpp
+  io/transform_file_test.cpp
+  io/transform_jobs_test.cpp)
+target_link_libraries(io_tests PRIVATE lenswave_io GTest::gtest_main)
+gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60)
+
+# The real command, run as a user would.
+add_executable(cli_tests cli/lenswave_cli_test.cpp)
+target_link_libraries(cli_tests PRIVATE lenswave_io GTest::gtest_main)
+target_compile_definitions(cli_tests PRIVATE LENSWAVE_BIN="$<TARGET_FILE:lenswave>")
+add_dependencies(cli_tests lenswave)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

@@ -131,10 +131,31 @@ FilterSet d4() {
           {m * (1 - s3), m * (-3 + s3), m * (3 + s3), m * (-1 - s3)}};
 }
 
+// Float32 exactness limits for integer data (levels; -1: none up to the
+// 11 levels measured). Measured by tools/measure_integer_exactness: the
+// deepest L whose worst round-trip error on uniform noise, a checkerboard and
+// binary noise at full range stays <= 0.25 for every depth up to L. The
+// high-gain sets (short cubic: |a| sums to 3) grow the error geometrically.
+struct ExactLimit {
+  const char* name;
+  int bits8, bits16;
+};
+const ExactLimit kExactLimits[] = {
+    {"short-cubic", 6, 2},   {"cubic-inverse-powers", -1, 8}, {"optimal-cubic", -1, 9},
+    {"rbior2.2", -1, 7},     {"rbior3.1", 8, 3},
+};
+
 std::vector<FilterSet> make_all() {
-  return {haar(),    linear(),        short_quadratic(), short_cubic(),
-          cubic_inverse_powers(), optimal_cubic(), bior22(), bior31(),
-          bior33(),  rbior22(),       rbior31(),         d4()};
+  std::vector<FilterSet> sets = {haar(),    linear(),        short_quadratic(), short_cubic(),
+                                 cubic_inverse_powers(), optimal_cubic(), bior22(), bior31(),
+                                 bior33(),  rbior22(),       rbior31(),         d4()};
+  for (FilterSet& f : sets)
+    for (const ExactLimit& l : kExactLimits)
+      if (f.name == l.name) {
+        f.exact_levels_8bit = l.bits8;
+        f.exact_levels_16bit = l.bits16;
+      }
+  return sets;
 }
 
 }  // namespace

@@ -1,0 +1,136 @@
+// Runs the real `lenswave` command as a user would and checks files, exit
+// codes and messages.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+
+#include "io/image_io.h"
+
+namespace lw {
+namespace {
+
+struct CommandResult {
+  int code;
+  std::string out;  // stdout and stderr together
+};
+
+CommandResult run(const std::string& args) {
+  const std::string cmd = std::string(LENSWAVE_BIN) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string dir() {
+  static const std::string d = [] {
+    std::string p = std::filesystem::temp_directory_path() / ("lenswave_cli_" + std::to_string(getpid()));
+    std::filesystem::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+std::string make_png(const std::string& name, int w, int h) {
+  Image img;
+  img.width = w;
+  img.height = h;
+  img.channel_names = {"R", "G", "B"};
+  img.pixel_type = PixelType::kUInt8;
+  img.planes.resize(static_cast<size_t>(w) * h * 3);
+  for (size_t i = 0; i < img.planes.size(); ++i) img.planes[i] = static_cast<float>((i * 7919) % 256);
+  const std::string path = dir() + "/" + name;
+  write_image(path, img, PixelType::kUInt8);
+  return path;
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+TEST(Cli, BuildAndReconstructGiveBackEveryPixel) {
+  const std::string in = make_png("photo.png", 203, 117);
+  const std::string tr = dir() + "/photo.exr", back = dir() + "/back.png";
+  CommandResult r = run("build " + in + " -o " + tr + " --filter cubic-inverse-powers --levels 4");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("reconstruct " + tr + " -o " + back);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const Image a = read_image(in), b = read_image(back);
+  EXPECT_EQ(b.pixel_type, PixelType::kUInt8);
+  EXPECT_EQ(a.planes, b.planes);
+  // Level 2 as float32 EXR: ceil(203/4) x ceil(117/4).
+  r = run("reconstruct " + tr + " --level 2 -o " + dir() + "/l2.exr");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const Image l2 = read_image(dir() + "/l2.exr");
+  EXPECT_EQ(l2.width, 51);
+  EXPECT_EQ(l2.height, 30);
+  EXPECT_EQ(l2.pixel_type, PixelType::kFloat);
+}
+
+TEST(Cli, RoiIsTheCropOfTheLevelImage) {
+  const std::string in = make_png("roi.png", 512, 384);
+  const std::string tr = dir() + "/roi.exr";
+  ASSERT_EQ(run("build " + in + " -o " + tr + " --levels 4").code, 0);
+  CommandResult r = run("roi " + tr + " --context-level 3 --at 5,7 --levels 2 -o " + dir() + "/w.exr");
+  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(run("reconstruct " + tr + " --level 1 -o " + dir() + "/l1.exr").code, 0);
+  const Image w = read_image(dir() + "/w.exr"), l1 = read_image(dir() + "/l1.exr");
+  ASSERT_EQ(w.width, 128);
+  ASSERT_EQ(w.height, 128);
+  for (int c = 0; c < 3; ++c)
+    for (int y = 0; y < 128; ++y)
+      for (int x = 0; x < 128; ++x)
+        ASSERT_NEAR(w.plane(c)[y * 128 + x], l1.plane(c)[(y + 28) * l1.width + x + 20], 1e-3);
+}
+
+void expect_one_line_error(const CommandResult& r, const std::string& must_contain) {
+  EXPECT_NE(r.code, 0) << r.out;
+  EXPECT_EQ(lines(r.out), 1) << r.out;
+  EXPECT_EQ(r.out.rfind("lenswave: ", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find(must_contain), std::string::npos) << r.out;
+}
+
+TEST(Cli, ErrorsAreOneLineAndLeaveNoOutput) {
+  const std::string in = make_png("err.png", 64, 64);
+  const std::string out = dir() + "/err.exr";
+  expect_one_line_error(run("build " + dir() + "/nothing.png -o " + out), "nothing.png");
+  expect_one_line_error(run("build " + in + " -o " + out + " --filter nope"), "unknown filter set 'nope'");
+  expect_one_line_error(run("build " + in + " -o " + out + " --levels 9"), "at most");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // An EXR that is not a transform.
+  Image plain = read_image(in);
+  write_image(dir() + "/plain.exr", plain, PixelType::kFloat);
+  expect_one_line_error(run("reconstruct " + dir() + "/plain.exr -o " + dir() + "/x.png"), "not a Lenswave transform");
+  ASSERT_EQ(run("build " + in + " -o " + out + " --levels 2").code, 0);
+  expect_one_line_error(run("roi " + out + " --context-level 2 --at 0,0 --levels 3 -o " + dir() + "/r.exr"),
+                        "levels up");
+  expect_one_line_error(run("roi " + out + " --context-level 2 --at 1,0 --levels 1 -o " + dir() + "/r.exr"),
+                        "not inside");
+  expect_one_line_error(run("reconstruct " + out + " --level 1 -o " + dir() + "/f.png"), ".exr or .tif");
+  for (auto& e : std::filesystem::directory_iterator(dir()))
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+TEST(Cli, FiltersAndBench) {
+  CommandResult r = run("filters");
+  ASSERT_EQ(r.code, 0);
+  for (const char* name : {"haar", "linear", "short-quadratic", "short-cubic", "cubic-inverse-powers", "optimal-cubic",
+                           "bior2.2", "bior3.1", "bior3.3", "rbior2.2", "rbior3.1", "d4"})
+    EXPECT_NE(r.out.find(name), std::string::npos) << name;
+  r = run("bench transform --width 256 --height 256 --levels 4 --threads 1 --roi-windows 10");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* key : {"\"decompose_mpix_s\"", "\"reconstruct_mpix_s\"", "\"roi_us\""})
+    EXPECT_NE(r.out.find(key), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace lw

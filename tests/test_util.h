@@ -1,0 +1,39 @@
+// Shared helpers for the tests: random planes and comparisons.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "wavelet/plane.h"
+
+namespace lw::test {
+
+template <class T>
+std::vector<T> random_plane(int w, int h, std::mt19937& rng, double lo = -1.0, double hi = 1.0) {
+  std::uniform_real_distribution<double> u(lo, hi);
+  std::vector<T> v(static_cast<size_t>(w) * h);
+  for (T& x : v) x = static_cast<T>(u(rng));
+  return v;
+}
+
+template <class T>
+double max_abs(const std::vector<T>& v) {
+  double m = 0;
+  for (T x : v) m = std::max(m, std::fabs(static_cast<double>(x)));
+  return m;
+}
+
+template <class T>
+double max_abs_diff(const std::vector<T>& a, const std::vector<T>& b) {
+  double m = 0;
+  for (size_t i = 0; i < a.size(); ++i) m = std::max(m, std::fabs(static_cast<double>(a[i]) - b[i]));
+  return m;
+}
+
+template <class T>
+PlaneView<T> view(std::vector<T>& v, int w, int h) {
+  return {v.data(), w, w, h};
+}
+
+}  // namespace lw::test

@@ -1,0 +1,115 @@
+#include "wavelet/roi.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/test_util.h"
+#include "wavelet/balanced_transform.h"
+#include "wavelet/error.h"
+
+namespace lw {
+namespace {
+
+// Records every rectangle a reconstruction reads.
+template <class T>
+class CountingSource : public PlaneSource<T> {
+ public:
+  using PlaneSource<T>::PlaneSource;
+  void read(const Rect& r, T* dst, std::ptrdiff_t stride) const override {
+    reads.push_back(r);
+    PlaneSource<T>::read(r, dst, stride);
+  }
+  mutable std::vector<Rect> reads;
+};
+
+// A window's result equals the crop of the full reconstruction at level
+// d - r, for random windows (a third of them on the borders), every filter
+// set, from the coarsest level and from a given context image.
+TEST(Roi, EqualsCropOfFullReconstruction) {
+  std::mt19937 rng(17);
+  for (const FilterSet& f : filter_sets()) {
+    const BalancedScheme& s = BalancedScheme::of(f);
+    for (int t = 0; t < 4; ++t) {
+      const int L = 2 + static_cast<int>(rng() % 4);
+      const int W = (s.level(L).min_coarse + 3 + static_cast<int>(rng() % 12)) << L;
+      const int H = (s.level(L).min_coarse + 3 + static_cast<int>(rng() % 12)) << L;
+      std::vector<float> tr = test::random_plane<float>(W, H, rng, 0, 255);
+      balanced_decompose(test::view(tr, W, H), s, L);
+      PlaneSource<float> src(PlaneView<const float>{tr.data(), W, W, H});
+      RoiReconstructor<float> roi(s, W, H, L);
+      for (int q = 0; q < 8; ++q) {
+        const int d = static_cast<int>(rng() % (L + 1)), r = static_cast<int>(rng() % (d + 1));
+        const int wd = W >> d, hd = H >> d;
+        const int ww = 1 + static_cast<int>(rng() % std::min(wd, 32)), wh = 1 + static_cast<int>(rng() % std::min(hd, 32));
+        const auto place = [&](int extent, int size) {
+          const int k = static_cast<int>(rng() % 3);
+          return k == 0 ? 0 : k == 1 ? extent - size : static_cast<int>(rng() % (extent - size + 1));
+        };
+        const RoiRequest req{d, place(wd, ww), place(hd, wh), ww, wh, r};
+        std::vector<float> full = tr;
+        balanced_reconstruct(test::view(full, W, H), s, L, d - r);
+        std::vector<float> ctx = tr;
+        balanced_reconstruct(test::view(ctx, W, H), s, L, d);
+        std::vector<float> out((ww << r) * (wh << r)), out2(out.size());
+        roi.reconstruct(src, req, test::view(out, ww << r, wh << r));
+        roi.reconstruct(src, req, PlaneView<const float>{ctx.data(), W, W >> d, H >> d},
+                        test::view(out2, ww << r, wh << r));
+        double worst = 0, worst2 = 0;
+        for (int y = 0; y < (wh << r); ++y)
+          for (int x = 0; x < (ww << r); ++x) {
+            const float want = full[static_cast<size_t>((req.y << r) + y) * W + (req.x << r) + x];
+            worst = std::max(worst, std::fabs(double(out[y * (ww << r) + x]) - want));
+            worst2 = std::max(worst2, std::fabs(double(out2[y * (ww << r) + x]) - want));
+          }
+        ASSERT_LE(worst, 1e-5 * 255) << f.name << " d=" << d << " r=" << r;
+        ASSERT_LE(worst2, 1e-5 * 255) << f.name << " context d=" << d << " r=" << r;
+      }
+    }
+  }
+}
+
+// Touches only what it depends on: the reads stay within the footprint, are
+// a small multiple of the output, and changing any coefficient outside the
+// footprint leaves the result unchanged.
+TEST(Roi, ReadsOnlyItsFootprint) {
+  std::mt19937 rng(23);
+  const BalancedScheme& s = BalancedScheme::of("short-quadratic");
+  const int W = 1024, H = 768, L = 5;
+  std::vector<double> tr = test::random_plane<double>(W, H, rng);
+  CountingSource<double> src(PlaneView<const double>{tr.data(), W, W, H});
+  RoiReconstructor<double> roi(s, W, H, L);
+  const RoiRequest req{4, 20, 9, 16, 16, 3};  // 16x16 at level 4 -> 128x128 at level 1
+  std::vector<double> out(128 * 128);
+  roi.reconstruct(src, req, test::view(out, 128, 128));
+  const std::vector<Rect> fp = roi.footprint(req, false);
+  ASSERT_EQ(src.reads.size(), fp.size());
+  long long area = 0;
+  for (size_t i = 0; i < fp.size(); ++i) {
+    EXPECT_EQ(src.reads[i], fp[i]);
+    area += static_cast<long long>(fp[i].width) * fp[i].height;
+  }
+  EXPECT_LT(area, 2 * 128 * 128);  // ~ the output size, not the image
+  // Perturb everything outside the footprint: same result.
+  std::vector<char> inside(static_cast<size_t>(W) * H, 0);
+  for (const Rect& r : fp)
+    for (int y = r.y; y < r.y + r.height; ++y)
+      for (int x = r.x; x < r.x + r.width; ++x) inside[static_cast<size_t>(y) * W + x] = 1;
+  std::vector<double> other = tr;
+  for (size_t i = 0; i < other.size(); ++i)
+    if (!inside[i]) other[i] += 1000.0;
+  PlaneSource<double> src2(PlaneView<const double>{other.data(), W, W, H});
+  std::vector<double> out2(out.size());
+  roi.reconstruct(src2, req, test::view(out2, 128, 128));
+  EXPECT_EQ(out, out2);
+}
+
+TEST(Roi, RejectsBadRequests) {
+  const BalancedScheme& s = BalancedScheme::of("short-quadratic");
+  RoiReconstructor<float> roi(s, 256, 256, 3);
+  EXPECT_THROW(roi.check({3, 0, 0, 32, 32, 4}), WaveletError);  // r > d
+  EXPECT_THROW(roi.check({4, 0, 0, 8, 8, 1}), WaveletError);    // d > L
+  EXPECT_THROW(roi.check({3, 1, 0, 32, 32, 1}), WaveletError);  // off the 32x32 image
+  EXPECT_NO_THROW(roi.check({3, 0, 0, 32, 32, 3}));
+}
+
+}  // namespace
+}  // namespace lw
