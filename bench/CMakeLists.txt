@@ -1,1 +1,3 @@
-
+find_package(benchmark REQUIRED)
+add_executable(transform_bench transform_bench.cpp)
+target_link_libraries(transform_bench PRIVATE lenswave_wavelet benchmark::benchmark)

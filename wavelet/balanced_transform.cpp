@@ -12,6 +12,13 @@
 namespace lw {
 namespace {
 constexpr int kColumnStrip = 256;  // heightwise passes work on strips of columns
+// Below this many samples a level is faster on one thread than the cost of
+// waking the others (a few tens of microseconds per pass).
+constexpr long long kParallelMin = 1 << 18;
+
+int level_threads(int w, int h, int threads) {
+  return static_cast<long long>(w) * h < kParallelMin ? 1 : threads;
+}
 
 template <class T>
 void copy_rows(PlaneView<T> dst, PlaneView<T> src, int y0, int y1, int threads) {
@@ -44,31 +51,33 @@ template <class T>
 void BalancedTransform2D<T>::decompose_level(PlaneView<T> r, int k) {
   const LineKernel<T>& kern = kernel(k);
   const int w = r.width, h = r.height, nw = w / 2, nh = h / 2;
+  const int threads = level_threads(w, h, options_.threads);
   PlaneView<T> s = scratch(w, h);
   const int strips = (w + kColumnStrip - 1) / kColumnStrip;
   // Heightwise: coarse rows to the scratch's top half, details to its bottom.
-  parallel_for(strips, options_.threads, [&](int b, int e) {
+  parallel_for(strips, threads, [&](int b, int e) {
     const int x0 = b * kColumnStrip, x1 = std::min(w, e * kColumnStrip);
     kern.analyze_rows(r.data + x0, r.stride, nh, x1 - x0, s.data + x0, s.stride, s.row(nh) + x0, s.stride);
   });
   // Widthwise on the heightwise-coarse half, back into the plane.
-  parallel_for(nh, options_.threads, [&](int b, int e) {
+  parallel_for(nh, threads, [&](int b, int e) {
     for (int y = b; y < e; ++y) kern.analyze_line(s.row(y), nw, r.row(y), r.row(y) + nw);
   });
-  copy_rows(r, s, nh, h, options_.threads);
+  copy_rows(r, s, nh, h, threads);
 }
 
 template <class T>
 void BalancedTransform2D<T>::reconstruct_level(PlaneView<T> r, int k) {
   const LineKernel<T>& kern = kernel(k);
   const int w = r.width, h = r.height, nw = w / 2, nh = h / 2;
+  const int threads = level_threads(w, h, options_.threads);
   PlaneView<T> s = scratch(w, h);
-  parallel_for(nh, options_.threads, [&](int b, int e) {
+  parallel_for(nh, threads, [&](int b, int e) {
     for (int y = b; y < e; ++y) kern.synthesize_line(r.row(y), r.row(y) + nw, 0, nw, nw, 0, w, s.row(y));
   });
-  copy_rows(s, r, nh, h, options_.threads);
+  copy_rows(s, r, nh, h, threads);
   const int strips = (w + kColumnStrip - 1) / kColumnStrip;
-  parallel_for(strips, options_.threads, [&](int b, int e) {
+  parallel_for(strips, threads, [&](int b, int e) {
     const int x0 = b * kColumnStrip, x1 = std::min(w, e * kColumnStrip);
     kern.synthesize_rows(s.data + x0, s.stride, s.row(nh) + x0, s.stride, 0, nh, nh, 0, h, x1 - x0,
                          r.data + x0, r.stride);

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs every Debian package Lenswave needs to build, test and benchmark.
+# Quick when they are already there (no apt-get update then).
+set -euo pipefail
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libopenimageio-dev openimageio-tools libopenexr-dev openexr
+  libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+  python3-numpy python3-pywt time
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
