@@ -3,7 +3,9 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
+#include <new>
 
 #include "wavelet/error.h"
 #include "wavelet/parallel.h"
@@ -36,13 +38,22 @@ BalancedTransform2D<T>::BalancedTransform2D(const BalancedScheme& scheme, Transf
 }
 
 template <class T>
+void BalancedTransform2D<T>::FreeDeleter::operator()(T* p) const {
+  std::free(p);
+}
+
+template <class T>
 PlaneView<T> BalancedTransform2D<T>::scratch(int w, int h) {
   const size_t need = static_cast<size_t>(w) * h;
   if (need > scratch_size_) {
-    scratch_.reset(new T[need]);
+    // 2 MiB aligned and advised for huge pages: first writes to fresh 4 KiB
+    // pages are what a one-shot transform pays for most on these machines.
+    constexpr size_t kHuge = 2u << 20;
+    const size_t bytes = (need * sizeof(T) + kHuge - 1) / kHuge * kHuge;
+    scratch_.reset(static_cast<T*>(std::aligned_alloc(kHuge, bytes)));
+    if (!scratch_) throw std::bad_alloc();
+    madvise(scratch_.get(), bytes, MADV_HUGEPAGE);
     scratch_size_ = need;
-    // Large buffers: ask for huge pages, first touches are what cost here.
-    if (need * sizeof(T) >= (4u << 20)) madvise(scratch_.get(), need * sizeof(T), MADV_HUGEPAGE);
   }
   return {scratch_.get(), w, w, h};
 }

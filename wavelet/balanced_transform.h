@@ -43,7 +43,10 @@ class BalancedTransform2D {
   const BalancedScheme* scheme_;
   TransformOptions options_;
   std::vector<LineKernel<T>> kernels_;
-  std::unique_ptr<T[]> scratch_;
+  struct FreeDeleter {
+    void operator()(T* p) const;
+  };
+  std::unique_ptr<T, FreeDeleter> scratch_;
   size_t scratch_size_ = 0;
 };
 
