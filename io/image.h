@@ -8,12 +8,15 @@
 namespace lw {
 
 // The pixel types Lenswave reads and writes, by OIIO's names.
-enum class PixelType { kUInt8, kUInt16, kHalf, kFloat };
-const char* pixel_type_name(PixelType t);          // "uint8", "uint16", "half", "float"
+enum class PixelType { kUInt8, kUInt16, kInt16, kHalf, kFloat };
+const char* pixel_type_name(PixelType t);          // "uint8", "uint16", "int16", "half", "float"
 PixelType parse_pixel_type(const std::string& s);  // throws std::invalid_argument
 bool is_integer(PixelType t);
-// Range of an integer type (0..255, 0..65535); unused for float types.
+// Range of an integer type (0..255, 0..65535, -32768..32767); unused for float types.
+double pixel_type_min(PixelType t);
 double pixel_type_max(PixelType t);
+// Bits of an integer type (8 or 16), 0 for float types.
+int pixel_type_bits(PixelType t);
 
 struct Image {
   int width = 0, height = 0;

@@ -24,6 +24,7 @@ OIIO::TypeDesc to_oiio(PixelType t) {
   switch (t) {
     case PixelType::kUInt8: return OIIO::TypeDesc::UINT8;
     case PixelType::kUInt16: return OIIO::TypeDesc::UINT16;
+    case PixelType::kInt16: return OIIO::TypeDesc::INT16;
     case PixelType::kHalf: return OIIO::TypeDesc::HALF;
     case PixelType::kFloat: return OIIO::TypeDesc::FLOAT;
   }
@@ -79,6 +80,11 @@ Image read_image(const std::string& path) {
     std::vector<uint16_t> buf(count);
     ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT16, buf.data());
     if (ok) deinterleave(buf, img);
+  } else if (fmt == OIIO::TypeDesc::INT16) {
+    img.pixel_type = PixelType::kInt16;
+    std::vector<int16_t> buf(count);
+    ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::INT16, buf.data());
+    if (ok) deinterleave(buf, img);
   } else if (fmt == OIIO::TypeDesc::HALF || fmt == OIIO::TypeDesc::FLOAT || fmt == OIIO::TypeDesc::DOUBLE) {
     img.pixel_type = fmt == OIIO::TypeDesc::HALF ? PixelType::kHalf : PixelType::kFloat;
     std::vector<float> buf(count);
@@ -86,7 +92,7 @@ Image read_image(const std::string& path) {
     if (ok) deinterleave(buf, img);
   } else {
     throw IoError(path, std::string("unsupported pixel type ") + fmt.c_str() +
-                            " (Lenswave reads 8/16-bit unsigned integer, half and float images)");
+                            " (Lenswave reads 8/16-bit unsigned, 16-bit signed, half and float images)");
   }
   if (!ok) throw IoError(path, "cannot read pixels: " + in->geterror());
   return img;
@@ -105,12 +111,12 @@ void write_image(const std::string& path, const Image& img, PixelType type) {
   if (!out->open(file.temp_path(), spec)) throw IoError(path, out->geterror());
   const size_t n = static_cast<size_t>(img.width) * img.height;
   std::vector<float> inter(n * ch);
-  const double top = pixel_type_max(type);
+  const double top = pixel_type_max(type), bottom = pixel_type_min(type);
   for (int c = 0; c < ch; ++c) {
     const float* src = img.plane(c);
     for (size_t i = 0; i < n; ++i) {
       float v = src[i];
-      if (is_integer(type)) v = static_cast<float>(std::clamp(std::nearbyint(static_cast<double>(v)), 0.0, top));
+      if (is_integer(type)) v = static_cast<float>(std::clamp(std::nearbyint(static_cast<double>(v)), bottom, top));
       inter[i * ch + c] = v;
     }
   }
@@ -121,10 +127,14 @@ void write_image(const std::string& path, const Image& img, PixelType type) {
       std::vector<uint8_t> b(inter.size());
       for (size_t i = 0; i < b.size(); ++i) b[i] = static_cast<uint8_t>(inter[i]);
       ok = out->write_image(OIIO::TypeDesc::UINT8, b.data());
-    } else {
+    } else if (type == PixelType::kUInt16) {
       std::vector<uint16_t> b(inter.size());
       for (size_t i = 0; i < b.size(); ++i) b[i] = static_cast<uint16_t>(inter[i]);
       ok = out->write_image(OIIO::TypeDesc::UINT16, b.data());
+    } else {
+      std::vector<int16_t> b(inter.size());
+      for (size_t i = 0; i < b.size(); ++i) b[i] = static_cast<int16_t>(inter[i]);
+      ok = out->write_image(OIIO::TypeDesc::INT16, b.data());
     }
   } else {
     ok = out->write_image(OIIO::TypeDesc::FLOAT, inter.data());

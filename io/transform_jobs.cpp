@@ -29,7 +29,7 @@ std::vector<float> resize_plane(const float* src, int w, int h, int nw, int nh) 
   return r;
 }
 
-int bits_of(PixelType t) { return t == PixelType::kUInt8 ? 8 : 16; }
+int bits_of(PixelType t) { return pixel_type_bits(t); }
 
 }  // namespace
 

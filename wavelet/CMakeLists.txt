@@ -10,6 +10,7 @@ add_library(lenswave_wavelet STATIC
   line_kernels.cpp
   parallel.cpp
   roi.cpp
-  sizing.cpp)
+  sizing.cpp
+  streaming_decompose.cpp)
 target_include_directories(lenswave_wavelet PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lenswave_wavelet PUBLIC Threads::Threads)

@@ -98,21 +98,31 @@ void combine_rows(const T* const* rows, const T* w, int taps, int xcount, T* out
 }  // namespace
 
 template <class T>
+int LineKernel<T>::analysis_rows(int n, int i, bool detail, int* fine_rows) const {
+  const std::vector<T>& h = detail ? b_ : a_;
+  const int origin = detail ? s_.b_origin : s_.a_origin;
+  for (size_t k = 0; k < h.size(); ++k)
+    fine_rows[k] = extend_index(2 * i + origin + static_cast<int>(k), 2 * n, s_.fine_ext, s_.fine_ext).index;
+  return static_cast<int>(h.size());
+}
+
+template <class T>
+void LineKernel<T>::combine_analysis(const T* const* rows, bool detail, int xcount, T* out) const {
+  const std::vector<T>& h = detail ? b_ : a_;
+  combine_rows(rows, h.data(), static_cast<int>(h.size()), xcount, out);
+}
+
+template <class T>
 void LineKernel<T>::analyze_rows(const T* f, std::ptrdiff_t f_stride, int n, int xcount, T* c,
                                  std::ptrdiff_t c_stride, T* d, std::ptrdiff_t d_stride) const {
-  const int N = 2 * n;
-  std::vector<const T*> rows(std::max(a_.size(), b_.size()));
-  const auto one = [&](const std::vector<T>& h, int origin, int i, T* out) {
-    for (size_t k = 0; k < h.size(); ++k) {
-      const int j = extend_index(2 * i + origin + static_cast<int>(k), N, s_.fine_ext, s_.fine_ext).index;
-      rows[k] = f + j * f_stride;
+  std::vector<int> idx(max_taps());
+  std::vector<const T*> rows(max_taps());
+  for (int i = 0; i < n; ++i)
+    for (bool detail : {false, true}) {
+      const int taps = analysis_rows(n, i, detail, idx.data());
+      for (int t = 0; t < taps; ++t) rows[t] = f + idx[t] * f_stride;
+      combine_analysis(rows.data(), detail, xcount, (detail ? d + i * d_stride : c + i * c_stride));
     }
-    combine_rows(rows.data(), h.data(), static_cast<int>(h.size()), xcount, out);
-  };
-  for (int i = 0; i < n; ++i) {
-    one(a_, s_.a_origin, i, c + i * c_stride);
-    one(b_, s_.b_origin, i, d + i * d_stride);
-  }
 }
 
 // --- reconstruction ---

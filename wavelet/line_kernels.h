@@ -3,6 +3,7 @@
 // ROI reconstruction both call these, with the whole line or just a window,
 // so a window's samples come out bit-identical to the full result.
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -19,6 +20,13 @@ class LineKernel {
 
   // Decomposition of a line of 2n samples f[0..2n) into c[0..n), d[0..n).
   void analyze_line(const T* f, int n, T* c, T* d) const;
+
+  // Heightwise decomposition, one output row at a time (for streaming):
+  // the fine rows (already folded by the extension) that coarse (or detail)
+  // row i of a 2n-row image reads, and their weighted sum. Returns the count.
+  int analysis_rows(int n, int i, bool detail, int* fine_rows) const;
+  void combine_analysis(const T* const* rows, bool detail, int xcount, T* out) const;
+  int max_taps() const { return static_cast<int>(std::max(a_.size(), b_.size())); }
 
   // Heightwise decomposition of 2n rows of `xcount` samples each.
   void analyze_rows(const T* f, std::ptrdiff_t f_stride, int n, int xcount, T* c,
