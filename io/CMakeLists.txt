@@ -3,6 +3,9 @@ add_library(lenswave_io STATIC
   atomic_file.cpp
   image.cpp
   image_io.cpp
+  store_format.cpp
+  store_reader.cpp
+  store_writer.cpp
   transform_file.cpp
   transform_jobs.cpp)
 target_include_directories(lenswave_io PUBLIC ${PROJECT_SOURCE_DIR})

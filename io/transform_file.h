@@ -1,36 +1,15 @@
-// A balanced transform in an OpenEXR file: one tiled part, one float32
-// channel per image channel, the Figure-1 layout at the padded size, ZIP
-// compression, and header attributes saying how to read it back:
-//
-//   lenswave.formatVersion  int     1
-//   lenswave.filter         string  filter set name ("short-quadratic", ...)
-//   lenswave.levels         int     decomposition levels L
-//   lenswave.layout         string  "balanced" | "standard" | "nonstandard"
-//   lenswave.originalSize   v2i     input width, height
-//   lenswave.paddedSize     v2i     transform width, height (the data window)
-//   lenswave.fit            string  "pad" (edge-replicate, cropped back) | "resample"
-//   lenswave.pixelType      string  input type: "uint8" | "uint16" | "half" | "float"
-//   lenswave.channels       string  channel names in the input's order, "R,G,B"
+// One slice's transform held whole in memory, and its single-part store
+// file: the in-memory form of the store (store_format.h) used by the 2D
+// commands and tests.
 #pragma once
 #include <string>
 #include <vector>
 
+#include "io/store_format.h"
+
 namespace lw {
 
-constexpr int kTransformFormatVersion = 1;
-
-struct TransformHeader {
-  int format_version = kTransformFormatVersion;
-  std::string filter;
-  int levels = 0;
-  std::string layout = "balanced";
-  int original_width = 0, original_height = 0;
-  int padded_width = 0, padded_height = 0;
-  std::string fit = "pad";
-  std::string pixel_type = "float";
-  std::vector<std::string> channels;
-  int tile_size = 64;
-};
+using TransformHeader = PartHeader;
 
 struct TransformData {
   TransformHeader header;
@@ -44,9 +23,7 @@ struct TransformData {
 
 // Atomic (temporary file renamed at the end). Throws IoError.
 void write_transform(const std::string& path, const TransformData& t);
-// Throws IoError for unreadable files, EXRs that are not Lenswave transforms,
-// newer format versions and inconsistent headers.
-TransformHeader read_transform_header(const std::string& path);
-TransformData read_transform(const std::string& path);
+// Slice `slice` of a store. Throws IoError (see StoreReader).
+TransformData read_transform(const std::string& path, int slice = 0);
 
 }  // namespace lw

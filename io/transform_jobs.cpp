@@ -79,6 +79,8 @@ TransformData build_transform(const Image& img, const BuildOptions& o, const std
     h.pixel_type = pixel_type_name(img.pixel_type);
     h.channels = img.channel_names;
     h.tile_size = o.tile_size;
+    h.value_min = img.planes.empty() ? 0.f : *std::min_element(img.planes.begin(), img.planes.end());
+    h.value_max = img.planes.empty() ? 0.f : *std::max_element(img.planes.begin(), img.planes.end());
     if (o.fit == "pad") {
       h.padded_width = padded_length(img.width, levels);
       h.padded_height = padded_length(img.height, levels);

@@ -109,7 +109,7 @@ TEST(Cli, ErrorsAreOneLineAndLeaveNoOutput) {
   // An EXR that is not a transform.
   Image plain = read_image(in);
   write_image(dir() + "/plain.exr", plain, PixelType::kFloat);
-  expect_one_line_error(run("reconstruct " + dir() + "/plain.exr -o " + dir() + "/x.png"), "not a Lenswave transform");
+  expect_one_line_error(run("reconstruct " + dir() + "/plain.exr -o " + dir() + "/x.png"), "not a Lenswave store");
   ASSERT_EQ(run("build " + in + " -o " + out + " --levels 2").code, 0);
   expect_one_line_error(run("roi " + out + " --context-level 2 --at 0,0 --levels 3 -o " + dir() + "/r.exr"),
                         "levels up");

@@ -8,6 +8,7 @@
 
 #include "io/image_io.h"
 #include "io/io_error.h"
+#include "io/store_reader.h"
 
 namespace lw {
 namespace {
@@ -60,16 +61,16 @@ TEST(TransformFile, RefusesPlainExr) {
     read_transform(path);
     FAIL();
   } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find("not a Lenswave transform"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not a Lenswave store"), std::string::npos) << e.what();
   }
 }
 
 TEST(TransformFile, RefusesNewerVersionAndTruncatedFiles) {
   TransformData t = sample();
-  t.header.format_version = kTransformFormatVersion + 1;
+  t.header.format_version = kStoreFormatVersion + 1;
   const std::string newer = temp_path("newer.exr");
   write_transform(newer, t);
-  EXPECT_THROW(read_transform_header(newer), IoError);
+  EXPECT_THROW(StoreReader{newer}, IoError);
 
   const std::string good = temp_path("good.exr"), cut = temp_path("cut.exr");
   write_transform(good, sample());

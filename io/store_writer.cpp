@@ -1,0 +1,134 @@
+#include "io/store_writer.h"
+
+#include <ImfFrameBuffer.h>
+#include <ImfMultiPartInputFile.h>
+#include <ImfMultiPartOutputFile.h>
+#include <ImfTiledInputPart.h>
+#include <ImfTiledOutputPart.h>
+
+#include <csignal>
+#include <exception>
+#include <mutex>
+#include <unordered_map>
+
+#include "io/atomic_file.h"
+#include "io/io_error.h"
+#include "io/store_exr.h"
+
+namespace lw {
+
+namespace {
+struct Tile {
+  std::vector<float> data;  // channel after channel, h rows of w samples
+  long long filled = 0;
+};
+}  // namespace
+
+struct StoreWriter::Impl {
+  std::string path;
+  AtomicFile file;
+  std::vector<PartHeader> parts;
+  std::unique_ptr<Imf::MultiPartOutputFile> exr;
+  std::vector<std::unordered_map<long long, Tile>> pending;  // per part, by tile index
+  std::vector<long long> written;
+  mutable std::mutex mu;
+
+  explicit Impl(const std::string& p) : path(p), file(p) {}
+
+  void write_tile(int part, int tx, int ty, const Tile& t) {
+    const PartHeader& h = parts[part];
+    const int T = h.tile_size;
+    const int x0 = tx * T, y0 = ty * T;
+    const int w = std::min(T, h.padded_width - x0), hh = std::min(T, h.padded_height - y0);
+    Imf::FrameBuffer fb;
+    for (size_t c = 0; c < h.channels.size(); ++c)
+      fb.insert(h.channels[c], Imf::Slice::Make(Imf::FLOAT, t.data.data() + c * static_cast<size_t>(w) * hh,
+                                                Imath::V2i(x0, y0), w, hh, sizeof(float), sizeof(float) * w));
+    Imf::TiledOutputPart out(*exr, part);
+    out.setFrameBuffer(fb);
+    out.writeTile(tx, ty);
+    ++written[part];
+  }
+};
+
+StoreWriter::StoreWriter(const std::string& path, const std::vector<PartHeader>& parts)
+    : impl_(std::make_unique<Impl>(path)) {
+  // A full disk or file-size limit must be an error, not a signal.
+  std::signal(SIGXFSZ, SIG_IGN);
+  impl_->parts = parts;
+  impl_->pending.resize(parts.size());
+  impl_->written.assign(parts.size(), 0);
+  try {
+    std::vector<Imf::Header> headers;
+    for (const PartHeader& p : parts) headers.push_back(to_exr_header(p));
+    impl_->exr = std::make_unique<Imf::MultiPartOutputFile>(impl_->file.temp_path().c_str(), headers.data(),
+                                                             static_cast<int>(headers.size()));
+  } catch (const std::exception& e) {
+    throw IoError(path, std::string("cannot create the store: ") + e.what());
+  }
+}
+
+StoreWriter::~StoreWriter() = default;
+
+void StoreWriter::put(int part, int channel, int y, int x, int width, const float* samples) {
+  Impl& m = *impl_;
+  const PartHeader& h = m.parts[part];
+  const int T = h.tile_size;
+  const int tiles_x = (h.padded_width + T - 1) / T;
+  const int ty = y / T;
+  const int th = std::min(T, h.padded_height - ty * T);
+  const size_t channels = h.channels.size();
+  std::lock_guard<std::mutex> lock(m.mu);
+  for (int tx = x / T; tx * T < x + width; ++tx) {
+    const int x0 = tx * T, tw = std::min(T, h.padded_width - x0);
+    const int s0 = std::max(x, x0), s1 = std::min(x + width, x0 + tw);
+    Tile& t = m.pending[part][static_cast<long long>(ty) * tiles_x + tx];
+    if (t.data.empty()) t.data.resize(channels * tw * th);
+    std::copy(samples + (s0 - x), samples + (s1 - x),
+              t.data.begin() + static_cast<std::ptrdiff_t>(channel) * tw * th + static_cast<std::ptrdiff_t>(y - ty * T) * tw +
+                  (s0 - x0));
+    t.filled += s1 - s0;
+    if (t.filled == static_cast<long long>(channels) * tw * th) {
+      try {
+        m.write_tile(part, tx, ty, t);
+      } catch (const std::exception& e) {
+        throw IoError(m.path, std::string("cannot write a tile: ") + e.what());
+      }
+      m.pending[part].erase(static_cast<long long>(ty) * tiles_x + tx);
+    }
+  }
+}
+
+size_t StoreWriter::pending_tiles() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  size_t n = 0;
+  for (const auto& p : impl_->pending) n += p.size();
+  return n;
+}
+
+void StoreWriter::commit() {
+  Impl& m = *impl_;
+  for (size_t p = 0; p < m.parts.size(); ++p) {
+    const PartHeader& h = m.parts[p];
+    const long long want = static_cast<long long>((h.padded_width + h.tile_size - 1) / h.tile_size) *
+                           ((h.padded_height + h.tile_size - 1) / h.tile_size);
+    if (m.written[p] != want)
+      throw IoError(m.path, "internal: part " + std::to_string(p) + " has " + std::to_string(m.written[p]) + " of " +
+                                std::to_string(want) + " tiles");
+  }
+  m.exr.reset();  // writes the tile offset tables
+  // The destructor cannot report a full disk: read the file back instead.
+  try {
+    Imf::MultiPartInputFile check(m.file.temp_path().c_str());
+    if (check.parts() != static_cast<int>(m.parts.size())) throw IoError(m.path, "parts missing after writing");
+    for (int p = 0; p < check.parts(); ++p)
+      if (!Imf::TiledInputPart(check, p).isComplete()) throw IoError(m.path, "incomplete after writing (disk full?)");
+  } catch (const IoError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw IoError(m.path, std::string("written store does not read back (disk full?): ") + e.what());
+  }
+  m.file.commit();
+}
+
+}  // namespace lw

@@ -1,0 +1,35 @@
+// Writes a store: parts are declared up front (OpenEXR needs every header
+// before the first tile), then samples arrive as runs of transform rows in
+// any order, from any thread; each tile is compressed and written as soon as
+// all its samples are in, so memory holds only unfinished tiles. The file is
+// a temporary until commit() renames it into place.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/store_format.h"
+
+namespace lw {
+
+class StoreWriter {
+ public:
+  StoreWriter(const std::string& path, const std::vector<PartHeader>& parts);
+  ~StoreWriter();  // without commit(): removes the temporary
+  StoreWriter(const StoreWriter&) = delete;
+  StoreWriter& operator=(const StoreWriter&) = delete;
+
+  // `width` samples of channel `channel`, transform row y from column x, of part `part`.
+  void put(int part, int channel, int y, int x, int width, const float* samples);
+  // Checks that every tile of every part was written, closes, renames.
+  void commit();
+
+  // Unfinished tiles held now (for the bounded-memory tests).
+  size_t pending_tiles() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lw
