@@ -29,6 +29,14 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
 find_package(CLI11 CONFIG REQUIRED)
+# NIfTI (Debian libnifti2-dev + libniftiio-dev): plain libraries, its CMake
+# config names tools Debian does not ship.
+find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)
+find_library(NIFTI2_LIBRARY nifti2 REQUIRED)
+find_library(ZNZ_LIBRARY znz REQUIRED)
+find_package(ZLIB REQUIRED)
+set(NIFTI_LIBRARIES ${NIFTI2_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB)
+include_directories(SYSTEM ${NIFTI_INCLUDE_DIR})
 
 add_subdirectory(wavelet)
 add_subdirectory(io)

@@ -4,6 +4,10 @@ add_executable(lenswave
   cmd_bench.cpp
   cmd_build.cpp
   cmd_filters.cpp
+  cmd_info.cpp
+  cmd_merge.cpp
   cmd_reconstruct.cpp
-  cmd_roi.cpp)
+  cmd_roi.cpp
+  cmd_verify.cpp
+  progress.cpp)
 target_link_libraries(lenswave PRIVATE lenswave_io CLI11::CLI11)

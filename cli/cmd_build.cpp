@@ -1,35 +1,82 @@
 #include <cstdio>
 
 #include "cli/commands.h"
-#include "io/image_io.h"
-#include "io/transform_jobs.h"
+#include "cli/progress.h"
+#include "io/io_error.h"
+#include "io/store_build.h"
 
 namespace lw::cli {
 
 void add_build(CLI::App& app) {
-  auto* cmd = app.add_subcommand("build", "Build the balanced wavelet transform of an image into an OpenEXR file");
-  auto in = std::make_shared<std::string>();
+  auto* cmd = app.add_subcommand(
+      "build",
+      "Build the balanced wavelet transform store of an image, a slice stack or a time-lapse.\n"
+      "INPUT: an image (any format OpenImageIO reads), a folder of slices, a glob ('s*.png', quoted), a list of\n"
+      "files (natural order: slice2 before slice10), a multi-page TIFF, a NIfTI .nii/.nii.gz, or a raw file with --raw.");
+  auto inputs = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();
-  auto opt = std::make_shared<BuildOptions>();
-  cmd->add_option("IN", *in, "Input image (any format OpenImageIO reads; 8/16-bit or float; gray, RGB or RGBA)")
-      ->required();
-  cmd->add_option("-o,--output", *out, "Output transform (.exr)")->required();
-  cmd->add_option("--filter", opt->filter, "Filter set (see 'lenswave filters'); default short-quadratic");
-  cmd->add_option("--levels", opt->levels,
+  auto raw = std::make_shared<std::string>();
+  auto slices = std::make_shared<std::string>();
+  auto o = std::make_shared<StoreBuildOptions>();
+  auto stats = std::make_shared<bool>(false);
+  auto quiet = std::make_shared<bool>(false);
+  auto spacing = std::make_shared<std::string>();
+  cmd->add_option("INPUT", *inputs, "Image(s), folder, glob, multi-page TIFF, NIfTI or raw file")->required();
+  cmd->add_option("-o,--output", *out, "Output store (.exr): one tiled part per slice")->required();
+  cmd->add_option("--filter", o->build.filter, "Filter set (see 'lenswave filters'); default short-quadratic");
+  cmd->add_option("--levels", o->build.levels,
                   "Decomposition levels; default: deepest that keeps the coarse image >= 16 px and integer data exact");
-  cmd->add_option("--fit", opt->fit, "pad: pad losslessly to m*2^L and crop back (default); resample: resize to m*2^L as the seed does")
+  cmd->add_option("--fit", o->build.fit,
+                  "pad: pad losslessly to m*2^L and crop back (default, streams); resample: resize to m*2^L as the seed")
       ->check(CLI::IsMember({"pad", "resample"}));
-  cmd->add_option("--layout", opt->layout, "balanced (the seed's Figure 1, default), standard or nonstandard (the primer's)")
+  cmd->add_option("--layout", o->build.layout, "balanced (the seed's Figure 1, default), standard or nonstandard")
       ->check(CLI::IsMember({"balanced", "standard", "nonstandard"}));
-  cmd->add_option("--tile-size", opt->tile_size, "OpenEXR tile size (default 64)")->check(CLI::Range(8, 4096));
-  cmd->add_option("--threads", opt->threads, "Threads (default: all cores)");
+  cmd->add_option("--tile-size", o->build.tile_size, "OpenEXR tile size (default 64)")->check(CLI::Range(8, 4096));
+  cmd->add_option("--compression", o->compression, "zip (default), zips, piz or none")
+      ->check(CLI::IsMember({"zip", "zips", "piz", "none"}));
+  cmd->add_option("--raw", *raw, "Read INPUT as a raw volume: WxHxD:uint8|uint16|float32[:le|be]");
+  cmd->add_option("--slices", *slices, "Build only slices A-B (0-based, inclusive) into their own file; join with 'merge'");
+  cmd->add_option("--threads", o->build.threads, "Slices built at once (default: all cores)");
+  cmd->add_option("--spacing", *spacing, "Voxel size X,Y,Z to record (default: from NIfTI, else 1,1,1)");
+  cmd->add_flag("--allow-nonfinite", o->allow_nonfinite, "Store NaN/Inf pixels instead of refusing the input");
+  cmd->add_flag("--stats", *stats, "Print time and throughput when done");
+  cmd->add_flag("-q,--quiet", *quiet, "No progress bar");
   cmd->callback([=] {
-    const Image img = read_image(*in);
-    const TransformData t = build_transform(img, *opt, *in);
-    write_transform(*out, t);
-    std::fprintf(stderr, "%s: %dx%d %s, %d channel(s), filter %s, %d levels -> %s (%dx%d)\n", in->c_str(), img.width,
-                 img.height, pixel_type_name(img.pixel_type), img.channels(), t.header.filter.c_str(), t.header.levels,
-                 out->c_str(), t.header.padded_width, t.header.padded_height);
+    RawSpec spec;
+    if (!raw->empty()) {
+      try {
+        spec = parse_raw_spec(*raw);
+      } catch (const std::invalid_argument& e) {
+        throw IoError((*inputs)[0], e.what());
+      }
+    }
+    if (!slices->empty()) {
+      try {
+        parse_slice_range(*slices, &o->first_slice, &o->last_slice);
+      } catch (const std::invalid_argument& e) {
+        throw IoError(*out, e.what());
+      }
+    }
+    const auto source = open_slices(*inputs, raw->empty() ? nullptr : &spec);
+    ProgressBar check("check", *quiet), build("build", *quiet);
+    StoreBuildOptions opts = *o;
+    if (!spacing->empty()) {
+      char tail = 0;
+      if (std::sscanf(spacing->c_str(), "%f,%f,%f%c", &opts.spacing[0], &opts.spacing[1], &opts.spacing[2], &tail) != 3 ||
+          opts.spacing[0] <= 0 || opts.spacing[1] <= 0 || opts.spacing[2] <= 0)
+        throw IoError(*out, "--spacing wants X,Y,Z (three positive numbers), got '" + *spacing + "'");
+    }
+    opts.progress = [&](int phase, long long done, long long total) {
+      if (phase == 1) check.finish();
+      (phase == 0 ? check : build).update(done, total);
+    };
+    const StoreBuildStats st = build_store(*source, *out, opts);
+    check.finish();
+    build.finish();
+    if (*stats)
+      std::fprintf(stderr, "%s: %d slice(s) of %dx%d, %d levels, %.1f MPix in %.2f s: %.1f MPix/s\n", out->c_str(),
+                   st.slices, source->info().width, source->info().height, st.levels, st.megapixels, st.seconds,
+                   st.megapixels / st.seconds);
   });
 }
 

@@ -3,6 +3,7 @@
 #include "cli/commands.h"
 #include "io/image_io.h"
 #include "io/io_error.h"
+#include "io/store_reader.h"
 #include "io/transform_jobs.h"
 
 namespace lw::cli {
@@ -18,7 +19,9 @@ void add_roi(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto at = std::make_shared<std::string>();
   auto req = std::make_shared<RoiRequest>();
-  cmd->add_option("IN", *in, "Transform (.exr) made by 'lenswave build'")->required();
+  auto slice = std::make_shared<int>(0);
+  cmd->add_option("STORE", *in, "Store (.exr) made by 'lenswave build'")->required();
+  cmd->add_option("--slice", *slice, "Slice (or time step) index, 0-based (default 0)");
   cmd->add_option("--context-level", req->level, "Level D of the context image the window sits on")->required();
   cmd->add_option("--at", *at, "X,Y: the window's top-left corner in level-D samples")->required();
   cmd->add_option("--size", req->width, "Window side in level-D samples (default 32)")->check(CLI::Range(1, 1 << 20));
@@ -30,9 +33,10 @@ void add_roi(CLI::App& app) {
     RoiRequest r = *req;
     r.height = r.width;
     if (!parse_pair(*at, &r.x, &r.y)) throw IoError(*in, "--at wants X,Y (two integers), got '" + *at + "'");
-    const TransformData t = read_transform(*in);
-    Image img = reconstruct_roi(t, r, *in);
-    const PixelType original = parse_pixel_type(t.header.pixel_type);
+    const StoreReader store(*in);
+    const int part = part_of_slice(store, *slice);
+    Image img = reconstruct_roi(store, part, r);
+    const PixelType original = parse_pixel_type(store.header(part).pixel_type);
     write_image(*out, img, format_holds_float(*out) ? PixelType::kFloat : original);
   });
 }

@@ -9,6 +9,9 @@ void add_build(CLI::App& app);
 void add_reconstruct(CLI::App& app);
 void add_roi(CLI::App& app);
 void add_bench(CLI::App& app);
+void add_info(CLI::App& app);
+void add_merge(CLI::App& app);
+void add_verify(CLI::App& app);
 
 // Parses "X,Y" (the --at option).
 bool parse_pair(const std::string& s, int* x, int* y);

@@ -13,6 +13,9 @@ int main(int argc, char** argv) {
   lw::cli::add_build(app);
   lw::cli::add_reconstruct(app);
   lw::cli::add_roi(app);
+  lw::cli::add_info(app);
+  lw::cli::add_verify(app);
+  lw::cli::add_merge(app);
   lw::cli::add_bench(app);
   try {
     app.parse(argc, argv);

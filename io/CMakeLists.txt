@@ -3,10 +3,13 @@ add_library(lenswave_io STATIC
   atomic_file.cpp
   image.cpp
   image_io.cpp
+  slice_source.cpp
+  store_build.cpp
   store_format.cpp
+  store_merge.cpp
   store_reader.cpp
   store_writer.cpp
   transform_file.cpp
   transform_jobs.cpp)
 target_include_directories(lenswave_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lenswave_io PUBLIC lenswave_wavelet PkgConfig::OIIO PkgConfig::OPENEXR)
+target_link_libraries(lenswave_io PUBLIC lenswave_wavelet PkgConfig::OIIO PkgConfig::OPENEXR ${NIFTI_LIBRARIES})

@@ -4,11 +4,14 @@
 #include <ImfMultiPartInputFile.h>
 #include <ImfMultiPartOutputFile.h>
 #include <ImfTiledInputPart.h>
+#include <ImfThreading.h>
 #include <ImfTiledOutputPart.h>
 
+#include <algorithm>
 #include <csignal>
 #include <exception>
 #include <mutex>
+#include <thread>
 #include <unordered_map>
 
 #include "io/atomic_file.h"
@@ -35,19 +38,32 @@ struct StoreWriter::Impl {
 
   explicit Impl(const std::string& p) : path(p), file(p) {}
 
-  void write_tile(int part, int tx, int ty, const Tile& t) {
+  std::vector<float> band;  // tiles written together, side by side
+
+  // Writes finished tiles tx0..tx1 of tile row ty in one call, so that
+  // OpenEXR compresses them in parallel on its thread pool.
+  void write_tiles(int part, int tx0, int tx1, int ty, const std::vector<Tile*>& tiles) {
     const PartHeader& h = parts[part];
-    const int T = h.tile_size;
-    const int x0 = tx * T, y0 = ty * T;
-    const int w = std::min(T, h.padded_width - x0), hh = std::min(T, h.padded_height - y0);
+    const int T = h.tile_size, C = static_cast<int>(h.channels.size());
+    const int x0 = tx0 * T, y0 = ty * T;
+    const int bw = std::min((tx1 + 1) * T, h.padded_width) - x0, th = std::min(T, h.padded_height - y0);
+    band.resize(static_cast<size_t>(C) * bw * th);
+    for (int tx = tx0; tx <= tx1; ++tx) {
+      const int tw = std::min(T, h.padded_width - tx * T);
+      const Tile& t = *tiles[tx - tx0];
+      for (int c = 0; c < C; ++c)
+        for (int y = 0; y < th; ++y)
+          std::copy_n(t.data.data() + (static_cast<size_t>(c) * th + y) * tw, tw,
+                      band.data() + (static_cast<size_t>(c) * th + y) * bw + (tx * T - x0));
+    }
     Imf::FrameBuffer fb;
-    for (size_t c = 0; c < h.channels.size(); ++c)
-      fb.insert(h.channels[c], Imf::Slice::Make(Imf::FLOAT, t.data.data() + c * static_cast<size_t>(w) * hh,
-                                                Imath::V2i(x0, y0), w, hh, sizeof(float), sizeof(float) * w));
+    for (int c = 0; c < C; ++c)
+      fb.insert(h.channels[c], Imf::Slice::Make(Imf::FLOAT, band.data() + static_cast<size_t>(c) * bw * th,
+                                                Imath::V2i(x0, y0), bw, th, sizeof(float), sizeof(float) * bw));
     Imf::TiledOutputPart out(*exr, part);
     out.setFrameBuffer(fb);
-    out.writeTile(tx, ty);
-    ++written[part];
+    out.writeTiles(tx0, tx1, ty, ty);
+    written[part] += tx1 - tx0 + 1;
   }
 };
 
@@ -55,6 +71,11 @@ StoreWriter::StoreWriter(const std::string& path, const std::vector<PartHeader>&
     : impl_(std::make_unique<Impl>(path)) {
   // A full disk or file-size limit must be an error, not a signal.
   std::signal(SIGXFSZ, SIG_IGN);
+  static const bool pool = [] {
+    Imf::setGlobalThreadCount(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    return true;
+  }();
+  (void)pool;
   impl_->parts = parts;
   impl_->pending.resize(parts.size());
   impl_->written.assign(parts.size(), 0);
@@ -79,6 +100,19 @@ void StoreWriter::put(int part, int channel, int y, int x, int width, const floa
   const int th = std::min(T, h.padded_height - ty * T);
   const size_t channels = h.channels.size();
   std::lock_guard<std::mutex> lock(m.mu);
+  // Tiles this run finishes are adjacent: gather them and write them at once.
+  int done0 = -1, done1 = -1;
+  std::vector<Tile*> done;
+  const auto flush = [&] {
+    if (done.empty()) return;
+    try {
+      m.write_tiles(part, done0, done1, ty, done);
+    } catch (const std::exception& e) {
+      throw IoError(m.path, std::string("cannot write tiles: ") + e.what());
+    }
+    for (int tx = done0; tx <= done1; ++tx) m.pending[part].erase(static_cast<long long>(ty) * tiles_x + tx);
+    done.clear();
+  };
   for (int tx = x / T; tx * T < x + width; ++tx) {
     const int x0 = tx * T, tw = std::min(T, h.padded_width - x0);
     const int s0 = std::max(x, x0), s1 = std::min(x + width, x0 + tw);
@@ -89,14 +123,13 @@ void StoreWriter::put(int part, int channel, int y, int x, int width, const floa
                   (s0 - x0));
     t.filled += s1 - s0;
     if (t.filled == static_cast<long long>(channels) * tw * th) {
-      try {
-        m.write_tile(part, tx, ty, t);
-      } catch (const std::exception& e) {
-        throw IoError(m.path, std::string("cannot write a tile: ") + e.what());
-      }
-      m.pending[part].erase(static_cast<long long>(ty) * tiles_x + tx);
+      if (done.empty()) done0 = tx;
+      else if (tx != done1 + 1) flush(), done0 = tx;
+      done1 = tx;
+      done.push_back(&t);
     }
   }
+  flush();
 }
 
 size_t StoreWriter::pending_tiles() const {

@@ -178,4 +178,69 @@ Image reconstruct_roi(const TransformData& t, const RoiRequest& req, const std::
   }
 }
 
+int part_of_slice(const StoreReader& store, int slice) {
+  for (int p = 0; p < store.slices(); ++p)
+    if (store.header(p).slice == slice) return p;
+  std::string have;
+  if (store.slices() > 0)
+    have = " (it holds slices " + std::to_string(store.header(0).slice) + "-" +
+           std::to_string(store.header(store.slices() - 1).slice) + ")";
+  throw IoError(store.path(), "no slice " + std::to_string(slice) + " in this store" + have);
+}
+
+namespace {
+// Level-`level` samples of the whole image (r = 0 window) or a window, per channel.
+Image roi_from_store(const StoreReader& store, int part, const RoiRequest& req) {
+  const PartHeader& h = store.header(part);
+  try {
+    RoiReconstructor<float> roi(BalancedScheme::of(h.filter), h.padded_width, h.padded_height, h.levels);
+    roi.check(req);
+    Image img;
+    img.channel_names = h.channels;
+    img.pixel_type = parse_pixel_type(h.pixel_type);
+    img.width = req.width << req.levels_up;
+    img.height = req.height << req.levels_up;
+    img.planes.resize(static_cast<size_t>(img.width) * img.height * h.channels.size());
+    for (int c = 0; c < img.channels(); ++c) {
+      StoreSource src(store, part, c);
+      roi.reconstruct(src, req, PlaneView<float>{img.plane(c), img.width, img.width, img.height});
+    }
+    return img;
+  } catch (const WaveletError& e) {
+    throw IoError(store.path(), e.reason());
+  } catch (const std::invalid_argument& e) {
+    throw IoError(store.path(), e.what());
+  }
+}
+}  // namespace
+
+Image reconstruct_level(const StoreReader& store, int part, int level) {
+  const PartHeader& h = store.header(part);
+  if (h.layout != "balanced" || h.fit != "pad") {
+    // Other layouts (and resampled builds) go through the whole transform.
+    TransformData t = read_transform(store.path(), part);
+    return reconstruct_level(t, level, 0, store.path());
+  }
+  if (level < 0 || level > h.levels)
+    throw IoError(store.path(), "level " + std::to_string(level) + " is outside 0.." + std::to_string(h.levels));
+  Image full = roi_from_store(store, part, {level, 0, 0, h.padded_width >> level, h.padded_height >> level, 0});
+  // Crop to the samples covering the original image.
+  Image img = full;
+  img.width = (h.original_width + (1 << level) - 1) >> level;
+  img.height = (h.original_height + (1 << level) - 1) >> level;
+  img.planes.resize(static_cast<size_t>(img.width) * img.height * h.channels.size());
+  for (int c = 0; c < img.channels(); ++c)
+    crop(PlaneView<const float>{full.plane(c), full.width, full.width, full.height},
+         PlaneView<float>{img.plane(c), img.width, img.width, img.height});
+  return img;
+}
+
+Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req) {
+  if (store.header(part).layout != "balanced")
+    throw IoError(store.path(), "query windows need a balanced-layout store");
+  Image img = roi_from_store(store, part, req);
+  img.pixel_type = PixelType::kFloat;
+  return img;
+}
+
 }  // namespace lw

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "io/image.h"
+#include "io/store_reader.h"
 #include "io/transform_file.h"
 #include "wavelet/roi.h"
 
@@ -32,5 +33,13 @@ Image reconstruct_level(const TransformData& t, int level, int threads, const st
 
 // A query window: see RoiRequest. Float values in the input's units.
 Image reconstruct_roi(const TransformData& t, const RoiRequest& req, const std::string& source);
+
+// The same from a store's part, reading only the tiles the result needs:
+// for a level-K image, the top-left (W >> K) x (H >> K) of the transform.
+Image reconstruct_level(const StoreReader& store, int part, int level);
+Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req);
+
+// The part holding dataset slice `slice`. Throws IoError.
+int part_of_slice(const StoreReader& store, int slice);
 
 }  // namespace lw

@@ -1,0 +1,71 @@
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "cli/commands.h"
+#include "io/store_reader.h"
+
+namespace lw::cli {
+namespace {
+
+std::string json_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    o += c;
+  }
+  return o;
+}
+
+}  // namespace
+
+void add_info(CLI::App& app) {
+  auto* cmd = app.add_subcommand("info", "Describe a store: size, slices, filter, levels, pixel type, spacing");
+  auto in = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("STORE", *in, "Store (.exr)")->required();
+  cmd->add_flag("--json", *json, "One JSON object instead of text");
+  cmd->callback([=] {
+    const StoreReader s(*in);
+    const PartHeader& h = s.header(0);
+    float lo = h.value_min, hi = h.value_max;
+    for (int p = 0; p < s.slices(); ++p) {
+      lo = std::min(lo, s.header(p).value_min);
+      hi = std::max(hi, s.header(p).value_max);
+    }
+    struct stat st {};
+    stat(in->c_str(), &st);
+    std::string channels;
+    for (const std::string& c : h.channels) channels += (channels.empty() ? "" : ",") + c;
+    const int first = s.header(0).slice, last = s.header(s.slices() - 1).slice;
+    if (*json) {
+      std::string ch;
+      for (const std::string& c : h.channels) ch += (ch.empty() ? "\"" : ", \"") + json_escape(c) + "\"";
+      std::printf(
+          "{\"file\": \"%s\", \"bytes\": %lld, \"format_version\": %d, \"slices\": %d, \"first_slice\": %d, "
+          "\"last_slice\": %d, \"slice_count\": %d, \"width\": %d, \"height\": %d, \"padded_width\": %d, "
+          "\"padded_height\": %d, \"channels\": [%s], \"pixel_type\": \"%s\", \"value_min\": %g, \"value_max\": %g, "
+          "\"filter\": \"%s\", \"levels\": %d, \"layout\": \"%s\", \"fit\": \"%s\", \"tile_size\": %d, "
+          "\"compression\": \"%s\", \"spacing\": [%g, %g, %g]}\n",
+          json_escape(*in).c_str(), static_cast<long long>(st.st_size), h.format_version, s.slices(), first, last,
+          h.slice_count, h.original_width, h.original_height, h.padded_width, h.padded_height, ch.c_str(),
+          h.pixel_type.c_str(), lo, hi, h.filter.c_str(), h.levels, h.layout.c_str(), h.fit.c_str(), h.tile_size,
+          h.compression.c_str(), h.spacing[0], h.spacing[1], h.spacing[2]);
+      return;
+    }
+    std::printf("%s: Lenswave store, format %d, %.1f MiB\n", in->c_str(), h.format_version, st.st_size / 1048576.0);
+    std::printf("  slices       %d (%d-%d of %d)\n", s.slices(), first, last, h.slice_count);
+    std::printf("  size         %dx%d (transform %dx%d, fit %s)\n", h.original_width, h.original_height, h.padded_width,
+                h.padded_height, h.fit.c_str());
+    std::printf("  channels     %s, %s, values %g..%g\n", channels.c_str(), h.pixel_type.c_str(), lo, hi);
+    std::printf("  transform    %s, %d levels, %s layout (coarse image %dx%d)\n", h.filter.c_str(), h.levels,
+                h.layout.c_str(), h.padded_width >> h.levels, h.padded_height >> h.levels);
+    std::printf("  storage      %dx%d tiles, %s compression, float32\n", h.tile_size, h.tile_size, h.compression.c_str());
+    std::printf("  spacing      %g x %g x %g\n", h.spacing[0], h.spacing[1], h.spacing[2]);
+    std::printf("  source       %s%s\n", h.source.c_str(), s.slices() > 1 ? " ..." : "");
+  });
+}
+
+}  // namespace lw::cli

@@ -1,0 +1,413 @@
+#include "io/slice_source.h"
+
+#include <OpenImageIO/imageio.h>
+#include <glob.h>
+#include <nifti2_io.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+
+#include "io/io_error.h"
+
+namespace lw {
+
+bool natural_less(const std::string& a, const std::string& b) {
+  size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
+      size_t ie = i, je = j;
+      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie]))) ++ie;
+      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je]))) ++je;
+      size_t is = i, js = j;
+      while (is + 1 < ie && a[is] == '0') ++is;
+      while (js + 1 < je && b[js] == '0') ++js;
+      const std::string na = a.substr(is, ie - is), nb = b.substr(js, je - js);
+      if (na.size() != nb.size()) return na.size() < nb.size();
+      if (na != nb) return na < nb;
+      i = ie;
+      j = je;
+      continue;
+    }
+    if (a[i] != b[j]) return a[i] < b[j];
+    ++i;
+    ++j;
+  }
+  return a.size() - i < b.size() - j;
+}
+
+RawSpec parse_raw_spec(const std::string& spec) {
+  RawSpec r;
+  char type[16] = {0}, endian[8] = {0};
+  const int n = std::sscanf(spec.c_str(), "%dx%dx%d:%15[a-z0-9]:%7[a-z]", &r.width, &r.height, &r.depth, type, endian);
+  if (n < 4 || r.width <= 0 || r.height <= 0 || r.depth <= 0)
+    throw std::invalid_argument("--raw wants WxHxD:uint8|uint16|float32[:le|be], got '" + spec + "'");
+  const std::string t = type, e = endian;
+  if (t == "uint8") r.type = PixelType::kUInt8;
+  else if (t == "uint16") r.type = PixelType::kUInt16;
+  else if (t == "float32") r.type = PixelType::kFloat;
+  else throw std::invalid_argument("--raw sample type must be uint8, uint16 or float32, got '" + t + "'");
+  if (n == 5 && e != "le" && e != "be") throw std::invalid_argument("--raw byte order must be le or be, got '" + e + "'");
+  r.big_endian = e == "be";
+  return r;
+}
+
+namespace {
+
+// --- images through OpenImageIO, a band of rows at a time ---
+
+PixelType pixel_type_of(const OIIO::TypeDesc& t, const std::string& path) {
+  if (t == OIIO::TypeDesc::UINT8) return PixelType::kUInt8;
+  if (t == OIIO::TypeDesc::UINT16) return PixelType::kUInt16;
+  if (t == OIIO::TypeDesc::INT16) return PixelType::kInt16;
+  if (t == OIIO::TypeDesc::HALF) return PixelType::kHalf;
+  if (t == OIIO::TypeDesc::FLOAT || t == OIIO::TypeDesc::DOUBLE) return PixelType::kFloat;
+  throw IoError(path, std::string("unsupported pixel type ") + t.c_str() +
+                          " (Lenswave reads 8/16-bit unsigned, 16-bit signed, half and float images)");
+}
+
+OIIO::TypeDesc read_type(PixelType t) {
+  switch (t) {
+    case PixelType::kUInt8: return OIIO::TypeDesc::UINT8;
+    case PixelType::kUInt16: return OIIO::TypeDesc::UINT16;
+    case PixelType::kInt16: return OIIO::TypeDesc::INT16;
+    default: return OIIO::TypeDesc::FLOAT;
+  }
+}
+
+SliceInfo info_of(const OIIO::ImageSpec& spec, const std::string& path) {
+  SliceInfo s;
+  s.width = spec.width;
+  s.height = spec.height;
+  for (int c = 0; c < spec.nchannels; ++c)
+    s.channels.push_back(c < static_cast<int>(spec.channelnames.size()) ? spec.channelnames[c] : "C" + std::to_string(c));
+  s.pixel_type = pixel_type_of(spec.format, path);
+  if (s.width <= 0 || s.height <= 0 || spec.nchannels <= 0) throw IoError(path, "empty image");
+  if (spec.depth > 1) throw IoError(path, "3D (depth > 1) image files are not supported; give slices or NIfTI");
+  return s;
+}
+
+std::string describe(const SliceInfo& s) {
+  return std::to_string(s.width) + "x" + std::to_string(s.height) + " with " + std::to_string(s.channels.size()) +
+         " channel(s) of " + pixel_type_name(s.pixel_type);
+}
+
+void check_matches(const SliceInfo& got, const SliceInfo& want, const std::string& path, const std::string& first) {
+  if (got.width != want.width || got.height != want.height || got.channels.size() != want.channels.size() ||
+      got.pixel_type != want.pixel_type)
+    throw IoError(path, "is " + describe(got) + ", but the first slice " + first + " is " + describe(want));
+}
+
+class OiioRows : public RowReader {
+ public:
+  OiioRows(const std::string& path, int subimage, const SliceInfo& want, const std::string& first) : path_(path) {
+    in_ = OIIO::ImageInput::open(path);
+    if (!in_) throw IoError(path, OIIO::geterror().empty() ? "cannot open image" : OIIO::geterror());
+    if (subimage > 0 && !in_->seek_subimage(subimage, 0))
+      throw IoError(path, "cannot read page " + std::to_string(subimage) + ": " + in_->geterror());
+    info_ = info_of(in_->spec(), path);
+    check_matches(info_, want, path, first);
+    subimage_ = subimage;
+    const OIIO::ImageSpec& s = in_->spec();
+    band_rows_ = s.tile_height > 0 ? s.tile_height : 64;
+    type_ = read_type(info_.pixel_type);
+    band_.resize(static_cast<size_t>(band_rows_) * s.width * s.nchannels * type_.size());
+  }
+
+  void next(float* planes) override {
+    const OIIO::ImageSpec& s = in_->spec();
+    if (row_ >= band_y0_ + band_count_) load_band();
+    const int ch = s.nchannels, w = s.width;
+    const size_t base = static_cast<size_t>(row_ - band_y0_) * w * ch;
+    const auto put = [&](auto* src) {
+      for (int c = 0; c < ch; ++c)
+        for (int x = 0; x < w; ++x) planes[static_cast<size_t>(c) * w + x] = static_cast<float>(src[base + static_cast<size_t>(x) * ch + c]);
+    };
+    switch (info_.pixel_type) {
+      case PixelType::kUInt8: put(reinterpret_cast<const uint8_t*>(band_.data())); break;
+      case PixelType::kUInt16: put(reinterpret_cast<const uint16_t*>(band_.data())); break;
+      case PixelType::kInt16: put(reinterpret_cast<const int16_t*>(band_.data())); break;
+      default: put(reinterpret_cast<const float*>(band_.data())); break;
+    }
+    ++row_;
+  }
+
+ private:
+  void load_band() {
+    const OIIO::ImageSpec& s = in_->spec();
+    band_y0_ = row_;
+    band_count_ = std::min(band_rows_, s.height - row_);
+    bool ok;
+    if (s.tile_width > 0)
+      ok = in_->read_tiles(subimage_, 0, s.x, s.x + s.width, s.y + band_y0_, s.y + band_y0_ + band_count_, 0, 1, 0,
+                           s.nchannels, type_, band_.data());
+    else
+      ok = in_->read_scanlines(subimage_, 0, s.y + band_y0_, s.y + band_y0_ + band_count_, 0, 0, s.nchannels, type_,
+                               band_.data());
+    if (!ok) throw IoError(path_, "cannot read rows " + std::to_string(band_y0_) + ".." +
+                                      std::to_string(band_y0_ + band_count_ - 1) + ": " + in_->geterror());
+  }
+
+  std::string path_;
+  std::unique_ptr<OIIO::ImageInput> in_;
+  SliceInfo info_;
+  OIIO::TypeDesc type_;
+  int subimage_ = 0, band_rows_ = 64, band_y0_ = 0, band_count_ = 0, row_ = 0;
+  std::vector<unsigned char> band_;
+};
+
+SliceInfo probe(const std::string& path, int* subimages) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw IoError(path, OIIO::geterror().empty() ? "cannot open image" : OIIO::geterror());
+  const SliceInfo s = info_of(in->spec(), path);
+  int n = 1;
+  while (in->seek_subimage(n, 0)) ++n;
+  *subimages = n;
+  return s;
+}
+
+class FileListSource : public SliceSource {
+ public:
+  explicit FileListSource(std::vector<std::string> files) : files_(std::move(files)) {
+    int pages;
+    info_ = probe(files_[0], &pages);
+  }
+  int count() const override { return static_cast<int>(files_.size()); }
+  const SliceInfo& info() const override { return info_; }
+  std::string name(int z) const override { return files_[z]; }
+  std::unique_ptr<RowReader> open(int z) const override {
+    return std::make_unique<OiioRows>(files_[z], 0, info_, files_[0]);
+  }
+
+ private:
+  std::vector<std::string> files_;
+  SliceInfo info_;
+};
+
+class MultiPageSource : public SliceSource {
+ public:
+  MultiPageSource(std::string path, int pages, SliceInfo info) : path_(std::move(path)), pages_(pages), info_(info) {}
+  int count() const override { return pages_; }
+  const SliceInfo& info() const override { return info_; }
+  std::string name(int z) const override { return path_ + " page " + std::to_string(z); }
+  std::unique_ptr<RowReader> open(int z) const override {
+    return std::make_unique<OiioRows>(path_, z, info_, path_ + " page 0");
+  }
+
+ private:
+  std::string path_;
+  int pages_;
+  SliceInfo info_;
+};
+
+// --- volumes held in memory row by row: NIfTI and raw ---
+
+class MemoryRows : public RowReader {
+ public:
+  MemoryRows(const float* data, int width) : data_(data), width_(width) {}
+  void next(float* planes) override {
+    std::memcpy(planes, data_, sizeof(float) * width_);
+    data_ += width_;
+  }
+
+ private:
+  const float* data_;
+  int width_;
+};
+
+class NiftiSource : public SliceSource {
+ public:
+  explicit NiftiSource(const std::string& path) : path_(path) {
+    nifti_set_debug_level(0);
+    nifti_image* nim = nifti_image_read(path.c_str(), 1);
+    if (!nim || !nim->data) {
+      if (nim) nifti_image_free(nim);
+      throw IoError(path, "cannot read NIfTI volume");
+    }
+    const auto free_nim = [&] { nifti_image_free(nim); };
+    const long long nx = nim->nx, ny = nim->ny, nz = std::max<int64_t>(1, nim->nz) * std::max<int64_t>(1, nim->nt);
+    if (nx <= 0 || ny <= 0 || nx > (1 << 20) || ny > (1 << 20)) {
+      free_nim();
+      throw IoError(path, "impossible NIfTI dimensions");
+    }
+    info_.width = static_cast<int>(nx);
+    info_.height = static_cast<int>(ny);
+    info_.channels = {"Y"};
+    depth_ = static_cast<int>(nz);
+    const size_t n = static_cast<size_t>(nx) * ny * nz;
+    data_.resize(n);
+    const auto copy = [&](auto* src) {
+      for (size_t i = 0; i < n; ++i) data_[i] = static_cast<float>(src[i]);
+    };
+    switch (nim->datatype) {
+      case DT_UINT8: info_.pixel_type = PixelType::kUInt8; copy(static_cast<uint8_t*>(nim->data)); break;
+      case DT_UINT16: info_.pixel_type = PixelType::kUInt16; copy(static_cast<uint16_t*>(nim->data)); break;
+      case DT_INT16: info_.pixel_type = PixelType::kInt16; copy(static_cast<int16_t*>(nim->data)); break;
+      case DT_FLOAT32: info_.pixel_type = PixelType::kFloat; copy(static_cast<float*>(nim->data)); break;
+      case DT_FLOAT64: info_.pixel_type = PixelType::kFloat; copy(static_cast<double*>(nim->data)); break;
+      default: {
+        const std::string t = nifti_datatype_string(nim->datatype);
+        free_nim();
+        throw IoError(path, "unsupported NIfTI data type " + t + " (uint8, uint16, int16, float32, float64)");
+      }
+    }
+    spacing = {static_cast<float>(nim->dx > 0 ? nim->dx : 1), static_cast<float>(nim->dy > 0 ? nim->dy : 1),
+               static_cast<float>(nim->dz > 0 ? nim->dz : 1)};
+    free_nim();
+  }
+  int count() const override { return depth_; }
+  const SliceInfo& info() const override { return info_; }
+  std::string name(int z) const override { return path_ + " slice " + std::to_string(z); }
+  std::unique_ptr<RowReader> open(int z) const override {
+    return std::make_unique<MemoryRows>(data_.data() + static_cast<size_t>(z) * info_.width * info_.height, info_.width);
+  }
+
+ private:
+  std::string path_;
+  SliceInfo info_;
+  int depth_ = 0;
+  std::vector<float> data_;
+};
+
+class RawRows : public RowReader {
+ public:
+  RawRows(const std::string& path, const RawSpec& spec, int z) : path_(path), spec_(spec) {
+    f_ = std::fopen(path.c_str(), "rb");
+    if (!f_) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
+    bytes_ = spec.type == PixelType::kUInt8 ? 1 : spec.type == PixelType::kUInt16 ? 2 : 4;
+    const long long offset = static_cast<long long>(z) * spec.width * spec.height * bytes_;
+    if (fseeko(f_, offset, SEEK_SET) != 0) throw IoError(path, "cannot seek to slice " + std::to_string(z));
+    buf_.resize(static_cast<size_t>(spec.width) * bytes_);
+  }
+  ~RawRows() override {
+    if (f_) std::fclose(f_);
+  }
+  void next(float* row) override {
+    if (std::fread(buf_.data(), 1, buf_.size(), f_) != buf_.size()) throw IoError(path_, "file ends early");
+    const bool swap = spec_.big_endian;  // this machine is little-endian
+    for (int x = 0; x < spec_.width; ++x) {
+      unsigned char* p = buf_.data() + static_cast<size_t>(x) * bytes_;
+      if (swap) std::reverse(p, p + bytes_);
+      if (bytes_ == 1) row[x] = p[0];
+      else if (bytes_ == 2) { uint16_t v; std::memcpy(&v, p, 2); row[x] = v; }
+      else { float v; std::memcpy(&v, p, 4); row[x] = v; }
+    }
+  }
+
+ private:
+  std::string path_;
+  RawSpec spec_;
+  FILE* f_ = nullptr;
+  int bytes_ = 1;
+  std::vector<unsigned char> buf_;
+};
+
+class RawSource : public SliceSource {
+ public:
+  RawSource(const std::string& path, const RawSpec& spec) : path_(path), spec_(spec) {
+    info_.width = spec.width;
+    info_.height = spec.height;
+    info_.channels = {"Y"};
+    info_.pixel_type = spec.type;
+    const int bytes = spec.type == PixelType::kUInt8 ? 1 : spec.type == PixelType::kUInt16 ? 2 : 4;
+    const long long want = static_cast<long long>(spec.width) * spec.height * spec.depth * bytes;
+    struct stat st;
+    if (stat(path.c_str(), &st) != 0) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
+    if (st.st_size != want)
+      throw IoError(path, "is " + std::to_string(st.st_size) + " bytes, but --raw " + std::to_string(spec.width) + "x" +
+                              std::to_string(spec.height) + "x" + std::to_string(spec.depth) + " needs " +
+                              std::to_string(want));
+  }
+  int count() const override { return spec_.depth; }
+  const SliceInfo& info() const override { return info_; }
+  std::string name(int z) const override { return path_ + " slice " + std::to_string(z); }
+  std::unique_ptr<RowReader> open(int z) const override { return std::make_unique<RawRows>(path_, spec_, z); }
+
+ private:
+  std::string path_;
+  RawSpec spec_;
+  SliceInfo info_;
+};
+
+// --- choosing ---
+
+std::set<std::string> image_extensions() {
+  // OIIO's "tiff:tif,tx;jpeg:jpg,jpe,jpeg;..." list of what it reads.
+  std::set<std::string> out;
+  const std::string list = OIIO::get_string_attribute("extension_list");
+  size_t i = 0;
+  while (i < list.size()) {
+    size_t colon = list.find(':', i), semi = list.find(';', i);
+    if (semi == std::string::npos) semi = list.size();
+    if (colon != std::string::npos && colon < semi) {
+      size_t j = colon + 1;
+      while (j < semi) {
+        size_t comma = std::min(list.find(',', j), semi);
+        out.insert(list.substr(j, comma - j));
+        j = comma + 1;
+      }
+    }
+    i = semi + 1;
+  }
+  return out;
+}
+
+std::string lower_ext(const std::string& path) {
+  const std::string e = std::filesystem::path(path).extension().string();
+  std::string l = e.empty() ? e : e.substr(1);
+  std::transform(l.begin(), l.end(), l.begin(), [](unsigned char c) { return std::tolower(c); });
+  return l;
+}
+
+bool is_nifti(const std::string& p) {
+  const auto ends = [&](const char* s) { return p.size() >= std::strlen(s) && p.compare(p.size() - std::strlen(s), std::strlen(s), s) == 0; };
+  return ends(".nii") || ends(".nii.gz");
+}
+
+std::unique_ptr<SliceSource> from_files(std::vector<std::string> files) {
+  std::sort(files.begin(), files.end(), natural_less);
+  return std::make_unique<FileListSource>(std::move(files));
+}
+
+}  // namespace
+
+std::unique_ptr<SliceSource> open_slices(const std::vector<std::string>& inputs, const RawSpec* raw) {
+  if (inputs.empty()) throw IoError("(no input)", "give an image, a folder, a glob, a list, a multi-page TIFF or a NIfTI file");
+  if (raw) {
+    if (inputs.size() != 1) throw IoError(inputs[1], "--raw reads one file");
+    return std::make_unique<RawSource>(inputs[0], *raw);
+  }
+  if (inputs.size() > 1) return from_files(inputs);
+  const std::string& in = inputs[0];
+  std::error_code ec;
+  if (std::filesystem::is_directory(in, ec)) {
+    const std::set<std::string> exts = image_extensions();
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(in, ec))
+      if (e.is_regular_file() && exts.count(lower_ext(e.path().string()))) files.push_back(e.path().string());
+    if (files.empty()) throw IoError(in, "no image files in this folder");
+    return from_files(files);
+  }
+  if (in.find_first_of("*?[") != std::string::npos) {
+    glob_t g;
+    std::vector<std::string> files;
+    if (glob(in.c_str(), 0, nullptr, &g) == 0)
+      for (size_t i = 0; i < g.gl_pathc; ++i) files.push_back(g.gl_pathv[i]);
+    globfree(&g);
+    if (files.empty()) throw IoError(in, "no files match this pattern");
+    return from_files(files);
+  }
+  if (is_nifti(in)) return std::make_unique<NiftiSource>(in);
+  int pages = 1;
+  const SliceInfo info = probe(in, &pages);
+  if (pages > 1) return std::make_unique<MultiPageSource>(in, pages, info);
+  return std::make_unique<FileListSource>(std::vector<std::string>{in});
+}
+
+}  // namespace lw

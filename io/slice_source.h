@@ -1,0 +1,56 @@
+// Where a dataset's slices come from: one image, a folder, a glob or a list
+// of images (natural order: slice2 before slice10), a multi-page TIFF, a
+// NIfTI volume, or a raw volume. Slices are read a band of rows at a time,
+// so a slice never has to be whole in memory.
+#pragma once
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/image.h"
+
+namespace lw {
+
+struct SliceInfo {
+  int width = 0, height = 0;
+  std::vector<std::string> channels;
+  PixelType pixel_type = PixelType::kFloat;
+};
+
+// Rows of one slice, top to bottom.
+class RowReader {
+ public:
+  virtual ~RowReader() = default;
+  // The next row: channels() planes of width samples, channel after channel.
+  virtual void next(float* planes) = 0;
+};
+
+class SliceSource {
+ public:
+  virtual ~SliceSource() = default;
+  virtual int count() const = 0;
+  // Every slice has the first slice's size, channels and type; open()
+  // throws IoError naming the file of one that does not.
+  virtual const SliceInfo& info() const = 0;
+  virtual std::string name(int slice) const = 0;
+  virtual std::unique_ptr<RowReader> open(int slice) const = 0;
+  // Voxel size (x, y, z); 1 where the input does not say.
+  std::array<float, 3> spacing = {1, 1, 1};
+};
+
+// Raw volume: "WxHxD:uint8|uint16|float32[:le|be]" (little-endian default).
+struct RawSpec {
+  int width = 0, height = 0, depth = 0;
+  PixelType type = PixelType::kUInt8;
+  bool big_endian = false;
+};
+RawSpec parse_raw_spec(const std::string& spec);  // throws std::invalid_argument
+
+// Picks the source for the command line's inputs. Throws IoError.
+std::unique_ptr<SliceSource> open_slices(const std::vector<std::string>& inputs, const RawSpec* raw = nullptr);
+
+// Natural order of file names: digit runs compare as numbers.
+bool natural_less(const std::string& a, const std::string& b);
+
+}  // namespace lw

@@ -1,0 +1,236 @@
+#include "io/store_build.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <stdexcept>
+
+#include "io/io_error.h"
+#include "io/store_writer.h"
+#include "wavelet/error.h"
+#include "wavelet/integer_exactness.h"
+#include "wavelet/parallel.h"
+#include "wavelet/sizing.h"
+#include "wavelet/streaming_decompose.h"
+
+namespace lw {
+
+void parse_slice_range(const std::string& s, int* first, int* last) {
+  char tail = 0;
+  if (std::sscanf(s.c_str(), "%d-%d%c", first, last, &tail) == 2 && *first >= 0 && *last >= *first) return;
+  if (std::sscanf(s.c_str(), "%d%c", first, &tail) == 1 && *first >= 0) {
+    *last = *first;
+    return;
+  }
+  throw std::invalid_argument("--slices wants A-B (0-based, inclusive), got '" + s + "'");
+}
+
+namespace {
+
+class Progress {
+ public:
+  Progress(const StoreBuildOptions& o, int phase, long long total) : o_(o), phase_(phase), total_(total) {}
+  void add(long long n) {
+    const long long d = done_ += n;
+    if (!o_.progress) return;
+    const auto now = std::chrono::steady_clock::now();
+    std::lock_guard<std::mutex> lock(mu_);
+    if (d < total_ && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    o_.progress(phase_, d, total_);
+  }
+
+ private:
+  const StoreBuildOptions& o_;
+  int phase_;
+  long long total_;
+  std::atomic<long long> done_{0};
+  std::mutex mu_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+// Runs fn(z) for every slice in [first, last] on `threads` workers.
+void for_each_slice(int first, int last, int threads, const std::function<void(int)>& fn) {
+  std::atomic<int> next{first};
+  std::atomic<bool> failed{false};  // after one error, start no more slices
+  const int workers = std::max(1, std::min(threads <= 0 ? hardware_threads() : threads, last - first + 1));
+  parallel_for(workers, workers, [&](int, int) {
+    for (int z; !failed && (z = next++) <= last;) {
+      try {
+        fn(z);
+      } catch (...) {
+        failed = true;
+        throw;
+      }
+    }
+  });
+}
+
+}  // namespace
+
+StoreBuildStats build_store(const SliceSource& src, const std::string& out, const StoreBuildOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const SliceInfo& info = src.info();
+  const BuildOptions& b = o.build;
+  const std::string first_name = src.name(0);
+  const int count = src.count();
+  const int first = o.first_slice, last = o.last_slice < 0 ? count - 1 : o.last_slice;
+  if (first < 0 || last >= count || first > last)
+    throw IoError(first_name, "--slices " + std::to_string(first) + "-" + std::to_string(last) + " is outside the " +
+                                  std::to_string(count) + " slices 0-" + std::to_string(count - 1));
+  if (!known_compression(o.compression))
+    throw IoError(out, "unknown compression '" + o.compression + "' (zip, zips, piz, none)");
+  const FilterSet* filters;
+  int levels;
+  try {
+    filters = &find_filter_set(b.filter.empty() ? default_filter_name() : b.filter);
+    const BalancedScheme& s = BalancedScheme::of(*filters);
+    levels = b.levels < 0 ? default_levels(info.width, info.height, filters->name, info.pixel_type) : b.levels;
+    const int most = max_levels(info.width, info.height, s);
+    if (levels > most)
+      throw WaveletError("build", std::to_string(levels) + " levels are more than a " + std::to_string(info.width) + "x" +
+                                      std::to_string(info.height) + " image allows with filter " + filters->name +
+                                      " (at most " + std::to_string(most) + ")");
+    if (levels < 1) throw WaveletError("build", "the image is too small for even one level");
+    if (is_integer(info.pixel_type)) check_integer_exactness(*filters, pixel_type_bits(info.pixel_type), levels);
+  } catch (const WaveletError& e) {
+    throw IoError(first_name, e.reason());
+  }
+  const bool streaming = b.fit == "pad" && b.layout == "balanced";
+  const int W = info.width, H = info.height, C = static_cast<int>(info.channels.size());
+  const long long per_slice = static_cast<long long>(W) * H;
+  Progress checking(o, 0, per_slice * (last - first + 1)), progress(o, 1, per_slice * (last - first + 1));
+
+  // Pass 1: read every slice once to check it (size, channels, finite
+  // values) and find its value range, before any output exists.
+  std::vector<float> vmin(count, 0.f), vmax(count, 0.f);
+  for_each_slice(first, last, b.threads, [&](int z) {
+    auto rows = src.open(z);
+    std::vector<float> row(static_cast<size_t>(W) * C);
+    float lo = INFINITY, hi = -INFINITY;
+    for (int y = 0; y < H; ++y) {
+      rows->next(row.data());
+      for (size_t i = 0; i < row.size(); ++i) {
+        const float v = row[i];
+        if (!std::isfinite(v)) {
+          if (!o.allow_nonfinite)
+            throw IoError(src.name(z), "pixel " + std::to_string(i % W) + "," + std::to_string(y) + " of channel " +
+                                           info.channels[i / W] + " is NaN or infinite (--allow-nonfinite stores it anyway)");
+          continue;
+        }
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+      if (y % 64 == 63 || y == H - 1) checking.add(static_cast<long long>(W) * (y % 64 + 1));
+    }
+    vmin[z] = std::isfinite(lo) ? lo : 0.f;
+    vmax[z] = std::isfinite(hi) ? hi : 0.f;
+  });
+
+  std::vector<PartHeader> parts;
+  for (int z = first; z <= last; ++z) {
+    PartHeader h;
+    h.filter = filters->name;
+    h.levels = levels;
+    h.layout = b.layout;
+    h.original_width = W;
+    h.original_height = H;
+    h.fit = b.fit;
+    h.pixel_type = pixel_type_name(info.pixel_type);
+    h.value_min = vmin[z];
+    h.value_max = vmax[z];
+    h.channels = info.channels;
+    h.slice = z;
+    h.slice_count = count;
+    h.spacing = o.spacing[0] > 0 ? o.spacing : src.spacing;
+    h.source = src.name(z);
+    h.tile_size = b.tile_size;
+    h.compression = o.compression;
+    if (streaming) {
+      h.padded_width = padded_length(W, levels);
+      h.padded_height = padded_length(H, levels);
+    }
+    parts.push_back(h);
+  }
+  if (!streaming) {
+    // Resampling and the primer's layouts need the whole slice: build the
+    // first one to learn the transform's size.
+    Image probe;
+    probe.width = W;
+    probe.height = H;
+    probe.channel_names = info.channels;
+    probe.pixel_type = info.pixel_type;
+    probe.planes.assign(static_cast<size_t>(W) * H * C, 0.f);
+    BuildOptions bo = b;
+    bo.levels = levels;
+    const TransformData t = build_transform(probe, bo, first_name);
+    for (PartHeader& h : parts) {
+      h.padded_width = t.header.padded_width;
+      h.padded_height = t.header.padded_height;
+    }
+  }
+
+  // Pass 2: transform and write.
+  StoreWriter writer(out, parts);
+  const BalancedScheme& scheme = BalancedScheme::of(*filters);
+  for_each_slice(first, last, b.threads, [&](int z) {
+    const int part = z - first;
+    const int PW = parts[part].padded_width, PH = parts[part].padded_height;
+    auto rows = src.open(z);
+    if (streaming) {
+      std::vector<std::unique_ptr<StreamingDecomposer>> dec;
+      for (int c = 0; c < C; ++c)
+        dec.push_back(std::make_unique<StreamingDecomposer>(scheme, PW, PH, levels,
+                                                            [&, c](int y, int x, int w, const float* v) {
+                                                              writer.put(part, c, y, x, w, v);
+                                                            }));
+      std::vector<float> row(static_cast<size_t>(W) * C), padded(static_cast<size_t>(PW) * C);
+      for (int y = 0; y < PH; ++y) {
+        if (y < H) {
+          rows->next(row.data());
+          for (int c = 0; c < C; ++c) {
+            float* p = padded.data() + static_cast<size_t>(c) * PW;
+            std::copy(row.begin() + static_cast<std::ptrdiff_t>(c) * W, row.begin() + static_cast<std::ptrdiff_t>(c + 1) * W, p);
+            std::fill(p + W, p + PW, p[W - 1]);  // lossless padding: repeat the last column
+          }
+        }  // below the image: the last row again
+        for (int c = 0; c < C; ++c) dec[c]->push_row(padded.data() + static_cast<size_t>(c) * PW);
+        if (y % 64 == 63 || y == PH - 1) progress.add(static_cast<long long>(W) * std::min(64, y % 64 + 1) * H / PH);
+      }
+      return;
+    }
+    Image img;
+    img.width = W;
+    img.height = H;
+    img.channel_names = info.channels;
+    img.pixel_type = info.pixel_type;
+    img.planes.resize(static_cast<size_t>(W) * H * C);
+    std::vector<float> row(static_cast<size_t>(W) * C);
+    for (int y = 0; y < H; ++y) {
+      rows->next(row.data());
+      for (int c = 0; c < C; ++c)
+        std::copy(row.begin() + static_cast<std::ptrdiff_t>(c) * W, row.begin() + static_cast<std::ptrdiff_t>(c + 1) * W,
+                  img.plane(c) + static_cast<size_t>(y) * W);
+    }
+    BuildOptions bo = b;
+    bo.levels = levels;
+    bo.threads = 1;
+    const TransformData t = build_transform(img, bo, src.name(z));
+    for (int c = 0; c < C; ++c)
+      for (int y = 0; y < PH; ++y) writer.put(part, c, y, 0, PW, t.plane(c) + static_cast<size_t>(y) * PW);
+    progress.add(per_slice);
+  });
+  writer.commit();
+
+  StoreBuildStats st;
+  st.slices = last - first + 1;
+  st.levels = levels;
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  st.megapixels = static_cast<double>(per_slice) * st.slices / 1e6;
+  return st;
+}
+
+}  // namespace lw

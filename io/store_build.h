@@ -1,0 +1,39 @@
+// Builds a store from a slice source: the preprocessor behind `lenswave
+// build`. Balanced, padded builds stream (rows in from the reader, tiles out
+// to the writer), so memory stays a few rows per level plus the unfinished
+// tiles, whatever the image size; slices are built in parallel.
+#pragma once
+#include <array>
+#include <functional>
+#include <string>
+
+#include "io/slice_source.h"
+#include "io/transform_jobs.h"
+
+namespace lw {
+
+struct StoreBuildOptions {
+  BuildOptions build;                // filter, levels, fit, layout, threads, tile size
+  std::string compression = "zip";   // zip | zips | piz | none
+  bool allow_nonfinite = false;      // store NaN/Inf instead of refusing them
+  int first_slice = 0, last_slice = -1;  // inclusive range of slices to build (-1: the last)
+  // Called now and then with the phase (0: checking the input, 1: building),
+  // the samples done in that phase and its total.
+  std::function<void(int phase, long long done, long long total)> progress;
+  std::array<float, 3> spacing = {0, 0, 0};  // voxel size override (0: the input's)
+};
+
+struct StoreBuildStats {
+  int slices = 0;
+  int levels = 0;
+  double seconds = 0;
+  double megapixels = 0;  // input samples per channel, all slices
+};
+
+// Throws IoError naming the offending file; the output then does not exist.
+StoreBuildStats build_store(const SliceSource& source, const std::string& out, const StoreBuildOptions& options);
+
+// "A-B" or "A" (inclusive, 0-based). Throws std::invalid_argument.
+void parse_slice_range(const std::string& s, int* first, int* last);
+
+}  // namespace lw
