@@ -11,6 +11,7 @@ ProgressBar::ProgressBar(std::string label, bool quiet)
 
 void ProgressBar::update(long long done, long long total) {
   if (quiet_ || total <= 0) return;
+  if (!drawn_ && done == 0) start_ = std::chrono::steady_clock::now();
   const double f = static_cast<double>(done) / total;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = secs > 0 ? done / secs / 1e6 : 0;

@@ -5,6 +5,8 @@
 #include <ImfTiledInputPart.h>
 
 #include <cstring>
+#include <list>
+#include <unordered_map>
 #include <exception>
 #include <vector>
 
@@ -14,11 +16,28 @@
 namespace lw {
 
 struct StoreReader::Impl {
+  struct Key {
+    int part, tx, ty;
+    bool operator==(const Key& o) const { return part == o.part && tx == o.tx && ty == o.ty; }
+  };
+  struct KeyHash {
+    size_t operator()(const Key& k) const {
+      return std::hash<long long>()((static_cast<long long>(k.part) << 40) ^ (static_cast<long long>(k.ty) << 20) ^ k.tx);
+    }
+  };
+  struct Entry {
+    Key key;
+    std::vector<float> data;  // channel after channel, h rows of w samples
+    int w, h;
+  };
   std::unique_ptr<Imf::MultiPartInputFile> exr;
-  std::vector<float> buffer;
+  std::list<Entry> lru;  // most recent first
+  std::unordered_map<Key, std::list<Entry>::iterator, KeyHash> index;
+  size_t bytes = 0, capacity = 0;
 };
 
-StoreReader::StoreReader(const std::string& path) : path_(path), impl_(std::make_unique<Impl>()) {
+StoreReader::StoreReader(const std::string& path, size_t cache_bytes) : path_(path), impl_(std::make_unique<Impl>()) {
+  impl_->capacity = cache_bytes;
   try {
     impl_->exr = std::make_unique<Imf::MultiPartInputFile>(path.c_str());
   } catch (const std::exception& e) {
@@ -41,33 +60,63 @@ const PartHeader& StoreReader::header(int slice) const {
   return headers_[slice];
 }
 
+void StoreReader::clear_cache() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  impl_->lru.clear();
+  impl_->index.clear();
+  impl_->bytes = 0;
+}
+
 void StoreReader::read(int slice, int channel, const Rect& r, float* dst, std::ptrdiff_t dst_stride) const {
   const PartHeader& h = header(slice);
   if (r.width <= 0 || r.height <= 0) return;
   if (r.x < 0 || r.y < 0 || r.x + r.width > h.padded_width || r.y + r.height > h.padded_height || channel < 0 ||
       channel >= static_cast<int>(h.channels.size()))
     throw IoError(path_, "internal: read outside the transform");
-  const int T = h.tile_size;
-  const int tx0 = r.x / T, tx1 = (r.x + r.width - 1) / T, ty0 = r.y / T, ty1 = (r.y + r.height - 1) / T;
-  const int bx = tx0 * T, by = ty0 * T;
-  const int bw = std::min((tx1 + 1) * T, h.padded_width) - bx, bh = std::min((ty1 + 1) * T, h.padded_height) - by;
+  const int T = h.tile_size, C = static_cast<int>(h.channels.size());
   std::lock_guard<std::mutex> lock(mu_);
-  std::vector<float>& buf = impl_->buffer;
-  buf.resize(static_cast<size_t>(bw) * bh);
-  try {
-    Imf::TiledInputPart in(*impl_->exr, slice);
-    Imf::FrameBuffer fb;
-    fb.insert(h.channels[channel],
-              Imf::Slice::Make(Imf::FLOAT, buf.data(), Imath::V2i(bx, by), bw, bh, sizeof(float), sizeof(float) * bw));
-    in.setFrameBuffer(fb);
-    in.readTiles(tx0, tx1, ty0, ty1);
-  } catch (const std::exception& e) {
-    throw IoError(path_, std::string("cannot read tiles of slice ") + std::to_string(slice) + ": " + e.what());
-  }
-  tiles_read_ += static_cast<long long>(tx1 - tx0 + 1) * (ty1 - ty0 + 1);
-  for (int y = 0; y < r.height; ++y)
-    std::memcpy(dst + y * dst_stride, buf.data() + static_cast<size_t>(r.y - by + y) * bw + (r.x - bx),
-                sizeof(float) * r.width);
+  Impl& m = *impl_;
+  for (int ty = r.y / T; ty * T < r.y + r.height; ++ty)
+    for (int tx = r.x / T; tx * T < r.x + r.width; ++tx) {
+      const Impl::Key key{slice, tx, ty};
+      auto it = m.index.find(key);
+      if (it != m.index.end()) {
+        m.lru.splice(m.lru.begin(), m.lru, it->second);  // now the most recent
+      } else {
+        Impl::Entry e{key, {}, std::min(T, h.padded_width - tx * T), std::min(T, h.padded_height - ty * T)};
+        e.data.resize(static_cast<size_t>(C) * e.w * e.h);
+        try {
+          Imf::TiledInputPart in(*m.exr, slice);
+          Imf::FrameBuffer fb;
+          for (int c = 0; c < C; ++c)
+            fb.insert(h.channels[c], Imf::Slice::Make(Imf::FLOAT, e.data.data() + static_cast<size_t>(c) * e.w * e.h,
+                                                      Imath::V2i(tx * T, ty * T), e.w, e.h, sizeof(float),
+                                                      sizeof(float) * e.w));
+          in.setFrameBuffer(fb);
+          in.readTile(tx, ty);
+        } catch (const std::exception& ex) {
+          throw IoError(path_, "cannot read tile " + std::to_string(tx) + "," + std::to_string(ty) + " of slice " +
+                                   std::to_string(slice) + ": " + ex.what());
+        }
+        ++tiles_read_;
+        m.bytes += e.data.size() * sizeof(float);
+        m.lru.push_front(std::move(e));
+        m.index[key] = m.lru.begin();
+        while (m.bytes > m.capacity && m.lru.size() > 1) {
+          m.bytes -= m.lru.back().data.size() * sizeof(float);
+          m.index.erase(m.lru.back().key);
+          m.lru.pop_back();
+        }
+        it = m.index.find(key);
+      }
+      const Impl::Entry& e = *it->second;
+      const int x0 = std::max(r.x, tx * T), x1 = std::min(r.x + r.width, tx * T + e.w);
+      const int y0 = std::max(r.y, ty * T), y1 = std::min(r.y + r.height, ty * T + e.h);
+      for (int y = y0; y < y1; ++y)
+        std::memcpy(dst + (y - r.y) * dst_stride + (x0 - r.x),
+                    e.data.data() + (static_cast<size_t>(channel) * e.h + (y - ty * T)) * e.w + (x0 - tx * T),
+                    sizeof(float) * (x1 - x0));
+    }
 }
 
 }  // namespace lw

@@ -1,5 +1,8 @@
 // Reads a store: validates every part's header, then reads any rectangle of
-// any part's transform through the tiles it overlaps, counting them.
+// any part's transform through the tiles it overlaps. Decoded tiles are kept
+// in a small LRU cache (all channels of a tile decode at once), so each tile
+// is decompressed once however many rectangles touch it; tiles_read()
+// counts the decodes.
 #pragma once
 #include <memory>
 #include <mutex>
@@ -16,7 +19,7 @@ class StoreReader {
  public:
   // Throws IoError: unreadable or truncated file, not a Lenswave store,
   // newer format version, impossible sizes.
-  explicit StoreReader(const std::string& path);
+  explicit StoreReader(const std::string& path, size_t cache_bytes = 256u << 20);
   ~StoreReader();
 
   const std::string& path() const { return path_; }
@@ -29,6 +32,7 @@ class StoreReader {
 
   long long tiles_read() const { return tiles_read_; }
   void reset_tiles_read() { tiles_read_ = 0; }
+  void clear_cache() const;
 
  private:
   struct Impl;

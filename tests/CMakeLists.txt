@@ -18,6 +18,9 @@ gtest_discover_tests(wavelet_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(io_tests
   io/image_io_test.cpp
+  io/slice_source_test.cpp
+  io/store_build_test.cpp
+  io/store_test.cpp
   io/transform_file_test.cpp
   io/transform_jobs_test.cpp)
 target_link_libraries(io_tests PRIVATE lenswave_io GTest::gtest_main)

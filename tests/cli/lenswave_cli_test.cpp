@@ -38,14 +38,14 @@ std::string dir() {
   return d;
 }
 
-std::string make_png(const std::string& name, int w, int h) {
+std::string make_png(const std::string& name, int w, int h, unsigned seed = 0) {
   Image img;
   img.width = w;
   img.height = h;
   img.channel_names = {"R", "G", "B"};
   img.pixel_type = PixelType::kUInt8;
   img.planes.resize(static_cast<size_t>(w) * h * 3);
-  for (size_t i = 0; i < img.planes.size(); ++i) img.planes[i] = static_cast<float>((i * 7919) % 256);
+  for (size_t i = 0; i < img.planes.size(); ++i) img.planes[i] = static_cast<float>((i * 7919 + seed * 31337) % 256);
   const std::string path = dir() + "/" + name;
   write_image(path, img, PixelType::kUInt8);
   return path;
@@ -130,6 +130,77 @@ TEST(Cli, FiltersAndBench) {
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* key : {"\"decompose_mpix_s\"", "\"reconstruct_mpix_s\"", "\"roi_us\""})
     EXPECT_NE(r.out.find(key), std::string::npos) << r.out;
+}
+
+// Issue 3: stacks, store commands and bad input, end to end.
+TEST(Cli, StackBuildInfoVerifyAndSlices) {
+  const std::string stack = dir() + "/stack";
+  std::filesystem::create_directories(stack);
+  for (int z = 0; z < 4; ++z) make_png("stack/frame" + std::to_string(z + 1) + ".png", 96, 64, z + 1);
+  const std::string store = dir() + "/stack.exr";
+  CommandResult r = run("build " + stack + " -o " + store + " --levels 3 --quiet --stats --spacing 1,1,2.5");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("MPix/s"), std::string::npos) << r.out;
+  r = run("info " + store + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* field : {"\"slices\": 4", "\"levels\": 3", "\"pixel_type\": \"uint8\"", "\"spacing\": [1, 1, 2.5]"})
+    EXPECT_NE(r.out.find(field), std::string::npos) << field << " in " << r.out;
+  r = run("verify " + stack + " " + store);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("slice 3: max abs error 0"), std::string::npos) << r.out;
+  // Against other images: a mismatch and a non-zero exit.
+  std::filesystem::create_directories(dir() + "/other");
+  for (int z = 0; z < 4; ++z) make_png("other/frame" + std::to_string(z + 1) + ".png", 96, 64, z + 7);
+  r = run("verify " + dir() + "/other " + store);
+  EXPECT_NE(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("MISMATCH"), std::string::npos) << r.out;
+  ASSERT_EQ(run("reconstruct " + store + " --slice 2 -o " + dir() + "/f3.png").code, 0);
+  EXPECT_EQ(read_image(dir() + "/f3.png").planes, read_image(stack + "/frame3.png").planes);
+  ASSERT_EQ(run("roi " + store + " --slice 3 --context-level 3 --at 4,0 --size 8 --levels 3 -o " + dir() + "/w.png").code, 0);
+  const Image w = read_image(dir() + "/w.png"), f4 = read_image(stack + "/frame4.png");
+  ASSERT_EQ(w.width, 64);
+  for (int c = 0; c < 3; ++c)  // level 0 columns 32..95 of slice 3, exactly
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) ASSERT_EQ(w.plane(c)[y * 64 + x], f4.plane(c)[y * 96 + x + 32]);
+  expect_one_line_error(run("reconstruct " + store + " --slice 9 -o " + dir() + "/x.png"), "no slice 9");
+  // Ranges and merge.
+  ASSERT_EQ(run("build " + stack + " -o " + dir() + "/r1.exr --levels 3 --slices 0-1 -q").code, 0);
+  ASSERT_EQ(run("build " + stack + " -o " + dir() + "/r2.exr --levels 3 --slices 2-3 -q").code, 0);
+  ASSERT_EQ(run("merge " + dir() + "/r2.exr " + dir() + "/r1.exr -o " + dir() + "/m.exr").code, 0);
+  EXPECT_EQ(run("verify " + stack + " " + dir() + "/m.exr").code, 0);
+}
+
+TEST(Cli, StoreBadInput) {
+  const std::string in = make_png("bad_in.png", 64, 48);
+  const std::string out = dir() + "/bad.exr";
+  // A slice of another size names that file.
+  const std::string stack = dir() + "/odd_stack";
+  std::filesystem::create_directories(stack);
+  make_png("odd_stack/a1.png", 32, 32);
+  make_png("odd_stack/a2.png", 33, 32);
+  expect_one_line_error(run("build " + stack + " -o " + out + " -q"), "a2.png");
+  // Unwritable output.
+  expect_one_line_error(run("build " + in + " -o /proc/nope/x.exr -q"), "/proc/nope/x.exr");
+  // A full disk (file-size limit): an error, and nothing left behind.
+  const std::string big = dir() + "/big.exr";
+  CommandResult r = run("build samples_never_exists.png -o " + big);
+  EXPECT_NE(r.code, 0);
+  const std::string cmd = std::string("bash -c 'ulimit -f 64; exec ") + LENSWAVE_BIN + " build " + make_png("large.png", 600, 500) +
+                          " -o " + big + " -q --compression none' 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  std::string text;
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, n);
+  EXPECT_NE(pclose(p), 0) << text;
+  EXPECT_EQ(lines(text), 1) << text;
+  EXPECT_NE(text.find(big), std::string::npos) << text;
+  EXPECT_FALSE(std::filesystem::exists(big));
+  for (auto& e : std::filesystem::directory_iterator(dir()))
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+  // Raw specs and impossible ranges.
+  expect_one_line_error(run("build " + in + " -o " + out + " --raw 4x4:uint8"), "--raw wants");
+  expect_one_line_error(run("build " + in + " -o " + out + " --slices 2-3 -q"), "outside");
 }
 
 }  // namespace
