@@ -1,3 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(transform_bench transform_bench.cpp)
 target_link_libraries(transform_bench PRIVATE lenswave_wavelet benchmark::benchmark)
+
+add_executable(make_big_image make_big_image.cpp)
+target_link_libraries(make_big_image PRIVATE PkgConfig::OIIO)

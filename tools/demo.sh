@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Sets everything up and runs the main job on the bundled sample: builds the
-# balanced wavelet transform of samples/astronaut.png, then reconstructs the
-# coarse context, a 32x32 query window 3 levels up, and the full image
-# (which must equal the input pixel for pixel). Results go to out/.
+# Sets everything up and runs the main job on the bundled samples: builds the
+# balanced wavelet transform store of samples/astronaut.png, reconstructs the
+# coarse context, a 32x32 query window 3 levels up, and the full image (which
+# must equal the input pixel for pixel); then builds and verifies the head
+# phantom volume and the monthly time-lapse. Results go to out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install_deps.sh
@@ -16,4 +17,11 @@ $lw reconstruct out/astronaut.exr -o out/astronaut_back.png
 # oiiotool --diff exits non-zero when any pixel differs.
 oiiotool samples/astronaut.png out/astronaut_back.png --diff >/dev/null
 echo "round trip: every pixel of samples/astronaut.png came back exactly"
+# A 16-bit slice stack and a time-lapse: build, describe, verify (exact).
+$lw build samples/head_phantom -o out/head_phantom.exr --spacing 1,1,3 --quiet --stats
+$lw info out/head_phantom.exr
+$lw verify samples/head_phantom out/head_phantom.exr | tail -n 2
+$lw build 'samples/monthly_globe/month_*.png' -o out/monthly_globe.exr --quiet --stats
+$lw roi out/monthly_globe.exr --slice 6 --context-level 3 --at 4,4 --size 16 --levels 3 -o out/globe_july_window.png
+$lw verify samples/monthly_globe out/monthly_globe.exr | tail -n 2
 ls -l out/

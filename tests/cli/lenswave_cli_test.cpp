@@ -170,6 +170,29 @@ TEST(Cli, StackBuildInfoVerifyAndSlices) {
   EXPECT_EQ(run("verify " + stack + " " + dir() + "/m.exr").code, 0);
 }
 
+// Other tools open the store: OpenEXR's exrinfo and OpenImageIO's oiiotool.
+TEST(Cli, StandardToolsReadTheStore) {
+  const std::string stack = dir() + "/tools_stack";
+  std::filesystem::create_directories(stack);
+  for (int z = 0; z < 3; ++z) make_png("tools_stack/t" + std::to_string(z) + ".png", 40, 30, z);
+  const std::string store = dir() + "/tools.exr";
+  ASSERT_EQ(run("build " + stack + " -o " + store + " -q").code, 0);
+  const auto shell = [](const std::string& cmd) {
+    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+    std::string out;
+    char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+    return std::make_pair(pclose(p), out);
+  };
+  auto [rc1, info] = shell("exrinfo " + store);
+  EXPECT_EQ(rc1, 0) << info;
+  EXPECT_NE(info.find("slice_00002"), std::string::npos) << info;
+  auto [rc2, oiio] = shell("oiiotool --info " + store);
+  EXPECT_EQ(rc2, 0) << oiio;
+  EXPECT_NE(oiio.find("3 subimages"), std::string::npos) << oiio;
+}
+
 TEST(Cli, StoreBadInput) {
   const std::string in = make_png("bad_in.png", 64, 48);
   const std::string out = dir() + "/bad.exr";
