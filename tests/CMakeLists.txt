@@ -32,3 +32,13 @@ target_link_libraries(cli_tests PRIVATE lenswave_io GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE LENSWAVE_BIN="$<TARGET_FILE:lenswave>")
 add_dependencies(cli_tests lenswave)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+
+if(LENSWAVE_VIEWER)
+  # The viewer in a real window under xvfb-run (Mesa llvmpipe).
+  add_executable(viewer_tests viewer/viewer_test.cpp)
+  target_link_libraries(viewer_tests PRIVATE lenswave_viewer_core GTest::gtest_main)
+  target_compile_definitions(viewer_tests PRIVATE LENSWAVE_BIN="$<TARGET_FILE:lenswave>"
+                             LENSWAVE_VIEW_BIN="$<TARGET_FILE:lenswave-view>" LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(viewer_tests lenswave lenswave-view)
+  gtest_discover_tests(viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+endif()

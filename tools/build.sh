@@ -6,10 +6,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${1:-}" = "--sanitize" ]; then
   dir=build-asan
-  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DLENSWAVE_SANITIZE=ON -DLENSWAVE_BENCH=OFF)
+  # The viewer stays out: Mesa's GL driver is not built for the sanitizers.
+  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DLENSWAVE_SANITIZE=ON -DLENSWAVE_BENCH=OFF -DLENSWAVE_VIEWER=OFF)
 else
   dir=build
-  flags=(-DCMAKE_BUILD_TYPE=Release -DLENSWAVE_BENCH=ON)
+  flags=(-DCMAKE_BUILD_TYPE=Release -DLENSWAVE_BENCH=ON -DLENSWAVE_VIEWER=ON)
 fi
 cmake -S . -B "$dir" -G Ninja "${flags[@]}" >/dev/null
 cmake --build "$dir" -j "$(nproc)"

@@ -1,0 +1,46 @@
+// lenswave-view: the focus+context viewer. Interactive by default; with
+// --screenshot or --bench-frames it renders in a real window and exits.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "viewer/viewer_app.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"lenswave-view: focus+context viewer of Lenswave stores (drop a store or an image on the window)"};
+  lw::viewer::ViewerOptions o;
+  std::string screenshot, size;
+  std::vector<std::string> rois;
+  int bench = 0;
+  app.add_option("STORE", o.store, "Store (.exr) from 'lenswave build', or a plain image (built on the fly)");
+  app.add_option("--session", o.session, "Session JSON to load (windows, levels, slice, display)");
+  app.add_option("--screenshot", screenshot, "Render one frame to this PNG (plus PNG.json with the close-up layout) and exit");
+  app.add_option("--size", size, "Window size WxH (default 1600x900)");
+  app.add_option("--slice", o.slice, "Slice to show (0-based)");
+  app.add_option("--context-level", o.context_level, "Context level d");
+  app.add_option("--roi", rois, "Query window X,Y,R: top-left at context level d, reconstructed R levels up (repeatable)");
+  app.add_option("--colormap", o.colormap, "gray, viridis, magma or inferno (single-channel data)");
+  app.add_flag("--one-to-one", o.one_to_one, "Show close-ups at one screen pixel per sample");
+  app.add_option("--bench-frames", bench, "Scrub N slices with 8 windows at r=3; print median and p95 frame time");
+  CLI11_PARSE(app, argc, argv);
+  if (!size.empty() && std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2) {
+    std::fprintf(stderr, "lenswave-view: --size wants WxH, got '%s'\n", size.c_str());
+    return 2;
+  }
+  for (const std::string& r : rois) {
+    lw::viewer::QueryWindow w;
+    if (std::sscanf(r.c_str(), "%d,%d,%d", &w.x, &w.y, &w.levels_up) != 3) {
+      std::fprintf(stderr, "lenswave-view: --roi wants X,Y,R, got '%s'\n", r.c_str());
+      return 2;
+    }
+    o.windows.push_back(w);
+  }
+  try {
+    lw::viewer::ViewerApp viewer(o);
+    if (!screenshot.empty()) return viewer.screenshot(screenshot);
+    if (bench > 0) return viewer.bench(bench);
+    return viewer.run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lenswave-view: %s\n", e.what());
+    return 1;
+  }
+}

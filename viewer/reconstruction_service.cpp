@@ -1,0 +1,123 @@
+#include "viewer/reconstruction_service.h"
+
+#include <algorithm>
+
+#include "io/transform_jobs.h"
+
+namespace lw::viewer {
+
+ReconstructionService::ReconstructionService(std::shared_ptr<const StoreReader> store, int workers)
+    : store_(std::move(store)) {
+  for (int i = 0; i < std::max(1, workers); ++i) threads_.emplace_back([this] { work(); });
+}
+
+ReconstructionService::~ReconstructionService() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  for (std::thread& t : threads_) t.join();
+}
+
+std::shared_ptr<const ViewImage> ReconstructionService::context(int slice, int level) {
+  return get({slice, level, 0, 0, 0, 0}, true);
+}
+
+std::shared_ptr<const ViewImage> ReconstructionService::closeup(int slice, const RoiRequest& w) {
+  return get({slice, w.level, w.x, w.y, w.width, w.levels_up}, true);
+}
+
+void ReconstructionService::prefetch(int slice, int level, const std::vector<RoiRequest>& windows) {
+  get({slice, level, 0, 0, 0, 0}, false);
+  for (const RoiRequest& w : windows) get({slice, w.level, w.x, w.y, w.width, w.levels_up}, false);
+}
+
+std::shared_ptr<const ViewImage> ReconstructionService::get(const Key& key, bool urgent) {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = cache_.find(key);
+  if (it != cache_.end()) {
+    lru_.remove(key);
+    lru_.push_front(key);
+    return it->second;
+  }
+  if (!in_flight_.count(key)) {
+    in_flight_[key] = true;
+    if (urgent) queue_.push_front({key, true});
+    else queue_.push_back({key, false});
+    cv_.notify_one();
+  } else if (urgent) {
+    // Asked for now: move a queued prefetch of it to the front.
+    auto q = std::find_if(queue_.begin(), queue_.end(), [&](const Job& j) { return j.key == key; });
+    if (q != queue_.end() && !q->urgent) {
+      queue_.erase(q);
+      queue_.push_front({key, true});
+    }
+  }
+  return nullptr;
+}
+
+void ReconstructionService::wait_idle() {
+  std::unique_lock<std::mutex> lock(mu_);
+  idle_cv_.wait(lock, [&] { return queue_.empty() && busy_ == 0; });
+}
+
+std::string ReconstructionService::take_error() {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::string e;
+  e.swap(error_);
+  return e;
+}
+
+std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key) {
+  const auto [slice, level, x, y, size, r] = key;
+  const int part = part_of_slice(*store_, slice);
+  const Image img = size == 0 ? reconstruct_level(*store_, part, level)
+                              : reconstruct_roi(*store_, part, RoiRequest{level, x, y, size, size, r});
+  auto v = std::make_shared<ViewImage>();
+  v->width = img.width;
+  v->height = img.height;
+  v->channels = std::min(img.channels(), 3);
+  v->data.resize(static_cast<size_t>(v->width) * v->height * v->channels);
+  const size_t n = static_cast<size_t>(img.width) * img.height;
+  for (int c = 0; c < v->channels; ++c)
+    for (size_t i = 0; i < n; ++i) v->data[i * v->channels + c] = img.plane(c)[i];
+  return v;
+}
+
+void ReconstructionService::work() {
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    cv_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+    if (stop_) return;
+    const Job job = queue_.front();
+    queue_.pop_front();
+    ++busy_;
+    lock.unlock();
+    std::shared_ptr<ViewImage> result;
+    std::string err;
+    try {
+      result = compute(job.key);
+    } catch (const std::exception& e) {
+      err = e.what();
+    }
+    lock.lock();
+    --busy_;
+    in_flight_.erase(job.key);
+    if (result) {
+      bytes_ += result->data.size() * sizeof(float);
+      cache_[job.key] = result;
+      lru_.push_front(job.key);
+      while (bytes_ > capacity_ && lru_.size() > 1) {
+        bytes_ -= cache_[lru_.back()]->data.size() * sizeof(float);
+        cache_.erase(lru_.back());
+        lru_.pop_back();
+      }
+    } else if (error_.empty()) {
+      error_ = err;
+    }
+    if (queue_.empty() && busy_ == 0) idle_cv_.notify_all();
+  }
+}
+
+}  // namespace lw::viewer

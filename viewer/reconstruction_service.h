@@ -1,0 +1,68 @@
+// Reconstructions for the viewer, off the UI thread: context images and
+// query-window close-ups, computed by worker threads through the engine
+// (RoiReconstructor via io/), cached per (slice, window, level), with
+// neighbouring slices prefetched. The UI asks every frame and shows what is
+// ready; nothing here touches GL.
+#pragma once
+#include <condition_variable>
+#include <deque>
+#include <list>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+#include "io/store_reader.h"
+#include "wavelet/roi.h"
+
+namespace lw::viewer {
+
+// Interleaved float samples in the input's units.
+struct ViewImage {
+  int width = 0, height = 0, channels = 1;
+  std::vector<float> data;  // width * height * channels
+  const float* at(int x, int y) const { return data.data() + (static_cast<size_t>(y) * width + x) * channels; }
+};
+
+class ReconstructionService {
+ public:
+  ReconstructionService(std::shared_ptr<const StoreReader> store, int workers);
+  ~ReconstructionService();
+
+  // The image if ready (else nullptr, and it is queued ahead of prefetches).
+  std::shared_ptr<const ViewImage> context(int slice, int level);
+  std::shared_ptr<const ViewImage> closeup(int slice, const RoiRequest& window);
+  // Low priority: the same images for other slices.
+  void prefetch(int slice, int level, const std::vector<RoiRequest>& windows);
+  // Blocks until every queued request is done (scripted modes).
+  void wait_idle();
+  // The first error a worker hit since the last call ("" if none).
+  std::string take_error();
+
+ private:
+  using Key = std::tuple<int, int, int, int, int, int>;  // slice, level, x, y, size, r (size 0: context)
+  struct Job {
+    Key key;
+    bool urgent;
+  };
+  std::shared_ptr<const ViewImage> get(const Key& key, bool urgent);
+  void work();
+  std::shared_ptr<ViewImage> compute(const Key& key);
+
+  std::shared_ptr<const StoreReader> store_;
+  std::mutex mu_;
+  std::condition_variable cv_, idle_cv_;
+  std::deque<Job> queue_;
+  std::map<Key, std::shared_ptr<const ViewImage>> cache_;
+  std::list<Key> lru_;  // most recent first
+  std::map<Key, bool> in_flight_;
+  size_t bytes_ = 0, capacity_ = size_t(1) << 30;
+  int busy_ = 0;
+  bool stop_ = false;
+  std::string error_;
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace lw::viewer

@@ -1,0 +1,56 @@
+#include "viewer/session.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace lw::viewer {
+
+void save_session(const Session& s, const std::string& path) {
+  nlohmann::json j;
+  j["store"] = s.store;
+  j["slice"] = s.slice;
+  j["context_level"] = s.context_level;
+  for (const QueryWindow& w : s.windows) j["windows"].push_back({{"x", w.x}, {"y", w.y}, {"levels_up", w.levels_up}});
+  if (s.windows.empty()) j["windows"] = nlohmann::json::array();
+  j["display"] = {{"low", s.display.low}, {"high", s.display.high}, {"gamma", s.display.gamma},
+                  {"colormap", s.display.colormap}, {"auto_contrast", s.auto_contrast}};
+  j["linked"] = s.linked;
+  j["one_to_one"] = s.one_to_one;
+  j["difference"] = {s.diff_a, s.diff_b};
+  j["fps"] = s.fps;
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot write session");
+  f << j.dump(2) << "\n";
+}
+
+Session load_session(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot read session");
+  try {
+    const nlohmann::json j = nlohmann::json::parse(f);
+    Session s;
+    s.store = j.value("store", "");
+    s.slice = j.value("slice", 0);
+    s.context_level = j.value("context_level", 2);
+    for (const auto& w : j.value("windows", nlohmann::json::array()))
+      s.windows.push_back({w.at("x").get<int>(), w.at("y").get<int>(), w.value("levels_up", 1)});
+    const nlohmann::json d = j.value("display", nlohmann::json::object());
+    s.display.low = d.value("low", 0.f);
+    s.display.high = d.value("high", 255.f);
+    s.display.gamma = d.value("gamma", 1.f);
+    s.display.colormap = d.value("colormap", "gray");
+    s.auto_contrast = d.value("auto_contrast", false);
+    s.linked = j.value("linked", false);
+    s.one_to_one = j.value("one_to_one", false);
+    const auto diff = j.value("difference", nlohmann::json::array({-1, -1}));
+    s.diff_a = diff.size() > 0 ? diff[0].get<int>() : -1;
+    s.diff_b = diff.size() > 1 ? diff[1].get<int>() : -1;
+    s.fps = j.value("fps", 4.f);
+    return s;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": not a Lenswave session: " + e.what());
+  }
+}
+
+}  // namespace lw::viewer

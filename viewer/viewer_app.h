@@ -1,0 +1,94 @@
+// The focus+context viewer (Hasan et al. section 6): a context image at a
+// chosen level, movable 32x32 query windows each reconstructed at its own
+// level, slice scrubbing, comparison and display controls. Displays and
+// interacts only: every reconstruction goes through ReconstructionService.
+#pragma once
+#include <future>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "viewer/gl_image.h"
+#include "viewer/session.h"
+
+struct GLFWwindow;
+
+namespace lw::viewer {
+
+struct ViewerOptions {
+  std::string store;         // store or plain image to open ("" : none)
+  std::string session;       // session JSON to load
+  int width = 1600, height = 900;
+  int slice = -1, context_level = -1;          // -1: keep the session's / default
+  std::vector<QueryWindow> windows;            // --roi X,Y,R
+  std::string colormap;
+  bool one_to_one = false;
+  bool hidden = false;       // scripted modes still render a real window
+};
+
+class ViewerApp {
+ public:
+  explicit ViewerApp(const ViewerOptions& options);  // throws std::runtime_error (no GL 3.3, ...)
+  ~ViewerApp();
+
+  int run();                                      // interactive loop
+  int screenshot(const std::string& png_path);    // one frame, saved with a .json layout sidecar
+  int bench(int frames);                          // scrub `frames` slices, print median and p95
+
+ private:
+  struct CloseupSlot {
+    GlImage image;
+    float sx = 0, sy = 0, sw = 0, sh = 0;  // where it was drawn (screen pixels)
+  };
+
+  void open(const std::string& path);
+  void open_store(const std::string& path);
+  void poll_async_build();
+  void set_context_level(int d);
+  void clamp_windows();
+  void request_images();
+  void draw_frame();
+  void draw_context_panel(float x, float y, float w, float h);
+  void draw_closeups_panel(float x, float y, float w, float h);
+  void draw_controls_panel(float x, float y, float w, float h);
+  void draw_help();
+  void handle_keys();
+  void save_screenshot(const std::string& path);
+  RoiRequest request_of(const QueryWindow& w) const;
+  int context_width() const;
+  int context_height() const;
+  int slices() const;
+  int levels() const;
+  void render_and_swap();
+
+  ViewerOptions options_;
+  GLFWwindow* window_ = nullptr;
+  std::unique_ptr<DisplayPass> pass_;
+  std::shared_ptr<const StoreReader> store_;
+  std::unique_ptr<ReconstructionService> service_;
+  Session session_;
+  GlImage context_image_;
+  std::vector<std::unique_ptr<CloseupSlot>> closeups_;
+  GlImage difference_image_;
+  std::shared_ptr<const ViewImage> difference_;
+  const ViewImage* diff_sources_[2] = {nullptr, nullptr};
+  std::shared_ptr<const ViewImage> contrast_source_;  // context the auto contrast was taken from
+  std::vector<float> histogram_;
+  float hist_lo_ = 0, hist_hi_ = 1;
+  // Context view: zoom 1 = fit; centre in context samples.
+  float zoom_ = 1, center_x_ = 0, center_y_ = 0;
+  float ctx_x0_ = 0, ctx_y0_ = 0, ctx_scale_ = 1;  // screen = x0 + sample * scale
+  int selected_ = -1, dragging_ = -1;
+  float drag_dx_ = 0, drag_dy_ = 0;
+  bool playing_ = false, show_help_ = false;
+  double last_step_ = 0;
+  std::string error_, status_;
+  std::string readout_;
+  std::string pending_drop_;
+  std::future<std::string> building_;  // plain image being built into a temporary store
+  double frame_ms_ = 0;
+  char session_path_[256] = "session.json";
+  friend void drop_callback(GLFWwindow*, int, const char**);
+};
+
+}  // namespace lw::viewer
