@@ -31,6 +31,8 @@ struct StoreReader::Impl {
     int w, h;
   };
   std::unique_ptr<Imf::MultiPartInputFile> exr;
+  std::vector<std::unique_ptr<Imf::TiledInputPart>> parts;  // opened on first use
+  std::vector<float> band;
   std::list<Entry> lru;  // most recent first
   std::unordered_map<Key, std::list<Entry>::iterator, KeyHash> index;
   size_t bytes = 0, capacity = 0;
@@ -76,39 +78,62 @@ void StoreReader::read(int slice, int channel, const Rect& r, float* dst, std::p
   const int T = h.tile_size, C = static_cast<int>(h.channels.size());
   std::lock_guard<std::mutex> lock(mu_);
   Impl& m = *impl_;
-  for (int ty = r.y / T; ty * T < r.y + r.height; ++ty)
-    for (int tx = r.x / T; tx * T < r.x + r.width; ++tx) {
-      const Impl::Key key{slice, tx, ty};
-      auto it = m.index.find(key);
-      if (it != m.index.end()) {
-        m.lru.splice(m.lru.begin(), m.lru, it->second);  // now the most recent
-      } else {
-        Impl::Entry e{key, {}, std::min(T, h.padded_width - tx * T), std::min(T, h.padded_height - ty * T)};
-        e.data.resize(static_cast<size_t>(C) * e.w * e.h);
-        try {
-          Imf::TiledInputPart in(*m.exr, slice);
-          Imf::FrameBuffer fb;
-          for (int c = 0; c < C; ++c)
-            fb.insert(h.channels[c], Imf::Slice::Make(Imf::FLOAT, e.data.data() + static_cast<size_t>(c) * e.w * e.h,
-                                                      Imath::V2i(tx * T, ty * T), e.w, e.h, sizeof(float),
-                                                      sizeof(float) * e.w));
-          in.setFrameBuffer(fb);
-          in.readTile(tx, ty);
-        } catch (const std::exception& ex) {
-          throw IoError(path_, "cannot read tile " + std::to_string(tx) + "," + std::to_string(ty) + " of slice " +
-                                   std::to_string(slice) + ": " + ex.what());
-        }
-        ++tiles_read_;
-        m.bytes += e.data.size() * sizeof(float);
-        m.lru.push_front(std::move(e));
-        m.index[key] = m.lru.begin();
-        while (m.bytes > m.capacity && m.lru.size() > 1) {
-          m.bytes -= m.lru.back().data.size() * sizeof(float);
-          m.index.erase(m.lru.back().key);
-          m.lru.pop_back();
-        }
-        it = m.index.find(key);
+  if (m.parts.size() < headers_.size()) m.parts.resize(headers_.size());
+  // Decodes tiles tx0..tx1 of row ty in one call (OpenEXR spreads the
+  // decompression over its thread pool) and files each in the cache.
+  const auto decode_run = [&](int tx0, int tx1, int ty) {
+    const int x0 = tx0 * T, y0 = ty * T;
+    const int bw = std::min((tx1 + 1) * T, h.padded_width) - x0, th = std::min(T, h.padded_height - y0);
+    m.band.resize(static_cast<size_t>(C) * bw * th);
+    try {
+      if (!m.parts[slice]) m.parts[slice] = std::make_unique<Imf::TiledInputPart>(*m.exr, slice);
+      Imf::FrameBuffer fb;
+      for (int c = 0; c < C; ++c)
+        fb.insert(h.channels[c], Imf::Slice::Make(Imf::FLOAT, m.band.data() + static_cast<size_t>(c) * bw * th,
+                                                  Imath::V2i(x0, y0), bw, th, sizeof(float), sizeof(float) * bw));
+      m.parts[slice]->setFrameBuffer(fb);
+      m.parts[slice]->readTiles(tx0, tx1, ty, ty);
+    } catch (const std::exception& ex) {
+      throw IoError(path_, "cannot read tiles " + std::to_string(tx0) + "-" + std::to_string(tx1) + "," +
+                               std::to_string(ty) + " of slice " + std::to_string(slice) + ": " + ex.what());
+    }
+    for (int tx = tx0; tx <= tx1; ++tx) {
+      Impl::Entry e{{slice, tx, ty}, {}, std::min(T, h.padded_width - tx * T), th};
+      e.data.resize(static_cast<size_t>(C) * e.w * e.h);
+      for (int c = 0; c < C; ++c)
+        for (int y = 0; y < th; ++y)
+          std::memcpy(e.data.data() + (static_cast<size_t>(c) * th + y) * e.w,
+                      m.band.data() + (static_cast<size_t>(c) * th + y) * bw + (tx * T - x0), sizeof(float) * e.w);
+      ++tiles_read_;
+      m.bytes += e.data.size() * sizeof(float);
+      const Impl::Key key = e.key;
+      m.lru.push_front(std::move(e));
+      m.index[key] = m.lru.begin();
+    }
+  };
+  const auto evict = [&] {
+    while (m.bytes > m.capacity && m.lru.size() > 1) {
+      m.bytes -= m.lru.back().data.size() * sizeof(float);
+      m.index.erase(m.lru.back().key);
+      m.lru.pop_back();
+    }
+  };
+  const int tx0 = r.x / T, tx1 = (r.x + r.width - 1) / T;
+  for (int ty = r.y / T; ty * T < r.y + r.height; ++ty) {
+    // Runs of tiles not in the cache are decoded together.
+    for (int tx = tx0; tx <= tx1;) {
+      if (m.index.count({slice, tx, ty})) {
+        ++tx;
+        continue;
       }
+      int end = tx;
+      while (end + 1 <= tx1 && !m.index.count({slice, end + 1, ty})) ++end;
+      decode_run(tx, end, ty);
+      tx = end + 1;
+    }
+    for (int tx = tx0; tx <= tx1; ++tx) {
+      auto it = m.index.find({slice, tx, ty});
+      m.lru.splice(m.lru.begin(), m.lru, it->second);  // now the most recent
       const Impl::Entry& e = *it->second;
       const int x0 = std::max(r.x, tx * T), x1 = std::min(r.x + r.width, tx * T + e.w);
       const int y0 = std::max(r.y, ty * T), y1 = std::min(r.y + r.height, ty * T + e.h);
@@ -117,6 +142,8 @@ void StoreReader::read(int slice, int channel, const Rect& r, float* dst, std::p
                     e.data.data() + (static_cast<size_t>(channel) * e.h + (y - ty * T)) * e.w + (x0 - tx * T),
                     sizeof(float) * (x1 - x0));
     }
+    evict();
+  }
 }
 
 }  // namespace lw

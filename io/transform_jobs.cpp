@@ -214,7 +214,7 @@ Image roi_from_store(const StoreReader& store, int part, const RoiRequest& req) 
 }
 }  // namespace
 
-Image reconstruct_level(const StoreReader& store, int part, int level) {
+Image reconstruct_level(const StoreReader& store, int part, int level, bool crop_to_original) {
   const PartHeader& h = store.header(part);
   if (h.layout != "balanced" || h.fit != "pad") {
     // Other layouts (and resampled builds) go through the whole transform.
@@ -224,6 +224,7 @@ Image reconstruct_level(const StoreReader& store, int part, int level) {
   if (level < 0 || level > h.levels)
     throw IoError(store.path(), "level " + std::to_string(level) + " is outside 0.." + std::to_string(h.levels));
   Image full = roi_from_store(store, part, {level, 0, 0, h.padded_width >> level, h.padded_height >> level, 0});
+  if (!crop_to_original) return full;
   // Crop to the samples covering the original image.
   Image img = full;
   img.width = (h.original_width + (1 << level) - 1) >> level;
@@ -233,6 +234,32 @@ Image reconstruct_level(const StoreReader& store, int part, int level) {
     crop(PlaneView<const float>{full.plane(c), full.width, full.width, full.height},
          PlaneView<float>{img.plane(c), img.width, img.width, img.height});
   return img;
+}
+
+Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req, const Image& context) {
+  const PartHeader& h = store.header(part);
+  if (h.layout != "balanced" || h.fit != "pad") return reconstruct_roi(store, part, req);
+  try {
+    RoiReconstructor<float> roi(BalancedScheme::of(h.filter), h.padded_width, h.padded_height, h.levels);
+    roi.check(req);
+    const int cw = h.padded_width >> req.level, ch = h.padded_height >> req.level;
+    if (context.width != cw || context.height != ch)
+      throw WaveletError("roi", "context image is not the whole padded level " + std::to_string(req.level));
+    Image img;
+    img.channel_names = h.channels;
+    img.pixel_type = PixelType::kFloat;
+    img.width = req.width << req.levels_up;
+    img.height = req.height << req.levels_up;
+    img.planes.resize(static_cast<size_t>(img.width) * img.height * h.channels.size());
+    for (int c = 0; c < img.channels(); ++c) {
+      StoreSource src(store, part, c);
+      roi.reconstruct(src, req, PlaneView<const float>{context.plane(c), cw, cw, ch},
+                      PlaneView<float>{img.plane(c), img.width, img.width, img.height});
+    }
+    return img;
+  } catch (const WaveletError& e) {
+    throw IoError(store.path(), e.reason());
+  }
 }
 
 Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req) {

@@ -36,8 +36,13 @@ Image reconstruct_roi(const TransformData& t, const RoiRequest& req, const std::
 
 // The same from a store's part, reading only the tiles the result needs:
 // for a level-K image, the top-left (W >> K) x (H >> K) of the transform.
-Image reconstruct_level(const StoreReader& store, int part, int level);
+// crop = false keeps the whole padded level ((W >> K) x (H >> K)).
+Image reconstruct_level(const StoreReader& store, int part, int level, bool crop = true);
 Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req);
+// Same, starting from `context`, the part's whole padded level-d image
+// (reconstruct_level with crop = false): fewer levels and tiles to read,
+// and the same samples.
+Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req, const Image& context);
 
 // The part holding dataset slice `slice`. Throws IoError.
 int part_of_slice(const StoreReader& store, int slice);

@@ -8,7 +8,8 @@ namespace lw::viewer {
 
 ReconstructionService::ReconstructionService(std::shared_ptr<const StoreReader> store, int workers)
     : store_(std::move(store)) {
-  for (int i = 0; i < std::max(1, workers); ++i) threads_.emplace_back([this] { work(); });
+  for (int i = 0; i < std::max(1, workers); ++i) readers_.push_back(std::make_unique<StoreReader>(store_->path()));
+  for (int i = 0; i < std::max(1, workers); ++i) threads_.emplace_back([this, i] { work(i); });
 }
 
 ReconstructionService::~ReconstructionService() {
@@ -69,11 +70,38 @@ std::string ReconstructionService::take_error() {
   return e;
 }
 
-std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key) {
+std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key, const StoreReader& reader) {
   const auto [slice, level, x, y, size, r] = key;
-  const int part = part_of_slice(*store_, slice);
-  const Image img = size == 0 ? reconstruct_level(*store_, part, level)
-                              : reconstruct_roi(*store_, part, RoiRequest{level, x, y, size, size, r});
+  const int part = part_of_slice(reader, slice);
+  std::shared_ptr<const Image> whole;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto it = levels_.find({slice, level});
+    if (it != levels_.end()) whole = it->second;
+  }
+  if (!whole) {
+    whole = std::make_shared<const Image>(reconstruct_level(reader, part, level, false));
+    std::lock_guard<std::mutex> lock(mu_);
+    levels_[{slice, level}] = whole;
+    if (levels_.size() > 64) levels_.erase(levels_.begin());  // small: a few slices' coarse levels
+  }
+  Image img;
+  if (size == 0) {
+    // The context as shown: cropped to the original image's footprint.
+    const PartHeader& h = store_->header(part);
+    img = *whole;
+    if (h.fit == "pad") {
+      img.width = std::min(whole->width, (h.original_width + (1 << level) - 1) >> level);
+      img.height = std::min(whole->height, (h.original_height + (1 << level) - 1) >> level);
+      img.planes.resize(static_cast<size_t>(img.width) * img.height * img.channels());
+      for (int c = 0; c < img.channels(); ++c)
+        for (int yy = 0; yy < img.height; ++yy)
+          std::copy_n(whole->plane(c) + static_cast<size_t>(yy) * whole->width, img.width,
+                      img.plane(c) + static_cast<size_t>(yy) * img.width);
+    }
+  } else {
+    img = reconstruct_roi(reader, part, RoiRequest{level, x, y, size, size, r}, *whole);
+  }
   auto v = std::make_shared<ViewImage>();
   v->width = img.width;
   v->height = img.height;
@@ -85,7 +113,7 @@ std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key) {
   return v;
 }
 
-void ReconstructionService::work() {
+void ReconstructionService::work(int index) {
   std::unique_lock<std::mutex> lock(mu_);
   for (;;) {
     cv_.wait(lock, [&] { return stop_ || !queue_.empty(); });
@@ -97,7 +125,7 @@ void ReconstructionService::work() {
     std::shared_ptr<ViewImage> result;
     std::string err;
     try {
-      result = compute(job.key);
+      result = compute(job.key, *readers_[index]);
     } catch (const std::exception& e) {
       err = e.what();
     }

@@ -14,6 +14,7 @@
 #include <tuple>
 #include <vector>
 
+#include "io/image.h"
 #include "io/store_reader.h"
 #include "wavelet/roi.h"
 
@@ -48,8 +49,8 @@ class ReconstructionService {
     bool urgent;
   };
   std::shared_ptr<const ViewImage> get(const Key& key, bool urgent);
-  void work();
-  std::shared_ptr<ViewImage> compute(const Key& key);
+  void work(int index);
+  std::shared_ptr<ViewImage> compute(const Key& key, const StoreReader& reader);
 
   std::shared_ptr<const StoreReader> store_;
   std::mutex mu_;
@@ -58,10 +59,13 @@ class ReconstructionService {
   std::map<Key, std::shared_ptr<const ViewImage>> cache_;
   std::list<Key> lru_;  // most recent first
   std::map<Key, bool> in_flight_;
+  // Whole padded context levels, the starting point of close-ups.
+  std::map<std::pair<int, int>, std::shared_ptr<const Image>> levels_;
   size_t bytes_ = 0, capacity_ = size_t(1) << 30;
   int busy_ = 0;
   bool stop_ = false;
   std::string error_;
+  std::vector<std::unique_ptr<StoreReader>> readers_;  // one per worker: tiles decode in parallel
   std::vector<std::thread> threads_;
 };
 

@@ -19,6 +19,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <thread>
 
 #include "io/image_io.h"
 #include "io/io_error.h"
@@ -761,26 +762,23 @@ int ViewerApp::bench(int frames) {
   for (int i = 0; i < 8; ++i)
     session_.windows.push_back({(i % 4) * std::max(0, cw - kWindowSize) / 3, (i / 4) * std::max(0, ch - kWindowSize), 3});
   clamp_windows();
+  // A frame is a new slice on screen: its context and close-ups
+  // reconstructed (the workers prefetch the next slices meanwhile) and drawn.
+  const auto slice_ready = [&] {
+    if (!service_->context(session_.slice, session_.context_level)) return false;
+    for (const QueryWindow& w : session_.windows)
+      if (!service_->closeup(session_.slice, request_of(w))) return false;
+    return true;
+  };
   std::vector<double> ms;
   for (int f = 0; f < frames + 2; ++f) {
     const double t0 = now_s();
     session_.slice = f % slices();
-    // A frame is done when its slice's context and close-ups are on screen.
-    for (;;) {
-      glfwPollEvents();
-      draw_frame();
-      render_and_swap();
-      glfwSwapBuffers(window_);
-      bool ready = context_image_.source() != nullptr;
-      for (auto& c : closeups_) ready = ready && c->image.source() != nullptr;
-      const auto want = service_->context(session_.slice, session_.context_level);
-      if (ready && want && context_image_.source() == want) {
-        bool all = true;
-        for (size_t i = 0; i < closeups_.size(); ++i)
-          all = all && closeups_[i]->image.source() == service_->closeup(session_.slice, request_of(session_.windows[i]));
-        if (all) break;
-      }
-    }
+    while (!slice_ready()) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    glfwPollEvents();
+    draw_frame();
+    render_and_swap();
+    glfwSwapBuffers(window_);
     if (f >= 2) ms.push_back((now_s() - t0) * 1000.0);  // the first two warm up
   }
   std::sort(ms.begin(), ms.end());
