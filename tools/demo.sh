@@ -24,4 +24,9 @@ $lw verify samples/head_phantom out/head_phantom.exr | tail -n 2
 $lw build 'samples/monthly_globe/month_*.png' -o out/monthly_globe.exr --quiet --stats
 $lw roi out/monthly_globe.exr --slice 6 --context-level 3 --at 4,4 --size 16 --levels 3 -o out/globe_july_window.png
 $lw verify samples/monthly_globe out/monthly_globe.exr | tail -n 2
+# The viewer: a screenshot in a real window (Xvfb + Mesa where there is no display).
+view=build/viewer/lenswave-view
+args=(out/astronaut.exr --screenshot out/viewer.png --size 1400x800 --context-level 3 --roi 10,12,1 --roi 30,3,2 --roi 22,30,3)
+if [ -n "${DISPLAY:-}" ]; then $view "${args[@]}"; else xvfb-run -a -s "-screen 0 1600x1000x24" $view "${args[@]}"; fi
+echo "viewer screenshot: out/viewer.png (interactive: $view out/head_phantom.exr)"
 ls -l out/
