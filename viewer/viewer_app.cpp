@@ -73,7 +73,10 @@ ViewerApp::ViewerApp(const ViewerOptions& o) : options_(o) {
   ImGui_ImplOpenGL3_Init("#version 330 core");
   pass_ = std::make_unique<DisplayPass>();
 
-  if (!o.session.empty()) session_ = load_session(o.session);
+  if (!o.session.empty()) {
+    session_ = load_session(o.session);
+    keep_display_ = true;
+  }
   const std::string path = !o.store.empty() ? o.store : session_.store;
   if (!path.empty()) {
     try {
@@ -149,10 +152,12 @@ void ViewerApp::open_store(const std::string& path) {
     session_.context_level = std::min(h.levels, 2);
   session_.slice = std::clamp(session_.slice, 0, slices() - 1);
   contrast_source_.reset();
-  if (h.value_max > h.value_min && !session_.auto_contrast) {
+  // A loaded session keeps its display; otherwise start from the data range.
+  if (h.value_max > h.value_min && !session_.auto_contrast && !keep_display_) {
     session_.display.low = h.value_min;
     session_.display.high = h.value_max;
   }
+  keep_display_ = false;
   zoom_ = 1;
   center_x_ = context_width() / 2.f;
   center_y_ = context_height() / 2.f;
@@ -568,6 +573,7 @@ void ViewerApp::draw_controls_panel(float px, float py, float pw, float ph) {
       Session s = load_session(session_path_);
       const std::string store = s.store;
       session_ = s;
+      keep_display_ = true;
       if (!store.empty()) open(store);
       clamp_windows();
     } catch (const std::exception& e) {

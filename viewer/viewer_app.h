@@ -81,6 +81,7 @@ class ViewerApp {
   int selected_ = -1, dragging_ = -1;
   float drag_dx_ = 0, drag_dy_ = 0;
   bool playing_ = false, show_help_ = false;
+  bool keep_display_ = false;  // the next open keeps the session's display settings
   double last_step_ = 0;
   std::string error_, status_;
   std::string readout_;

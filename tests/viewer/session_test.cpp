@@ -1,0 +1,43 @@
+#include "viewer/session.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace lw::viewer {
+namespace {
+
+TEST(Session, RoundTripsThroughJson) {
+  Session s;
+  s.store = "/data/head.exr";
+  s.slice = 7;
+  s.context_level = 3;
+  s.windows = {{1, 2, 3}, {40, 50, 0}};
+  s.display = {10.f, 900.f, 2.2f, "magma"};
+  s.auto_contrast = false;
+  s.linked = true;
+  s.diff_a = 0;
+  s.diff_b = 1;
+  s.fps = 12;
+  const std::string path = std::filesystem::temp_directory_path() / ("lw_session_" + std::to_string(getpid()) + ".json");
+  save_session(s, path);
+  const Session t = load_session(path);
+  EXPECT_EQ(t.store, s.store);
+  EXPECT_EQ(t.slice, 7);
+  EXPECT_EQ(t.context_level, 3);
+  ASSERT_EQ(t.windows.size(), 2u);
+  EXPECT_EQ(t.windows[1].x, 40);
+  EXPECT_EQ(t.windows[0].levels_up, 3);
+  EXPECT_EQ(t.display.colormap, "magma");
+  EXPECT_FLOAT_EQ(t.display.gamma, 2.2f);
+  EXPECT_TRUE(t.linked);
+  EXPECT_EQ(t.diff_b, 1);
+  std::ofstream(path) << "{ not json";
+  EXPECT_THROW(load_session(path), std::runtime_error);
+  EXPECT_THROW(load_session(path + ".missing"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace lw::viewer
