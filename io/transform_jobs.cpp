@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <memory>
 
 #include "io/io_error.h"
 #include "wavelet/error.h"
@@ -154,28 +156,51 @@ Image reconstruct_level(const TransformData& t, int level, int threads, const st
   }
 }
 
-Image reconstruct_roi(const TransformData& t, const RoiRequest& req, const std::string& source) {
+namespace {
+// Every window is reconstructed here, channel by channel: `source_of(c)`
+// gives channel c's coefficients, `context_of(c)` (when set) its whole
+// padded level-d image to start from. Values in the input's units.
+Image reconstruct_window(const PartHeader& h, const RoiRequest& req, const std::string& path,
+                         const std::function<std::unique_ptr<CoefficientSource<float>>(int)>& source_of,
+                         const std::function<const float*(int)>& context_of = nullptr) {
   try {
-    const TransformHeader& h = t.header;
-    if (h.layout != "balanced") throw WaveletError("roi", "query windows need a balanced-layout transform");
-    const BalancedScheme& s = BalancedScheme::of(h.filter);
-    const int W = h.padded_width, H = h.padded_height;
-    RoiReconstructor<float> roi(s, W, H, h.levels);
+    RoiReconstructor<float> roi(BalancedScheme::of(h.filter), h.padded_width, h.padded_height, h.levels);
     roi.check(req);
+    const int cw = h.padded_width >> req.level, ch = h.padded_height >> req.level;
     Image img;
     img.channel_names = h.channels;
-    img.pixel_type = PixelType::kFloat;
+    img.pixel_type = parse_pixel_type(h.pixel_type);
     img.width = req.width << req.levels_up;
     img.height = req.height << req.levels_up;
     img.planes.resize(static_cast<size_t>(img.width) * img.height * h.channels.size());
     for (int c = 0; c < img.channels(); ++c) {
-      PlaneSource<float> src(PlaneView<const float>{t.plane(c), W, W, H});
-      roi.reconstruct(src, req, PlaneView<float>{img.plane(c), img.width, img.width, img.height});
+      const auto src = source_of(c);
+      const PlaneView<float> out{img.plane(c), img.width, img.width, img.height};
+      if (context_of) roi.reconstruct(*src, req, PlaneView<const float>{context_of(c), cw, cw, ch}, out);
+      else roi.reconstruct(*src, req, out);
     }
     return img;
   } catch (const WaveletError& e) {
-    throw IoError(source, e.reason());
+    throw IoError(path, e.reason());
+  } catch (const std::invalid_argument& e) {
+    throw IoError(path, e.what());
   }
+}
+
+std::function<std::unique_ptr<CoefficientSource<float>>(int)> store_channels(const StoreReader& store, int part) {
+  return [&store, part](int c) { return std::make_unique<StoreSource>(store, part, c); };
+}
+}  // namespace
+
+Image reconstruct_roi(const TransformData& t, const RoiRequest& req, const std::string& source) {
+  const TransformHeader& h = t.header;
+  if (h.layout != "balanced") throw IoError(source, "query windows need a balanced-layout transform");
+  Image img = reconstruct_window(h, req, source, [&](int c) {
+    return std::make_unique<PlaneSource<float>>(
+        PlaneView<const float>{t.plane(c), h.padded_width, h.padded_width, h.padded_height});
+  });
+  img.pixel_type = PixelType::kFloat;
+  return img;
 }
 
 int part_of_slice(const StoreReader& store, int slice) {
@@ -188,32 +213,6 @@ int part_of_slice(const StoreReader& store, int slice) {
   throw IoError(store.path(), "no slice " + std::to_string(slice) + " in this store" + have);
 }
 
-namespace {
-// Level-`level` samples of the whole image (r = 0 window) or a window, per channel.
-Image roi_from_store(const StoreReader& store, int part, const RoiRequest& req) {
-  const PartHeader& h = store.header(part);
-  try {
-    RoiReconstructor<float> roi(BalancedScheme::of(h.filter), h.padded_width, h.padded_height, h.levels);
-    roi.check(req);
-    Image img;
-    img.channel_names = h.channels;
-    img.pixel_type = parse_pixel_type(h.pixel_type);
-    img.width = req.width << req.levels_up;
-    img.height = req.height << req.levels_up;
-    img.planes.resize(static_cast<size_t>(img.width) * img.height * h.channels.size());
-    for (int c = 0; c < img.channels(); ++c) {
-      StoreSource src(store, part, c);
-      roi.reconstruct(src, req, PlaneView<float>{img.plane(c), img.width, img.width, img.height});
-    }
-    return img;
-  } catch (const WaveletError& e) {
-    throw IoError(store.path(), e.reason());
-  } catch (const std::invalid_argument& e) {
-    throw IoError(store.path(), e.what());
-  }
-}
-}  // namespace
-
 Image reconstruct_level(const StoreReader& store, int part, int level, bool crop_to_original) {
   const PartHeader& h = store.header(part);
   if (h.layout != "balanced" || h.fit != "pad") {
@@ -223,7 +222,8 @@ Image reconstruct_level(const StoreReader& store, int part, int level, bool crop
   }
   if (level < 0 || level > h.levels)
     throw IoError(store.path(), "level " + std::to_string(level) + " is outside 0.." + std::to_string(h.levels));
-  Image full = roi_from_store(store, part, {level, 0, 0, h.padded_width >> level, h.padded_height >> level, 0});
+  Image full = reconstruct_window(h, {level, 0, 0, h.padded_width >> level, h.padded_height >> level, 0}, store.path(),
+                                  store_channels(store, part));
   if (!crop_to_original) return full;
   // Crop to the samples covering the original image.
   Image img = full;
@@ -239,33 +239,18 @@ Image reconstruct_level(const StoreReader& store, int part, int level, bool crop
 Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req, const Image& context) {
   const PartHeader& h = store.header(part);
   if (h.layout != "balanced" || h.fit != "pad") return reconstruct_roi(store, part, req);
-  try {
-    RoiReconstructor<float> roi(BalancedScheme::of(h.filter), h.padded_width, h.padded_height, h.levels);
-    roi.check(req);
-    const int cw = h.padded_width >> req.level, ch = h.padded_height >> req.level;
-    if (context.width != cw || context.height != ch)
-      throw WaveletError("roi", "context image is not the whole padded level " + std::to_string(req.level));
-    Image img;
-    img.channel_names = h.channels;
-    img.pixel_type = PixelType::kFloat;
-    img.width = req.width << req.levels_up;
-    img.height = req.height << req.levels_up;
-    img.planes.resize(static_cast<size_t>(img.width) * img.height * h.channels.size());
-    for (int c = 0; c < img.channels(); ++c) {
-      StoreSource src(store, part, c);
-      roi.reconstruct(src, req, PlaneView<const float>{context.plane(c), cw, cw, ch},
-                      PlaneView<float>{img.plane(c), img.width, img.width, img.height});
-    }
-    return img;
-  } catch (const WaveletError& e) {
-    throw IoError(store.path(), e.reason());
-  }
+  if (context.width != h.padded_width >> req.level || context.height != h.padded_height >> req.level)
+    throw IoError(store.path(), "internal: context image is not the whole padded level " + std::to_string(req.level));
+  Image img = reconstruct_window(h, req, store.path(), store_channels(store, part),
+                                 [&](int c) { return context.plane(c); });
+  img.pixel_type = PixelType::kFloat;
+  return img;
 }
 
 Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req) {
   if (store.header(part).layout != "balanced")
     throw IoError(store.path(), "query windows need a balanced-layout store");
-  Image img = roi_from_store(store, part, req);
+  Image img = reconstruct_window(store.header(part), req, store.path(), store_channels(store, part));
   img.pixel_type = PixelType::kFloat;
   return img;
 }

@@ -255,11 +255,7 @@ void ViewerApp::request_images() {
     const auto& B = closeups_[b]->image.source();
     if (A && B && A->width == B->width && (A.get() != diff_sources_[0] || B.get() != diff_sources_[1])) {
       auto diff = std::make_shared<ViewImage>(*A);
-      float m = 0;
-      for (size_t i = 0; i < diff->data.size(); ++i) {
-        diff->data[i] = A->data[i] - B->data[i];
-        m = std::max(m, std::fabs(diff->data[i]));
-      }
+      for (size_t i = 0; i < diff->data.size(); ++i) diff->data[i] = A->data[i] - B->data[i];
       difference_ = diff;
       diff_sources_[0] = A.get();
       diff_sources_[1] = B.get();
@@ -326,13 +322,11 @@ void ViewerApp::draw_context_panel(float px, float py, float pw, float ph) {
   if (ImGui::IsItemHovered()) {
     if (io.MouseWheel != 0) {
       if (io.KeyCtrl) {
-        const float old = ctx_scale_;
         zoom_ = std::clamp(zoom_ * (io.MouseWheel > 0 ? 1.25f : 0.8f), 0.1f, 64.f);
         const float ns = fit * zoom_;
         // Keep the sample under the cursor in place.
         center_x_ = mx - (io.MousePos.x - (p0.x + avail.x / 2)) / ns;
         center_y_ = my - (io.MousePos.y - (p0.y + avail.y / 2)) / ns;
-        (void)old;
       } else if (slices() > 1) {
         session_.slice = std::clamp(session_.slice + (io.MouseWheel > 0 ? -1 : 1), 0, slices() - 1);
       }
@@ -485,8 +479,7 @@ void ViewerApp::draw_closeups_panel(float px, float py, float pw, float ph) {
   dl->ChannelsMerge();
   if (difference_ && difference_image_.ready()) {
     ImGui::Separator();
-    ImGui::Text("difference %d - %d (limits +-%g)", session_.diff_a + 1, session_.diff_b + 1,
-                std::fabs(difference_image_.source() ? 0.f : 0.f));
+    ImGui::Text("difference %d - %d (limits +-max |difference|)", session_.diff_a + 1, session_.diff_b + 1);
     ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(difference_image_.texture())), ImVec2(cell, cell));
   }
   ImGui::End();
