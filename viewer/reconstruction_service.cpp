@@ -1,6 +1,7 @@
 #include "viewer/reconstruction_service.h"
 
 #include <algorithm>
+#include <cstdlib>
 
 #include "io/transform_jobs.h"
 
@@ -56,6 +57,19 @@ std::shared_ptr<const ViewImage> ReconstructionService::get(const Key& key, bool
     }
   }
   return nullptr;
+}
+
+void ReconstructionService::focus(int slice, int radius) {
+  std::lock_guard<std::mutex> lock(mu_);
+  for (auto it = queue_.begin(); it != queue_.end();) {
+    if (std::abs(std::get<0>(it->key) - slice) > radius) {
+      in_flight_.erase(it->key);
+      it = queue_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  if (queue_.empty() && busy_ == 0) idle_cv_.notify_all();
 }
 
 void ReconstructionService::wait_idle() {

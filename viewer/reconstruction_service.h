@@ -37,6 +37,9 @@ class ReconstructionService {
   std::shared_ptr<const ViewImage> closeup(int slice, const RoiRequest& window);
   // Low priority: the same images for other slices.
   void prefetch(int slice, int level, const std::vector<RoiRequest>& windows);
+  // The slice on screen: queued work for slices further than `radius`
+  // away is dropped, so fast scrubbing never waits behind stale requests.
+  void focus(int slice, int radius);
   // Blocks until every queued request is done (scripted modes).
   void wait_idle();
   // The first error a worker hit since the last call ("" if none).

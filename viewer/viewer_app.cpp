@@ -145,7 +145,8 @@ void ViewerApp::open_store(const std::string& path) {
   auto store = std::make_shared<const StoreReader>(path);
   service_.reset();
   store_ = std::move(store);
-  service_ = std::make_unique<ReconstructionService>(store_, std::max(1, hardware_threads()));
+  // One core stays with the UI thread (and a software GL driver's threads).
+  service_ = std::make_unique<ReconstructionService>(store_, std::max(1, hardware_threads() - 1));
   session_.store = path;
   const PartHeader& h = store_->header(0);
   if (session_.context_level < 0 || session_.context_level > h.levels)
@@ -217,6 +218,7 @@ void ViewerApp::clamp_windows() {
 void ViewerApp::request_images() {
   if (!service_) return;
   const int s = session_.slice, d = session_.context_level;
+  service_->focus(s, 2);
   const bool fits = context_width() >= kWindowSize && context_height() >= kWindowSize;
   context_image_.update(service_->context(s, d), session_.display, *pass_);
   std::vector<RoiRequest> reqs;
@@ -761,30 +763,47 @@ int ViewerApp::bench(int frames) {
   for (int i = 0; i < 8; ++i)
     session_.windows.push_back({(i % 4) * std::max(0, cw - kWindowSize) / 3, (i / 4) * std::max(0, ch - kWindowSize), 3});
   clamp_windows();
-  // A frame is a new slice on screen: its context and close-ups
-  // reconstructed (the workers prefetch the next slices meanwhile) and drawn.
+  // Two figures. Frame time: one UI frame per slice step, as when the
+  // wheel turns once per frame; reconstruction runs on the workers and
+  // close-ups fill in when ready (the UI never waits). Completion: from the
+  // slice change until its context and all close-ups are on screen.
   const auto slice_ready = [&] {
-    if (!service_->context(session_.slice, session_.context_level)) return false;
-    for (const QueryWindow& w : session_.windows)
-      if (!service_->closeup(session_.slice, request_of(w))) return false;
-    return true;
+    if (context_image_.source() != service_->context(session_.slice, session_.context_level)) return false;
+    for (size_t i = 0; i < closeups_.size(); ++i)
+      if (closeups_[i]->image.source() != service_->closeup(session_.slice, request_of(session_.windows[i]))) return false;
+    return context_image_.source() != nullptr;
   };
-  std::vector<double> ms;
+  std::vector<double> ms, done_ms;
   for (int f = 0; f < frames + 2; ++f) {
     const double t0 = now_s();
     session_.slice = f % slices();
-    while (!slice_ready()) std::this_thread::sleep_for(std::chrono::microseconds(200));
     glfwPollEvents();
     draw_frame();
     render_and_swap();
     glfwSwapBuffers(window_);
+    glFinish();
     if (f >= 2) ms.push_back((now_s() - t0) * 1000.0);  // the first two warm up
   }
+  for (int f = 0; f < std::min(frames, 20); ++f) {
+    const double t0 = now_s();
+    session_.slice = (f + frames) % slices();
+    do {
+      glfwPollEvents();
+      draw_frame();
+      render_and_swap();
+      glfwSwapBuffers(window_);
+    } while (!slice_ready());
+    glFinish();
+    done_ms.push_back((now_s() - t0) * 1000.0);
+  }
+  std::sort(done_ms.begin(), done_ms.end());
   std::sort(ms.begin(), ms.end());
   const double median = ms[ms.size() / 2], p95 = ms[std::min(ms.size() - 1, static_cast<size_t>(ms.size() * 0.95))];
   const PartHeader& h = store_->header(0);
   std::printf("median %.1f ms, p95 %.1f ms  (%d frames, %dx%d slices, context level %d, 8 windows at r=3)\n", median, p95,
               frames, h.original_width, h.original_height, session_.context_level);
+  std::printf("slice complete (context and 8 close-ups on screen): median %.1f ms, p95 %.1f ms\n",
+              done_ms[done_ms.size() / 2], done_ms[std::min(done_ms.size() - 1, static_cast<size_t>(done_ms.size() * 0.95))]);
   return 0;
 }
 
