@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libopenimageio-dev openimageio-tools libopenexr-dev openexr
   libcli11-dev libnifti2-dev libniftiio-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libglfw3-dev libglm-dev libimgui-dev nlohmann-json3-dev libgl-dev libgl1-mesa-dri xvfb xauth
+  libglfw3-dev libglm-dev libimgui-dev nlohmann-json3-dev libgl-dev libgl1-mesa-dri xvfb xauth xdotool
   python3-numpy python3-pywt time
 )
 missing=()

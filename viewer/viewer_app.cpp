@@ -46,6 +46,13 @@ void drop_callback(GLFWwindow* w, int count, const char** paths) {
   if (count > 0) app->pending_drop_ = paths[0];
 }
 
+// Key presses are queued as they arrive (ImGui 1.86 only sees key state
+// once per frame, and a quick tap can fall between two frames).
+void key_callback(GLFWwindow* w, int key, int, int action, int) {
+  auto* app = static_cast<ViewerApp*>(glfwGetWindowUserPointer(w));
+  if (action == GLFW_PRESS || action == GLFW_REPEAT) app->pending_keys_.push_back(key);
+}
+
 // --- setup and teardown ---
 
 ViewerApp::ViewerApp(const ViewerOptions& o) : options_(o) {
@@ -65,6 +72,7 @@ ViewerApp::ViewerApp(const ViewerOptions& o) : options_(o) {
   glfwSwapInterval(1);
   glfwSetWindowUserPointer(window_, this);
   glfwSetDropCallback(window_, drop_callback);
+  glfwSetKeyCallback(window_, key_callback);  // before ImGui, which chains to it
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // layout is ours, not a file in the cwd
@@ -547,8 +555,7 @@ void ViewerApp::draw_controls_panel(float px, float py, float pw, float ph) {
   if (ImGui::Button("Screenshot")) {
     char name[64];
     std::snprintf(name, sizeof name, "lenswave-view-%lld.png", static_cast<long long>(now_s()));
-    save_screenshot(name);
-    status_ = std::string("wrote ") + name;
+    screenshot_request_ = name;  // taken once this frame is drawn
   }
   ImGui::SameLine();
   ImGui::SetNextItemWidth(140);
@@ -600,36 +607,43 @@ void ViewerApp::draw_help() {
 // --- input ---
 
 void ViewerApp::handle_keys() {
-  ImGuiIO& io = ImGui::GetIO();
-  if (io.WantTextInput) return;
-  const auto pressed = [](int key) { return ImGui::IsKeyPressed(key); };
-  if (pressed(GLFW_KEY_F1)) show_help_ = !show_help_;
-  if (!store_) return;
-  const int n = slices();
-  if (pressed(ImGui::GetKeyIndex(ImGuiKey_UpArrow))) session_.slice = std::max(0, session_.slice - 1);
-  if (pressed(ImGui::GetKeyIndex(ImGuiKey_DownArrow))) session_.slice = std::min(n - 1, session_.slice + 1);
-  if (pressed(ImGui::GetKeyIndex(ImGuiKey_PageUp))) session_.slice = std::max(0, session_.slice - 10);
-  if (pressed(ImGui::GetKeyIndex(ImGuiKey_PageDown))) session_.slice = std::min(n - 1, session_.slice + 10);
-  if (pressed(ImGui::GetKeyIndex(ImGuiKey_Space))) playing_ = !playing_;
-  if (pressed(ImGui::GetKeyIndex(ImGuiKey_Home))) {
-    zoom_ = 1;
-    center_x_ = context_width() / 2.f;
-    center_y_ = context_height() / 2.f;
-  }
-  if (pressed(GLFW_KEY_LEFT_BRACKET)) set_context_level(session_.context_level - 1);
-  if (pressed(GLFW_KEY_RIGHT_BRACKET)) set_context_level(session_.context_level + 1);
-  if (pressed(GLFW_KEY_EQUAL) || pressed(GLFW_KEY_KP_ADD)) zoom_ = std::min(64.f, zoom_ * 1.25f);
-  if (pressed(GLFW_KEY_MINUS) || pressed(GLFW_KEY_KP_SUBTRACT)) zoom_ = std::max(0.1f, zoom_ * 0.8f);
-  if (pressed(GLFW_KEY_F12)) save_screenshot("lenswave-view.png"), status_ = "wrote lenswave-view.png";
-  if (selected_ >= 0 && selected_ < static_cast<int>(session_.windows.size())) {
-    if (pressed(ImGui::GetKeyIndex(ImGuiKey_Delete))) {
-      session_.windows.erase(session_.windows.begin() + selected_);
-      selected_ = -1;
-      clamp_windows();
-      return;
+  std::vector<int> keys;
+  keys.swap(pending_keys_);
+  if (ImGui::GetIO().WantTextInput) return;
+  for (const int key : keys) {
+    if (key == GLFW_KEY_F1) show_help_ = !show_help_;
+    if (!store_) continue;
+    const int n = slices();
+    switch (key) {
+      case GLFW_KEY_UP: session_.slice = std::max(0, session_.slice - 1); break;
+      case GLFW_KEY_DOWN: session_.slice = std::min(n - 1, session_.slice + 1); break;
+      case GLFW_KEY_PAGE_UP: session_.slice = std::max(0, session_.slice - 10); break;
+      case GLFW_KEY_PAGE_DOWN: session_.slice = std::min(n - 1, session_.slice + 10); break;
+      case GLFW_KEY_SPACE: playing_ = !playing_; break;
+      case GLFW_KEY_HOME:
+        zoom_ = 1;
+        center_x_ = context_width() / 2.f;
+        center_y_ = context_height() / 2.f;
+        break;
+      case GLFW_KEY_LEFT_BRACKET: set_context_level(session_.context_level - 1); break;
+      case GLFW_KEY_RIGHT_BRACKET: set_context_level(session_.context_level + 1); break;
+      case GLFW_KEY_EQUAL:
+      case GLFW_KEY_KP_ADD: zoom_ = std::min(64.f, zoom_ * 1.25f); break;
+      case GLFW_KEY_MINUS:
+      case GLFW_KEY_KP_SUBTRACT: zoom_ = std::max(0.1f, zoom_ * 0.8f); break;
+      case GLFW_KEY_F12: screenshot_request_ = "lenswave-view.png"; break;
+      case GLFW_KEY_DELETE:
+        if (selected_ >= 0 && selected_ < static_cast<int>(session_.windows.size())) {
+          session_.windows.erase(session_.windows.begin() + selected_);
+          selected_ = -1;
+          clamp_windows();
+        }
+        break;
+      default:
+        if (key >= GLFW_KEY_0 && key <= GLFW_KEY_9 && selected_ >= 0 &&
+            selected_ < static_cast<int>(session_.windows.size()))
+          session_.windows[selected_].levels_up = std::min(key - GLFW_KEY_0, session_.context_level);
     }
-    for (int k = 0; k <= 9; ++k)
-      if (pressed(GLFW_KEY_0 + k)) session_.windows[selected_].levels_up = std::min(k, session_.context_level);
   }
 }
 
@@ -687,6 +701,15 @@ int ViewerApp::run() {
     glfwPollEvents();
     draw_frame();
     render_and_swap();
+    if (!screenshot_request_.empty()) {
+      try {
+        save_screenshot(screenshot_request_);
+        status_ = "wrote " + screenshot_request_;
+      } catch (const std::exception& e) {
+        error_ = e.what();
+      }
+      screenshot_request_.clear();
+    }
     glfwSwapBuffers(window_);
     frame_ms_ = 0.9 * frame_ms_ + 0.1 * (now_s() - t0) * 1000.0;
   }
@@ -711,6 +734,7 @@ void ViewerApp::save_screenshot(const std::string& path) {
       for (int c = 0; c < 3; ++c)
         img.planes[static_cast<size_t>(c) * w * h + static_cast<size_t>(y) * w + x] = px[(static_cast<size_t>(h - 1 - y) * w + x) * 3 + c];
   write_image(path, img, PixelType::kUInt8);
+  save_layout(path + ".json");
 }
 
 int ViewerApp::screenshot(const std::string& path) {
@@ -731,7 +755,11 @@ int ViewerApp::screenshot(const std::string& path) {
   }
   if (!error_.empty()) throw std::runtime_error(error_);
   save_screenshot(path);
-  // Where each close-up is, for tests and scripts.
+  return 0;
+}
+
+void ViewerApp::save_layout(const std::string& path) const {
+  // Where each close-up is, and the state shown, for tests and scripts.
   nlohmann::json j;
   j["display"] = {{"low", session_.display.low}, {"high", session_.display.high}, {"gamma", session_.display.gamma},
                   {"colormap", session_.display.colormap}};
@@ -743,8 +771,8 @@ int ViewerApp::screenshot(const std::string& path) {
     j["closeups"].push_back({{"x", closeups_[i]->sx}, {"y", closeups_[i]->sy}, {"size", closeups_[i]->sw},
                              {"window", {r.x, r.y}}, {"levels_up", r.levels_up}, {"samples", kWindowSize << r.levels_up}});
   }
-  std::ofstream(path + ".json") << j.dump(2) << "\n";
-  return 0;
+  j["context_size"] = {context_width(), context_height()};
+  std::ofstream(path) << j.dump(2) << "\n";
 }
 
 int ViewerApp::bench(int frames) {

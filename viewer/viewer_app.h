@@ -53,7 +53,8 @@ class ViewerApp {
   void draw_controls_panel(float x, float y, float w, float h);
   void draw_help();
   void handle_keys();
-  void save_screenshot(const std::string& path);
+  void save_screenshot(const std::string& path);  // PNG plus PNG.json (save_layout)
+  void save_layout(const std::string& path) const;
   RoiRequest request_of(const QueryWindow& w) const;
   int context_width() const;
   int context_height() const;
@@ -86,10 +87,13 @@ class ViewerApp {
   std::string error_, status_;
   std::string readout_;
   std::string pending_drop_;
+  std::vector<int> pending_keys_;  // GLFW keys pressed since the last frame
+  std::string screenshot_request_;  // saved after the current frame is drawn
   std::future<std::string> building_;  // plain image being built into a temporary store
   double frame_ms_ = 0;
   char session_path_[256] = "session.json";
   friend void drop_callback(GLFWwindow*, int, const char**);
+  friend void key_callback(GLFWwindow*, int, int, int, int);
 };
 
 }  // namespace lw::viewer

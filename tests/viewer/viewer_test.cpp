@@ -94,6 +94,48 @@ TEST(Viewer, CloseupsEqualRoiRgb) {
   expect_closeups_match(store, "--context-level 3 --roi 30,30,2 --roi 5,12,3", 2);
 }
 
+// As a person would: clicks add windows, a drag far past the image leaves
+// the window at the image's edge, the wheel and keys move through the
+// slices, F12 saves a screenshot (xdotool drives a real window under Xvfb).
+TEST(Viewer, MouseAndKeys) {
+  const std::string store = build_store(std::string(LENSWAVE_SOURCE_DIR) + "/samples/head_phantom", "people.exr", "--levels 3");
+  const std::string work = dir() + "/people";
+  std::filesystem::create_directories(work);
+  const std::string script =
+      "cd " + work + " && (" + LENSWAVE_VIEW_BIN + " " + store + " --size 1400x800 --context-level 2 & pid=$!; " +
+      "W=$(xdotool search --sync --name Lenswave | head -1); sleep 1; "
+      "xdotool mousemove --window $W 300 300 click 1; sleep 0.4; "
+      "xdotool mousemove --window $W 500 450 click 1; sleep 0.4; "
+      "xdotool mousemove --window $W 505 455 mousedown 1; sleep 0.3; "
+      "xdotool mousemove --window $W 700 700; sleep 0.3; xdotool mousemove --window $W 805 795; sleep 0.3; "
+      "xdotool mouseup 1; sleep 0.4; "
+      "xdotool mousemove --window $W 300 300 click 5; sleep 0.4; xdotool click 5; sleep 0.4; "
+      "xdotool key --window $W Down; sleep 0.4; xdotool key --window $W Next; sleep 0.4; "
+      "xdotool key --window $W F12; sleep 1.5; kill $pid; wait $pid)";
+  auto [rc, out] = shell(kXvfb + "bash -c '" + script + "'");
+  ASSERT_TRUE(std::filesystem::exists(work + "/lenswave-view.png.json")) << out;
+  std::ifstream f(work + "/lenswave-view.png.json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["slice"].get<int>(), 2 + 1 + 10);  // two wheel steps, Down, PageDown
+  ASSERT_EQ(j["closeups"].size(), 2u);
+  const int cw = j["context_size"][0], ch = j["context_size"][1];
+  for (const auto& c : j["closeups"]) {
+    EXPECT_GE(c["window"][0].get<int>(), 0);
+    EXPECT_LE(c["window"][0].get<int>(), cw - 32);
+    EXPECT_LE(c["window"][1].get<int>(), ch - 32);
+  }
+  // The dragged window stopped at the bottom-right corner of the image.
+  EXPECT_EQ(j["closeups"][1]["window"][0].get<int>(), cw - 32);
+  EXPECT_EQ(j["closeups"][1]["window"][1].get<int>(), ch - 32);
+}
+
+TEST(Viewer, LenswaveViewStartsTheViewer) {
+  const std::string store = build_store(std::string(LENSWAVE_SOURCE_DIR) + "/samples/astronaut.png", "via.exr", "--levels 3");
+  auto [rc, out] = shell(kXvfb + LENSWAVE_BIN + " view " + store + " --screenshot " + dir() + "/via.png --size 800x500");
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_EQ(read_image(dir() + "/via.png").width, 800);
+}
+
 TEST(Viewer, BadInput) {
   // A store that fails to open: the viewer starts and shows why (scripted: exits saying it).
   std::ofstream(dir() + "/broken.exr") << "not an exr";
