@@ -77,6 +77,7 @@ ViewerApp::ViewerApp(const ViewerOptions& o) : options_(o) {
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // layout is ours, not a file in the cwd
   ImGui::StyleColorsDark();
+  ImGui::GetStyle().Colors[ImGuiCol_WindowBg].w = 1.f;  // opaque panels: less blending for a software GL
   ImGui_ImplGlfw_InitForOpenGL(window_, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
   pass_ = std::make_unique<DisplayPass>();
@@ -291,7 +292,8 @@ void ViewerApp::draw_context_panel(float px, float py, float pw, float ph) {
   ImGui::SetNextWindowSize(ImVec2(pw, ph));
   ImGui::Begin("Context", nullptr,
                ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove |
-                   ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBringToFrontOnFocus);
+                   ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBringToFrontOnFocus |
+                   ImGuiWindowFlags_NoBackground);  // the clear colour shows around the image
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
