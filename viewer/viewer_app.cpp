@@ -401,7 +401,9 @@ void ViewerApp::draw_context_panel(float px, float py, float pw, float ph) {
   char info[160];
   std::snprintf(info, sizeof info, "slice %d/%d   context level %d (%dx%d)   %.1f ms/frame", session_.slice + 1, slices(),
                 session_.context_level, cw, ch, frame_ms_);
-  dl->AddText(ImVec2(p0.x + 6, p0.y + avail.y - 18), IM_COL32(230, 230, 230, 255), info);
+  const ImVec2 at(p0.x + 6, p0.y + avail.y - 18), ts = ImGui::CalcTextSize(info);
+  dl->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + ts.x + 4, at.y + ts.y + 2), IM_COL32(0, 0, 0, 170));
+  dl->AddText(at, IM_COL32(230, 230, 230, 255), info);
   ImGui::End();
 }
 
