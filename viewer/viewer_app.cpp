@@ -169,8 +169,7 @@ void ViewerApp::open_store(const std::string& path) {
   }
   keep_display_ = false;
   zoom_ = 1;
-  center_x_ = context_width() / 2.f;
-  center_y_ = context_height() / 2.f;
+  center_ = glm::vec2(context_width(), context_height()) * 0.5f;
   clamp_windows();
 }
 
@@ -205,8 +204,7 @@ void ViewerApp::set_context_level(int d) {
     w.x = static_cast<int>(std::lround(cx / std::ldexp(1.0, d) - kWindowSize / 2.0));
     w.y = static_cast<int>(std::lround(cy / std::ldexp(1.0, d) - kWindowSize / 2.0));
   }
-  center_x_ *= std::ldexp(1.0, session_.context_level - d);
-  center_y_ *= std::ldexp(1.0, session_.context_level - d);
+  center_ *= static_cast<float>(std::ldexp(1.0, session_.context_level - d));
   session_.context_level = d;
   contrast_source_.reset();
   clamp_windows();
@@ -308,9 +306,12 @@ void ViewerApp::draw_context_panel(float px, float py, float pw, float ph) {
   }
   const float fit = std::min(avail.x / cw, avail.y / ch);
   ctx_scale_ = fit * zoom_;
-  ctx_x0_ = p0.x + avail.x / 2 - center_x_ * ctx_scale_;
-  ctx_y0_ = p0.y + avail.y / 2 - center_y_ * ctx_scale_;
-  const auto to_screen = [&](float x, float y) { return ImVec2(ctx_x0_ + x * ctx_scale_, ctx_y0_ + y * ctx_scale_); };
+  const glm::vec2 panel_center(p0.x + avail.x / 2, p0.y + avail.y / 2);
+  origin_ = panel_center - center_ * ctx_scale_;
+  const auto to_screen = [&](float x, float y) {
+    const glm::vec2 q = origin_ + glm::vec2(x, y) * ctx_scale_;
+    return ImVec2(q.x, q.y);
+  };
   dl->PushClipRect(p0, ImVec2(p0.x + avail.x, p0.y + avail.y), true);
   if (context_image_.ready())
     dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(context_image_.texture())), to_screen(0, 0),
@@ -330,15 +331,15 @@ void ViewerApp::draw_context_panel(float px, float py, float pw, float ph) {
   // Mouse: left adds / drags windows, right or middle drag pans, the wheel
   // moves through the slices (ctrl + wheel zooms).
   ImGuiIO& io = ImGui::GetIO();
-  const float mx = (io.MousePos.x - ctx_x0_) / ctx_scale_, my = (io.MousePos.y - ctx_y0_) / ctx_scale_;
+  const glm::vec2 mouse = (glm::vec2(io.MousePos.x, io.MousePos.y) - origin_) / ctx_scale_;
+  const float mx = mouse.x, my = mouse.y;
   if (ImGui::IsItemHovered()) {
     if (io.MouseWheel != 0) {
       if (io.KeyCtrl) {
         zoom_ = std::clamp(zoom_ * (io.MouseWheel > 0 ? 1.25f : 0.8f), 0.1f, 64.f);
         const float ns = fit * zoom_;
         // Keep the sample under the cursor in place.
-        center_x_ = mx - (io.MousePos.x - (p0.x + avail.x / 2)) / ns;
-        center_y_ = my - (io.MousePos.y - (p0.y + avail.y / 2)) / ns;
+        center_ = mouse - (glm::vec2(io.MousePos.x, io.MousePos.y) - panel_center) / ns;
       } else if (slices() > 1) {
         session_.slice = std::clamp(session_.slice + (io.MouseWheel > 0 ? -1 : 1), 0, slices() - 1);
       }
@@ -395,8 +396,7 @@ void ViewerApp::draw_context_panel(float px, float py, float pw, float ph) {
     dragging_ = -1;
   }
   if (ImGui::IsItemActive() && (ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle))) {
-    center_x_ -= io.MouseDelta.x / ctx_scale_;
-    center_y_ -= io.MouseDelta.y / ctx_scale_;
+    center_ -= glm::vec2(io.MouseDelta.x, io.MouseDelta.y) / ctx_scale_;
   }
   char info[160];
   std::snprintf(info, sizeof info, "slice %d/%d   context level %d (%dx%d)   %.1f ms/frame", session_.slice + 1, slices(),
@@ -445,7 +445,8 @@ void ViewerApp::draw_closeups_panel(float px, float py, float pw, float ph) {
     ImGui::GetWindowDrawList()->AddRect(ImVec2(p.x - 2, p.y - 2), ImVec2(p.x + size + 2, p.y + size + 2), color_of(i), 0, 0, 2);
     // Leader line from the query window to its close-up.
     const QueryWindow& w = session_.windows[i];
-    const ImVec2 from(ctx_x0_ + (w.x + kWindowSize) * ctx_scale_, ctx_y0_ + (w.y + kWindowSize / 2.f) * ctx_scale_);
+    const glm::vec2 f = origin_ + glm::vec2(w.x + kWindowSize, w.y + kWindowSize / 2.f) * ctx_scale_;
+    const ImVec2 from(f.x, f.y);
     const ImVec2 to(p.x - 2, p.y + size / 2);
     const float t = to.x > from.x ? std::clamp((px - from.x) / (to.x - from.x), 0.f, 1.f) : 1.f;
     const ImVec2 edge(from.x + (to.x - from.x) * t, from.y + (to.y - from.y) * t);
@@ -626,8 +627,7 @@ void ViewerApp::handle_keys() {
       case GLFW_KEY_SPACE: playing_ = !playing_; break;
       case GLFW_KEY_HOME:
         zoom_ = 1;
-        center_x_ = context_width() / 2.f;
-        center_y_ = context_height() / 2.f;
+        center_ = glm::vec2(context_width(), context_height()) * 0.5f;
         break;
       case GLFW_KEY_LEFT_BRACKET: set_context_level(session_.context_level - 1); break;
       case GLFW_KEY_RIGHT_BRACKET: set_context_level(session_.context_level + 1); break;

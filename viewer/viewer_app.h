@@ -3,6 +3,8 @@
 // level, slice scrubbing, comparison and display controls. Displays and
 // interacts only: every reconstruction goes through ReconstructionService.
 #pragma once
+#include <glm/vec2.hpp>
+
 #include <future>
 #include <memory>
 #include <string>
@@ -76,9 +78,11 @@ class ViewerApp {
   std::shared_ptr<const ViewImage> contrast_source_;  // context the auto contrast was taken from
   std::vector<float> histogram_;
   float hist_lo_ = 0, hist_hi_ = 1;
-  // Context view: zoom 1 = fit; centre in context samples.
-  float zoom_ = 1, center_x_ = 0, center_y_ = 0;
-  float ctx_x0_ = 0, ctx_y0_ = 0, ctx_scale_ = 1;  // screen = x0 + sample * scale
+  // Context view: zoom 1 = fit; centre in context samples; a sample s is
+  // drawn at screen point origin + s * scale.
+  float zoom_ = 1;
+  glm::vec2 center_{0, 0}, origin_{0, 0};
+  float ctx_scale_ = 1;
   int selected_ = -1, dragging_ = -1;
   float drag_dx_ = 0, drag_dy_ = 0;
   bool playing_ = false, show_help_ = false;

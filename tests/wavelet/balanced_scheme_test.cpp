@@ -37,7 +37,9 @@ const Row kTableA2[] = {
 
 void expect_end(const EndExtension& got, const End& want, const std::string& what) {
   EXPECT_EQ(got.count, want.count) << what;
-  if (want.count > 0) EXPECT_EQ(extension_abbrev(got.type), std::string(extension_abbrev(want.type))) << what;
+  if (want.count > 0) {
+    EXPECT_EQ(extension_abbrev(got.type), std::string(extension_abbrev(want.type))) << what;
+  }
 }
 
 TEST(BalancedScheme, DerivedExtensionsEqualTableA2) {
@@ -69,8 +71,12 @@ TEST(BalancedScheme, OddEndAlternates) {
     const LineScheme& l = b.level(2);
     EXPECT_EQ(r.c_left.count, l.c_right.count) << f.name;
     EXPECT_EQ(r.d_left.count, l.d_right.count) << f.name;
-    if (r.c_left.count) EXPECT_EQ(r.c_left.type, l.c_right.type) << f.name;
-    if (r.d_right.count) EXPECT_EQ(r.d_right.type, l.d_left.type) << f.name;
+    if (r.c_left.count) {
+      EXPECT_EQ(r.c_left.type, l.c_right.type) << f.name;
+    }
+    if (r.d_right.count) {
+      EXPECT_EQ(r.d_right.type, l.d_left.type) << f.name;
+    }
   }
 }
 

@@ -23,7 +23,9 @@ TEST(Sizing, MaxLevels) {
   for (int n = 1; n < 300; ++n) {
     const int L = max_levels(n, c);
     EXPECT_LE(1 << L, n);
-    if (L > 0) EXPECT_GE(padded_length(n, L) >> L, c.level(L).min_coarse);
+    if (L > 0) {
+      EXPECT_GE(padded_length(n, L) >> L, c.level(L).min_coarse);
+    }
   }
 }
 
