@@ -72,6 +72,11 @@ void ReconstructionService::focus(int slice, int radius) {
   if (queue_.empty() && busy_ == 0) idle_cv_.notify_all();
 }
 
+bool ReconstructionService::idle() {
+  std::lock_guard<std::mutex> lock(mu_);
+  return queue_.empty() && busy_ == 0;
+}
+
 void ReconstructionService::wait_idle() {
   std::unique_lock<std::mutex> lock(mu_);
   idle_cv_.wait(lock, [&] { return queue_.empty() && busy_ == 0; });

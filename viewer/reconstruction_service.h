@@ -40,6 +40,8 @@ class ReconstructionService {
   // The slice on screen: queued work for slices further than `radius`
   // away is dropped, so fast scrubbing never waits behind stale requests.
   void focus(int slice, int radius);
+  // True when nothing is queued or running.
+  bool idle();
   // Blocks until every queued request is done (scripted modes).
   void wait_idle();
   // The first error a worker hit since the last call ("" if none).

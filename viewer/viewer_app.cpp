@@ -702,7 +702,11 @@ void ViewerApp::render_and_swap() {
 int ViewerApp::run() {
   while (!glfwWindowShouldClose(window_)) {
     const double t0 = now_s();
-    glfwPollEvents();
+    // Idle (nothing playing, reconstructing or building): sleep until an
+    // event or 50 ms, instead of redrawing flat out (no vsync under Xvfb).
+    const bool busy = playing_ || building_.valid() || (service_ && !service_->idle()) || !pending_keys_.empty();
+    if (busy) glfwPollEvents();
+    else glfwWaitEventsTimeout(0.05);
     draw_frame();
     render_and_swap();
     if (!screenshot_request_.empty()) {

@@ -13,7 +13,6 @@
 
 namespace lw {
 namespace {
-constexpr int kColumnStrip = 256;  // heightwise passes work on strips of columns
 // Below this many samples a level is faster on one thread than the cost of
 // waking the others (a few tens of microseconds per pass).
 constexpr long long kParallelMin = 1 << 18;
@@ -64,11 +63,11 @@ void BalancedTransform2D<T>::decompose_level(PlaneView<T> r, int k) {
   const int w = r.width, h = r.height, nw = w / 2, nh = h / 2;
   const int threads = level_threads(w, h, options_.threads);
   PlaneView<T> s = scratch(w, h);
-  const int strips = (w + kColumnStrip - 1) / kColumnStrip;
   // Heightwise: coarse rows to the scratch's top half, details to its bottom.
-  parallel_for(strips, threads, [&](int b, int e) {
-    const int x0 = b * kColumnStrip, x1 = std::min(w, e * kColumnStrip);
-    kern.analyze_rows(r.data + x0, r.stride, nh, x1 - x0, s.data + x0, s.stride, s.row(nh) + x0, s.stride);
+  // Threads take bands of whole output rows: each reads a few consecutive
+  // full input rows, which the caches and the prefetcher like best.
+  parallel_for(nh, threads, [&](int b, int e) {
+    kern.analyze_rows(r.data, r.stride, nh, w, s.data, s.stride, s.row(nh), s.stride, b, e);
   });
   // Widthwise on the heightwise-coarse half, back into the plane.
   parallel_for(nh, threads, [&](int b, int e) {
@@ -87,11 +86,8 @@ void BalancedTransform2D<T>::reconstruct_level(PlaneView<T> r, int k) {
     for (int y = b; y < e; ++y) kern.synthesize_line(r.row(y), r.row(y) + nw, 0, nw, nw, 0, w, s.row(y));
   });
   copy_rows(s, r, nh, h, threads);
-  const int strips = (w + kColumnStrip - 1) / kColumnStrip;
-  parallel_for(strips, threads, [&](int b, int e) {
-    const int x0 = b * kColumnStrip, x1 = std::min(w, e * kColumnStrip);
-    kern.synthesize_rows(s.data + x0, s.stride, s.row(nh) + x0, s.stride, 0, nh, nh, 0, h, x1 - x0,
-                         r.data + x0, r.stride);
+  parallel_for(h, threads, [&](int b, int e) {
+    kern.synthesize_rows(s.data, s.stride, s.row(nh), s.stride, 0, nh, nh, b, e, w, r.row(b), r.stride);
   });
 }
 

@@ -32,17 +32,14 @@ void column_step(PlaneView<T> p, int w, int h, const LineKernel<T>& kern, bool f
                  int threads) {
   s.resize(static_cast<size_t>(w) * h);
   const int nh = h / 2;
-  constexpr int kStrip = 256;
-  const int strips = (w + kStrip - 1) / kStrip;
+  // Bands of whole output rows per thread, as in BalancedTransform2D.
   if (forward) {
-    parallel_for(strips, threads, [&](int b, int e) {
-      const int x0 = b * kStrip, x1 = std::min(w, e * kStrip);
-      kern.analyze_rows(p.data + x0, p.stride, nh, x1 - x0, s.data() + x0, w, s.data() + static_cast<size_t>(nh) * w + x0, w);
+    parallel_for(nh, threads, [&](int b, int e) {
+      kern.analyze_rows(p.data, p.stride, nh, w, s.data(), w, s.data() + static_cast<size_t>(nh) * w, w, b, e);
     });
   } else {
-    parallel_for(strips, threads, [&](int b, int e) {
-      const int x0 = b * kStrip, x1 = std::min(w, e * kStrip);
-      kern.synthesize_rows(p.data + x0, p.stride, p.row(nh) + x0, p.stride, 0, nh, nh, 0, h, x1 - x0, s.data() + x0, w);
+    parallel_for(h, threads, [&](int b, int e) {
+      kern.synthesize_rows(p.data, p.stride, p.row(nh), p.stride, 0, nh, nh, b, e, w, s.data() + static_cast<size_t>(b) * w, w);
     });
   }
   for (int y = 0; y < h; ++y) std::memcpy(p.row(y), s.data() + static_cast<size_t>(y) * w, sizeof(T) * w);

@@ -114,10 +114,11 @@ void LineKernel<T>::combine_analysis(const T* const* rows, bool detail, int xcou
 
 template <class T>
 void LineKernel<T>::analyze_rows(const T* f, std::ptrdiff_t f_stride, int n, int xcount, T* c,
-                                 std::ptrdiff_t c_stride, T* d, std::ptrdiff_t d_stride) const {
+                                 std::ptrdiff_t c_stride, T* d, std::ptrdiff_t d_stride, int i0, int i1) const {
   std::vector<int> idx(max_taps());
   std::vector<const T*> rows(max_taps());
-  for (int i = 0; i < n; ++i)
+  if (i1 < 0) i1 = n;
+  for (int i = i0; i < i1; ++i)
     for (bool detail : {false, true}) {
       const int taps = analysis_rows(n, i, detail, idx.data());
       for (int t = 0; t < taps; ++t) rows[t] = f + idx[t] * f_stride;

@@ -28,9 +28,10 @@ class LineKernel {
   void combine_analysis(const T* const* rows, bool detail, int xcount, T* out) const;
   int max_taps() const { return static_cast<int>(std::max(a_.size(), b_.size())); }
 
-  // Heightwise decomposition of 2n rows of `xcount` samples each.
+  // Heightwise decomposition of 2n rows of `xcount` samples each: output
+  // rows [i0, i1) (default all) of C and D; c and d point at row 0.
   void analyze_rows(const T* f, std::ptrdiff_t f_stride, int n, int xcount, T* c,
-                    std::ptrdiff_t c_stride, T* d, std::ptrdiff_t d_stride) const;
+                    std::ptrdiff_t c_stride, T* d, std::ptrdiff_t d_stride, int i0 = 0, int i1 = -1) const;
 
   // Fine samples [j0, j1) of a line whose coarse length is n, written to
   // out[0 .. j1-j0). `c` and `d` hold the window [i0, i0+len) of the coarse
