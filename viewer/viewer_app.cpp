@@ -154,7 +154,8 @@ void ViewerApp::open_store(const std::string& path) {
   auto store = std::make_shared<const StoreReader>(path);
   service_.reset();
   store_ = std::move(store);
-  // One core stays with the UI thread (and a software GL driver's threads).
+  // One core stays with the UI thread (and a software GL driver's threads):
+  // on 2 cores, two workers made frames jitter between 7 and 18 ms.
   service_ = std::make_unique<ReconstructionService>(store_, std::max(1, hardware_threads() - 1));
   session_.store = path;
   const PartHeader& h = store_->header(0);
