@@ -1,8 +1,15 @@
 // Shared helpers for the tests: random planes and comparisons.
 #pragma once
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "wavelet/plane.h"
@@ -34,6 +41,24 @@ double max_abs_diff(const std::vector<T>& a, const std::vector<T>& b) {
 template <class T>
 PlaneView<T> view(std::vector<T>& v, int w, int h) {
   return {v.data(), w, w, h};
+}
+
+// A private folder for this test process: /tmp/lenswave_<tag>_<pid>.
+inline std::string temp_dir(const std::string& tag) {
+  const std::string d = std::filesystem::temp_directory_path() / ("lenswave_" + tag + "_" + std::to_string(getpid()));
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+// Runs a shell command as a user would: exit code and stdout+stderr.
+inline std::pair<int, std::string> run_command(const std::string& cmd) {
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
 }  // namespace lw::test

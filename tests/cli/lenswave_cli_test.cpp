@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "io/image_io.h"
+#include "tests/test_util.h"
 
 namespace lw {
 namespace {
@@ -19,22 +20,12 @@ struct CommandResult {
 };
 
 CommandResult run(const std::string& args) {
-  const std::string cmd = std::string(LENSWAVE_BIN) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  const auto [code, out] = test::run_command(std::string(LENSWAVE_BIN) + " " + args);
+  return {code, out};
 }
 
 std::string dir() {
-  static const std::string d = [] {
-    std::string p = std::filesystem::temp_directory_path() / ("lenswave_cli_" + std::to_string(getpid()));
-    std::filesystem::create_directories(p);
-    return p;
-  }();
+  static const std::string d = test::temp_dir("cli");
   return d;
 }
 
@@ -177,18 +168,10 @@ TEST(Cli, StandardToolsReadTheStore) {
   for (int z = 0; z < 3; ++z) make_png("tools_stack/t" + std::to_string(z) + ".png", 40, 30, z);
   const std::string store = dir() + "/tools.exr";
   ASSERT_EQ(run("build " + stack + " -o " + store + " -q").code, 0);
-  const auto shell = [](const std::string& cmd) {
-    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-    std::string out;
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-    return std::make_pair(pclose(p), out);
-  };
-  auto [rc1, info] = shell("exrinfo " + store);
+  auto [rc1, info] = test::run_command("exrinfo " + store);
   EXPECT_EQ(rc1, 0) << info;
   EXPECT_NE(info.find("slice_00002"), std::string::npos) << info;
-  auto [rc2, oiio] = shell("oiiotool --info " + store);
+  auto [rc2, oiio] = test::run_command("oiiotool --info " + store);
   EXPECT_EQ(rc2, 0) << oiio;
   EXPECT_NE(oiio.find("3 subimages"), std::string::npos) << oiio;
 }
@@ -209,13 +192,9 @@ TEST(Cli, StoreBadInput) {
   CommandResult r = run("build samples_never_exists.png -o " + big);
   EXPECT_NE(r.code, 0);
   const std::string cmd = std::string("bash -c 'ulimit -f 64; exec ") + LENSWAVE_BIN + " build " + make_png("large.png", 600, 500) +
-                          " -o " + big + " -q --compression none' 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::string text;
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, n);
-  EXPECT_NE(pclose(p), 0) << text;
+                          " -o " + big + " -q --compression none'";
+  const auto [status, text] = test::run_command(cmd);
+  EXPECT_NE(status, 0) << text;
   EXPECT_EQ(lines(text), 1) << text;
   EXPECT_NE(text.find(big), std::string::npos) << text;
   EXPECT_FALSE(std::filesystem::exists(big));

@@ -8,16 +8,13 @@
 #include <fstream>
 
 #include "io/io_error.h"
+#include "tests/test_util.h"
 
 namespace lw {
 namespace {
 
 std::string temp_dir() {
-  static const std::string d = [] {
-    std::string p = std::filesystem::temp_directory_path() / ("lenswave_io_" + std::to_string(getpid()));
-    std::filesystem::create_directories(p);
-    return p;
-  }();
+  static const std::string d = test::temp_dir("io");
   return d;
 }
 

@@ -8,14 +8,9 @@
 
 #include "io/image.h"
 #include "io/image_io.h"
+#include "tests/test_util.h"
 
 namespace lw::test {
-
-inline std::string temp_dir(const std::string& tag) {
-  const std::string d = std::filesystem::temp_directory_path() / ("lenswave_" + tag + "_" + std::to_string(getpid()));
-  std::filesystem::create_directories(d);
-  return d;
-}
 
 inline Image noise_image(int w, int h, std::vector<std::string> channels, PixelType t, unsigned seed) {
   std::mt19937 rng(seed);

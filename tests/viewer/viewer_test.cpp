@@ -10,29 +10,18 @@
 #include <nlohmann/json.hpp>
 
 #include "io/image_io.h"
+#include "tests/test_util.h"
 #include "viewer/display_mapping.h"
 
 namespace lw {
 namespace {
 
 std::string dir() {
-  static const std::string d = [] {
-    std::string p = std::filesystem::temp_directory_path() / ("lenswave_view_" + std::to_string(getpid()));
-    std::filesystem::create_directories(p);
-    return p;
-  }();
+  static const std::string d = test::temp_dir("view");
   return d;
 }
 
-std::pair<int, std::string> shell(const std::string& cmd) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
+std::pair<int, std::string> shell(const std::string& cmd) { return test::run_command(cmd); }
 
 const std::string kXvfb = "xvfb-run -a -s '-screen 0 1600x1000x24' ";
 
