@@ -11,7 +11,6 @@
 #include "io/io_error.h"
 #include "io/store_writer.h"
 #include "wavelet/error.h"
-#include "wavelet/integer_exactness.h"
 #include "wavelet/parallel.h"
 #include "wavelet/sizing.h"
 #include "wavelet/streaming_decompose.h"
@@ -87,15 +86,7 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
   int levels;
   try {
     filters = &find_filter_set(b.filter.empty() ? default_filter_name() : b.filter);
-    const BalancedScheme& s = BalancedScheme::of(*filters);
-    levels = b.levels < 0 ? default_levels(info.width, info.height, filters->name, info.pixel_type) : b.levels;
-    const int most = max_levels(info.width, info.height, s);
-    if (levels > most)
-      throw WaveletError("build", std::to_string(levels) + " levels are more than a " + std::to_string(info.width) + "x" +
-                                      std::to_string(info.height) + " image allows with filter " + filters->name +
-                                      " (at most " + std::to_string(most) + ")");
-    if (levels < 1) throw WaveletError("build", "the image is too small for even one level");
-    if (is_integer(info.pixel_type)) check_integer_exactness(*filters, pixel_type_bits(info.pixel_type), levels);
+    levels = resolve_levels(info.width, info.height, *filters, info.pixel_type, b.levels);
   } catch (const WaveletError& e) {
     throw IoError(first_name, e.reason());
   }

@@ -47,18 +47,24 @@ int default_levels(int width, int height, const std::string& filter, PixelType t
   return levels;
 }
 
+int resolve_levels(int width, int height, const FilterSet& f, PixelType type, int requested) {
+  const int levels = requested < 0 ? default_levels(width, height, f.name, type) : requested;
+  const int most = max_levels(width, height, BalancedScheme::of(f));
+  if (levels > most)
+    throw WaveletError("build", std::to_string(levels) + " levels are more than a " + std::to_string(width) + "x" +
+                                    std::to_string(height) + " image allows with filter " + f.name + " (at most " +
+                                    std::to_string(most) + ")");
+  if (levels < 1) throw WaveletError("build", "the image is too small for even one level");
+  if (is_integer(type)) check_integer_exactness(f, bits_of(type), levels);
+  return levels;
+}
+
 TransformData build_transform(const Image& img, const BuildOptions& o, const std::string& source) {
   try {
     const FilterSet& f = filter_or_default(o.filter);
     const BalancedScheme& s = BalancedScheme::of(f);
     const Layout layout = parse_layout(o.layout);
-    const int levels = o.levels < 0 ? default_levels(img.width, img.height, f.name, img.pixel_type) : o.levels;
-    const int most = max_levels(img.width, img.height, s);
-    if (levels > most)
-      throw WaveletError("build", std::to_string(levels) + " levels are more than a " + std::to_string(img.width) +
-                                      "x" + std::to_string(img.height) + " image allows with filter " + f.name +
-                                      " (at most " + std::to_string(most) + ")");
-    if (is_integer(img.pixel_type)) check_integer_exactness(f, bits_of(img.pixel_type), levels);
+    const int levels = resolve_levels(img.width, img.height, f, img.pixel_type, o.levels);
     if (o.fit != "pad" && o.fit != "resample")
       throw WaveletError("build", "unknown fit '" + o.fit + "' (known: pad, resample)");
     for (int c = 0; c < img.channels(); ++c) {

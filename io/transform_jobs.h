@@ -6,6 +6,7 @@
 #include "io/image.h"
 #include "io/store_reader.h"
 #include "io/transform_file.h"
+#include "wavelet/filter_set.h"
 #include "wavelet/roi.h"
 
 namespace lw {
@@ -22,6 +23,10 @@ struct BuildOptions {
 // The default depth: as deep as the size and (for integer data) float32
 // exactness allow, keeping the coarse image's short side >= 16 samples.
 int default_levels(int width, int height, const std::string& filter, PixelType type);
+
+// The depth a build uses: `requested` (or the default when < 0), checked
+// against the size and float32 exactness. Throws WaveletError saying why not.
+int resolve_levels(int width, int height, const FilterSet& filters, PixelType type, int requested);
 
 // Pads (or resamples), checks and transforms every channel. `source` names
 // the input in error messages. Throws IoError.
