@@ -40,6 +40,7 @@ include_directories(SYSTEM ${NIFTI_INCLUDE_DIR})
 
 add_subdirectory(wavelet)
 add_subdirectory(io)
+add_subdirectory(tiling)
 add_subdirectory(cli)
 add_subdirectory(tools)
 option(LENSWAVE_VIEWER "Build the viewer (needs GLFW, ImGui, OpenGL)" ON)

@@ -1,0 +1,4 @@
+# Contour tiling (Meyers, Multiresolution Tiling): pure compute.
+add_library(lenswave_tiling STATIC contour_wavelets.cpp)
+target_include_directories(lenswave_tiling PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lenswave_tiling PUBLIC lenswave_wavelet)
