@@ -5,7 +5,10 @@
 #include <cmath>
 #include <random>
 
+#include <algorithm>
+
 #include "tiling/greedy_tiling.h"
+#include "tiling/multires_tiling.h"
 #include "tiling/optimal_tiling.h"
 #include "tiling/resample.h"
 
@@ -91,6 +94,48 @@ TEST(Resample, BisectsLongestEdgesKeepingOriginals) {
   EXPECT_EQ(next_power_of_two(64), 64);
   EXPECT_EQ(next_power_of_two(65), 128);
   EXPECT_THROW(resample_to(c, 4), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lw::tiling
+
+namespace lw::tiling {
+namespace {
+
+// Filter-bank multiresolution tiling: a valid band between the resampled
+// contours, never cheaper than the optimum, and close to it (Meyers reports
+// cost ratios near 1 at base 64; we require a median >= 0.95 at base 16).
+TEST(MultiresTiling, ValidAndNearOptimal) {
+  std::mt19937 rng(21);
+  std::vector<double> ratios;
+  for (int t = 0; t < 12; ++t) {
+    const Contour p = blob(100 + static_cast<int>(rng() % 100), 0, rng), q = blob(90 + static_cast<int>(rng() % 120), 2, rng);
+    MultiresOptions o;
+    o.base = 16;
+    const MultiresResult r = filter_bank_tiling(p, q, o);
+    const int m = static_cast<int>(r.p.points.size()), n = static_cast<int>(r.q.points.size());
+    EXPECT_EQ(m & (m - 1), 0);  // powers of two
+    ASSERT_TRUE(is_valid_band(r.band, m, n));
+    EXPECT_LE(r.base_p, 16);
+    EXPECT_GT(r.edges_examined, 0);
+    const double best = optimal_tiling(r.p, r.q).cost;
+    EXPECT_GE(r.band.cost, best - 1e-9 * best);
+    ratios.push_back(best / r.band.cost);
+  }
+  std::sort(ratios.begin(), ratios.end());
+  EXPECT_GE(ratios[ratios.size() / 2], 0.95);
+}
+
+// A base case as large as the contours is the optimizing algorithm itself.
+TEST(MultiresTiling, LargeBaseIsOptimal) {
+  std::mt19937 rng(4);
+  const Contour p = blob(64, 0, rng), q = blob(32, 1.5, rng);
+  MultiresOptions o;
+  o.base = 64;
+  const MultiresResult r = filter_bank_tiling(p, q, o);
+  EXPECT_NEAR(r.band.cost, optimal_tiling(r.p, r.q).cost, 1e-9 * r.band.cost);
+  o.base = 2;
+  EXPECT_THROW(filter_bank_tiling(p, q, o), std::invalid_argument);
 }
 
 }  // namespace
