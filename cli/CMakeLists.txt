@@ -9,6 +9,7 @@ add_executable(lenswave
   cmd_reconstruct.cpp
   cmd_roi.cpp
   cmd_verify.cpp
+  cmd_tile.cpp
   cmd_view.cpp
   progress.cpp)
 target_link_libraries(lenswave PRIVATE lenswave_io CLI11::CLI11)

@@ -1,6 +1,7 @@
 # Files to arrays and back: OpenImageIO for images, OpenEXR for transforms.
 add_library(lenswave_io STATIC
   atomic_file.cpp
+  contour_io.cpp
   image.cpp
   image_io.cpp
   slice_source.cpp
@@ -12,4 +13,4 @@ add_library(lenswave_io STATIC
   transform_file.cpp
   transform_jobs.cpp)
 target_include_directories(lenswave_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lenswave_io PUBLIC lenswave_wavelet PkgConfig::OIIO PkgConfig::OPENEXR ${NIFTI_LIBRARIES})
+target_link_libraries(lenswave_io PUBLIC lenswave_wavelet lenswave_tiling PkgConfig::OIIO PkgConfig::OPENEXR ${NIFTI_LIBRARIES})

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "io/image_io.h"
 #include "tests/test_util.h"
@@ -174,6 +175,21 @@ TEST(Cli, StandardToolsReadTheStore) {
   auto [rc2, oiio] = test::run_command("oiiotool --info " + store);
   EXPECT_EQ(rc2, 0) << oiio;
   EXPECT_NE(oiio.find("3 subimages"), std::string::npos) << oiio;
+}
+
+TEST(Cli, TileContours) {
+  std::ofstream(dir() + "/a.txt") << "z 0\n0 0\n4 0\n4 4\n0 4\n";
+  std::ofstream(dir() + "/b.txt") << "z 2\n1 1\n3 1\n3 3\n2 3.5\n1 3\n";
+  for (const char* m : {"filterbank", "fku", "greedy-cs", "greedy-gd"}) {
+    CommandResult r = run(std::string("tile ") + dir() + "/a.txt " + dir() + "/b.txt -o " + dir() + "/band.ply --stats --method " + m);
+    ASSERT_EQ(r.code, 0) << r.out;
+    for (const char* key : {"\"cost\"", "\"seconds\"", "\"vertices\"", "\"triangles\"", "\"edges_examined\""})
+      EXPECT_NE(r.out.find(key), std::string::npos) << r.out;
+  }
+  std::ofstream(dir() + "/one.txt") << "0 0\n1 0\n0 1\n";
+  expect_one_line_error(run("tile " + dir() + "/one.txt -o " + dir() + "/x.obj"), "at least two contours");
+  std::ofstream(dir() + "/bow.txt") << "0 0\n1 1\n1 0\n0 1\n";
+  expect_one_line_error(run("tile " + dir() + "/a.txt " + dir() + "/bow.txt -o " + dir() + "/x.obj"), "intersects itself");
 }
 
 TEST(Cli, StoreBadInput) {

@@ -1,0 +1,33 @@
+// Contours and meshes in and out, for the tiling module.
+//
+// Contour text: one "x y" per line; a blank line ends a contour; a line
+// "z VALUE" gives the height of the contour it precedes (default: its index);
+// '#' starts a comment. A file of bare "x y" lines is one closed contour.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "tiling/contour.h"
+
+namespace lw {
+
+// Throws IoError: unreadable file, bad numbers, NaN, contours under 3 points,
+// self-intersecting contours.
+std::vector<tiling::Contour> read_contours(const std::string& path);
+
+struct Mesh {
+  std::vector<std::array<double, 3>> vertices;
+  std::vector<std::array<int, 3>> triangles;
+};
+
+// The band between contours as mesh triangles, appended to `mesh`. With
+// p_first >= 0, P's vertices are already in the mesh from there (the last
+// band's Q), so a stack shares its contours. Returns where Q's vertices start.
+int append_band(const tiling::Contour& p, const tiling::Contour& q, const tiling::Band& band, Mesh* mesh,
+                int p_first = -1);
+
+// .obj, .ply (ASCII) or .stl (binary) by extension; atomic. Throws IoError.
+void write_mesh(const std::string& path, const Mesh& mesh);
+
+}  // namespace lw
