@@ -20,13 +20,14 @@ void add_tile(CLI::App& app) {
       "height (default: its index). All contours of all files, in order, form the stack: each is one slice, and\n"
       "each consecutive pair is tiled into one band of the mesh.");
   auto files = std::make_shared<std::vector<std::string>>();
+  auto stack = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto method = std::make_shared<std::string>("filterbank");
   auto cost = std::make_shared<std::string>("area");
   auto base = std::make_shared<int>(64);
   auto stats = std::make_shared<bool>(false);
   cmd->add_option("CONTOURS", *files, "Contour files (a pair A B, or a stack)");
-  cmd->add_option("--stack", *files, "A file holding a whole stack of contours");
+  cmd->add_option("--stack", *stack, "A file holding a whole stack of contours (after any CONTOURS)");
   cmd->add_option("-o,--output", *out, "Mesh: .obj, .ply or .stl")->required();
   cmd->add_option("--method", *method,
                   "filterbank (multiresolution, default), fku (optimal, Fuchs-Kedem-Uselton), greedy-cs "
@@ -37,6 +38,7 @@ void add_tile(CLI::App& app) {
       ->check(CLI::IsMember({"area", "span"}));
   cmd->add_flag("--stats", *stats, "Print one JSON line: cost, seconds, vertices, triangles, edges_examined");
   cmd->callback([=] {
+    if (!stack->empty()) files->push_back(*stack);
     if (files->empty()) throw IoError(*out, "give contour files (a pair A B, or --stack FILE)");
     std::vector<tiling::Contour> contours;
     for (const std::string& f : *files)
