@@ -12,7 +12,6 @@
 #include "io/store_writer.h"
 #include "wavelet/error.h"
 #include "wavelet/parallel.h"
-#include "wavelet/sizing.h"
 #include "wavelet/streaming_decompose.h"
 
 namespace lw {
@@ -140,30 +139,9 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
     h.source = src.name(z);
     h.tile_size = b.tile_size;
     h.compression = o.compression;
-    if (streaming) {
-      h.padded_width = padded_length(W, levels);
-      h.padded_height = padded_length(H, levels);
-    }
+    transform_size(W, H, levels, b.fit, *filters, &h.padded_width, &h.padded_height);
     parts.push_back(h);
   }
-  if (!streaming) {
-    // Resampling and the primer's layouts need the whole slice: build the
-    // first one to learn the transform's size.
-    Image probe;
-    probe.width = W;
-    probe.height = H;
-    probe.channel_names = info.channels;
-    probe.pixel_type = info.pixel_type;
-    probe.planes.assign(static_cast<size_t>(W) * H * C, 0.f);
-    BuildOptions bo = b;
-    bo.levels = levels;
-    const TransformData t = build_transform(probe, bo, first_name);
-    for (PartHeader& h : parts) {
-      h.padded_width = t.header.padded_width;
-      h.padded_height = t.header.padded_height;
-    }
-  }
-
   // Pass 2: transform and write.
   StoreWriter writer(out, parts);
   const BalancedScheme& scheme = BalancedScheme::of(*filters);

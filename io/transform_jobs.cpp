@@ -31,8 +31,6 @@ std::vector<float> resize_plane(const float* src, int w, int h, int nw, int nh) 
   return r;
 }
 
-int bits_of(PixelType t) { return pixel_type_bits(t); }
-
 }  // namespace
 
 int default_levels(int width, int height, const std::string& filter, PixelType type) {
@@ -41,10 +39,25 @@ int default_levels(int width, int height, const std::string& filter, PixelType t
   int levels = max_levels(width, height, s);
   while (levels > 1 && (std::min(width, height) >> levels) < 16) --levels;
   if (is_integer(type)) {
-    const int limit = exact_levels_limit(f, bits_of(type));
+    const int limit = exact_levels_limit(f, pixel_type_bits(type));
     if (limit >= 0) levels = std::min(levels, limit);
   }
   return levels;
+}
+
+void transform_size(int width, int height, int levels, const std::string& fit, const FilterSet& filters,
+                    int* padded_width, int* padded_height) {
+  if (fit == "pad") {
+    *padded_width = padded_length(width, levels);
+    *padded_height = padded_length(height, levels);
+    return;
+  }
+  const int min_coarse = BalancedScheme::of(filters).level(levels).min_coarse;
+  const auto nearest = [&](int n) {
+    return std::max(min_coarse, static_cast<int>(std::lround(n / std::ldexp(1.0, levels)))) << levels;
+  };
+  *padded_width = nearest(width);
+  *padded_height = nearest(height);
 }
 
 int resolve_levels(int width, int height, const FilterSet& f, PixelType type, int requested) {
@@ -55,7 +68,7 @@ int resolve_levels(int width, int height, const FilterSet& f, PixelType type, in
                                     std::to_string(height) + " image allows with filter " + f.name + " (at most " +
                                     std::to_string(most) + ")");
   if (levels < 1) throw WaveletError("build", "the image is too small for even one level");
-  if (is_integer(type)) check_integer_exactness(f, bits_of(type), levels);
+  if (is_integer(type)) check_integer_exactness(f, pixel_type_bits(type), levels);
   return levels;
 }
 
@@ -89,18 +102,7 @@ TransformData build_transform(const Image& img, const BuildOptions& o, const std
     h.tile_size = o.tile_size;
     h.value_min = img.planes.empty() ? 0.f : *std::min_element(img.planes.begin(), img.planes.end());
     h.value_max = img.planes.empty() ? 0.f : *std::max_element(img.planes.begin(), img.planes.end());
-    if (o.fit == "pad") {
-      h.padded_width = padded_length(img.width, levels);
-      h.padded_height = padded_length(img.height, levels);
-    } else {
-      // Nearest m * 2^L, at least the scheme's minimum coarse length.
-      const auto fit = [&](int n) {
-        const int m = std::max(s.level(levels).min_coarse, static_cast<int>(std::lround(n / std::ldexp(1.0, levels))));
-        return m << levels;
-      };
-      h.padded_width = fit(img.width);
-      h.padded_height = fit(img.height);
-    }
+    transform_size(img.width, img.height, levels, o.fit, f, &h.padded_width, &h.padded_height);
     const int W = h.padded_width, H = h.padded_height;
     t.planes.resize(static_cast<size_t>(W) * H * img.channels());
     BalancedTransform2D<float> engine(s, {o.threads});

@@ -24,6 +24,12 @@ struct BuildOptions {
 // exactness allow, keeping the coarse image's short side >= 16 samples.
 int default_levels(int width, int height, const std::string& filter, PixelType type);
 
+// The transform's (padded) size for an image of width x height: lossless
+// padding to multiples of 2^levels (fit "pad") or the nearest m * 2^levels
+// (fit "resample", m at least the scheme's minimum coarse length).
+void transform_size(int width, int height, int levels, const std::string& fit, const FilterSet& filters,
+                    int* padded_width, int* padded_height);
+
 // The depth a build uses: `requested` (or the default when < 0), checked
 // against the size and float32 exactness. Throws WaveletError saying why not.
 int resolve_levels(int width, int height, const FilterSet& filters, PixelType type, int requested);

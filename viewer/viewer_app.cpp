@@ -265,7 +265,11 @@ void ViewerApp::request_images() {
     const auto& B = closeups_[b]->image.source();
     if (A && B && A->width == B->width && (A.get() != diff_sources_[0] || B.get() != diff_sources_[1])) {
       auto diff = std::make_shared<ViewImage>(*A);
-      for (size_t i = 0; i < diff->data.size(); ++i) diff->data[i] = A->data[i] - B->data[i];
+      diff_limit_ = 1e-6f;  // symmetric display limits: the largest |A - B|
+      for (size_t i = 0; i < diff->data.size(); ++i) {
+        diff->data[i] = A->data[i] - B->data[i];
+        diff_limit_ = std::max(diff_limit_, std::fabs(diff->data[i]));
+      }
       difference_ = diff;
       diff_sources_[0] = A.get();
       diff_sources_[1] = B.get();
@@ -274,11 +278,9 @@ void ViewerApp::request_images() {
     difference_.reset();
   }
   if (difference_) {
-    float m = 1e-6f;
-    for (float v : difference_->data) m = std::max(m, std::fabs(v));
     DisplaySettings dd = session_.display;
-    dd.low = -m;
-    dd.high = m;
+    dd.low = -diff_limit_;
+    dd.high = diff_limit_;
     dd.gamma = 1;
     difference_image_.update(difference_, dd, *pass_);
   }
@@ -441,7 +443,7 @@ void ViewerApp::draw_closeups_panel(float px, float py, float pw, float ph) {
       ImGui::Dummy(ImVec2(size, size));
     c.sx = p.x;
     c.sy = p.y;
-    c.sw = c.sh = size;
+    c.size = size;
     // The frame stays outside the samples (a 2 px stroke centred 1.5 px out).
     ImGui::GetWindowDrawList()->AddRect(ImVec2(p.x - 2, p.y - 2), ImVec2(p.x + size + 2, p.y + size + 2), color_of(i), 0, 0, 2);
     // Leader line from the query window to its close-up.
@@ -777,7 +779,7 @@ void ViewerApp::save_layout(const std::string& path) const {
   j["closeups"] = nlohmann::json::array();
   for (size_t i = 0; i < closeups_.size(); ++i) {
     const RoiRequest r = request_of(session_.windows[i]);
-    j["closeups"].push_back({{"x", closeups_[i]->sx}, {"y", closeups_[i]->sy}, {"size", closeups_[i]->sw},
+    j["closeups"].push_back({{"x", closeups_[i]->sx}, {"y", closeups_[i]->sy}, {"size", closeups_[i]->size},
                              {"window", {r.x, r.y}}, {"levels_up", r.levels_up}, {"samples", kWindowSize << r.levels_up}});
   }
   j["context_size"] = {context_width(), context_height()};

@@ -40,7 +40,7 @@ class ViewerApp {
  private:
   struct CloseupSlot {
     GlImage image;
-    float sx = 0, sy = 0, sw = 0, sh = 0;  // where it was drawn (screen pixels)
+    float sx = 0, sy = 0, size = 0;  // where it was drawn (screen pixels; square)
   };
 
   void open(const std::string& path);
@@ -75,6 +75,7 @@ class ViewerApp {
   GlImage difference_image_;
   std::shared_ptr<const ViewImage> difference_;
   const ViewImage* diff_sources_[2] = {nullptr, nullptr};
+  float diff_limit_ = 1e-6f;
   std::shared_ptr<const ViewImage> contrast_source_;  // context the auto contrast was taken from
   std::vector<float> histogram_;
   float hist_lo_ = 0, hist_hi_ = 1;
