@@ -13,4 +13,6 @@ add_library(lenswave_io STATIC
   transform_file.cpp
   transform_jobs.cpp)
 target_include_directories(lenswave_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lenswave_io PUBLIC lenswave_wavelet lenswave_tiling PkgConfig::OIIO PkgConfig::OPENEXR ${NIFTI_LIBRARIES})
+find_package(nlohmann_json CONFIG REQUIRED)
+target_link_libraries(lenswave_io PUBLIC lenswave_wavelet lenswave_tiling PkgConfig::OIIO PkgConfig::OPENEXR ${NIFTI_LIBRARIES}
+                      PRIVATE nlohmann_json::nlohmann_json)

@@ -1,5 +1,6 @@
 #include "io/contour_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -7,8 +8,11 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "io/atomic_file.h"
 #include "io/io_error.h"
+#include "tiling/polygon_cap.h"
 
 namespace lw {
 namespace {
@@ -22,15 +26,73 @@ bool segments_cross(const tiling::Point2& a, const tiling::Point2& b, const tili
   return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
 }
 
-// Proper crossings of non-adjacent edges (O(n^2): contours are small).
+// Proper crossings of non-adjacent edges; a sweep over edges sorted by their
+// left end, so only edges whose x ranges overlap are compared.
 int self_intersection(const std::vector<tiling::Point2>& p) {
   const int n = static_cast<int>(p.size());
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;  // neighbours through the closing edge
-      if (segments_cross(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n])) return i;
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  const auto lo = [&](int e) { return std::min(p[e].x, p[(e + 1) % n].x); };
+  const auto hi = [&](int e) { return std::max(p[e].x, p[(e + 1) % n].x); };
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return lo(a) < lo(b); });
+  for (int a = 0; a < n; ++a) {
+    const int i = order[a];
+    for (int b = a + 1; b < n && lo(order[b]) <= hi(i); ++b) {
+      const int j = order[b];
+      if ((i + 1) % n == j || (j + 1) % n == i) continue;  // neighbours share an end
+      if (segments_cross(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n])) return std::min(i, j);
     }
+  }
   return -1;
+}
+
+// What every contour must be, however it was read.
+void check_contour(const std::string& path, int index, const std::string& where, const tiling::Contour& c) {
+  if (c.points.size() < 3)
+    throw IoError(path, "contour " + std::to_string(index + 1) + where + " has " + std::to_string(c.points.size()) +
+                            " points; a contour needs at least 3");
+  const int bad = self_intersection(c.points);
+  if (bad >= 0)
+    throw IoError(path, "contour " + std::to_string(index + 1) + " intersects itself (edge " + std::to_string(bad + 1) + ")");
+}
+
+std::vector<tiling::Contour> read_json_contours(const std::string& path, std::ifstream& in) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw IoError(path, std::string("not valid JSON: ") + e.what());
+  }
+  const nlohmann::json& list = doc.is_object() && doc.contains("contours") ? doc["contours"] : doc;
+  if (!list.is_array()) throw IoError(path, "expected {\"contours\": [...]} or an array of contours");
+  std::vector<tiling::Contour> out;
+  for (const nlohmann::json& item : list) {
+    const int index = static_cast<int>(out.size());
+    const std::string name = "contour " + std::to_string(index + 1);
+    tiling::Contour c;
+    c.z = index;
+    const nlohmann::json* pts = &item;
+    if (item.is_object()) {
+      if (item.contains("z")) {
+        if (!item["z"].is_number() || !std::isfinite(item["z"].get<double>())) throw IoError(path, name + ": bad z");
+        c.z = item["z"].get<double>();
+      }
+      if (!item.contains("points")) throw IoError(path, name + ": no \"points\"");
+      pts = &item["points"];
+    }
+    if (!pts->is_array()) throw IoError(path, name + ": points must be an array of [x, y]");
+    for (const nlohmann::json& pt : *pts) {
+      if (!pt.is_array() || pt.size() != 2 || !pt[0].is_number() || !pt[1].is_number())
+        throw IoError(path, name + ": every point must be [x, y] with two numbers");
+      const tiling::Point2 v{pt[0].get<double>(), pt[1].get<double>()};
+      if (!std::isfinite(v.x) || !std::isfinite(v.y)) throw IoError(path, name + ": points must be finite numbers");
+      c.points.push_back(v);
+    }
+    check_contour(path, index, "", c);
+    out.push_back(std::move(c));
+  }
+  if (out.empty()) throw IoError(path, "no contour in this file");
+  return out;
 }
 
 }  // namespace
@@ -38,19 +100,14 @@ int self_intersection(const std::vector<tiling::Point2>& p) {
 std::vector<tiling::Contour> read_contours(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
+  if (path.size() > 5 && path.substr(path.size() - 5) == ".json") return read_json_contours(path, in);
   std::vector<tiling::Contour> out;
   tiling::Contour cur;
   bool have_z = false;
   const auto finish = [&](int line) {
     if (cur.points.empty()) return;
-    if (cur.points.size() < 3)
-      throw IoError(path, "contour ending at line " + std::to_string(line) + " has " +
-                              std::to_string(cur.points.size()) + " points; a contour needs at least 3");
     if (!have_z) cur.z = static_cast<double>(out.size());
-    const int bad = self_intersection(cur.points);
-    if (bad >= 0)
-      throw IoError(path, "contour " + std::to_string(out.size() + 1) + " intersects itself (edge " +
-                              std::to_string(bad + 1) + ")");
+    check_contour(path, static_cast<int>(out.size()), " (ending at line " + std::to_string(line) + ")", cur);
     out.push_back(cur);
     cur = {};
     have_z = false;
@@ -99,6 +156,39 @@ int append_band(const tiling::Contour& p, const tiling::Contour& q, const tiling
     else mesh->triangles.push_back({a, q_first + (t.q + 1) % n, b});
   }
   return q_first;
+}
+
+void append_cap(const tiling::Contour& c, int first, bool facing_up, Mesh* mesh) {
+  for (const auto& t : tiling::triangulate_polygon(c.points)) {
+    if (facing_up) mesh->triangles.push_back({first + t[0], first + t[1], first + t[2]});
+    else mesh->triangles.push_back({first + t[0], first + t[2], first + t[1]});
+  }
+}
+
+void write_contours(const std::string& path, const std::vector<tiling::Contour>& contours) {
+  AtomicFile file(path);
+  std::ofstream out(file.temp_path());
+  if (!out) throw IoError(path, std::string("cannot write: ") + std::strerror(errno));
+  out.precision(10);
+  if (path.size() > 5 && path.substr(path.size() - 5) == ".json") {
+    nlohmann::json list = nlohmann::json::array();
+    for (const tiling::Contour& c : contours) {
+      nlohmann::json pts = nlohmann::json::array();
+      for (const auto& p : c.points) pts.push_back({p.x, p.y});
+      list.push_back({{"z", c.z}, {"points", pts}});
+    }
+    out << nlohmann::json{{"contours", list}}.dump() << "\n";
+  } else {
+    out << "# Lenswave contours: \"z VALUE\" then one \"x y\" per line; a blank line ends a contour\n";
+    for (const tiling::Contour& c : contours) {
+      out << "z " << c.z << "\n";
+      for (const auto& p : c.points) out << p.x << " " << p.y << "\n";
+      out << "\n";
+    }
+  }
+  out.close();
+  if (!out) throw IoError(path, "cannot write (disk full?)");
+  file.commit();
 }
 
 void write_mesh(const std::string& path, const Mesh& mesh) {

@@ -1,4 +1,4 @@
 # Contour tiling (Meyers, Multiresolution Tiling): pure compute.
-add_library(lenswave_tiling STATIC contour.cpp contour_wavelets.cpp greedy_tiling.cpp multires_tiling.cpp optimal_tiling.cpp resample.cpp)
+add_library(lenswave_tiling STATIC contour.cpp contour_wavelets.cpp greedy_tiling.cpp contour_pyramid.cpp multires_tiling.cpp iso_contour.cpp optimal_tiling.cpp polygon_cap.cpp resample.cpp single_wavelet_tiling.cpp)
 target_include_directories(lenswave_tiling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lenswave_tiling PUBLIC lenswave_wavelet)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace lw::tiling {
 
@@ -19,24 +20,37 @@ void make_counter_clockwise(Contour* c) {
   if (signed_area(c->points) < 0) std::reverse(c->points.begin(), c->points.end());
 }
 
+void normalize_contour(Contour* c) {
+  std::vector<Point2>& pts = c->points;
+  const auto same = [](const Point2& a, const Point2& b) { return a.x == b.x && a.y == b.y; };
+  pts.erase(std::unique(pts.begin(), pts.end(), same), pts.end());
+  while (pts.size() > 1 && same(pts.front(), pts.back())) pts.pop_back();
+  if (pts.size() < 3) throw std::invalid_argument("a contour needs at least 3 distinct points");
+  make_counter_clockwise(c);
+  const auto first = std::min_element(pts.begin(), pts.end(), [](const Point2& a, const Point2& b) {
+    return a.x < b.x || (a.x == b.x && a.y < b.y);
+  });
+  std::rotate(pts.begin(), first, pts.end());
+}
+
 namespace {
-std::array<double, 3> at(const Contour& c, int i) {
+Point3 at(const Contour& c, int i) {
   const int n = static_cast<int>(c.points.size());
   const Point2& p = c.points[((i % n) + n) % n];
   return {p.x, p.y, c.z};
 }
-double dist(const std::array<double, 3>& a, const std::array<double, 3>& b) {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
-}
+double dist(const Point3& a, const Point3& b) { return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z)); }
 }  // namespace
 
-double triangle_cost(const Contour& p, const Contour& q, const BandTriangle& t, TileCost cost) {
-  const auto a = at(p, t.p), b = at(q, t.q);
-  const auto c = t.advance_p ? at(p, t.p + 1) : at(q, t.q + 1);
-  if (cost == TileCost::kSpanLength) return t.advance_p ? dist(c, b) : dist(a, c);  // the new span
-  const std::array<double, 3> u = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  const double cx = u[1] * v[2] - u[2] * v[1], cy = u[2] * v[0] - u[0] * v[2], cz = u[0] * v[1] - u[1] * v[0];
+double triangle_cost(const Point3& a, const Point3& b, const Point3& c, bool advance_p, TileCost cost) {
+  if (cost == TileCost::kSpanLength) return advance_p ? dist(c, b) : dist(a, c);  // the new span
+  const Point3 u = {b.x - a.x, b.y - a.y, b.z - a.z}, v = {c.x - a.x, c.y - a.y, c.z - a.z};
+  const double cx = u.y * v.z - u.z * v.y, cy = u.z * v.x - u.x * v.z, cz = u.x * v.y - u.y * v.x;
   return 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
+}
+
+double triangle_cost(const Contour& p, const Contour& q, const BandTriangle& t, TileCost cost) {
+  return triangle_cost(at(p, t.p), at(q, t.q), t.advance_p ? at(p, t.p + 1) : at(q, t.q + 1), t.advance_p, cost);
 }
 
 bool is_valid_band(const Band& band, int m, int n) {

@@ -13,6 +13,10 @@ struct Point2 {
   double x = 0, y = 0;
 };
 
+struct Point3 {
+  double x = 0, y = 0, z = 0;
+};
+
 struct Contour {
   std::vector<Point2> points;  // closed: the last point joins the first
   double z = 0;
@@ -35,8 +39,18 @@ enum class TileCost { kArea, kSpanLength };  // goal functions: total area, or t
 double signed_area(const std::vector<Point2>& pts);
 void make_counter_clockwise(Contour* c);
 
+// The form every tiling method starts from, so that the result does not
+// depend on how the contour was traced: consecutive duplicate points (and a
+// closing point repeating the first) removed, counter-clockwise, starting at
+// the lexicographically smallest (x, y). Throws std::invalid_argument when
+// fewer than 3 distinct points remain.
+void normalize_contour(Contour* c);
+
 // Cost of one triangle of the band between p and q.
 double triangle_cost(const Contour& p, const Contour& q, const BandTriangle& t, TileCost cost);
+
+// The same for a triangle given by its span (a on P, b on Q) and third vertex c.
+double triangle_cost(const Point3& a, const Point3& b, const Point3& c, bool advance_p, TileCost cost);
 
 // True when `band` is a valid closed band between contours of m and n vertices.
 bool is_valid_band(const Band& band, int m, int n);

@@ -4,48 +4,15 @@
 #include <stdexcept>
 #include <vector>
 
-#include "tiling/contour_wavelets.h"
+#include "tiling/contour_pyramid.h"
 #include "tiling/optimal_tiling.h"
 #include "tiling/resample.h"
 
 namespace lw::tiling {
 namespace {
 
-// A contour's filter-bank pyramid: the base coordinates and each level's details.
-struct Pyramid {
-  std::vector<double> x, y;                       // current (coarsest first) coordinates
-  std::vector<std::vector<double>> dx, dy;        // details, finest first
-  double z = 0;
-};
-
-Pyramid decompose(const Contour& c, const ContourFilters& f, int base) {
-  Pyramid py;
-  py.z = c.z;
-  for (const Point2& pt : c.points) {
-    py.x.push_back(pt.x);
-    py.y.push_back(pt.y);
-  }
-  while (static_cast<int>(py.x.size()) > base) {
-    std::vector<double> cx, cy, ddx, ddy;
-    contour_analyze(f, py.x, &cx, &ddx);
-    contour_analyze(f, py.y, &cy, &ddy);
-    py.dx.push_back(ddx);
-    py.dy.push_back(ddy);
-    py.x.swap(cx);
-    py.y.swap(cy);
-  }
-  return py;
-}
-
-Contour contour_of(const Pyramid& py) {
-  Contour c;
-  c.z = py.z;
-  for (size_t i = 0; i < py.x.size(); ++i) c.points.push_back({py.x[i], py.y[i]});
-  return c;
-}
-
 // One synthesis level on the contour; the band's indices on that side double.
-void refine(Pyramid* py, const ContourFilters& f, bool is_p, Band* band) {
+void refine(ContourPyramid* py, const ContourFilters& f, bool is_p, Band* band) {
   std::vector<double> fx, fy;
   contour_synthesize(f, py->x, py->dx.back(), &fx);
   contour_synthesize(f, py->y, py->dy.back(), &fy);
@@ -121,9 +88,9 @@ MultiresResult filter_bank_tiling(const Contour& p_in, const Contour& q_in, cons
   if (o.base < 4) throw std::invalid_argument("the base-case size must be at least 4");
   const ContourFilters f = contour_filters(o.alpha_terms);
   Contour p = p_in, q = q_in;
-  make_counter_clockwise(&p);
-  make_counter_clockwise(&q);
-  Pyramid pp = decompose(resample_to(p), f, o.base), pq = decompose(resample_to(q), f, o.base);
+  normalize_contour(&p);
+  normalize_contour(&q);
+  ContourPyramid pp = decompose_contour(resample_to(p), f, o.base), pq = decompose_contour(resample_to(q), f, o.base);
   MultiresResult r;
   r.base_p = static_cast<int>(pp.x.size());
   r.base_q = static_cast<int>(pq.x.size());

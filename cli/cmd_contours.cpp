@@ -1,0 +1,128 @@
+// `lenswave contours`: iso-contours of a segmented volume's slices, one per
+// slice, for `lenswave tile --stack` (Meyers' input, from data).
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "cli/commands.h"
+#include "io/contour_io.h"
+#include "io/io_error.h"
+#include "io/slice_source.h"
+#include "io/store_build.h"
+#include "io/store_reader.h"
+#include "io/transform_jobs.h"
+#include "tiling/iso_contour.h"
+
+namespace lw::cli {
+namespace {
+
+// One channel of one slice, whole, with its pixel size and height.
+struct SliceField {
+  int width = 0, height = 0;
+  std::vector<float> values;
+  double scale_x = 1, scale_y = 1, z = 0;
+};
+
+// A Lenswave store, or nullptr when the input is something else.
+std::unique_ptr<StoreReader> try_store(const std::vector<std::string>& inputs) {
+  if (inputs.size() != 1 || inputs[0].size() < 4 || inputs[0].substr(inputs[0].size() - 4) != ".exr") return nullptr;
+  try {
+    return std::make_unique<StoreReader>(inputs[0]);
+  } catch (const IoError&) {
+    return nullptr;  // a plain EXR image: read it as one
+  }
+}
+
+}  // namespace
+
+void add_contours(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "contours",
+      "Extract one iso-contour per slice (marching squares, the largest component) from images, a slice stack or a\n"
+      "Lenswave store, and write them as a stack for 'lenswave tile --stack'. Coordinates are pixels times the\n"
+      "input's spacing (x = column, y = row); z is the slice index times the z spacing. Slices the level does not\n"
+      "cross are reported and skipped.");
+  auto inputs = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  auto iso = std::make_shared<double>(0.5);
+  auto slices = std::make_shared<std::string>();
+  auto channel = std::make_shared<int>(0);
+  auto level = std::make_shared<int>(0);
+  cmd->add_option("INPUT", *inputs, "Image(s), folder, glob, multi-page TIFF, NIfTI, or a store (.exr)")->required();
+  cmd->add_option("-o,--output", *out, "Contour stack: text (.txt) or JSON (.json)")->required();
+  cmd->add_option("--iso", *iso, "Iso level: the region is value >= LEVEL (default 0.5, for 0/1 masks)");
+  cmd->add_option("--slices", *slices, "Only slices A-B (0-based, inclusive)");
+  cmd->add_option("--channel", *channel, "Channel to contour (default 0)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--level", *level, "Stores: contour the reconstruction at level K (coarser, faster; default 0)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->callback([=] {
+    const std::unique_ptr<StoreReader> store = try_store(*inputs);
+    std::unique_ptr<SliceSource> source;
+    int count = 0;
+    if (store) {
+      count = store->header(0).slice_count;
+    } else {
+      source = open_slices(*inputs);
+      count = source->count();
+      if (*level != 0) throw IoError((*inputs)[0], "--level applies to stores only");
+    }
+    int first = 0, last = count - 1;
+    if (!slices->empty()) parse_slice_range(*slices, &first, &last);
+    if (first < 0 || last >= count || first > last)
+      throw IoError((*inputs)[0], "--slices " + *slices + " is outside 0-" + std::to_string(count - 1));
+    std::vector<tiling::Contour> contours;
+    for (int s = first; s <= last; ++s) {
+      SliceField f;
+      std::string name;
+      if (store) {
+        int part = -1;
+        for (int i = 0; i < store->slices(); ++i)
+          if (store->header(i).slice == s) part = i;
+        if (part < 0) continue;  // a partial store (built with --slices) lacks this slice
+        const PartHeader& h = store->header(part);
+        const Image img = reconstruct_level(*store, part, *level);
+        if (*channel >= img.channels()) throw IoError(store->path(), "no channel " + std::to_string(*channel));
+        f.width = img.width;
+        f.height = img.height;
+        f.values.assign(img.plane(*channel), img.plane(*channel) + static_cast<size_t>(img.width) * img.height);
+        f.scale_x = h.spacing[0] * static_cast<double>(h.original_width) / img.width;
+        f.scale_y = h.spacing[1] * static_cast<double>(h.original_height) / img.height;
+        f.z = h.slice * static_cast<double>(h.spacing[2]);
+        name = store->path() + " slice " + std::to_string(s);
+      } else {
+        const SliceInfo& info = source->info();
+        const int channels = static_cast<int>(info.channels.size());
+        if (*channel >= channels) throw IoError(source->name(s), "no channel " + std::to_string(*channel));
+        f.width = info.width;
+        f.height = info.height;
+        f.values.resize(static_cast<size_t>(f.width) * f.height);
+        std::vector<float> row(static_cast<size_t>(f.width) * channels);
+        auto rows = source->open(s);
+        for (int y = 0; y < f.height; ++y) {
+          rows->next(row.data());
+          std::copy(row.begin() + static_cast<size_t>(*channel) * f.width,
+                    row.begin() + static_cast<size_t>(*channel + 1) * f.width, f.values.begin() + static_cast<size_t>(y) * f.width);
+        }
+        f.scale_x = source->spacing[0];
+        f.scale_y = source->spacing[1];
+        f.z = s * static_cast<double>(source->spacing[2]);
+        name = source->name(s);
+      }
+      try {
+        tiling::Contour c = tiling::largest_iso_contour(f.values.data(), f.width, f.height, *iso, f.z);
+        for (tiling::Point2& p : c.points) {
+          p.x *= f.scale_x;
+          p.y *= f.scale_y;
+        }
+        contours.push_back(std::move(c));
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "lenswave contours: %s: %s; skipped\n", name.c_str(), e.what());
+      }
+    }
+    if (contours.empty()) throw IoError((*inputs)[0], "the iso level crosses no slice; try another --iso");
+    write_contours(*out, contours);
+    std::fprintf(stderr, "lenswave contours: %zu contours written to %s\n", contours.size(), out->c_str());
+  });
+}
+
+}  // namespace lw::cli

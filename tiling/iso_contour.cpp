@@ -1,0 +1,123 @@
+#include "tiling/iso_contour.h"
+
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <unordered_map>
+#include <utility>
+
+namespace lw::tiling {
+namespace {
+
+// Cell boundary order TL -> TR -> BR -> BL -> TL; edge e joins corner e and
+// corner e+1 (0 top, 1 right, 2 bottom, 3 left).
+constexpr int kCornerDx[4] = {0, 1, 1, 0}, kCornerDy[4] = {0, 0, 1, 1};
+
+}  // namespace
+
+std::vector<Contour> iso_contours(const float* v, int w, int h, double level) {
+  if (w <= 0 || h <= 0) return {};
+  // Padded grid: one sample of "outside" around the image.
+  const auto value = [&](int x, int y) -> double {
+    if (x < 0 || y < 0 || x >= w || y >= h) return -INFINITY;
+    const float f = v[static_cast<size_t>(y) * w + x];
+    return std::isnan(f) ? -INFINITY : f;
+  };
+  const auto inside = [&](int x, int y) { return value(x, y) >= level; };
+  // An edge crossing is named by the lower-left-most sample of its edge and
+  // its direction (horizontal / vertical): id = 2 * (y' * W' + x') + dir.
+  const long long gw = w + 2;
+  const auto edge_id = [&](int cx, int cy, int e) -> long long {
+    int x = cx + kCornerDx[e], y = cy + kCornerDy[e];
+    const int x2 = cx + kCornerDx[(e + 1) % 4], y2 = cy + kCornerDy[(e + 1) % 4];
+    x = std::min(x, x2);
+    y = std::min(y, y2);
+    return 2 * ((y + 1) * gw + (x + 1)) + (e % 2);  // top/bottom horizontal, right/left vertical
+  };
+  const auto edge_point = [&](int cx, int cy, int e) {
+    const int x0 = cx + kCornerDx[e], y0 = cy + kCornerDy[e];
+    const int x1 = cx + kCornerDx[(e + 1) % 4], y1 = cy + kCornerDy[(e + 1) % 4];
+    const double a = value(x0, y0), b = value(x1, y1);
+    double t;
+    if (std::isinf(a)) t = 1;  // the crossing sits on the grid's border sample
+    else if (std::isinf(b)) t = 0;
+    else t = (level - a) / (b - a);
+    t = std::min(1.0, std::max(0.0, t));
+    return Point2{x0 + (x1 - x0) * t, y0 + (y1 - y0) * t};
+  };
+  // Segments run from a "leaving" edge (inside -> outside along the cell
+  // boundary) to the "entering" edge of the next inside run, so the chains
+  // of neighbouring cells join head to tail.
+  std::unordered_map<long long, std::pair<long long, Point2>> next;  // start edge -> (end edge, start point)
+  for (int cy = -1; cy < h; ++cy)
+    for (int cx = -1; cx < w; ++cx) {
+      bool in[4];
+      int count = 0;
+      for (int k = 0; k < 4; ++k) count += in[k] = inside(cx + kCornerDx[k], cy + kCornerDy[k]);
+      if (count == 0 || count == 4) continue;
+      int leaving[2], entering[2], nl = 0, ne = 0;
+      for (int e = 0; e < 4; ++e) {
+        if (in[e] && !in[(e + 1) % 4]) leaving[nl++] = e;
+        if (!in[e] && in[(e + 1) % 4]) entering[ne++] = e;
+      }
+      const int runs = nl;
+      int pair_with[2] = {0, 1};  // leaving[i] joins entering[pair_with[i]]
+      if (runs == 2) {
+        // Saddle: two inside runs. Kept apart (mean below the level) each
+        // leaving edge joins its own run's entering edge, the nearest one
+        // before it; joined through the centre it takes the other run's.
+        double mean = 0;
+        for (int k = 0; k < 4; ++k) mean += value(cx + kCornerDx[k], cy + kCornerDy[k]);
+        const bool connected = mean / 4 >= level;
+        for (int i = 0; i < 2; ++i) {
+          const int own = ((leaving[i] - entering[0] + 4) % 4) < ((leaving[i] - entering[1] + 4) % 4) ? 0 : 1;
+          pair_with[i] = connected ? 1 - own : own;
+        }
+      }
+      for (int i = 0; i < runs; ++i) {
+        const long long from = edge_id(cx, cy, leaving[i]), to = edge_id(cx, cy, entering[pair_with[i]]);
+        next[from] = {to, edge_point(cx, cy, leaving[i])};
+      }
+    }
+  std::vector<Contour> out;
+  while (!next.empty()) {
+    Contour c;
+    long long e = next.begin()->first;
+    for (;;) {
+      const auto it = next.find(e);
+      if (it == next.end()) break;
+      c.points.push_back(it->second.second);
+      e = it->second.first;
+      next.erase(it);
+    }
+    if (c.points.size() >= 3) out.push_back(std::move(c));
+  }
+  return out;
+}
+
+Contour largest_iso_contour(const float* v, int w, int h, double level, double z) {
+  std::vector<Contour> all = iso_contours(v, w, h, level);
+  int best = -1;
+  double best_area = 0;
+  for (size_t i = 0; i < all.size(); ++i) {
+    // Drop repeated points (a sample exactly at the level) before measuring.
+    Contour& c = all[i];
+    std::vector<Point2> kept;
+    for (const Point2& p : c.points)
+      if (kept.empty() || p.x != kept.back().x || p.y != kept.back().y) kept.push_back(p);
+    while (kept.size() > 1 && kept.front().x == kept.back().x && kept.front().y == kept.back().y) kept.pop_back();
+    c.points.swap(kept);
+    const double a = std::fabs(signed_area(c.points));
+    if (c.points.size() >= 3 && a > best_area) {
+      best_area = a;
+      best = static_cast<int>(i);
+    }
+  }
+  if (best < 0) throw std::invalid_argument("no closed iso-contour at this level (all samples on one side)");
+  Contour c = all[best];
+  c.z = z;
+  make_counter_clockwise(&c);
+  return c;
+}
+
+}  // namespace lw::tiling
