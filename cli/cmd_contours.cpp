@@ -71,9 +71,9 @@ void add_contours(CLI::App& app) {
     if (first < 0 || last >= count || first > last)
       throw IoError((*inputs)[0], "--slices " + *slices + " is outside 0-" + std::to_string(count - 1));
     std::vector<tiling::Contour> contours;
+    std::vector<int> skipped;
     for (int s = first; s <= last; ++s) {
       SliceField f;
-      std::string name;
       if (store) {
         int part = -1;
         for (int i = 0; i < store->slices(); ++i)
@@ -88,7 +88,6 @@ void add_contours(CLI::App& app) {
         f.scale_x = h.spacing[0] * static_cast<double>(h.original_width) / img.width;
         f.scale_y = h.spacing[1] * static_cast<double>(h.original_height) / img.height;
         f.z = h.slice * static_cast<double>(h.spacing[2]);
-        name = store->path() + " slice " + std::to_string(s);
       } else {
         const SliceInfo& info = source->info();
         const int channels = static_cast<int>(info.channels.size());
@@ -106,7 +105,6 @@ void add_contours(CLI::App& app) {
         f.scale_x = source->spacing[0];
         f.scale_y = source->spacing[1];
         f.z = s * static_cast<double>(source->spacing[2]);
-        name = source->name(s);
       }
       try {
         tiling::Contour c = tiling::largest_iso_contour(f.values.data(), f.width, f.height, *iso, f.z);
@@ -115,11 +113,18 @@ void add_contours(CLI::App& app) {
           p.y *= f.scale_y;
         }
         contours.push_back(std::move(c));
-      } catch (const std::invalid_argument& e) {
-        std::fprintf(stderr, "lenswave contours: %s: %s; skipped\n", name.c_str(), e.what());
+      } catch (const std::invalid_argument&) {
+        skipped.push_back(s);
       }
     }
     if (contours.empty()) throw IoError((*inputs)[0], "the iso level crosses no slice; try another --iso");
+    if (!skipped.empty()) {
+      std::string list;
+      for (size_t i = 0; i < skipped.size() && i < 12; ++i) list += (i ? ", " : "") + std::to_string(skipped[i]);
+      if (skipped.size() > 12) list += ", ...";
+      std::fprintf(stderr, "lenswave contours: %zu slices not crossed by --iso %g, skipped: %s\n", skipped.size(), *iso,
+                   list.c_str());
+    }
     write_contours(*out, contours);
     std::fprintf(stderr, "lenswave contours: %zu contours written to %s\n", contours.size(), out->c_str());
   });

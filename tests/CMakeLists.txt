@@ -16,7 +16,8 @@ add_executable(wavelet_tests
 target_link_libraries(wavelet_tests PRIVATE lenswave_wavelet GTest::gtest_main)
 gtest_discover_tests(wavelet_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(tiling_tests tiling/contour_wavelets_test.cpp tiling/tiling_test.cpp)
+add_executable(tiling_tests tiling/contour_wavelets_test.cpp tiling/iso_contour_test.cpp tiling/polygon_cap_test.cpp
+  tiling/tiling_test.cpp)
 target_link_libraries(tiling_tests PRIVATE lenswave_tiling GTest::gtest_main)
 gtest_discover_tests(tiling_tests DISCOVERY_TIMEOUT 60)
 

@@ -7,7 +7,10 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <cmath>
 #include <fstream>
+#include <map>
+#include <sstream>
 
 #include "io/image_io.h"
 #include "tests/test_util.h"
@@ -180,7 +183,7 @@ TEST(Cli, StandardToolsReadTheStore) {
 TEST(Cli, TileContours) {
   std::ofstream(dir() + "/a.txt") << "z 0\n0 0\n4 0\n4 4\n0 4\n";
   std::ofstream(dir() + "/b.txt") << "z 2\n1 1\n3 1\n3 3\n2 3.5\n1 3\n";
-  for (const char* m : {"filterbank", "fku", "greedy-cs", "greedy-gd"}) {
+  for (const char* m : {"filterbank", "wavelet", "fku", "greedy-cs", "greedy-gd"}) {
     CommandResult r = run(std::string("tile ") + dir() + "/a.txt " + dir() + "/b.txt -o " + dir() + "/band.ply --stats --method " + m);
     ASSERT_EQ(r.code, 0) << r.out;
     for (const char* key : {"\"cost\"", "\"seconds\"", "\"vertices\"", "\"triangles\"", "\"edges_examined\""})
@@ -190,6 +193,70 @@ TEST(Cli, TileContours) {
   expect_one_line_error(run("tile " + dir() + "/one.txt -o " + dir() + "/x.obj"), "at least two contours");
   std::ofstream(dir() + "/bow.txt") << "0 0\n1 1\n1 0\n0 1\n";
   expect_one_line_error(run("tile " + dir() + "/a.txt " + dir() + "/bow.txt -o " + dir() + "/x.obj"), "intersects itself");
+}
+
+// Masks of a growing and shrinking disc -> contours (from the slices and
+// from their store) -> one capped surface: closed, every edge in exactly two
+// triangles, once in each direction (consistently oriented), genus 0.
+TEST(Cli, SegmentedVolumeToClosedSurface) {
+  const std::string stack = dir() + "/mask_stack";
+  std::filesystem::create_directories(stack);
+  for (int z = 0; z < 6; ++z) {
+    Image img;
+    img.width = img.height = 48;
+    img.channel_names = {"Y"};
+    img.pixel_type = PixelType::kUInt8;
+    img.planes.resize(48 * 48);
+    const double r = 8 + 6 * std::sin(z * 0.6);
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 48; ++x) img.planes[y * 48 + x] = std::hypot(x - 24, (y - 22) * 1.3) <= r ? 255.0f : 0.0f;
+    write_image(stack + "/m" + std::to_string(z) + ".png", img, PixelType::kUInt8);
+  }
+  ASSERT_EQ(run("build " + stack + " -o " + dir() + "/mask.exr -q").code, 0);
+  for (const std::string& input : {stack, dir() + "/mask.exr"}) {
+    const std::string contours = dir() + "/mask_contours.json";
+    CommandResult c = run("contours " + input + " --iso 128 -o " + contours);
+    ASSERT_EQ(c.code, 0) << c.out;
+    for (const char* method : {"wavelet", "filterbank", "fku"}) {
+      const std::string mesh = dir() + "/mask_surface.obj";
+      CommandResult t = run("tile --stack " + contours + " --caps --base 8 -o " + mesh + " --method " + method);
+      ASSERT_EQ(t.code, 0) << t.out;
+      std::ifstream obj(mesh);
+      long vertices = 0;
+      std::map<std::pair<int, int>, int> directed;
+      long faces = 0;
+      for (std::string line; std::getline(obj, line);) {
+        if (line.rfind("v ", 0) == 0) ++vertices;
+        if (line.rfind("f ", 0) != 0) continue;
+        std::istringstream s(line.substr(2));
+        int v[3];
+        s >> v[0] >> v[1] >> v[2];
+        for (int k = 0; k < 3; ++k) directed[{v[k], v[(k + 1) % 3]}]++;
+        ++faces;
+      }
+      ASSERT_GT(faces, 0);
+      long undirected = 0;
+      for (const auto& [e, count] : directed) {
+        ASSERT_EQ(count, 1) << input << " " << method;
+        ASSERT_EQ(directed.count({e.second, e.first}), 1u) << input << " " << method << ": open edge";
+        undirected += e.first < e.second;
+      }
+      EXPECT_EQ(vertices - undirected + faces, 2) << input << " " << method;  // a sphere
+    }
+  }
+  // Bad requests: an empty level, --threshold on a method without wavelets.
+  expect_one_line_error(run("contours " + stack + " --iso 300 -o " + dir() + "/none.txt"), "crosses no slice");
+  expect_one_line_error(run("tile --stack " + dir() + "/mask_contours.json --threshold 0.01 -o " + dir() + "/x.obj"),
+                        "--method wavelet");
+}
+
+// Two contours on one slice: the larger is tiled, the other reported.
+TEST(Cli, SeveralContoursOnASlice) {
+  std::ofstream(dir() + "/multi.txt") << "z 0\n0 0\n4 0\n4 4\n0 4\n\nz 0\n10 10\n11 10\n11 11\n\nz 1\n0 0\n3 0\n3 3\n";
+  CommandResult r = run("tile " + dir() + "/multi.txt -o " + dir() + "/multi.obj --stats --method fku");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("several contours"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"vertices\": 7"), std::string::npos) << r.out;
 }
 
 TEST(Cli, StoreBadInput) {

@@ -43,6 +43,63 @@ TEST(ContourIo, BadInputIsOneClearError) {
   fails(test::temp_dir("contours") + "/missing.txt", "cannot open");
 }
 
+// JSON in both shapes, and write_contours round-trips text and JSON.
+TEST(ContourIo, JsonAndRoundTrips) {
+  const auto obj = read_contours(write("c.json", R"({"contours": [{"z": 2, "points": [[0,0],[1,0],[1,1]]},
+                                                                   {"points": [[0,0],[2,0],[2,2],[0,2]]}]})"));
+  ASSERT_EQ(obj.size(), 2u);
+  EXPECT_EQ(obj[0].z, 2);
+  EXPECT_EQ(obj[1].z, 1);  // default: its index
+  const auto bare = read_contours(write("bare.json", "[[[0,0],[1,0],[0,1]]]"));
+  ASSERT_EQ(bare.size(), 1u);
+  EXPECT_EQ(bare[0].points.size(), 3u);
+  for (const char* name : {"round.txt", "round.json"}) {
+    const std::string path = test::temp_dir("contours") + "/" + name;
+    write_contours(path, obj);
+    const auto back = read_contours(path);
+    ASSERT_EQ(back.size(), obj.size());
+    for (size_t i = 0; i < obj.size(); ++i) {
+      EXPECT_EQ(back[i].z, obj[i].z);
+      ASSERT_EQ(back[i].points.size(), obj[i].points.size());
+      for (size_t k = 0; k < obj[i].points.size(); ++k) EXPECT_EQ(back[i].points[k].x, obj[i].points[k].x);
+    }
+  }
+}
+
+TEST(ContourIo, BadJsonIsOneClearError) {
+  const auto fails = [](const std::string& text, const std::string& what) {
+    try {
+      read_contours(write("bad.json", text));
+      ADD_FAILURE() << text;
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  fails("{", "not valid JSON");
+  fails("[]", "no contour");
+  fails(R"({"contours": [{"z": 0}]})", "no \"points\"");
+  fails(R"([[[0,0],[1,0]]])", "at least 3");
+  fails(R"([[[0,0],[1,"a"],[0,1]]])", "two numbers");
+  fails(R"([[[0,0],[1,1],[1,0],[0,1]]])", "intersects itself");
+}
+
+// A cap closes a contour: n - 2 triangles, facing the way asked.
+TEST(ContourIo, CapsCloseTheContour) {
+  tiling::Contour c;
+  c.points = {{0, 0}, {2, 0}, {2, 2}, {1, 1}, {0, 2}};  // counter-clockwise, one reflex vertex
+  Mesh mesh;
+  for (const auto& p : c.points) mesh.vertices.push_back({p.x, p.y, 0});
+  append_cap(c, 0, true, &mesh);
+  append_cap(c, 0, false, &mesh);
+  ASSERT_EQ(mesh.triangles.size(), 6u);
+  const auto normal_z = [&](const std::array<int, 3>& t) {
+    const auto &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &d = mesh.vertices[t[2]];
+    return (b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]);
+  };
+  for (int i = 0; i < 3; ++i) EXPECT_GT(normal_z(mesh.triangles[i]), 0);
+  for (int i = 3; i < 6; ++i) EXPECT_LT(normal_z(mesh.triangles[i]), 0);
+}
+
 TEST(ContourIo, MeshesInThreeFormats) {
   tiling::Contour p, q;
   p.points = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
