@@ -4,3 +4,7 @@ target_link_libraries(transform_bench PRIVATE lenswave_wavelet benchmark::benchm
 
 add_executable(make_big_image make_big_image.cpp)
 target_link_libraries(make_big_image PRIVATE PkgConfig::OIIO)
+
+# Meyers' Figures 8-10 as data: bench/tiling_figures.sh runs it and plots.
+add_executable(tiling_figures tiling_figures.cpp)
+target_link_libraries(tiling_figures PRIVATE lenswave_io lenswave_tiling)

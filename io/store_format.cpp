@@ -75,6 +75,7 @@ Imf::Header to_exr_header(const PartHeader& h) {
   hdr.insert("lenswave.sliceCount", Imf::IntAttribute(h.slice_count));
   hdr.insert("lenswave.spacing", Imf::V3fAttribute(Imath::V3f(h.spacing[0], h.spacing[1], h.spacing[2])));
   hdr.insert("lenswave.source", Imf::StringAttribute(h.source));
+  if (!h.lossy.empty()) hdr.insert("lenswave.lossy", Imf::StringAttribute(h.lossy));
   return hdr;
 }
 
@@ -107,6 +108,7 @@ PartHeader from_exr_header(const Imf::Header& hdr, const std::string& path) {
   if (const auto* a = hdr.findTypedAttribute<Imf::V3fAttribute>("lenswave.spacing"))
     h.spacing = {a->value().x, a->value().y, a->value().z};
   if (const auto* a = hdr.findTypedAttribute<Imf::StringAttribute>("lenswave.source")) h.source = a->value();
+  if (const auto* a = hdr.findTypedAttribute<Imf::StringAttribute>("lenswave.lossy")) h.lossy = a->value();
 
   const Imath::Box2i dw = hdr.dataWindow();
   const long long limit = 1 << 20;  // a million samples a side: far beyond any real image

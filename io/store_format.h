@@ -17,6 +17,7 @@
 //   lenswave.sliceCount     int     slices in the whole dataset
 //   lenswave.spacing        v3f     voxel size x, y, z (1,1,1 when unknown)
 //   lenswave.source         string  the input file of this slice
+//   lenswave.lossy          string  only in stores made by 'compress': what was dropped
 //
 // Parts are named "slice_NNNNN"; OpenEXR lists a part's channels
 // alphabetically, lenswave.channels keeps their order.
@@ -43,6 +44,7 @@ struct PartHeader {
   int slice = 0, slice_count = 1;
   std::array<float, 3> spacing = {1, 1, 1};
   std::string source;
+  std::string lossy;  // empty: lossless
   int tile_size = 64;
   std::string compression = "zip";  // "zip" | "zips" | "piz" | "none"
 };

@@ -5,8 +5,10 @@ include(GoogleTest)
 add_executable(wavelet_tests
   wavelet/balanced_scheme_test.cpp
   wavelet/balanced_transform_test.cpp
+  wavelet/compression_test.cpp
   wavelet/extension_test.cpp
   wavelet/filter_set_test.cpp
+  wavelet/haar_test.cpp
   wavelet/integer_exactness_test.cpp
   wavelet/layouts_test.cpp
   wavelet/parallel_test.cpp

@@ -2,9 +2,11 @@
 add_library(lenswave_wavelet STATIC
   balanced_scheme.cpp
   balanced_transform.cpp
+  compression.cpp
   dense_matrix.cpp
   extension.cpp
   filter_tables.cpp
+  haar.cpp
   integer_exactness.cpp
   layouts.cpp
   line_kernels.cpp

@@ -1,0 +1,31 @@
+// Wavelet compression by discarding small coefficients (the primer, part 1
+// section 3.3). Magnitudes must be comparable across levels: in an
+// orthonormal basis (normalized Haar) the coefficients themselves; for other
+// bases each coefficient times the L2 norm of its synthesis function (see
+// io/store_compress for the balanced filters).
+#pragma once
+#include <vector>
+
+namespace lw {
+
+// The primer's Compress: binary search for the threshold tau such that
+// discarding every magnitude < tau leaves a squared L2 error (the sum of
+// their squares) under epsilon^2, as large as possible. Stops when the
+// interval no longer changes which coefficients are discarded.
+double l2_threshold(const std::vector<double>& magnitudes, double epsilon);
+
+// The threshold that keeps the ceil(fraction x count) largest magnitudes.
+double keep_fraction_threshold(const std::vector<double>& magnitudes, double fraction);
+
+struct L1Result {
+  long long kept = 0, total = 0;
+  double error = 0;  // sum over pixels of |original - compressed|
+};
+
+// The primer's greedy L1 scheme on the normalized nonstandard Haar transform
+// of an n x n image (as haar_nonstandard_decompose leaves it): coefficients
+// are visited from the smallest and discarded while the image's L1 error
+// (sum of |pixel error|) stays under epsilon. Zeroes them in place.
+L1Result greedy_l1_nonstandard_haar(double* coefficients, int n, double epsilon);
+
+}  // namespace lw
