@@ -3,6 +3,7 @@ add_executable(lenswave
   main.cpp
   cmd_bench.cpp
   cmd_build.cpp
+  cmd_compress.cpp
   cmd_contours.cpp
   cmd_filters.cpp
   cmd_info.cpp

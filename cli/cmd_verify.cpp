@@ -46,7 +46,7 @@ void add_verify(CLI::App& app) {
       auto rows = source->open(h.slice);
       const int W = info.width, C = static_cast<int>(info.channels.size());
       std::vector<float> row(static_cast<size_t>(W) * C);
-      double worst = 0, scale = 0;
+      double worst = 0, scale = 0, diff2 = 0, want2 = 0;
       for (int y = 0; y < info.height; ++y) {
         rows->next(row.data());
         for (int c = 0; c < C; ++c)
@@ -57,8 +57,16 @@ void add_verify(CLI::App& app) {
             if (std::isfinite(want)) {
               worst = std::max(worst, std::fabs(got - want));
               scale = std::max(scale, std::fabs(want));
+              diff2 += (got - want) * (got - want);
+              want2 += want * want;
             }
           }
+      }
+      const double rel_l2 = want2 > 0 ? std::sqrt(diff2 / want2) : 0;
+      if (!h.lossy.empty()) {  // made by 'compress': report, the loss was asked for
+        std::printf("slice %d: relative L2 error %.3f%%, max abs error %g  (lossy store: %s; %s)\n", h.slice,
+                    100 * rel_l2, worst, h.lossy.c_str(), source->name(h.slice).c_str());
+        continue;
       }
       // Integer data must come back exactly; float data to float32 rounding.
       const bool ok = is_integer(type) ? worst == 0 : worst <= 1e-5 * std::max(1.0, scale);

@@ -6,6 +6,7 @@ add_library(lenswave_io STATIC
   image_io.cpp
   slice_source.cpp
   store_build.cpp
+  store_compress.cpp
   store_format.cpp
   store_merge.cpp
   store_reader.cpp

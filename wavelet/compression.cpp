@@ -10,8 +10,14 @@
 namespace lw {
 
 double l2_threshold(const std::vector<double>& m, double epsilon) {
-  if (m.empty()) return 0;
-  double lo = *std::min_element(m.begin(), m.end()), hi = *std::max_element(m.begin(), m.end());
+  // Infinite magnitudes mark coefficients that are always kept.
+  double lo = INFINITY, hi = 0;
+  for (double v : m)
+    if (std::isfinite(v)) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  if (!(lo <= hi)) return 0;
   const double eps2 = epsilon * epsilon;
   const auto discarded = [&](double tau, double* s) {
     long long count = 0;

@@ -11,7 +11,8 @@ namespace lw {
 // The primer's Compress: binary search for the threshold tau such that
 // discarding every magnitude < tau leaves a squared L2 error (the sum of
 // their squares) under epsilon^2, as large as possible. Stops when the
-// interval no longer changes which coefficients are discarded.
+// interval no longer changes which coefficients are discarded. Infinite
+// magnitudes are never discarded.
 double l2_threshold(const std::vector<double>& magnitudes, double epsilon);
 
 // The threshold that keeps the ceil(fraction x count) largest magnitudes.

@@ -250,6 +250,49 @@ TEST(Cli, SegmentedVolumeToClosedSurface) {
                         "--method wavelet");
 }
 
+// compress: meets the L2 error it is asked for (measured by verify against
+// the input), keeps the fraction it is asked for, and the store shrinks.
+TEST(Cli, CompressMeetsItsTargets) {
+  Image img;
+  img.width = 160;
+  img.height = 120;
+  img.channel_names = {"R", "G", "B"};
+  img.pixel_type = PixelType::kUInt8;
+  img.planes.resize(160 * 120 * 3);
+  for (int c = 0; c < 3; ++c)
+    for (int y = 0; y < 120; ++y)
+      for (int x = 0; x < 160; ++x)
+        img.planes[(c * 120 + y) * 160 + x] =
+            static_cast<float>(std::round(120 + 80 * std::sin(x * 0.07 + c) * std::cos(y * 0.05) + ((x * 31 + y * 17) % 7)));
+  const std::string in = dir() + "/smooth.png", store = dir() + "/smooth.exr";
+  write_image(in, img, PixelType::kUInt8);
+  ASSERT_EQ(run("build " + in + " -o " + store + " -q").code, 0);
+  double last_kept = 1;
+  for (double pct : {0.5, 2.0, 5.0}) {
+    const std::string lossy = dir() + "/smooth_lossy.exr";
+    CommandResult r = run("compress " + store + " --l2-error " + std::to_string(pct) + " -o " + lossy);
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_LT(std::filesystem::file_size(lossy), std::filesystem::file_size(store)) << r.out;
+    CommandResult v = run("verify " + in + " " + lossy);
+    ASSERT_EQ(v.code, 0) << v.out;
+    const size_t at = v.out.find("relative L2 error ");
+    ASSERT_NE(at, std::string::npos) << v.out;
+    const double err = std::stod(v.out.substr(at + 18));
+    EXPECT_LE(err, pct * 1.05) << v.out;  // 8-bit rounding of the output adds a little
+    const double kept = std::stod(r.out.substr(r.out.find("\"kept_fraction\": ") + 17));
+    EXPECT_LE(kept, last_kept) << r.out;  // a looser bound never keeps more
+    last_kept = kept;
+  }
+  CommandResult k = run("compress " + store + " --keep 0.1 -o " + dir() + "/smooth_keep.exr");
+  ASSERT_EQ(k.code, 0) << k.out;
+  const size_t at = k.out.find("\"kept_fraction\": ");
+  ASSERT_NE(at, std::string::npos) << k.out;
+  EXPECT_NEAR(std::stod(k.out.substr(at + 17)), 0.1, 0.01) << k.out;
+  expect_one_line_error(run("compress " + store + " -o " + dir() + "/x.exr"), "--l2-error");
+  expect_one_line_error(run("compress " + store + " --keep 3 -o " + dir() + "/x.exr"), "--keep");
+  EXPECT_FALSE(std::filesystem::exists(dir() + "/x.exr"));
+}
+
 // Two contours on one slice: the larger is tiled, the other reported.
 TEST(Cli, SeveralContoursOnASlice) {
   std::ofstream(dir() + "/multi.txt") << "z 0\n0 0\n4 0\n4 4\n0 4\n\nz 0\n10 10\n11 10\n11 11\n\nz 1\n0 0\n3 0\n3 3\n";

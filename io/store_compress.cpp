@@ -1,0 +1,169 @@
+#include "io/store_compress.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "io/io_error.h"
+#include "io/store_reader.h"
+#include "io/store_writer.h"
+#include "wavelet/balanced_scheme.h"
+#include "wavelet/balanced_transform.h"
+#include "wavelet/compression.h"
+
+namespace lw {
+namespace {
+
+// L2 norms of the 1D synthesis functions of a line of n: phi[k] (coarse at
+// level k; phi[0] = 1) and psi[k] (detail at level k), from impulses in the
+// middle of their band.
+struct LineNorms {
+  std::vector<double> phi, psi;
+};
+
+LineNorms line_norms(int n, int levels, const BalancedScheme& scheme) {
+  LineNorms r;
+  r.phi.assign(levels + 1, 1.0);
+  r.psi.assign(levels + 1, 0.0);
+  std::vector<double> line(n);
+  const auto norm_of = [&](int k, int at) {
+    std::fill(line.begin(), line.end(), 0.0);
+    line[at] = 1;
+    balanced_reconstruct_1d(line.data(), n, scheme, k);
+    double s = 0;
+    for (double v : line) s += v * v;
+    return std::sqrt(s);
+  };
+  for (int k = 1; k <= levels; ++k) {
+    r.phi[k] = norm_of(k, (n >> k) / 2);
+    r.psi[k] = norm_of(k, (n >> k) + (n >> k) / 2);
+  }
+  return r;
+}
+
+// Weight of every sample of the balanced layout (Figure 1).
+std::vector<float> weights(int w, int h, int levels, const BalancedScheme& scheme) {
+  const LineNorms x = line_norms(w, levels, scheme), y = line_norms(h, levels, scheme);
+  std::vector<float> out(static_cast<size_t>(w) * h, std::numeric_limits<float>::infinity());
+  for (int k = 1; k <= levels; ++k) {
+    // k.1: rows [h>>k, h>>(k-1)) x columns [0, w>>(k-1)).
+    for (int r = h >> k; r < (h >> (k - 1)); ++r)
+      for (int c = 0; c < (w >> (k - 1)); ++c) out[static_cast<size_t>(r) * w + c] = static_cast<float>(y.psi[k] * x.phi[k - 1]);
+    // k.2: columns [w>>k, w>>(k-1)) x rows [0, h>>k).
+    for (int r = 0; r < (h >> k); ++r)
+      for (int c = w >> k; c < (w >> (k - 1)); ++c) out[static_cast<size_t>(r) * w + c] = static_cast<float>(x.psi[k] * y.phi[k]);
+  }
+  return out;  // the level-L coarse image keeps infinity: never dropped
+}
+
+struct Slice {
+  int w = 0, h = 0, channels = 0;
+  std::vector<float> coeffs;  // channel after channel, the transform
+};
+
+std::vector<float> reconstruct(const Slice& s, const BalancedScheme& scheme, int levels) {
+  std::vector<float> img = s.coeffs;
+  for (int c = 0; c < s.channels; ++c)
+    balanced_reconstruct(PlaneView<float>{img.data() + static_cast<size_t>(c) * s.w * s.h, s.w, s.w, s.h}, scheme, levels);
+  return img;
+}
+
+double distance(const std::vector<float>& a, const std::vector<float>& b) {
+  double s = 0;
+  for (size_t i = 0; i < a.size(); ++i) s += (static_cast<double>(a[i]) - b[i]) * (static_cast<double>(a[i]) - b[i]);
+  return std::sqrt(s);
+}
+
+}  // namespace
+
+std::vector<CompressedSlice> compress_store(const std::string& in, const std::string& out, const CompressOptions& o) {
+  const bool by_error = o.l2_error >= 0, by_keep = o.keep >= 0;
+  if (by_error == by_keep) throw std::invalid_argument("give exactly one of --l2-error and --keep");
+  if (by_error && !(o.l2_error > 0 && o.l2_error < 1)) throw std::invalid_argument("--l2-error must be between 0 and 100 percent");
+  if (by_keep && !(o.keep > 0 && o.keep <= 1)) throw std::invalid_argument("--keep must be a fraction in (0, 1]");
+  const StoreReader store(in);
+  std::vector<PartHeader> headers;
+  for (int p = 0; p < store.slices(); ++p) {
+    PartHeader h = store.header(p);
+    if (h.layout != "balanced") throw IoError(in, "compress needs the balanced layout (this store is " + h.layout + ")");
+    if (!o.compression.empty()) h.compression = o.compression;
+    char what[96];
+    if (by_error) std::snprintf(what, sizeof what, "l2-error %g%%", o.l2_error * 100);
+    else std::snprintf(what, sizeof what, "keep %g", o.keep);
+    h.lossy = what;
+    headers.push_back(h);
+  }
+  StoreWriter writer(out, headers);
+  std::vector<CompressedSlice> stats;
+  std::vector<float> wt;
+  int wt_w = -1, wt_h = -1, wt_l = -1;
+  std::string wt_filter;
+  for (int p = 0; p < store.slices(); ++p) {
+    const PartHeader& h = headers[p];
+    const BalancedScheme& scheme = BalancedScheme::of(h.filter);
+    Slice s;
+    s.w = h.padded_width;
+    s.h = h.padded_height;
+    s.channels = static_cast<int>(h.channels.size());
+    s.coeffs.resize(static_cast<size_t>(s.w) * s.h * s.channels);
+    for (int c = 0; c < s.channels; ++c)
+      store.read(p, c, Rect{0, 0, s.w, s.h}, s.coeffs.data() + static_cast<size_t>(c) * s.w * s.h, s.w);
+    if (s.w != wt_w || s.h != wt_h || h.levels != wt_l || h.filter != wt_filter) {
+      wt = weights(s.w, s.h, h.levels, scheme);
+      wt_w = s.w, wt_h = s.h, wt_l = h.levels, wt_filter = h.filter;
+    }
+    const size_t plane = static_cast<size_t>(s.w) * s.h;
+    std::vector<double> mag(s.coeffs.size());
+    for (size_t i = 0; i < mag.size(); ++i) mag[i] = std::fabs(s.coeffs[i]) * wt[i % plane];
+    const std::vector<float> original = reconstruct(s, scheme, h.levels);
+    double norm = 0;
+    for (float v : original) norm += static_cast<double>(v) * v;
+    norm = std::sqrt(norm);
+    const auto apply = [&](double tau, Slice* dst) {
+      dst->coeffs = s.coeffs;
+      long long kept = 0;
+      for (size_t i = 0; i < mag.size(); ++i) {
+        if (mag[i] < tau) dst->coeffs[i] = 0;
+        else kept += dst->coeffs[i] != 0 || std::isinf(mag[i]);
+      }
+      return kept;
+    };
+    Slice best = s;
+    CompressedSlice st;
+    st.slice = h.slice;
+    st.total = static_cast<long long>(mag.size());
+    if (by_keep) {
+      st.kept = apply(keep_fraction_threshold(mag, o.keep), &best);
+      st.relative_l2_error = norm > 0 ? distance(reconstruct(best, scheme, h.levels), original) / norm : 0;
+    } else {
+      // The weighted sum of squares estimates the error (exact only for an
+      // orthonormal basis): search with it, measure the real error, correct
+      // the target and search again, keeping the sparsest result within it.
+      const double target = o.l2_error * norm;
+      double estimate = target;
+      bool found = false;
+      for (int round = 0; round < 6; ++round) {
+        Slice trial = s;
+        const long long kept = apply(l2_threshold(mag, estimate), &trial);
+        const double err = distance(reconstruct(trial, scheme, h.levels), original);
+        if (err <= target && (!found || kept < st.kept)) {
+          found = true;
+          best = trial;
+          st.kept = kept;
+          st.relative_l2_error = norm > 0 ? err / norm : 0;
+        }
+        if (err <= 0 || std::fabs(err - target) <= 0.01 * target) break;
+        estimate *= target / err;
+      }
+      if (!found) st.kept = apply(0, &best);  // nothing can go: keep all
+    }
+    for (int c = 0; c < s.channels; ++c)
+      for (int y = 0; y < s.h; ++y) writer.put(p, c, y, 0, s.w, best.coeffs.data() + c * plane + static_cast<size_t>(y) * s.w);
+    stats.push_back(st);
+  }
+  writer.commit();
+  return stats;
+}
+
+}  // namespace lw

@@ -1,0 +1,31 @@
+// `lenswave compress`: a lossy copy of a store with small coefficients
+// zeroed (the primer's compression, part 1 section 3.3, on the balanced
+// transform). The balanced filters are not orthonormal, so a coefficient's
+// magnitude is weighed by the L2 norm of the function it multiplies: the
+// tensor product of the 1D synthesis functions of its band (heightwise
+// detail k.1: psi_k(y) phi_(k-1)(x); widthwise k.2: psi_k(x) phi_k(y)),
+// measured once per size by reconstructing impulses. The coarse image is
+// always kept.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace lw {
+
+struct CompressOptions {
+  double l2_error = -1;  // target relative L2 error (0.05 = 5%), or
+  double keep = -1;      // fraction of coefficients to keep
+  std::string compression;  // EXR compression of the output; empty: as the input
+};
+
+struct CompressedSlice {
+  int slice = 0;
+  long long kept = 0, total = 0;
+  double relative_l2_error = 0;  // measured: reconstruction against the lossless one
+};
+
+// Reads `in`, writes `out` atomically. Throws IoError (unreadable store,
+// non-balanced layout) and std::invalid_argument (options).
+std::vector<CompressedSlice> compress_store(const std::string& in, const std::string& out, const CompressOptions& o);
+
+}  // namespace lw
