@@ -50,3 +50,7 @@ if(LENSWAVE_VIEWER)
   add_dependencies(viewer_tests lenswave lenswave-view)
   gtest_discover_tests(viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 endif()
+
+add_executable(curves_tests curves/bspline_wavelets_test.cpp curves/multires_curve_test.cpp)
+target_link_libraries(curves_tests PRIVATE lenswave_curves GTest::gtest_main)
+gtest_discover_tests(curves_tests DISCOVERY_TIMEOUT 60)
