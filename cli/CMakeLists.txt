@@ -5,6 +5,7 @@ add_executable(lenswave
   cmd_build.cpp
   cmd_compress.cpp
   cmd_contours.cpp
+  cmd_curve.cpp
   cmd_filters.cpp
   cmd_info.cpp
   cmd_merge.cpp

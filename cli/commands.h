@@ -16,6 +16,7 @@ void add_view(CLI::App& app);
 void add_tile(CLI::App& app);
 void add_contours(CLI::App& app);
 void add_compress(CLI::App& app);
+void add_curve(CLI::App& app);
 
 // Parses "X,Y" (the --at option).
 bool parse_pair(const std::string& s, int* x, int* y);

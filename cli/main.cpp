@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   lw::cli::add_compress(app);
   lw::cli::add_contours(app);
   lw::cli::add_tile(app);
+  lw::cli::add_curve(app);
   lw::cli::add_view(app);
   lw::cli::add_bench(app);
   try {

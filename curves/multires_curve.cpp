@@ -211,7 +211,7 @@ CurveFit fit_curve(int degree, const std::vector<Point>& samples, double toleran
   int j = 0;
   for (;; ++j) {
     if (j > max_level || function_count(degree, j) * 2 > static_cast<int>(samples.size()) + 2 * degree + 4)
-      throw std::invalid_argument("cannot meet the tolerance: even the finest fit the samples allow misses it");
+      throw std::invalid_argument("cannot meet the tolerance: even the finest fit the samples allow misses it; give a larger tolerance or denser points");
     MultiresCurve full(degree, j, least_squares_fit(degree, j, samples));
     if (max_error(full, samples, u) <= tolerance) break;
   }

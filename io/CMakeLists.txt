@@ -2,6 +2,7 @@
 add_library(lenswave_io STATIC
   atomic_file.cpp
   contour_io.cpp
+  curve_io.cpp
   image.cpp
   image_io.cpp
   slice_source.cpp
@@ -15,5 +16,5 @@ add_library(lenswave_io STATIC
   transform_jobs.cpp)
 target_include_directories(lenswave_io PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(nlohmann_json CONFIG REQUIRED)
-target_link_libraries(lenswave_io PUBLIC lenswave_wavelet lenswave_tiling PkgConfig::OIIO PkgConfig::OPENEXR ${NIFTI_LIBRARIES}
+target_link_libraries(lenswave_io PUBLIC lenswave_wavelet lenswave_tiling lenswave_curves PkgConfig::OIIO PkgConfig::OPENEXR ${NIFTI_LIBRARIES}
                       PRIVATE nlohmann_json::nlohmann_json)

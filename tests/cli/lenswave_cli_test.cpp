@@ -293,6 +293,33 @@ TEST(Cli, CompressMeetsItsTargets) {
   EXPECT_FALSE(std::filesystem::exists(dir() + "/x.exr"));
 }
 
+// curve: fit meets its tolerance (reported and re-read from the written
+// Bezier path), smooth and edit write SVG, bad input is one line.
+TEST(Cli, CurveCommands) {
+  std::string pts;
+  for (int i = 0; i < 300; ++i)
+    pts += std::to_string(i * 0.5) + "," + std::to_string(50 + 20 * std::sin(i * 0.03) + 3 * std::sin(i * 0.2)) + " ";
+  std::ofstream(dir() + "/wave.svg") << "<svg xmlns=\"http://www.w3.org/2000/svg\"><polyline points=\"" << pts << "\"/></svg>";
+  CommandResult f = run("curve fit " + dir() + "/wave.svg --tolerance 0.5 -o " + dir() + "/fit.svg");
+  ASSERT_EQ(f.code, 0) << f.out;
+  const double err = std::stod(f.out.substr(f.out.find("\"max_error\": ") + 13));
+  EXPECT_LE(err, 0.5) << f.out;
+  std::ifstream svg(dir() + "/fit.svg");
+  std::stringstream text;
+  text << svg.rdbuf();
+  EXPECT_NE(text.str().find(" C "), std::string::npos);  // cubic Bezier out
+  ASSERT_EQ(run("curve smooth " + dir() + "/wave.svg --level 2.5 -o " + dir() + "/smooth.svg").code, 0);
+  ASSERT_EQ(run("curve edit " + dir() + "/wave.svg --level 0 --move 1:0,20 -o " + dir() + "/edit.txt").code, 0);
+  ASSERT_EQ(run("curve edit " + dir() + "/wave.svg --level 3 --character " + dir() + "/fit.svg -o " + dir() + "/ch.svg").code, 0);
+  std::ofstream(dir() + "/arc.svg") << "<svg><path d=\"M 0 0 A 5 5 0 0 1 10 0\"/></svg>";
+  expect_one_line_error(run("curve fit " + dir() + "/arc.svg -o " + dir() + "/x.svg"), "not supported");
+  std::ofstream(dir() + "/empty.svg") << "<svg><path d=\"\"/></svg>";
+  expect_one_line_error(run("curve fit " + dir() + "/empty.svg -o " + dir() + "/x.svg"), "at least 2");
+  std::ofstream(dir() + "/nan.txt") << "0 0\nnan 1\n";
+  expect_one_line_error(run("curve smooth " + dir() + "/nan.txt -o " + dir() + "/x.svg"), "finite");
+  EXPECT_FALSE(std::filesystem::exists(dir() + "/x.svg"));
+}
+
 // Two contours on one slice: the larger is tiled, the other reported.
 TEST(Cli, SeveralContoursOnASlice) {
   std::ofstream(dir() + "/multi.txt") << "z 0\n0 0\n4 0\n4 4\n0 4\n\nz 0\n10 10\n11 10\n11 11\n\nz 1\n0 0\n3 0\n3 3\n";

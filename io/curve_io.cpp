@@ -1,0 +1,185 @@
+#include "io/curve_io.h"
+
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "io/atomic_file.h"
+#include "io/io_error.h"
+
+namespace lw {
+namespace {
+
+using curves::Point;
+
+std::vector<Point> parse_path(const std::string& file, const std::string& d) {
+  std::vector<Point> out;
+  size_t i = 0;
+  char cmd = 0;
+  Point cur, start;
+  const auto skip = [&] {
+    while (i < d.size() && (std::isspace(static_cast<unsigned char>(d[i])) || d[i] == ',')) ++i;
+  };
+  const auto number = [&]() -> double {
+    skip();
+    const char* begin = d.c_str() + i;
+    char* end = nullptr;
+    const double v = std::strtod(begin, &end);
+    if (end == begin) throw IoError(file, "path data: expected a number at character " + std::to_string(i + 1));
+    if (!std::isfinite(v)) throw IoError(file, "path data: coordinates must be finite");
+    i += end - begin;
+    return v;
+  };
+  for (;;) {
+    skip();
+    if (i >= d.size()) break;
+    if (std::isalpha(static_cast<unsigned char>(d[i]))) {
+      cmd = d[i++];
+      if (!std::strchr("MmLlHhVvCcZz", cmd))
+        throw IoError(file, std::string("path command '") + cmd + "' is not supported (M, L, H, V, C, Z are)");
+    } else if (cmd == 0) {
+      throw IoError(file, "path data must start with M");
+    }
+    const bool rel = std::islower(static_cast<unsigned char>(cmd));
+    const Point base = rel ? cur : Point{0, 0};
+    switch (std::tolower(static_cast<unsigned char>(cmd))) {
+      case 'm':
+      case 'l': {
+        const double x = number(), y = number();
+        cur = {base.x + x, base.y + y};
+        if (std::tolower(static_cast<unsigned char>(cmd)) == 'm') {
+          start = cur;
+          cmd = rel ? 'l' : 'L';  // further pairs are line-tos
+        }
+        out.push_back(cur);
+        break;
+      }
+      case 'h':
+        cur.x = (rel ? cur.x : 0) + number();
+        out.push_back(cur);
+        break;
+      case 'v':
+        cur.y = (rel ? cur.y : 0) + number();
+        out.push_back(cur);
+        break;
+      case 'c': {
+        Point p[3];
+        for (Point& q : p) {
+          const double x = number(), y = number();
+          q = {base.x + x, base.y + y};
+        }
+        const Point p0 = cur;
+        for (int s = 1; s <= 16; ++s) {  // sampled densely: the fit works on points
+          const double t = s / 16.0, a = (1 - t) * (1 - t) * (1 - t), b = 3 * t * (1 - t) * (1 - t), c = 3 * t * t * (1 - t),
+                       e = t * t * t;
+          out.push_back({a * p0.x + b * p[0].x + c * p[1].x + e * p[2].x, a * p0.y + b * p[0].y + c * p[1].y + e * p[2].y});
+        }
+        cur = p[2];
+        break;
+      }
+      case 'z':
+        cur = start;
+        out.push_back(cur);
+        cmd = 0;
+        break;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Point> read_curve(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  std::vector<Point> pts;
+  const bool svg = path.size() > 4 && path.substr(path.size() - 4) == ".svg";
+  if (svg) {
+    std::smatch m;
+    if (std::regex_search(text, m, std::regex(R"(<path\b[^>]*\sd\s*=\s*["']([^"']*)["'])"))) {
+      pts = parse_path(path, m[1].str());
+    } else if (std::regex_search(text, m, std::regex(R"(<polyline\b[^>]*\spoints\s*=\s*["']([^"']*)["'])"))) {
+      pts = parse_path(path, "M " + m[1].str());
+    } else {
+      throw IoError(path, "no <path d=...> or <polyline points=...> in this SVG");
+    }
+  } else {
+    std::istringstream s(text);
+    std::string line;
+    int lineno = 0;
+    while (std::getline(s, line)) {
+      ++lineno;
+      const size_t hash = line.find('#');
+      if (hash != std::string::npos) line.resize(hash);
+      std::istringstream ls(line);
+      Point p;
+      std::string first;
+      if (!(ls >> first)) continue;
+      char* end = nullptr;
+      p.x = std::strtod(first.c_str(), &end);
+      if (*end != '\0' || !(ls >> p.y) || !std::isfinite(p.x) || !std::isfinite(p.y))
+        throw IoError(path, "line " + std::to_string(lineno) + ": expected \"x y\" (finite numbers)");
+      pts.push_back(p);
+    }
+  }
+  // Repeated points carry no shape and break chord-length parameters.
+  std::vector<Point> kept;
+  for (const Point& p : pts)
+    if (kept.empty() || p.x != kept.back().x || p.y != kept.back().y) kept.push_back(p);
+  if (kept.size() < 2) throw IoError(path, "the curve needs at least 2 distinct points (empty path?)");
+  return kept;
+}
+
+void write_curve(const std::string& path, int degree, int j, const std::vector<Point>& c) {
+  AtomicFile file(path);
+  std::ofstream out(file.temp_path());
+  if (!out) throw IoError(path, std::string("cannot write: ") + std::strerror(errno));
+  out.precision(10);
+  const bool svg = path.size() > 4 && path.substr(path.size() - 4) == ".svg";
+  if (!svg) {
+    for (int i = 0; i <= 1000; ++i) {
+      const Point p = curves::curve_point(degree, j, c, i / 1000.0);
+      out << p.x << " " << p.y << "\n";
+    }
+  } else {
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    for (const Point& p : c) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    const double pad = 0.05 * std::max(x1 - x0, y1 - y0) + 1;
+    out << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"" << x0 - pad << " " << y0 - pad << " " << x1 - x0 + 2 * pad
+        << " " << y1 - y0 + 2 * pad << "\">\n<path fill=\"none\" stroke=\"black\" stroke-width=\"" << pad / 10 << "\" d=\"";
+    const int n = 1 << j;
+    if (degree == 3) {
+      // Each uniform span of an endpoint-interpolating cubic B-spline as a
+      // Bezier segment: its Bezier points from the span's polynomial, by
+      // evaluating at t = 0, 1/3, 2/3, 1 and solving the Bernstein system.
+      for (int s = 0; s < n; ++s) {
+        Point b[4];
+        for (int k = 0; k < 4; ++k) b[k] = curves::curve_point(degree, j, c, (s + k / 3.0) / n);
+        // Interpolating points at t = 0, 1/3, 2/3, 1 -> Bezier controls.
+        const Point p1 = {(-5 * b[0].x + 18 * b[1].x - 9 * b[2].x + 2 * b[3].x) / 6,
+                          (-5 * b[0].y + 18 * b[1].y - 9 * b[2].y + 2 * b[3].y) / 6};
+        const Point p2 = {(2 * b[0].x - 9 * b[1].x + 18 * b[2].x - 5 * b[3].x) / 6,
+                          (2 * b[0].y - 9 * b[1].y + 18 * b[2].y - 5 * b[3].y) / 6};
+        if (s == 0) out << "M " << b[0].x << " " << b[0].y;
+        out << " C " << p1.x << " " << p1.y << " " << p2.x << " " << p2.y << " " << b[3].x << " " << b[3].y;
+      }
+    } else {
+      for (int i = 0; i <= 64 * n; ++i) {
+        const Point p = curves::curve_point(degree, j, c, static_cast<double>(i) / (64 * n));
+        out << (i ? " L " : "M ") << p.x << " " << p.y;
+      }
+    }
+    out << "\"/>\n</svg>\n";
+  }
+  out.close();
+  if (!out) throw IoError(path, "cannot write (disk full?)");
+  file.commit();
+}
+
+}  // namespace lw

@@ -1,0 +1,23 @@
+// Curves in and out for the multiresolution-curves module: SVG (a <path>
+// with M/L/H/V/C/Z commands, absolute or relative, or a <polyline>) and
+// plain "x y" text; out, SVG as one cubic Bezier path (exact for cubic
+// B-splines) or text samples.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "curves/multires_curve.h"
+
+namespace lw {
+
+// The first path or polyline of an SVG file (Bezier segments sampled
+// densely), or the points of a text file. Throws IoError: unreadable, no
+// path, unsupported command (Q, S, T, A), NaN, fewer than 2 points.
+std::vector<curves::Point> read_curve(const std::string& path);
+
+// The curve (control points at level j) as SVG (.svg: a cubic Bezier path
+// for degree 3, a dense polyline path otherwise) or text (.txt: 1000 samples).
+// Atomic. Throws IoError.
+void write_curve(const std::string& path, int degree, int j, const std::vector<curves::Point>& control);
+
+}  // namespace lw
