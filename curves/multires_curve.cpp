@@ -57,8 +57,11 @@ MultiresCurve::MultiresCurve(int degree, int finest, const std::vector<Point>& c
                                 std::to_string(control.size()));
   for (int j = 1; j <= finest; ++j) banks_.emplace_back(degree, j);
   details_.resize(finest);
-  std::vector<Point> c = control;
-  for (int j = finest; j >= 1; --j) {
+  analyse(finest, control);
+}
+
+void MultiresCurve::analyse(int level, std::vector<Point> c) {
+  for (int j = level; j >= 1; --j) {
     std::vector<double> cx, cy, dx, dy;
     banks_[j - 1].decompose(xs(c), &cx, &dx);
     banks_[j - 1].decompose(ys(c), &cy, &dy);
@@ -96,15 +99,7 @@ void MultiresCurve::move_control_point(int level, int k, Point delta) {
     throw std::invalid_argument("level " + std::to_string(level) + " has control points 0-" + std::to_string(c.size() - 1));
   c[k].x += delta.x;
   c[k].y += delta.y;
-  // Re-analyse the edited level: its coarse part and the details below it change, finer details stay.
-  for (int j = level; j >= 1; --j) {
-    std::vector<double> cx, cy, dx, dy;
-    banks_[j - 1].decompose(xs(c), &cx, &dx);
-    banks_[j - 1].decompose(ys(c), &cy, &dy);
-    details_[j - 1] = zip(dx, dy);
-    c = zip(cx, cy);
-  }
-  coarse_ = c;
+  analyse(level, c);  // the coarse part and the details below the edited level change; finer details stay
 }
 
 void MultiresCurve::replace_character(const MultiresCurve& other, int from_level) {

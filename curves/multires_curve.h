@@ -49,6 +49,9 @@ class MultiresCurve {
   std::vector<Point>& coarse() { return coarse_; }
 
  private:
+  // Control points of `level` down to c^0, replacing the details below it.
+  void analyse(int level, std::vector<Point> c);
+
   int degree_, finest_;
   std::vector<LevelFilterBank> banks_;  // banks_[j-1] between levels j-1 and j
   std::vector<Point> coarse_;           // c^0

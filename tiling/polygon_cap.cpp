@@ -38,28 +38,23 @@ std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<Point2>& p
     return true;
   };
   int remaining = n, i = 0, since_ear = 0;
+  const auto clip = [&] {
+    out.push_back({prev[i], i, next[i]});
+    removed[i] = 1;
+    next[prev[i]] = next[i];
+    prev[next[i]] = prev[i];
+    --remaining;
+    i = prev[i];
+    since_ear = 0;
+  };
   while (remaining > 3) {
     if (is_ear(i)) {
-      out.push_back({prev[i], i, next[i]});
-      removed[i] = 1;
-      next[prev[i]] = next[i];
-      prev[next[i]] = prev[i];
-      --remaining;
-      i = prev[i];
-      since_ear = 0;
+      clip();
     } else {
       i = next[i];
       // A full turn without an ear: the polygon is degenerate here (collinear
-      // or touching); clip the least bad vertex so the cap still closes.
-      if (++since_ear > remaining) {
-        out.push_back({prev[i], i, next[i]});
-        removed[i] = 1;
-        next[prev[i]] = next[i];
-        prev[next[i]] = prev[i];
-        --remaining;
-        i = prev[i];
-        since_ear = 0;
-      }
+      // or touching); clip anyway so the cap still closes.
+      if (++since_ear > remaining) clip();
     }
   }
   out.push_back({prev[i], i, next[i]});
