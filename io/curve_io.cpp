@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "io/atomic_file.h"
@@ -90,6 +89,32 @@ std::vector<Point> parse_path(const std::string& file, const std::string& d) {
   return out;
 }
 
+// The value of attribute `name` of the first element opening with `tag`.
+bool svg_attribute(const std::string& text, const std::string& tag, const std::string& name, std::string* value) {
+  size_t at = 0;
+  while ((at = text.find(tag, at)) != std::string::npos) {
+    const size_t end = text.find('>', at);
+    const std::string element = text.substr(at, end == std::string::npos ? std::string::npos : end - at);
+    at += tag.size();
+    if (!element.empty() && std::isalnum(static_cast<unsigned char>(element[tag.size() < element.size() ? tag.size() : 0])))
+      continue;  // <pathology>, not <path
+    for (size_t k = element.find(name); k != std::string::npos; k = element.find(name, k + 1)) {
+      if (k == 0 || !std::isspace(static_cast<unsigned char>(element[k - 1]))) continue;
+      size_t e = k + name.size();
+      while (e < element.size() && std::isspace(static_cast<unsigned char>(element[e]))) ++e;
+      if (e >= element.size() || element[e] != '=') continue;
+      ++e;
+      while (e < element.size() && std::isspace(static_cast<unsigned char>(element[e]))) ++e;
+      if (e >= element.size() || (element[e] != '"' && element[e] != '\'')) continue;
+      const size_t close = element.find(element[e], e + 1);
+      if (close == std::string::npos) return false;
+      *value = element.substr(e + 1, close - e - 1);
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 std::vector<Point> read_curve(const std::string& path) {
@@ -101,11 +126,13 @@ std::vector<Point> read_curve(const std::string& path) {
   std::vector<Point> pts;
   const bool svg = path.size() > 4 && path.substr(path.size() - 4) == ".svg";
   if (svg) {
-    std::smatch m;
-    if (std::regex_search(text, m, std::regex(R"(<path\b[^>]*\sd\s*=\s*["']([^"']*)["'])"))) {
-      pts = parse_path(path, m[1].str());
-    } else if (std::regex_search(text, m, std::regex(R"(<polyline\b[^>]*\spoints\s*=\s*["']([^"']*)["'])"))) {
-      pts = parse_path(path, "M " + m[1].str());
+    // Plain searches, not std::regex: libstdc++'s regex recurses per
+    // character and overflows the stack on long path data.
+    std::string value;
+    if (svg_attribute(text, "<path", "d", &value)) {
+      pts = parse_path(path, value);
+    } else if (svg_attribute(text, "<polyline", "points", &value)) {
+      pts = parse_path(path, "M " + value);
     } else {
       throw IoError(path, "no <path d=...> or <polyline points=...> in this SVG");
     }
