@@ -77,15 +77,7 @@ std::vector<std::pair<Contour, Contour>> shape_pairs(const std::string& head_dir
   const auto source = open_slices({head_dir});
   const SliceInfo& info = source->info();
   std::vector<std::vector<float>> slices;
-  for (int s = 0; s < source->count(); ++s) {
-    std::vector<float> plane(static_cast<size_t>(info.width) * info.height), row(info.width * info.channels.size());
-    auto rows = source->open(s);
-    for (int y = 0; y < info.height; ++y) {
-      rows->next(row.data());
-      std::copy(row.begin(), row.begin() + info.width, plane.begin() + static_cast<size_t>(y) * info.width);
-    }
-    slices.push_back(std::move(plane));
-  }
+  for (int s = 0; s < source->count(); ++s) slices.push_back(read_slice_channel(*source, s, 0));
   for (double level : {1500.0, 2500.0})
     for (int s = 2; s + 4 < source->count() - 2; s += 6)  // 4 slices apart: shapes that differ
       pairs.push_back({largest_iso_contour(slices[s].data(), info.width, info.height, level, 0),

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "cli/commands.h"
+#include "io/atomic_file.h"
 #include "io/contour_io.h"
 #include "io/io_error.h"
 #include "io/slice_source.h"
@@ -25,7 +26,7 @@ struct SliceField {
 
 // A Lenswave store, or nullptr when the input is something else.
 std::unique_ptr<StoreReader> try_store(const std::vector<std::string>& inputs) {
-  if (inputs.size() != 1 || inputs[0].size() < 4 || inputs[0].substr(inputs[0].size() - 4) != ".exr") return nullptr;
+  if (inputs.size() != 1 || lower_extension(inputs[0]) != "exr") return nullptr;
   try {
     return std::make_unique<StoreReader>(inputs[0]);
   } catch (const IoError&) {
@@ -89,19 +90,9 @@ void add_contours(CLI::App& app) {
         f.scale_y = h.spacing[1] * static_cast<double>(h.original_height) / img.height;
         f.z = h.slice * static_cast<double>(h.spacing[2]);
       } else {
-        const SliceInfo& info = source->info();
-        const int channels = static_cast<int>(info.channels.size());
-        if (*channel >= channels) throw IoError(source->name(s), "no channel " + std::to_string(*channel));
-        f.width = info.width;
-        f.height = info.height;
-        f.values.resize(static_cast<size_t>(f.width) * f.height);
-        std::vector<float> row(static_cast<size_t>(f.width) * channels);
-        auto rows = source->open(s);
-        for (int y = 0; y < f.height; ++y) {
-          rows->next(row.data());
-          std::copy(row.begin() + static_cast<size_t>(*channel) * f.width,
-                    row.begin() + static_cast<size_t>(*channel + 1) * f.width, f.values.begin() + static_cast<size_t>(y) * f.width);
-        }
+        f.width = source->info().width;
+        f.height = source->info().height;
+        f.values = read_slice_channel(*source, s, *channel);
         f.scale_x = source->spacing[0];
         f.scale_y = source->spacing[1];
         f.z = s * static_cast<double>(source->spacing[2]);

@@ -169,8 +169,9 @@ BandedColumns refinement_matrix(int degree, int j) {
   return from_dense(rows, mc);
 }
 
-BandedColumns wavelet_matrix(int degree, int j) {
-  const BandedColumns p = refinement_matrix(degree, j);
+BandedColumns wavelet_matrix(int degree, int j) { return wavelet_matrix(degree, j, refinement_matrix(degree, j)); }
+
+BandedColumns wavelet_matrix(int degree, int j, const BandedColumns& p) {
   const std::vector<std::vector<double>> g = gram_matrix(degree, j);
   const int mf = p.rows, mc = p.cols(), n = mf - mc;
   // M = P^T I (mc x mf): the wavelets are its null vectors.
@@ -223,7 +224,7 @@ BandedColumns wavelet_matrix(int degree, int j) {
   return from_dense(q, n);
 }
 
-LevelFilterBank::LevelFilterBank(int degree, int j) : p_(refinement_matrix(degree, j)), q_(wavelet_matrix(degree, j)) {
+LevelFilterBank::LevelFilterBank(int degree, int j) : p_(refinement_matrix(degree, j)), q_(wavelet_matrix(degree, j, p_)) {
   const int n = p_.rows, mc = p_.cols();
   // Interleave the columns of [P | Q] by the centre of their rows: banded.
   std::vector<double> centre(n);

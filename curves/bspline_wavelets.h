@@ -40,6 +40,7 @@ std::vector<std::vector<double>> gram_matrix(int degree, int j);
 
 BandedColumns refinement_matrix(int degree, int j);  // P^j
 BandedColumns wavelet_matrix(int degree, int j);     // Q^j
+BandedColumns wavelet_matrix(int degree, int j, const BandedColumns& p);  // Q^j from a P^j already at hand
 
 // Decomposition of one level by the banded system [P^j | Q^j] [c; d] = fine
 // (columns interleaved by position, band LU with partial pivoting: linear in

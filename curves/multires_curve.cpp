@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -203,14 +204,16 @@ CurveFit fit_curve(int degree, const std::vector<Point>& samples, double toleran
   const std::vector<double> u = chord_parameters(samples);
   // The finest level: the first whose least-squares fit meets the tolerance
   // (with at least two samples per control point, so the fit is determined).
-  int j = 0;
-  for (;; ++j) {
+  std::optional<MultiresCurve> fitted;
+  for (int j = 0; !fitted || max_error(*fitted, samples, u) > tolerance; ++j) {
     if (j > max_level || function_count(degree, j) * 2 > static_cast<int>(samples.size()) + 2 * degree + 4)
-      throw std::invalid_argument("cannot meet the tolerance: even the finest fit the samples allow misses it; give a larger tolerance or denser points");
-    MultiresCurve full(degree, j, least_squares_fit(degree, j, samples));
-    if (max_error(full, samples, u) <= tolerance) break;
+      throw std::invalid_argument(
+          "cannot meet the tolerance: even the finest fit the samples allow misses it; give a larger tolerance or "
+          "denser points");
+    fitted.emplace(degree, j, least_squares_fit(degree, j, samples));
   }
-  const MultiresCurve full(degree, j, least_squares_fit(degree, j, samples));
+  const MultiresCurve& full = *fitted;
+  const int j = full.finest();
   // Details by decreasing magnitude (unit-norm wavelets: magnitudes compare).
   struct Ref {
     double magnitude;

@@ -5,6 +5,7 @@ add_library(lenswave_io STATIC
   curve_io.cpp
   image.cpp
   image_io.cpp
+  point_text.cpp
   slice_source.cpp
   store_build.cpp
   store_compress.cpp

@@ -6,12 +6,12 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
 #include "io/io_error.h"
+#include "io/point_text.h"
 #include "tiling/polygon_cap.h"
 
 namespace lw {
@@ -100,7 +100,7 @@ std::vector<tiling::Contour> read_json_contours(const std::string& path, std::if
 std::vector<tiling::Contour> read_contours(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
-  if (path.size() > 5 && path.substr(path.size() - 5) == ".json") return read_json_contours(path, in);
+  if (lower_extension(path) == "json") return read_json_contours(path, in);
   std::vector<tiling::Contour> out;
   tiling::Contour cur;
   bool have_z = false;
@@ -115,27 +115,16 @@ std::vector<tiling::Contour> read_contours(const std::string& path) {
   std::string line;
   int lineno = 0;
   while (std::getline(in, line)) {
-    ++lineno;
-    const size_t hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    std::istringstream s(line);
-    std::string first;
-    if (!(s >> first)) {
+    const PointTextLine l = parse_point_line(line, path, ++lineno, "z");
+    if (l.kind == PointTextLine::kBlank) {
       finish(lineno);
-      continue;
-    }
-    if (first == "z") {
-      if (!cur.points.empty()) finish(lineno);
-      if (!(s >> cur.z) || !std::isfinite(cur.z)) throw IoError(path, "line " + std::to_string(lineno) + ": bad z");
+    } else if (l.kind == PointTextLine::kKeyword) {
+      finish(lineno);
+      cur.z = l.value;
       have_z = true;
-      continue;
+    } else {
+      cur.points.push_back({l.x, l.y});
     }
-    tiling::Point2 p;
-    char* end = nullptr;
-    p.x = std::strtod(first.c_str(), &end);
-    if (*end != '\0' || !(s >> p.y) || !std::isfinite(p.x) || !std::isfinite(p.y))
-      throw IoError(path, "line " + std::to_string(lineno) + ": expected \"x y\" (finite numbers)");
-    cur.points.push_back(p);
   }
   finish(lineno);
   if (out.empty()) throw IoError(path, "no contour in this file");
@@ -166,72 +155,64 @@ void append_cap(const tiling::Contour& c, int first, bool facing_up, Mesh* mesh)
 }
 
 void write_contours(const std::string& path, const std::vector<tiling::Contour>& contours) {
-  AtomicFile file(path);
-  std::ofstream out(file.temp_path());
-  if (!out) throw IoError(path, std::string("cannot write: ") + std::strerror(errno));
-  out.precision(10);
-  if (path.size() > 5 && path.substr(path.size() - 5) == ".json") {
-    nlohmann::json list = nlohmann::json::array();
-    for (const tiling::Contour& c : contours) {
-      nlohmann::json pts = nlohmann::json::array();
-      for (const auto& p : c.points) pts.push_back({p.x, p.y});
-      list.push_back({{"z", c.z}, {"points", pts}});
+  write_stream_atomically(path, [&](std::ostream& out) {
+    out.precision(10);
+    if (lower_extension(path) == "json") {
+      nlohmann::json list = nlohmann::json::array();
+      for (const tiling::Contour& c : contours) {
+        nlohmann::json pts = nlohmann::json::array();
+        for (const auto& p : c.points) pts.push_back({p.x, p.y});
+        list.push_back({{"z", c.z}, {"points", pts}});
+      }
+      out << nlohmann::json{{"contours", list}}.dump() << "\n";
+    } else {
+      out << "# Lenswave contours: \"z VALUE\" then one \"x y\" per line; a blank line ends a contour\n";
+      for (const tiling::Contour& c : contours) {
+        out << "z " << c.z << "\n";
+        for (const auto& p : c.points) out << p.x << " " << p.y << "\n";
+        out << "\n";
+      }
     }
-    out << nlohmann::json{{"contours", list}}.dump() << "\n";
-  } else {
-    out << "# Lenswave contours: \"z VALUE\" then one \"x y\" per line; a blank line ends a contour\n";
-    for (const tiling::Contour& c : contours) {
-      out << "z " << c.z << "\n";
-      for (const auto& p : c.points) out << p.x << " " << p.y << "\n";
-      out << "\n";
-    }
-  }
-  out.close();
-  if (!out) throw IoError(path, "cannot write (disk full?)");
-  file.commit();
+  });
 }
 
 void write_mesh(const std::string& path, const Mesh& mesh) {
-  const std::string ext = path.size() > 4 ? path.substr(path.size() - 4) : "";
-  AtomicFile file(path);
-  std::ofstream out(file.temp_path(), std::ios::binary);
-  if (!out) throw IoError(path, std::string("cannot write: ") + std::strerror(errno));
-  if (ext == ".obj") {
-    out << "# Lenswave tiling\n";
-    for (const auto& v : mesh.vertices) out << "v " << v[0] << " " << v[1] << " " << v[2] << "\n";
-    for (const auto& t : mesh.triangles) out << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
-  } else if (ext == ".ply") {
-    out << "ply\nformat ascii 1.0\nelement vertex " << mesh.vertices.size()
-        << "\nproperty double x\nproperty double y\nproperty double z\nelement face " << mesh.triangles.size()
-        << "\nproperty list uchar int vertex_indices\nend_header\n";
-    for (const auto& v : mesh.vertices) out << v[0] << " " << v[1] << " " << v[2] << "\n";
-    for (const auto& t : mesh.triangles) out << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
-  } else if (ext == ".stl") {
-    char header[80] = "Lenswave tiling";
-    out.write(header, 80);
-    const uint32_t count = static_cast<uint32_t>(mesh.triangles.size());
-    out.write(reinterpret_cast<const char*>(&count), 4);
-    for (const auto& t : mesh.triangles) {
-      const auto& a = mesh.vertices[t[0]];
-      const auto& b = mesh.vertices[t[1]];
-      const auto& c = mesh.vertices[t[2]];
-      const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-      double nrm[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
-      const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
-      float rec[12];
-      for (int k = 0; k < 3; ++k) rec[k] = static_cast<float>(len > 0 ? nrm[k] / len : 0);
-      for (int k = 0; k < 3; ++k) rec[3 + k] = static_cast<float>(a[k]), rec[6 + k] = static_cast<float>(b[k]),
-                                  rec[9 + k] = static_cast<float>(c[k]);
-      out.write(reinterpret_cast<const char*>(rec), sizeof rec);
-      const uint16_t attr = 0;
-      out.write(reinterpret_cast<const char*>(&attr), 2);
+  const std::string ext = lower_extension(path);
+  if (ext != "obj" && ext != "ply" && ext != "stl") throw IoError(path, "mesh format by extension: .obj, .ply or .stl");
+  write_stream_atomically(path, [&](std::ostream& out) {
+    if (ext == "obj") {
+      out << "# Lenswave tiling\n";
+      for (const auto& v : mesh.vertices) out << "v " << v[0] << " " << v[1] << " " << v[2] << "\n";
+      for (const auto& t : mesh.triangles) out << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+    } else if (ext == "ply") {
+      out << "ply\nformat ascii 1.0\nelement vertex " << mesh.vertices.size()
+          << "\nproperty double x\nproperty double y\nproperty double z\nelement face " << mesh.triangles.size()
+          << "\nproperty list uchar int vertex_indices\nend_header\n";
+      for (const auto& v : mesh.vertices) out << v[0] << " " << v[1] << " " << v[2] << "\n";
+      for (const auto& t : mesh.triangles) out << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+    } else {
+      char header[80] = "Lenswave tiling";
+      out.write(header, 80);
+      const uint32_t count = static_cast<uint32_t>(mesh.triangles.size());
+      out.write(reinterpret_cast<const char*>(&count), 4);
+      for (const auto& t : mesh.triangles) {
+        const auto& a = mesh.vertices[t[0]];
+        const auto& b = mesh.vertices[t[1]];
+        const auto& c = mesh.vertices[t[2]];
+        const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        double nrm[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+        const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+        float rec[12];
+        for (int k = 0; k < 3; ++k) rec[k] = static_cast<float>(len > 0 ? nrm[k] / len : 0);
+        for (int k = 0; k < 3; ++k)
+          rec[3 + k] = static_cast<float>(a[k]), rec[6 + k] = static_cast<float>(b[k]),
+                  rec[9 + k] = static_cast<float>(c[k]);
+        out.write(reinterpret_cast<const char*>(rec), sizeof rec);
+        const uint16_t attr = 0;
+        out.write(reinterpret_cast<const char*>(&attr), 2);
+      }
     }
-  } else {
-    throw IoError(path, "mesh format by extension: .obj, .ply or .stl");
-  }
-  out.close();
-  if (!out) throw IoError(path, "cannot write (disk full?)");
-  file.commit();
+  });
 }
 
 }  // namespace lw

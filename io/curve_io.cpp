@@ -8,6 +8,7 @@
 
 #include "io/atomic_file.h"
 #include "io/io_error.h"
+#include "io/point_text.h"
 
 namespace lw {
 namespace {
@@ -124,8 +125,7 @@ std::vector<Point> read_curve(const std::string& path) {
   ss << in.rdbuf();
   const std::string text = ss.str();
   std::vector<Point> pts;
-  const bool svg = path.size() > 4 && path.substr(path.size() - 4) == ".svg";
-  if (svg) {
+  if (lower_extension(path) == "svg") {
     // Plain searches, not std::regex: libstdc++'s regex recurses per
     // character and overflows the stack on long path data.
     std::string value;
@@ -141,18 +141,8 @@ std::vector<Point> read_curve(const std::string& path) {
     std::string line;
     int lineno = 0;
     while (std::getline(s, line)) {
-      ++lineno;
-      const size_t hash = line.find('#');
-      if (hash != std::string::npos) line.resize(hash);
-      std::istringstream ls(line);
-      Point p;
-      std::string first;
-      if (!(ls >> first)) continue;
-      char* end = nullptr;
-      p.x = std::strtod(first.c_str(), &end);
-      if (*end != '\0' || !(ls >> p.y) || !std::isfinite(p.x) || !std::isfinite(p.y))
-        throw IoError(path, "line " + std::to_string(lineno) + ": expected \"x y\" (finite numbers)");
-      pts.push_back(p);
+      const PointTextLine l = parse_point_line(line, path, ++lineno);
+      if (l.kind == PointTextLine::kPoint) pts.push_back({l.x, l.y});
     }
   }
   // Repeated points carry no shape and break chord-length parameters.
@@ -164,49 +154,46 @@ std::vector<Point> read_curve(const std::string& path) {
 }
 
 void write_curve(const std::string& path, int degree, int j, const std::vector<Point>& c) {
-  AtomicFile file(path);
-  std::ofstream out(file.temp_path());
-  if (!out) throw IoError(path, std::string("cannot write: ") + std::strerror(errno));
-  out.precision(10);
-  const bool svg = path.size() > 4 && path.substr(path.size() - 4) == ".svg";
-  if (!svg) {
-    for (int i = 0; i <= 1000; ++i) {
-      const Point p = curves::curve_point(degree, j, c, i / 1000.0);
-      out << p.x << " " << p.y << "\n";
-    }
-  } else {
-    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-    for (const Point& p : c) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
-    const double pad = 0.05 * std::max(x1 - x0, y1 - y0) + 1;
-    out << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"" << x0 - pad << " " << y0 - pad << " " << x1 - x0 + 2 * pad
-        << " " << y1 - y0 + 2 * pad << "\">\n<path fill=\"none\" stroke=\"black\" stroke-width=\"" << pad / 10 << "\" d=\"";
-    const int n = 1 << j;
-    if (degree == 3) {
-      // Each uniform span of an endpoint-interpolating cubic B-spline as a
-      // Bezier segment: its Bezier points from the span's polynomial, by
-      // evaluating at t = 0, 1/3, 2/3, 1 and solving the Bernstein system.
-      for (int s = 0; s < n; ++s) {
-        Point b[4];
-        for (int k = 0; k < 4; ++k) b[k] = curves::curve_point(degree, j, c, (s + k / 3.0) / n);
-        // Interpolating points at t = 0, 1/3, 2/3, 1 -> Bezier controls.
-        const Point p1 = {(-5 * b[0].x + 18 * b[1].x - 9 * b[2].x + 2 * b[3].x) / 6,
-                          (-5 * b[0].y + 18 * b[1].y - 9 * b[2].y + 2 * b[3].y) / 6};
-        const Point p2 = {(2 * b[0].x - 9 * b[1].x + 18 * b[2].x - 5 * b[3].x) / 6,
-                          (2 * b[0].y - 9 * b[1].y + 18 * b[2].y - 5 * b[3].y) / 6};
-        if (s == 0) out << "M " << b[0].x << " " << b[0].y;
-        out << " C " << p1.x << " " << p1.y << " " << p2.x << " " << p2.y << " " << b[3].x << " " << b[3].y;
+  write_stream_atomically(path, [&](std::ostream& out) {
+    out.precision(10);
+    if (lower_extension(path) != "svg") {
+      for (int i = 0; i <= 1000; ++i) {
+        const Point p = curves::curve_point(degree, j, c, i / 1000.0);
+        out << p.x << " " << p.y << "\n";
       }
     } else {
-      for (int i = 0; i <= 64 * n; ++i) {
-        const Point p = curves::curve_point(degree, j, c, static_cast<double>(i) / (64 * n));
-        out << (i ? " L " : "M ") << p.x << " " << p.y;
+      double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+      for (const Point& p : c)
+        x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+      const double pad = 0.05 * std::max(x1 - x0, y1 - y0) + 1;
+      out << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"" << x0 - pad << " " << y0 - pad << " "
+          << x1 - x0 + 2 * pad << " " << y1 - y0 + 2 * pad
+          << "\">\n<path fill=\"none\" stroke=\"black\" stroke-width=\"" << pad / 10 << "\" d=\"";
+      const int n = 1 << j;
+      if (degree == 3) {
+        // Each uniform span of an endpoint-interpolating cubic B-spline as a
+        // Bezier segment: its Bezier points from the span's polynomial, by
+        // evaluating at t = 0, 1/3, 2/3, 1 and solving the Bernstein system.
+        for (int s = 0; s < n; ++s) {
+          Point b[4];
+          for (int k = 0; k < 4; ++k) b[k] = curves::curve_point(degree, j, c, (s + k / 3.0) / n);
+          // Interpolating points at t = 0, 1/3, 2/3, 1 -> Bezier controls.
+          const Point p1 = {(-5 * b[0].x + 18 * b[1].x - 9 * b[2].x + 2 * b[3].x) / 6,
+                            (-5 * b[0].y + 18 * b[1].y - 9 * b[2].y + 2 * b[3].y) / 6};
+          const Point p2 = {(2 * b[0].x - 9 * b[1].x + 18 * b[2].x - 5 * b[3].x) / 6,
+                            (2 * b[0].y - 9 * b[1].y + 18 * b[2].y - 5 * b[3].y) / 6};
+          if (s == 0) out << "M " << b[0].x << " " << b[0].y;
+          out << " C " << p1.x << " " << p1.y << " " << p2.x << " " << p2.y << " " << b[3].x << " " << b[3].y;
+        }
+      } else {
+        for (int i = 0; i <= 64 * n; ++i) {
+          const Point p = curves::curve_point(degree, j, c, static_cast<double>(i) / (64 * n));
+          out << (i ? " L " : "M ") << p.x << " " << p.y;
+        }
       }
+      out << "\"/>\n</svg>\n";
     }
-    out << "\"/>\n</svg>\n";
-  }
-  out.close();
-  if (!out) throw IoError(path, "cannot write (disk full?)");
-  file.commit();
+  });
 }
 
 }  // namespace lw

@@ -12,14 +12,6 @@
 namespace lw {
 namespace {
 
-std::string lower_extension(const std::string& path) {
-  const size_t dot = path.find_last_of('.');
-  if (dot == std::string::npos) return "";
-  std::string e = path.substr(dot + 1);
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
-}
-
 OIIO::TypeDesc to_oiio(PixelType t) {
   switch (t) {
     case PixelType::kUInt8: return OIIO::TypeDesc::UINT8;

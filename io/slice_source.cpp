@@ -410,4 +410,18 @@ std::unique_ptr<SliceSource> open_slices(const std::vector<std::string>& inputs,
   return std::make_unique<FileListSource>(std::vector<std::string>{in});
 }
 
+std::vector<float> read_slice_channel(const SliceSource& source, int slice, int channel) {
+  const SliceInfo& info = source.info();
+  const int channels = static_cast<int>(info.channels.size());
+  if (channel < 0 || channel >= channels) throw IoError(source.name(slice), "no channel " + std::to_string(channel));
+  const size_t w = info.width;
+  std::vector<float> plane(w * info.height), row(w * channels);
+  auto rows = source.open(slice);
+  for (int y = 0; y < info.height; ++y) {
+    rows->next(row.data());
+    std::copy(row.begin() + channel * w, row.begin() + (channel + 1) * w, plane.begin() + y * w);
+  }
+  return plane;
+}
+
 }  // namespace lw

@@ -50,6 +50,10 @@ RawSpec parse_raw_spec(const std::string& spec);  // throws std::invalid_argumen
 // Picks the source for the command line's inputs. Throws IoError.
 std::unique_ptr<SliceSource> open_slices(const std::vector<std::string>& inputs, const RawSpec* raw = nullptr);
 
+// One channel of one slice, whole (width x height, row-major). Throws
+// IoError naming the slice's file when it has no such channel.
+std::vector<float> read_slice_channel(const SliceSource& source, int slice, int channel);
+
 // Natural order of file names: digit runs compare as numbers.
 bool natural_less(const std::string& a, const std::string& b);
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "io/io_error.h"
 #include "io/store_reader.h"
@@ -120,8 +121,8 @@ std::vector<CompressedSlice> compress_store(const std::string& in, const std::st
     double norm = 0;
     for (float v : original) norm += static_cast<double>(v) * v;
     norm = std::sqrt(norm);
+    // Zeroes the coefficients of `dst` (a copy of s) under tau; counts the rest.
     const auto apply = [&](double tau, Slice* dst) {
-      dst->coeffs = s.coeffs;
       long long kept = 0;
       for (size_t i = 0; i < mag.size(); ++i) {
         if (mag[i] < tau) dst->coeffs[i] = 0;
@@ -149,7 +150,7 @@ std::vector<CompressedSlice> compress_store(const std::string& in, const std::st
         const double err = distance(reconstruct(trial, scheme, h.levels), original);
         if (err <= target && (!found || kept < st.kept)) {
           found = true;
-          best = trial;
+          best = std::move(trial);
           st.kept = kept;
           st.relative_l2_error = norm > 0 ? err / norm : 0;
         }

@@ -1,6 +1,10 @@
 #include "tiling/contour_pyramid.h"
 
 #include <cstddef>
+#include <stdexcept>
+
+#include "tiling/optimal_tiling.h"
+#include "tiling/resample.h"
 
 namespace lw::tiling {
 
@@ -21,6 +25,19 @@ ContourPyramid decompose_contour(const Contour& c, const ContourFilters& f, int 
     py.y.swap(cy);
   }
   return py;
+}
+
+MultiresStart start_multires(const Contour& p_in, const Contour& q_in, const ContourFilters& f, int base, TileCost cost) {
+  if (p_in.points.size() < 3 || q_in.points.size() < 3) throw std::invalid_argument("a contour needs at least 3 points");
+  if (base < 4) throw std::invalid_argument("the base-case size must be at least 4");
+  Contour p = p_in, q = q_in;
+  normalize_contour(&p);
+  normalize_contour(&q);
+  MultiresStart s;
+  s.p = decompose_contour(resample_to(p), f, base);
+  s.q = decompose_contour(resample_to(q), f, base);
+  s.base = optimal_tiling(contour_of(s.p), contour_of(s.q), cost);
+  return s;
 }
 
 Contour contour_of(const ContourPyramid& py) {

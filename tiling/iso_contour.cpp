@@ -100,23 +100,21 @@ Contour largest_iso_contour(const float* v, int w, int h, double level, double z
   int best = -1;
   double best_area = 0;
   for (size_t i = 0; i < all.size(); ++i) {
-    // Drop repeated points (a sample exactly at the level) before measuring.
-    Contour& c = all[i];
-    std::vector<Point2> kept;
-    for (const Point2& p : c.points)
-      if (kept.empty() || p.x != kept.back().x || p.y != kept.back().y) kept.push_back(p);
-    while (kept.size() > 1 && kept.front().x == kept.back().x && kept.front().y == kept.back().y) kept.pop_back();
-    c.points.swap(kept);
-    const double a = std::fabs(signed_area(c.points));
-    if (c.points.size() >= 3 && a > best_area) {
+    // Repeated points (samples exactly at the level) dropped, counter-clockwise.
+    try {
+      normalize_contour(&all[i]);
+    } catch (const std::invalid_argument&) {
+      continue;  // a degenerate sliver
+    }
+    const double a = signed_area(all[i].points);
+    if (a > best_area) {
       best_area = a;
       best = static_cast<int>(i);
     }
   }
   if (best < 0) throw std::invalid_argument("no closed iso-contour at this level (all samples on one side)");
-  Contour c = all[best];
+  Contour c = std::move(all[best]);
   c.z = z;
-  make_counter_clockwise(&c);
   return c;
 }
 

@@ -1,12 +1,10 @@
 #include "tiling/multires_tiling.h"
 
 #include <deque>
-#include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "tiling/contour_pyramid.h"
-#include "tiling/optimal_tiling.h"
-#include "tiling/resample.h"
 
 namespace lw::tiling {
 namespace {
@@ -83,18 +81,15 @@ long long optimize_locally(const Contour& p, const Contour& q, TileCost cost, Ba
 
 }  // namespace
 
-MultiresResult filter_bank_tiling(const Contour& p_in, const Contour& q_in, const MultiresOptions& o) {
-  if (p_in.points.size() < 3 || q_in.points.size() < 3) throw std::invalid_argument("a contour needs at least 3 points");
-  if (o.base < 4) throw std::invalid_argument("the base-case size must be at least 4");
+MultiresResult filter_bank_tiling(const Contour& p, const Contour& q, const MultiresOptions& o) {
   const ContourFilters f = contour_filters(o.alpha_terms);
-  Contour p = p_in, q = q_in;
-  normalize_contour(&p);
-  normalize_contour(&q);
-  ContourPyramid pp = decompose_contour(resample_to(p), f, o.base), pq = decompose_contour(resample_to(q), f, o.base);
+  MultiresStart start = start_multires(p, q, f, o.base, o.cost);
+  ContourPyramid& pp = start.p;
+  ContourPyramid& pq = start.q;
   MultiresResult r;
   r.base_p = static_cast<int>(pp.x.size());
   r.base_q = static_cast<int>(pq.x.size());
-  r.band = optimal_tiling(contour_of(pp), contour_of(pq), o.cost);
+  r.band = std::move(start.base);
   // Both contours finish at the last step: the one with fewer levels waits.
   const int lp = static_cast<int>(pp.dx.size()), lq = static_cast<int>(pq.dx.size()), steps = std::max(lp, lq);
   for (int s = 1; s <= steps; ++s) {

@@ -22,8 +22,6 @@
 
 #include "tiling/contour_pyramid.h"
 #include "tiling/multires_tiling.h"
-#include "tiling/optimal_tiling.h"
-#include "tiling/resample.h"
 
 namespace lw::tiling {
 namespace {
@@ -61,13 +59,11 @@ struct KnotContour {
 
 class SingleWaveletTiler {
  public:
-  SingleWaveletTiler(const ContourPyramid& pp, int np, const ContourPyramid& pq, int nq, const Band& base,
-                     TileCost cost)
-      : cost_(cost) {
-    init(pp, np, &side_[0]);
-    init(pq, nq, &side_[1]);
-    // The base band, in the finest grids' positions.
-    const int sp = np / static_cast<int>(pp.x.size()), sq = nq / static_cast<int>(pq.x.size());
+  SingleWaveletTiler(const ContourPyramid& pp, const ContourPyramid& pq, const Band& base, TileCost cost) : cost_(cost) {
+    init(pp, &side_[0]);
+    init(pq, &side_[1]);
+    // The base band, in the finest grids' positions: base knot i sits at i 2^levels.
+    const int sp = 1 << pp.dx.size(), sq = 1 << pq.dx.size();
     const int size = static_cast<int>(base.triangles.size());
     nodes_.resize(size);
     for (int i = 0; i < size; ++i) {
@@ -148,7 +144,8 @@ class SingleWaveletTiler {
   }
 
  private:
-  static void init(const ContourPyramid& py, int n, KnotContour* c) {
+  static void init(const ContourPyramid& py, KnotContour* c) {
+    const int n = static_cast<int>(py.x.size()) << py.dx.size();  // the finest grid
     c->n = n;
     c->z = py.z;
     c->bits.assign((n + 63) / 64, 0);
@@ -280,22 +277,16 @@ std::vector<Wavelet> sorted_wavelets(const ContourPyramid& py) {
 
 }  // namespace
 
-MultiresResult single_wavelet_tiling(const Contour& p_in, const Contour& q_in, const MultiresOptions& o) {
-  if (p_in.points.size() < 3 || q_in.points.size() < 3) throw std::invalid_argument("a contour needs at least 3 points");
-  if (o.base < 4) throw std::invalid_argument("the base-case size must be at least 4");
+MultiresResult single_wavelet_tiling(const Contour& p, const Contour& q, const MultiresOptions& o) {
   if (!(o.threshold >= 0 && o.threshold <= 1)) throw std::invalid_argument("the threshold factor must be in [0, 1]");
   const ContourFilters f = contour_filters(o.alpha_terms);
-  Contour p = p_in, q = q_in;
-  normalize_contour(&p);
-  normalize_contour(&q);
-  p = resample_to(p);
-  q = resample_to(q);
-  const ContourPyramid pp = decompose_contour(p, f, o.base), pq = decompose_contour(q, f, o.base);
+  const MultiresStart start = start_multires(p, q, f, o.base, o.cost);
+  const ContourPyramid& pp = start.p;
+  const ContourPyramid& pq = start.q;
   MultiresResult r;
   r.base_p = static_cast<int>(pp.x.size());
   r.base_q = static_cast<int>(pq.x.size());
-  const Band base = optimal_tiling(contour_of(pp), contour_of(pq), o.cost);
-  SingleWaveletTiler tiler(pp, static_cast<int>(p.points.size()), pq, static_cast<int>(q.points.size()), base, o.cost);
+  SingleWaveletTiler tiler(pp, pq, start.base, o.cost);
 
   const ContourPyramid* pyr[2] = {&pp, &pq};
   const std::vector<Wavelet> order[2] = {sorted_wavelets(pp), sorted_wavelets(pq)};
