@@ -8,3 +8,7 @@ target_link_libraries(make_big_image PRIVATE PkgConfig::OIIO)
 # Meyers' Figures 8-10 as data: bench/tiling_figures.sh runs it and plots.
 add_executable(tiling_figures tiling_figures.cpp)
 target_link_libraries(tiling_figures PRIVATE lenswave_io lenswave_tiling)
+
+# Multiresolution curves: linear-time decomposition.
+add_executable(curve_bench curve_bench.cpp)
+target_link_libraries(curve_bench PRIVATE lenswave_curves benchmark::benchmark)

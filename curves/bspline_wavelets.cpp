@@ -15,45 +15,12 @@ void check(int degree, int j) {
   if (j < 0 || j > 24) throw std::invalid_argument("B-spline wavelets: level out of range");
 }
 
-// Boehm's knot insertion of t into (knots, coefficient rows): every
-// coefficient row is a control point (here: one row of a matrix).
-void insert_knot(std::vector<double>* knots, std::vector<std::vector<double>>* rows, int degree, double t) {
-  const std::vector<double>& u = *knots;
-  int k = degree;  // the interval [u_k, u_k+1) that holds t
-  while (k + 1 < static_cast<int>(u.size()) && u[k + 1] <= t) ++k;
-  std::vector<std::vector<double>> out;
-  const int m = static_cast<int>(rows->size());
-  for (int i = 0; i <= m; ++i) {
-    if (i <= k - degree) out.push_back((*rows)[i]);
-    else if (i > k) out.push_back((*rows)[i - 1]);
-    else {
-      const double a = (t - u[i]) / (u[i + degree] - u[i]);
-      std::vector<double> r((*rows)[i].size());
-      for (size_t c = 0; c < r.size(); ++c) r[c] = (1 - a) * (*rows)[i - 1][c] + a * (*rows)[i][c];
-      out.push_back(r);
-    }
-  }
-  knots->insert(knots->begin() + k + 1, t);
-  rows->swap(out);
-}
+// Knot i of level j: d+1 zeros, i / 2^j, d+1 ones.
+double knot(int degree, int j, int i) { return std::clamp(static_cast<double>(i - degree) / (1 << j), 0.0, 1.0); }
 
-BandedColumns from_dense(const std::vector<std::vector<double>>& rows, int cols) {
-  BandedColumns b;
-  b.rows = static_cast<int>(rows.size());
-  for (int c = 0; c < cols; ++c) {
-    int lo = -1, hi = -1;
-    for (int r = 0; r < b.rows; ++r)
-      if (std::fabs(rows[r][c]) > 1e-14) {
-        if (lo < 0) lo = r;
-        hi = r;
-      }
-    b.first.push_back(std::max(lo, 0));
-    std::vector<double> v;
-    for (int r = std::max(lo, 0); r <= hi; ++r) v.push_back(rows[r][c]);
-    b.values.push_back(v);
-  }
-  return b;
-}
+// 4-point Gauss-Legendre on [0, 1]: exact for the degree <= 6 products of two cubics.
+constexpr double kGaussX[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281, 0.9305681557970263};
+constexpr double kGaussW[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731, 0.1739274225687269};
 
 // Null vector of the rows x cols matrix a (rank < cols), by Gaussian
 // elimination with full pivoting; empty when the columns are independent.
@@ -94,6 +61,47 @@ std::vector<double> null_vector(std::vector<std::vector<double>> a, int cols) {
   return x;
 }
 
+// Least squares of a small dense system (rows x cols, full column rank) by
+// its normal equations; exact data (a function of the space) solves exactly.
+std::vector<double> small_least_squares(const std::vector<std::vector<double>>& a, const std::vector<double>& b) {
+  const int cols = static_cast<int>(a.front().size());
+  std::vector<std::vector<double>> n(cols, std::vector<double>(cols + 1, 0.0));
+  for (size_t r = 0; r < a.size(); ++r)
+    for (int i = 0; i < cols; ++i) {
+      for (int k = 0; k < cols; ++k) n[i][k] += a[r][i] * a[r][k];
+      n[i][cols] += a[r][i] * b[r];
+    }
+  for (int k = 0; k < cols; ++k) {
+    int piv = k;
+    for (int i = k + 1; i < cols; ++i)
+      if (std::fabs(n[i][k]) > std::fabs(n[piv][k])) piv = i;
+    std::swap(n[k], n[piv]);
+    for (int i = 0; i < cols; ++i) {
+      if (i == k) continue;
+      const double f = n[i][k] / n[k][k];
+      for (int q = k; q <= cols; ++q) n[i][q] -= f * n[k][q];
+    }
+  }
+  std::vector<double> x(cols);
+  for (int i = 0; i < cols; ++i) x[i] = n[i][cols] / n[i][i];
+  return x;
+}
+
+// The Gram matrix of level j as a band: row a holds <phi_a, phi_b> for
+// b = a-d .. a+d at [a (2d+1) + b - a + d].
+std::vector<double> gram_band(int degree, int j) {
+  const int m = function_count(degree, j), n = 1 << j, w = 2 * degree + 1;
+  std::vector<double> g(static_cast<size_t>(m) * w, 0.0);
+  double b[4];
+  for (int k = 0; k < n; ++k)
+    for (int q = 0; q < 4; ++q) {
+      const int first = basis_span(degree, j, (k + kGaussX[q]) / n, b);
+      for (int x = 0; x <= degree; ++x)
+        for (int y = 0; y <= degree; ++y) g[static_cast<size_t>(first + x) * w + (y - x + degree)] += kGaussW[q] / n * b[x] * b[y];
+    }
+  return g;
+}
+
 }  // namespace
 
 double BandedColumns::at(int r, int c) const {
@@ -105,92 +113,139 @@ int function_count(int degree, int j) { return (1 << j) + degree; }
 
 std::vector<double> level_knots(int degree, int j) {
   check(degree, j);
-  std::vector<double> u(degree + 1, 0.0);
-  const int n = 1 << j;
-  for (int i = 1; i < n; ++i) u.push_back(static_cast<double>(i) / n);
-  u.insert(u.end(), degree + 1, 1.0);
+  std::vector<double> u;
+  for (int i = 0; i < function_count(degree, j) + degree + 1; ++i) u.push_back(knot(degree, j, i));
   return u;
 }
 
-std::vector<double> basis_values(int degree, int j, double t) {
-  const std::vector<double> u = level_knots(degree, j);
-  const int m = function_count(degree, j);
+int basis_span(int degree, int j, double t, double* out) {
+  // The NURBS Book, algorithm A2.2, on the interval that holds t (the last one closed at 1).
+  const int n = 1 << j;
   t = std::min(1.0, std::max(0.0, t));
-  // Cox-de Boor from degree 0; the last interval is closed at 1.
-  int span = degree;
-  while (span + 1 < m && u[span + 1] <= t) ++span;
-  std::vector<double> n(m + degree, 0.0);
-  n[span] = 1;
-  for (int p = 1; p <= degree; ++p)
-    for (int i = 0; i + p < static_cast<int>(u.size()) - 1 && i < m + degree - p; ++i) {
-      double v = 0;
-      if (u[i + p] > u[i]) v += (t - u[i]) / (u[i + p] - u[i]) * n[i];
-      if (u[i + p + 1] > u[i + 1]) v += (u[i + p + 1] - t) / (u[i + p + 1] - u[i + 1]) * n[i + 1];
-      n[i] = v;
+  const int span = std::min(static_cast<int>(t * n), n - 1) + degree;
+  double left[4], right[4];
+  out[0] = 1;
+  for (int p = 1; p <= degree; ++p) {
+    left[p] = t - knot(degree, j, span + 1 - p);
+    right[p] = knot(degree, j, span + p) - t;
+    double saved = 0;
+    for (int r = 0; r < p; ++r) {
+      const double tmp = out[r] / (right[r + 1] + left[p - r]);
+      out[r] = saved + right[r + 1] * tmp;
+      saved = left[p - r] * tmp;
     }
-  n.resize(m);
-  return n;
+    out[p] = saved;
+  }
+  return span - degree;
+}
+
+std::vector<double> basis_values(int degree, int j, double t) {
+  check(degree, j);
+  std::vector<double> v(function_count(degree, j), 0.0);
+  double b[4];
+  const int first = basis_span(degree, j, t, b);
+  for (int k = 0; k <= degree; ++k) v[first + k] = b[k];
+  return v;
 }
 
 double evaluate(int degree, int j, const std::vector<double>& coeff, double u) {
-  const std::vector<double> b = basis_values(degree, j, u);
+  double b[4];
+  const int first = basis_span(degree, j, u, b);
   double s = 0;
-  for (size_t i = 0; i < b.size(); ++i) s += b[i] * coeff[i];
+  for (int k = 0; k <= degree; ++k) s += b[k] * coeff[first + k];
   return s;
 }
 
 std::vector<std::vector<double>> gram_matrix(int degree, int j) {
   check(degree, j);
-  const int m = function_count(degree, j), n = 1 << j;
-  // 4-point Gauss-Legendre: exact for the degree <= 6 products.
-  const double x[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
-  const double w[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
+  const int m = function_count(degree, j), w = 2 * degree + 1;
+  const std::vector<double> band = gram_band(degree, j);
   std::vector<std::vector<double>> g(m, std::vector<double>(m, 0.0));
-  for (int k = 0; k < n; ++k)
-    for (int q = 0; q < 4; ++q) {
-      const double t = (k + 0.5 + 0.5 * x[q]) / n, wt = w[q] * 0.5 / n;
-      const std::vector<double> b = basis_values(degree, j, t);
-      for (int a = 0; a < m; ++a)
-        if (b[a] != 0)
-          for (int c = 0; c < m; ++c) g[a][c] += wt * b[a] * b[c];
-    }
+  for (int a = 0; a < m; ++a)
+    for (int b = std::max(0, a - degree); b <= std::min(m - 1, a + degree); ++b) g[a][b] = band[static_cast<size_t>(a) * w + (b - a + degree)];
   return g;
 }
 
 BandedColumns refinement_matrix(int degree, int j) {
   check(degree, j);
   if (j < 1) throw std::invalid_argument("P^j needs j >= 1");
-  const int mc = function_count(degree, j - 1);
-  std::vector<double> knots = level_knots(degree, j - 1);
-  std::vector<std::vector<double>> rows(mc, std::vector<double>(mc, 0.0));
-  for (int i = 0; i < mc; ++i) rows[i][i] = 1;
-  const int n = 1 << (j - 1);
-  for (int i = 0; i < n; ++i) insert_knot(&knots, &rows, degree, (i + 0.5) / n);
-  return from_dense(rows, mc);
+  // Column r: coarse phi_r in the fine basis, from samples of its support
+  // (it lies in V^j, so the small least-squares fit is exact). Local: linear in m_j.
+  const int mc = function_count(degree, j - 1), mf = function_count(degree, j), n = 1 << j;
+  BandedColumns p;
+  p.rows = mf;
+  double b[4];
+  for (int r = 0; r < mc; ++r) {
+    const double lo = knot(degree, j - 1, r), hi = knot(degree, j - 1, r + degree + 1);
+    // Fine functions whose support overlaps (lo, hi).
+    int k0 = mf, k1 = -1;
+    for (int k = std::max(0, 2 * r - 2 * degree - 2); k <= std::min(mf - 1, 2 * r + 2 * degree + 2); ++k)
+      if (knot(degree, j, k) < hi && knot(degree, j, k + degree + 1) > lo) k0 = std::min(k0, k), k1 = std::max(k1, k);
+    std::vector<std::vector<double>> a;
+    std::vector<double> rhs;
+    for (int q = static_cast<int>(std::lround(lo * n)); q < static_cast<int>(std::lround(hi * n)); ++q)
+      for (double gx : kGaussX) {
+        const double t = (q + gx) / n;
+        std::vector<double> row(k1 - k0 + 1, 0.0);
+        const int ff = basis_span(degree, j, t, b);
+        for (int k = 0; k <= degree; ++k)
+          if (ff + k >= k0 && ff + k <= k1) row[ff + k - k0] = b[k];
+        a.push_back(row);
+        const int fc = basis_span(degree, j - 1, t, b);
+        rhs.push_back(r >= fc && r <= fc + degree ? b[r - fc] : 0.0);
+      }
+    std::vector<double> v = small_least_squares(a, rhs);
+    for (double& x : v)
+      if (std::fabs(x) < 1e-13) x = 0;
+    int lo_k = 0, hi_k = static_cast<int>(v.size()) - 1;
+    while (lo_k < hi_k && v[lo_k] == 0) ++lo_k;
+    while (hi_k > lo_k && v[hi_k] == 0) --hi_k;
+    p.first.push_back(k0 + lo_k);
+    p.values.emplace_back(v.begin() + lo_k, v.begin() + hi_k + 1);
+  }
+  return p;
 }
 
 BandedColumns wavelet_matrix(int degree, int j) { return wavelet_matrix(degree, j, refinement_matrix(degree, j)); }
 
 BandedColumns wavelet_matrix(int degree, int j, const BandedColumns& p) {
-  const std::vector<std::vector<double>> g = gram_matrix(degree, j);
-  const int mf = p.rows, mc = p.cols(), n = mf - mc;
-  // M = P^T I (mc x mf): the wavelets are its null vectors.
-  std::vector<std::vector<double>> m(mc, std::vector<double>(mf, 0.0));
-  for (int c = 0; c < mc; ++c)
-    for (int k = 0; k < static_cast<int>(p.values[c].size()); ++k)
-      for (int f = 0; f < mf; ++f) m[c][f] += p.values[c][k] * g[p.first[c] + k][f];
-  std::vector<std::vector<double>> q(mf, std::vector<double>(n, 0.0));
+  const std::vector<double> g = gram_band(degree, j);
+  const int mf = p.rows, mc = p.cols(), n = mf - mc, w = 2 * degree + 1;
+  const auto gram = [&](int a, int b) {
+    return std::abs(a - b) > degree ? 0.0 : g[static_cast<size_t>(a) * w + (b - a + degree)];
+  };
+  // Rows of M = P^T I (mc x mf), each a run from m_first[r]: the wavelets are its null vectors.
+  std::vector<int> m_first(mc), m_last(mc);
+  std::vector<std::vector<double>> m_rows(mc);
+  for (int r = 0; r < mc; ++r) {
+    const int f0 = std::max(0, p.first[r] - degree);
+    const int f1 = std::min(mf - 1, p.first[r] + static_cast<int>(p.values[r].size()) - 1 + degree);
+    m_first[r] = f0;
+    m_last[r] = f1;
+    m_rows[r].assign(f1 - f0 + 1, 0.0);
+    for (size_t k = 0; k < p.values[r].size(); ++k)
+      for (int f = f0; f <= f1; ++f) m_rows[r][f - f0] += p.values[r][k] * gram(p.first[r] + static_cast<int>(k), f);
+  }
+  const auto m_at = [&](int r, int f) {
+    const int k = f - m_first[r];
+    return k >= 0 && k < static_cast<int>(m_rows[r].size()) ? m_rows[r][k] : 0.0;
+  };
   // The shortest window of rows [s, s + len) with a null vector, starting
   // no earlier, and at most two rows later, than the previous wavelet's
   // and ending later: distinct, independent columns in order along the
   // interval (interior wavelets are translates by two fine functions).
+  // Only the rows of M that reach the window take part: local work.
   const auto shortest = [&](int s_min, int s_max, int end_min, int* start) {
     for (int len = 1; len <= mf; ++len)
       for (int s = s_min; s + len <= mf && s <= s_max; ++s) {
         if (s + len - 1 <= end_min) continue;
         std::vector<std::vector<double>> sub;
-        for (int r = 0; r < mc; ++r) {
-          std::vector<double> row(m[r].begin() + s, m[r].begin() + s + len);
+        // M's rows have nondecreasing starts and ends: those that reach the window are consecutive.
+        const int r0 = static_cast<int>(
+            std::partition_point(m_last.begin(), m_last.end(), [&](int f1) { return f1 < s; }) - m_last.begin());
+        for (int r = r0; r < mc && m_first[r] < s + len; ++r) {
+          std::vector<double> row(len);
+          for (int k = 0; k < len; ++k) row[k] = m_at(r, s + k);
           if (std::any_of(row.begin(), row.end(), [](double v) { return std::fabs(v) > 1e-14; })) sub.push_back(row);
         }
         std::vector<double> v = sub.empty() ? std::vector<double>(len, 1.0) : null_vector(sub, len);
@@ -201,15 +256,19 @@ BandedColumns wavelet_matrix(int degree, int j, const BandedColumns& p) {
       }
     throw std::logic_error("no wavelet found");
   };
-  const auto place = [&](int col, int s, std::vector<double> v, bool mirror) {
+  BandedColumns q;
+  q.rows = mf;
+  q.first.assign(n, 0);
+  q.values.assign(n, {});
+  const auto place = [&](int col, int s, const std::vector<double>& v, bool mirror) {
     double norm2 = 0;  // unit L2 norm: v^T I v = 1
     for (size_t a = 0; a < v.size(); ++a)
-      for (size_t b = 0; b < v.size(); ++b) norm2 += v[a] * g[s + a][s + b] * v[b];
+      for (size_t b = 0; b < v.size(); ++b) norm2 += v[a] * gram(s + static_cast<int>(a), s + static_cast<int>(b)) * v[b];
     const double scale = (v.front() < 0 ? -1 : 1) / std::sqrt(norm2);
-    for (size_t a = 0; a < v.size(); ++a) {
-      const int row = mirror ? mf - 1 - (s + static_cast<int>(a)) : s + static_cast<int>(a);
-      q[row][col] = v[a] * scale;
-    }
+    std::vector<double> out(v.size());
+    for (size_t a = 0; a < v.size(); ++a) out[mirror ? v.size() - 1 - a : a] = v[a] * scale;
+    q.first[col] = mirror ? mf - s - static_cast<int>(v.size()) : s;
+    q.values[col] = out;
   };
   int s_prev = 0, e_prev = -1;
   for (int k = 0; k < (n + 1) / 2; ++k) {
@@ -221,7 +280,7 @@ BandedColumns wavelet_matrix(int degree, int j, const BandedColumns& p) {
     s_prev = s;
     e_prev = s + static_cast<int>(v.size()) - 1;
   }
-  return from_dense(q, n);
+  return q;
 }
 
 LevelFilterBank::LevelFilterBank(int degree, int j) : p_(refinement_matrix(degree, j)), q_(wavelet_matrix(degree, j, p_)) {

@@ -30,6 +30,9 @@ struct BandedColumns {
 std::vector<double> level_knots(int degree, int j);
 int function_count(int degree, int j);  // m_j = 2^j + d
 
+// The d+1 basis functions of level j that are non-zero at u, into out[0..d];
+// returns the index of the first. Constant time.
+int basis_span(int degree, int j, double u, double* out);
 // The values of the m_j basis functions of level j at u (length m_j).
 std::vector<double> basis_values(int degree, int j, double u);
 // Where the curve with control points `coeff` (m_j of them, x or y) is at u.

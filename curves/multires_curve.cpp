@@ -123,11 +123,12 @@ void MultiresCurve::replace_character(const MultiresCurve& other, int from_level
 }
 
 Point curve_point(int degree, int j, const std::vector<Point>& c, double u) {
-  const std::vector<double> b = basis_values(degree, j, u);
+  double b[4];
+  const int first = basis_span(degree, j, u, b);
   Point p;
-  for (size_t i = 0; i < b.size(); ++i) {
-    p.x += b[i] * c[i].x;
-    p.y += b[i] * c[i].y;
+  for (int k = 0; k <= degree; ++k) {
+    p.x += b[k] * c[first + k].x;
+    p.y += b[k] * c[first + k].y;
   }
   return p;
 }
@@ -155,13 +156,14 @@ std::vector<Point> least_squares_fit(int degree, int j, const std::vector<Point>
   std::vector<double> a(static_cast<size_t>(n) * w, 0.0), rx(n, 0.0), ry(n, 0.0);
   const auto at = [&](int i, int k) -> double& { return a[static_cast<size_t>(i) * w + (k - i + bw)]; };
   for (size_t i = 0; i < s.size(); ++i) {
-    const std::vector<double> b = basis_values(degree, j, u[i]);
-    double px = s[i].x - b[0] * c[0].x - b[m - 1] * c[m - 1].x, py = s[i].y - b[0] * c[0].y - b[m - 1] * c[m - 1].y;
-    for (int p = 1; p < m - 1; ++p) {
-      if (b[p] == 0) continue;
-      rx[p - 1] += b[p] * px;
-      ry[p - 1] += b[p] * py;
-      for (int q = std::max(1, p - bw); q <= std::min(m - 2, p + bw); ++q) at(p - 1, q - 1) += b[p] * b[q];
+    double local[4];
+    const int first = basis_span(degree, j, u[i], local);
+    const auto b = [&](int p) { return p >= first && p <= first + degree ? local[p - first] : 0.0; };
+    double px = s[i].x - b(0) * c[0].x - b(m - 1) * c[m - 1].x, py = s[i].y - b(0) * c[0].y - b(m - 1) * c[m - 1].y;
+    for (int p = std::max(1, first); p <= std::min(m - 2, first + degree); ++p) {
+      rx[p - 1] += b(p) * px;
+      ry[p - 1] += b(p) * py;
+      for (int q = std::max(1, p - bw); q <= std::min(m - 2, p + bw); ++q) at(p - 1, q - 1) += b(p) * b(q);
     }
   }
   double diag = 0;
