@@ -20,6 +20,7 @@ void add_roi(CLI::App& app) {
   auto at = std::make_shared<std::string>();
   auto req = std::make_shared<RoiRequest>();
   auto slice = std::make_shared<int>(0);
+  auto keep = std::make_shared<double>(1.0);
   cmd->add_option("STORE", *in, "Store (.exr) made by 'lenswave build'")->required();
   cmd->add_option("--slice", *slice, "Slice (or time step) index, 0-based (default 0)");
   cmd->add_option("--context-level", req->level, "Level D of the context image the window sits on")->required();
@@ -29,13 +30,16 @@ void add_roi(CLI::App& app) {
       ->required();
   cmd->add_option("-o,--output", *out, "Output image: float32 .exr or .tif, or any format in the original pixel type")
       ->required();
+  cmd->add_option("--keep", *keep,
+                  "Use only this fraction of the coefficients the window reads, the largest (band-weighted); default 1")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->callback([=] {
     RoiRequest r = *req;
     r.height = r.width;
     if (!parse_pair(*at, &r.x, &r.y)) throw IoError(*in, "--at wants X,Y (two integers), got '" + *at + "'");
     const StoreReader store(*in);
     const int part = part_of_slice(store, *slice);
-    Image img = reconstruct_roi(store, part, r);
+    Image img = reconstruct_roi(store, part, r, *keep);
     const PixelType original = parse_pixel_type(store.header(part).pixel_type);
     write_image(*out, img, format_holds_float(*out) ? PixelType::kFloat : original);
   });

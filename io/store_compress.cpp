@@ -10,52 +10,20 @@
 #include "io/store_reader.h"
 #include "io/store_writer.h"
 #include "wavelet/balanced_scheme.h"
+#include "wavelet/band_norms.h"
 #include "wavelet/balanced_transform.h"
 #include "wavelet/compression.h"
 
 namespace lw {
 namespace {
 
-// L2 norms of the 1D synthesis functions of a line of n: phi[k] (coarse at
-// level k; phi[0] = 1) and psi[k] (detail at level k), from impulses in the
-// middle of their band.
-struct LineNorms {
-  std::vector<double> phi, psi;
-};
-
-LineNorms line_norms(int n, int levels, const BalancedScheme& scheme) {
-  LineNorms r;
-  r.phi.assign(levels + 1, 1.0);
-  r.psi.assign(levels + 1, 0.0);
-  std::vector<double> line(n);
-  const auto norm_of = [&](int k, int at) {
-    std::fill(line.begin(), line.end(), 0.0);
-    line[at] = 1;
-    balanced_reconstruct_1d(line.data(), n, scheme, k);
-    double s = 0;
-    for (double v : line) s += v * v;
-    return std::sqrt(s);
-  };
-  for (int k = 1; k <= levels; ++k) {
-    r.phi[k] = norm_of(k, (n >> k) / 2);
-    r.psi[k] = norm_of(k, (n >> k) + (n >> k) / 2);
-  }
-  return r;
-}
-
 // Weight of every sample of the balanced layout (Figure 1).
 std::vector<float> weights(int w, int h, int levels, const BalancedScheme& scheme) {
-  const LineNorms x = line_norms(w, levels, scheme), y = line_norms(h, levels, scheme);
-  std::vector<float> out(static_cast<size_t>(w) * h, std::numeric_limits<float>::infinity());
-  for (int k = 1; k <= levels; ++k) {
-    // k.1: rows [h>>k, h>>(k-1)) x columns [0, w>>(k-1)).
-    for (int r = h >> k; r < (h >> (k - 1)); ++r)
-      for (int c = 0; c < (w >> (k - 1)); ++c) out[static_cast<size_t>(r) * w + c] = static_cast<float>(y.psi[k] * x.phi[k - 1]);
-    // k.2: columns [w>>k, w>>(k-1)) x rows [0, h>>k).
-    for (int r = 0; r < (h >> k); ++r)
-      for (int c = w >> k; c < (w >> (k - 1)); ++c) out[static_cast<size_t>(r) * w + c] = static_cast<float>(x.psi[k] * y.phi[k]);
-  }
-  return out;  // the level-L coarse image keeps infinity: never dropped
+  const BandNorms norms(scheme, w, h, levels);
+  std::vector<float> out(static_cast<size_t>(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) out[static_cast<size_t>(y) * w + x] = static_cast<float>(norms.weight(x, y));
+  return out;
 }
 
 struct Slice {

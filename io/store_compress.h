@@ -1,11 +1,8 @@
 // `lenswave compress`: a lossy copy of a store with small coefficients
 // zeroed (the primer's compression, part 1 section 3.3, on the balanced
 // transform). The balanced filters are not orthonormal, so a coefficient's
-// magnitude is weighed by the L2 norm of the function it multiplies: the
-// tensor product of the 1D synthesis functions of its band (heightwise
-// detail k.1: psi_k(y) phi_(k-1)(x); widthwise k.2: psi_k(x) phi_k(y)),
-// measured once per size by reconstructing impulses. The coarse image is
-// always kept.
+// magnitude is weighed by the L2 norm of the function it multiplies
+// (wavelet/band_norms.h), once per size. The coarse image is always kept.
 #pragma once
 #include <string>
 #include <vector>

@@ -10,6 +10,7 @@
 #include "io/io_error.h"
 #include "wavelet/error.h"
 #include "wavelet/integer_exactness.h"
+#include "wavelet/compression.h"
 #include "wavelet/layouts.h"
 #include "wavelet/padding.h"
 #include "wavelet/sizing.h"
@@ -168,12 +169,28 @@ namespace {
 // Every window is reconstructed here, channel by channel: `source_of(c)`
 // gives channel c's coefficients, `context_of(c)` (when set) its whole
 // padded level-d image to start from. Values in the input's units.
+// A ThresholdedSource that owns the source it filters.
+class OwningThresholdedSource : public CoefficientSource<float> {
+ public:
+  OwningThresholdedSource(std::unique_ptr<CoefficientSource<float>> base, const BandNorms& norms, double tau)
+      : base_(std::move(base)), filter_(*base_, norms, tau) {}
+  void read(const Rect& r, float* dst, std::ptrdiff_t stride) const override { filter_.read(r, dst, stride); }
+
+ private:
+  std::unique_ptr<CoefficientSource<float>> base_;
+  ThresholdedSource<float> filter_;
+};
+
 Image reconstruct_window(const PartHeader& h, const RoiRequest& req, const std::string& path,
                          const std::function<std::unique_ptr<CoefficientSource<float>>(int)>& source_of,
-                         const std::function<const float*(int)>& context_of = nullptr) {
+                         const std::function<const float*(int)>& context_of = nullptr, double keep = 1) {
   try {
-    RoiReconstructor<float> roi(BalancedScheme::of(h.filter), h.padded_width, h.padded_height, h.levels);
+    if (!(keep > 0 && keep <= 1)) throw std::invalid_argument("the fraction of coefficients to keep must be in (0, 1]");
+    const BalancedScheme& scheme = BalancedScheme::of(h.filter);
+    RoiReconstructor<float> roi(scheme, h.padded_width, h.padded_height, h.levels);
     roi.check(req);
+    std::unique_ptr<BandNorms> norms;
+    if (keep < 1) norms = std::make_unique<BandNorms>(scheme, h.padded_width, h.padded_height, h.levels);
     const int cw = h.padded_width >> req.level, ch = h.padded_height >> req.level;
     Image img;
     img.channel_names = h.channels;
@@ -182,7 +199,11 @@ Image reconstruct_window(const PartHeader& h, const RoiRequest& req, const std::
     img.height = req.height << req.levels_up;
     img.planes.resize(static_cast<size_t>(img.width) * img.height * h.channels.size());
     for (int c = 0; c < img.channels(); ++c) {
-      const auto src = source_of(c);
+      std::unique_ptr<CoefficientSource<float>> src = source_of(c);
+      if (norms) {  // each channel keeps its own largest coefficients
+        const double tau = window_threshold(*src, roi.footprint(req, context_of != nullptr), *norms, keep);
+        src = std::make_unique<OwningThresholdedSource>(std::move(src), *norms, tau);
+      }
       const PlaneView<float> out{img.plane(c), img.width, img.width, img.height};
       if (context_of) roi.reconstruct(*src, req, PlaneView<const float>{context_of(c), cw, cw, ch}, out);
       else roi.reconstruct(*src, req, out);
@@ -244,21 +265,21 @@ Image reconstruct_level(const StoreReader& store, int part, int level, bool crop
   return img;
 }
 
-Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req, const Image& context) {
+Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req, const Image& context, double keep) {
   const PartHeader& h = store.header(part);
-  if (h.layout != "balanced" || h.fit != "pad") return reconstruct_roi(store, part, req);
+  if (h.layout != "balanced" || h.fit != "pad") return reconstruct_roi(store, part, req, keep);
   if (context.width != h.padded_width >> req.level || context.height != h.padded_height >> req.level)
     throw IoError(store.path(), "internal: context image is not the whole padded level " + std::to_string(req.level));
   Image img = reconstruct_window(h, req, store.path(), store_channels(store, part),
-                                 [&](int c) { return context.plane(c); });
+                                 [&](int c) { return context.plane(c); }, keep);
   img.pixel_type = PixelType::kFloat;
   return img;
 }
 
-Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req) {
+Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req, double keep) {
   if (store.header(part).layout != "balanced")
     throw IoError(store.path(), "query windows need a balanced-layout store");
-  Image img = reconstruct_window(store.header(part), req, store.path(), store_channels(store, part));
+  Image img = reconstruct_window(store.header(part), req, store.path(), store_channels(store, part), nullptr, keep);
   img.pixel_type = PixelType::kFloat;
   return img;
 }

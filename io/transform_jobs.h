@@ -49,11 +49,14 @@ Image reconstruct_roi(const TransformData& t, const RoiRequest& req, const std::
 // for a level-K image, the top-left (W >> K) x (H >> K) of the transform.
 // crop = false keeps the whole padded level ((W >> K) x (H >> K)).
 Image reconstruct_level(const StoreReader& store, int part, int level, bool crop = true);
-Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req);
+// keep < 1: only that fraction of the coefficients the window reads, the
+// largest by band-weighted magnitude (wavelet/compression.h), the rest zero.
+Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req, double keep = 1);
 // Same, starting from `context`, the part's whole padded level-d image
 // (reconstruct_level with crop = false): fewer levels and tiles to read,
 // and the same samples.
-Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req, const Image& context);
+Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req, const Image& context,
+                      double keep = 1);
 
 // The part holding dataset slice `slice`. Throws IoError.
 int part_of_slice(const StoreReader& store, int slice);

@@ -17,7 +17,9 @@ int main(int argc, char** argv) {
   app.add_option("--size", size, "Window size WxH (default 1600x900)");
   app.add_option("--slice", o.slice, "Slice to show (0-based)");
   app.add_option("--context-level", o.context_level, "Context level d");
-  app.add_option("--roi", rois, "Query window X,Y,R: top-left at context level d, reconstructed R levels up (repeatable)");
+  app.add_option("--roi", rois,
+                 "Query window X,Y,R[,KEEP]: top-left at context level d, reconstructed R levels up, from the fraction "
+                 "KEEP of its coefficients (default 1: all; repeatable)");
   app.add_option("--colormap", o.colormap, "gray, viridis, magma or inferno (single-channel data)");
   app.add_flag("--one-to-one", o.one_to_one, "Show close-ups at one screen pixel per sample");
   app.add_option("--bench-frames", bench, "Scrub N slices with 8 windows at r=3; print median and p95 frame time");
@@ -28,8 +30,9 @@ int main(int argc, char** argv) {
   }
   for (const std::string& r : rois) {
     lw::viewer::QueryWindow w;
-    if (std::sscanf(r.c_str(), "%d,%d,%d", &w.x, &w.y, &w.levels_up) != 3) {
-      std::fprintf(stderr, "lenswave-view: --roi wants X,Y,R, got '%s'\n", r.c_str());
+    const int n = std::sscanf(r.c_str(), "%d,%d,%d,%f", &w.x, &w.y, &w.levels_up, &w.keep);
+    if (n < 3 || !(w.keep > 0 && w.keep <= 1)) {
+      std::fprintf(stderr, "lenswave-view: --roi wants X,Y,R or X,Y,R,KEEP (KEEP in (0, 1]), got '%s'\n", r.c_str());
       return 2;
     }
     o.windows.push_back(w);

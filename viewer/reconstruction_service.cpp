@@ -23,16 +23,20 @@ ReconstructionService::~ReconstructionService() {
 }
 
 std::shared_ptr<const ViewImage> ReconstructionService::context(int slice, int level) {
-  return get({slice, level, 0, 0, 0, 0}, true);
+  return get({slice, level, 0, 0, 0, 0, 1.f}, true);
 }
 
-std::shared_ptr<const ViewImage> ReconstructionService::closeup(int slice, const RoiRequest& w) {
-  return get({slice, w.level, w.x, w.y, w.width, w.levels_up}, true);
+ReconstructionService::Key ReconstructionService::key_of(int slice, const CloseupRequest& w) {
+  return {slice, w.roi.level, w.roi.x, w.roi.y, w.roi.width, w.roi.levels_up, w.keep};
 }
 
-void ReconstructionService::prefetch(int slice, int level, const std::vector<RoiRequest>& windows) {
-  get({slice, level, 0, 0, 0, 0}, false);
-  for (const RoiRequest& w : windows) get({slice, w.level, w.x, w.y, w.width, w.levels_up}, false);
+std::shared_ptr<const ViewImage> ReconstructionService::closeup(int slice, const CloseupRequest& w) {
+  return get(key_of(slice, w), true);
+}
+
+void ReconstructionService::prefetch(int slice, int level, const std::vector<CloseupRequest>& windows) {
+  get({slice, level, 0, 0, 0, 0, 1.f}, false);
+  for (const CloseupRequest& w : windows) get(key_of(slice, w), false);
 }
 
 std::shared_ptr<const ViewImage> ReconstructionService::get(const Key& key, bool urgent) {
@@ -90,7 +94,7 @@ std::string ReconstructionService::take_error() {
 }
 
 std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key, const StoreReader& reader) {
-  const auto [slice, level, x, y, size, r] = key;
+  const auto [slice, level, x, y, size, r, keep] = key;
   const int part = part_of_slice(reader, slice);
   std::shared_ptr<const Image> whole;
   {
@@ -119,7 +123,7 @@ std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key, const 
                       img.plane(c) + static_cast<size_t>(yy) * img.width);
     }
   } else {
-    img = reconstruct_roi(reader, part, RoiRequest{level, x, y, size, size, r}, *whole);
+    img = reconstruct_roi(reader, part, RoiRequest{level, x, y, size, size, r}, *whole, keep);
   }
   auto v = std::make_shared<ViewImage>();
   v->width = img.width;

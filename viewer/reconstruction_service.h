@@ -27,6 +27,13 @@ struct ViewImage {
   const float* at(int x, int y) const { return data.data() + (static_cast<size_t>(y) * width + x) * channels; }
 };
 
+// A close-up: the window, and the fraction of the coefficients it reads that
+// are used (the largest by band-weighted magnitude; 1: all).
+struct CloseupRequest {
+  RoiRequest roi;
+  float keep = 1;
+};
+
 class ReconstructionService {
  public:
   ReconstructionService(std::shared_ptr<const StoreReader> store, int workers);
@@ -34,9 +41,9 @@ class ReconstructionService {
 
   // The image if ready (else nullptr, and it is queued ahead of prefetches).
   std::shared_ptr<const ViewImage> context(int slice, int level);
-  std::shared_ptr<const ViewImage> closeup(int slice, const RoiRequest& window);
+  std::shared_ptr<const ViewImage> closeup(int slice, const CloseupRequest& window);
   // Low priority: the same images for other slices.
-  void prefetch(int slice, int level, const std::vector<RoiRequest>& windows);
+  void prefetch(int slice, int level, const std::vector<CloseupRequest>& windows);
   // The slice on screen: queued work for slices further than `radius`
   // away is dropped, so fast scrubbing never waits behind stale requests.
   void focus(int slice, int radius);
@@ -48,7 +55,8 @@ class ReconstructionService {
   std::string take_error();
 
  private:
-  using Key = std::tuple<int, int, int, int, int, int>;  // slice, level, x, y, size, r (size 0: context)
+  using Key = std::tuple<int, int, int, int, int, int, float>;  // slice, level, x, y, size, r, keep (size 0: context)
+  static Key key_of(int slice, const CloseupRequest& w);
   struct Job {
     Key key;
     bool urgent;

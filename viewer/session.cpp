@@ -1,5 +1,6 @@
 #include "viewer/session.h"
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -11,7 +12,7 @@ void save_session(const Session& s, const std::string& path) {
   j["store"] = s.store;
   j["slice"] = s.slice;
   j["context_level"] = s.context_level;
-  for (const QueryWindow& w : s.windows) j["windows"].push_back({{"x", w.x}, {"y", w.y}, {"levels_up", w.levels_up}});
+  for (const QueryWindow& w : s.windows) j["windows"].push_back({{"x", w.x}, {"y", w.y}, {"levels_up", w.levels_up}, {"keep", w.keep}});
   if (s.windows.empty()) j["windows"] = nlohmann::json::array();
   j["display"] = {{"low", s.display.low}, {"high", s.display.high}, {"gamma", s.display.gamma},
                   {"colormap", s.display.colormap}, {"auto_contrast", s.auto_contrast}};
@@ -34,7 +35,8 @@ Session load_session(const std::string& path) {
     s.slice = j.value("slice", 0);
     s.context_level = j.value("context_level", 2);
     for (const auto& w : j.value("windows", nlohmann::json::array()))
-      s.windows.push_back({w.at("x").get<int>(), w.at("y").get<int>(), w.value("levels_up", 1)});
+      s.windows.push_back({w.at("x").get<int>(), w.at("y").get<int>(), w.value("levels_up", 1),
+                           std::clamp(w.value("keep", 1.f), 0.001f, 1.f)});
     const nlohmann::json d = j.value("display", nlohmann::json::object());
     s.display.low = d.value("low", 0.f);
     s.display.high = d.value("high", 255.f);

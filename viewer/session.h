@@ -13,6 +13,7 @@ constexpr int kWindowSize = 32;  // query windows are 32x32 context samples (see
 struct QueryWindow {
   int x = 0, y = 0;   // top-left, in samples of the context level
   int levels_up = 1;  // r: reconstructed r levels up, (32 * 2^r)^2 samples
+  float keep = 1;     // fraction of the window's coefficients used (the largest; 1: all)
 };
 
 struct Session {

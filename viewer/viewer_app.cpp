@@ -229,10 +229,10 @@ void ViewerApp::request_images() {
   service_->focus(s, 2);
   const bool fits = context_width() >= kWindowSize && context_height() >= kWindowSize;
   context_image_.update(service_->context(s, d), session_.display, *pass_);
-  std::vector<RoiRequest> reqs;
+  std::vector<CloseupRequest> reqs;
   for (size_t i = 0; i < session_.windows.size(); ++i) {
     if (!fits) break;
-    reqs.push_back(request_of(session_.windows[i]));
+    reqs.push_back(closeup_of(session_.windows[i]));
     closeups_[i]->image.update(service_->closeup(s, reqs.back()), session_.display, *pass_);
   }
   // Neighbouring slices next, so scrubbing finds them ready.
@@ -470,7 +470,11 @@ void ViewerApp::draw_closeups_panel(float px, float py, float pw, float ph) {
                     ((w.y << req.levels_up) + sy) * step, v[0]);
       readout_ = buf;
     }
-    ImGui::Text("%d: r=%d, %dx%d", i + 1, req.levels_up, kWindowSize << req.levels_up, kWindowSize << req.levels_up);
+    if (w.keep < 1)
+      ImGui::Text("%d: r=%d, %dx%d, %.1f%% of coefficients", i + 1, req.levels_up, kWindowSize << req.levels_up,
+                  kWindowSize << req.levels_up, 100 * w.keep);
+    else
+      ImGui::Text("%d: r=%d, %dx%d", i + 1, req.levels_up, kWindowSize << req.levels_up, kWindowSize << req.levels_up);
     ImGui::PushID(i);
     if (ImGui::SmallButton("export") && c.image.source()) {
       const auto& s = c.image.source();
@@ -524,6 +528,7 @@ void ViewerApp::draw_controls_panel(float px, float py, float pw, float ph) {
     if (selected_ >= 0 && selected_ < static_cast<int>(session_.windows.size())) {
       QueryWindow& w = session_.windows[selected_];
       ImGui::SliderInt("window r", &w.levels_up, 0, session_.context_level);
+      ImGui::SliderFloat("coefficients used", &w.keep, 0.001f, 1.f, "%.3f", ImGuiSliderFlags_Logarithmic);
       ImGui::SameLine();
       if (ImGui::Button("remove")) {
         session_.windows.erase(session_.windows.begin() + selected_);
@@ -780,7 +785,8 @@ void ViewerApp::save_layout(const std::string& path) const {
   for (size_t i = 0; i < closeups_.size(); ++i) {
     const RoiRequest r = request_of(session_.windows[i]);
     j["closeups"].push_back({{"x", closeups_[i]->sx}, {"y", closeups_[i]->sy}, {"size", closeups_[i]->size},
-                             {"window", {r.x, r.y}}, {"levels_up", r.levels_up}, {"samples", kWindowSize << r.levels_up}});
+                             {"window", {r.x, r.y}}, {"levels_up", r.levels_up}, {"samples", kWindowSize << r.levels_up},
+                             {"keep", session_.windows[i].keep}});
   }
   j["context_size"] = {context_width(), context_height()};
   std::ofstream(path) << j.dump(2) << "\n";
@@ -809,7 +815,7 @@ int ViewerApp::bench(int frames) {
   const auto slice_ready = [&] {
     if (context_image_.source() != service_->context(session_.slice, session_.context_level)) return false;
     for (size_t i = 0; i < closeups_.size(); ++i)
-      if (closeups_[i]->image.source() != service_->closeup(session_.slice, request_of(session_.windows[i]))) return false;
+      if (closeups_[i]->image.source() != service_->closeup(session_.slice, closeup_of(session_.windows[i]))) return false;
     return context_image_.source() != nullptr;
   };
   std::vector<double> ms, done_ms;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "viewer/gl_image.h"
+#include "viewer/reconstruction_service.h"
 #include "viewer/session.h"
 
 struct GLFWwindow;
@@ -58,6 +59,7 @@ class ViewerApp {
   void save_screenshot(const std::string& path);  // PNG plus PNG.json (save_layout)
   void save_layout(const std::string& path) const;
   RoiRequest request_of(const QueryWindow& w) const;
+  CloseupRequest closeup_of(const QueryWindow& w) const { return {request_of(w), w.keep}; }
   int context_width() const;
   int context_height() const;
   int slices() const;

@@ -2,6 +2,7 @@
 add_library(lenswave_wavelet STATIC
   balanced_scheme.cpp
   balanced_transform.cpp
+  band_norms.cpp
   compression.cpp
   dense_matrix.cpp
   extension.cpp

@@ -121,4 +121,35 @@ L1Result greedy_l1_nonstandard_haar(double* c, int n, double epsilon) {
   return r;
 }
 
+template <class T>
+void ThresholdedSource<T>::read(const Rect& r, T* dst, std::ptrdiff_t dst_stride) const {
+  base_.read(r, dst, dst_stride);
+  for (int y = 0; y < r.height; ++y) {
+    T* row = dst + y * dst_stride;
+    for (int x = 0; x < r.width; ++x)
+      if (std::fabs(static_cast<double>(row[x])) * norms_.weight(r.x + x, r.y + y) < threshold_) row[x] = 0;
+  }
+}
+
+template <class T>
+double window_threshold(const CoefficientSource<T>& src, const std::vector<Rect>& footprint, const BandNorms& norms,
+                        double fraction) {
+  std::vector<double> magnitudes;
+  std::vector<T> buf;
+  for (const Rect& r : footprint) {
+    buf.resize(static_cast<size_t>(r.width) * r.height);
+    src.read(r, buf.data(), r.width);
+    for (int y = 0; y < r.height; ++y)
+      for (int x = 0; x < r.width; ++x)
+        magnitudes.push_back(std::fabs(static_cast<double>(buf[static_cast<size_t>(y) * r.width + x])) *
+                             norms.weight(r.x + x, r.y + y));
+  }
+  return keep_fraction_threshold(magnitudes, fraction);
+}
+
+template class ThresholdedSource<float>;
+template class ThresholdedSource<double>;
+template double window_threshold(const CoefficientSource<float>&, const std::vector<Rect>&, const BandNorms&, double);
+template double window_threshold(const CoefficientSource<double>&, const std::vector<Rect>&, const BandNorms&, double);
+
 }  // namespace lw

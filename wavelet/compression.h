@@ -4,7 +4,12 @@
 // bases each coefficient times the L2 norm of its synthesis function (see
 // io/store_compress for the balanced filters).
 #pragma once
+#include <cstddef>
 #include <vector>
+
+#include "wavelet/band_norms.h"
+#include "wavelet/plane.h"
+#include "wavelet/roi.h"
 
 namespace lw {
 
@@ -28,5 +33,27 @@ struct L1Result {
 // are visited from the smallest and discarded while the image's L1 error
 // (sum of |pixel error|) stays under epsilon. Zeroes them in place.
 L1Result greedy_l1_nonstandard_haar(double* coefficients, int n, double epsilon);
+
+// A query window reconstructed from a fraction of its coefficients (the
+// viewer's control): `base` read with every sample whose weighted magnitude
+// |c| x norms.weight(x, y) is under `threshold` set to zero.
+template <class T>
+class ThresholdedSource : public CoefficientSource<T> {
+ public:
+  ThresholdedSource(const CoefficientSource<T>& base, const BandNorms& norms, double threshold)
+      : base_(base), norms_(norms), threshold_(threshold) {}
+  void read(const Rect& r, T* dst, std::ptrdiff_t dst_stride) const override;
+
+ private:
+  const CoefficientSource<T>& base_;
+  const BandNorms& norms_;
+  double threshold_;
+};
+
+// The threshold that keeps the largest `fraction` of the coefficients in
+// `footprint` (the rectangles a window reads), by weighted magnitude.
+template <class T>
+double window_threshold(const CoefficientSource<T>& src, const std::vector<Rect>& footprint, const BandNorms& norms,
+                        double fraction);
 
 }  // namespace lw

@@ -97,6 +97,26 @@ TEST(Store, ReadsOnlyTheTilesItNeeds) {
   EXPECT_LT(store.tiles_read(), 12 * 16 / 4);  // far fewer than the image's 192 tiles
 }
 
+// The store path of a window from a fraction of its coefficients: keep = 1
+// is the plain window, with or without the context; less differs; nonsense refused.
+TEST(Store, WindowsKeepAFractionOfCoefficients) {
+  const std::string dir = test::temp_dir("store_keep");
+  const Image img = test::noise_image(256, 256, {"R", "G"}, PixelType::kUInt8, 5);
+  BuildOptions o;
+  o.levels = 4;
+  write_transform(dir + "/t.exr", build_transform(img, o, "mem"));
+  StoreReader store(dir + "/t.exr");
+  const RoiRequest req{3, 4, 4, 16, 16, 2};
+  const Image context = reconstruct_level(store, 0, 3, false);
+  const Image all = reconstruct_roi(store, 0, req), all_ctx = reconstruct_roi(store, 0, req, context, 1.0);
+  const Image some = reconstruct_roi(store, 0, req, context, 0.1);
+  EXPECT_EQ(all.planes, reconstruct_roi(store, 0, req, 1.0).planes);
+  ASSERT_EQ(all.planes.size(), all_ctx.planes.size());
+  for (size_t i = 0; i < all.planes.size(); ++i) ASSERT_NEAR(all.planes[i], all_ctx.planes[i], 1e-3);
+  EXPECT_NE(some.planes, all_ctx.planes);
+  EXPECT_THROW(reconstruct_roi(store, 0, req, 0.0), IoError);
+}
+
 TEST(Store, RejectsBadFiles) {
   const std::string dir = test::temp_dir("store_bad");
   const auto fails_with = [](const std::string& path, const std::string& what) {

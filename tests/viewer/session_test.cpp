@@ -14,7 +14,7 @@ TEST(Session, RoundTripsThroughJson) {
   s.store = "/data/head.exr";
   s.slice = 7;
   s.context_level = 3;
-  s.windows = {{1, 2, 3}, {40, 50, 0}};
+  s.windows = {{1, 2, 3}, {40, 50, 0, 0.25f}};
   s.display = {10.f, 900.f, 2.2f, "magma"};
   s.auto_contrast = false;
   s.linked = true;
@@ -30,6 +30,8 @@ TEST(Session, RoundTripsThroughJson) {
   ASSERT_EQ(t.windows.size(), 2u);
   EXPECT_EQ(t.windows[1].x, 40);
   EXPECT_EQ(t.windows[0].levels_up, 3);
+  EXPECT_FLOAT_EQ(t.windows[0].keep, 1.f);
+  EXPECT_FLOAT_EQ(t.windows[1].keep, 0.25f);
   EXPECT_EQ(t.display.colormap, "magma");
   EXPECT_FLOAT_EQ(t.display.gamma, 2.2f);
   EXPECT_TRUE(t.linked);

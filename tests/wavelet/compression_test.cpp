@@ -8,6 +8,7 @@
 #include <cmath>
 #include <random>
 
+#include "wavelet/balanced_transform.h"
 #include "wavelet/haar.h"
 
 namespace lw {
@@ -63,6 +64,50 @@ TEST(Compression, GreedyL1MeetsItsBound) {
   for (int i = 0; i < n * n; ++i) err += std::fabs(c[i] - img[i]);
   EXPECT_NEAR(err, r.error, 1e-6 * l1);
   EXPECT_LT(err, eps);
+}
+
+// A query window from a fraction of its coefficients: exactly that fraction
+// of the samples it reads survive, all of them give the exact window, and
+// the error shrinks as more are kept.
+TEST(Compression, WindowsFromAFractionOfTheirCoefficients) {
+  const int w = 256, h = 192, levels = 4;
+  const BalancedScheme& scheme = BalancedScheme::of("short-quadratic");
+  std::vector<float> plane(w * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) plane[y * w + x] = static_cast<float>(100 * std::sin(x * 0.05) * std::cos(y * 0.08) + ((x * 7 + y * 13) % 11));
+  balanced_decompose(PlaneView<float>{plane.data(), w, w, h}, scheme, levels);
+  const PlaneSource<float> src(PlaneView<const float>{plane.data(), w, w, h});
+  const BandNorms norms(scheme, w, h, levels);
+  RoiReconstructor<float> roi(scheme, w, h, levels);
+  const RoiRequest req{3, 5, 4, 16, 16, 3};
+  const std::vector<Rect> rects = roi.footprint(req, false);
+  std::vector<float> exact(128 * 128), out(128 * 128);
+  roi.reconstruct(src, req, PlaneView<float>{exact.data(), 128, 128, 128});
+  double last = 1e300;
+  for (double keep : {0.02, 0.1, 0.3, 1.0}) {
+    const double tau = window_threshold(src, rects, norms, keep);
+    const ThresholdedSource<float> kept(src, norms, tau);
+    long long total = 0, nonzero = 0;
+    for (const Rect& r : rects) {
+      std::vector<float> buf(r.width * r.height);
+      kept.read(r, buf.data(), r.width);
+      total += static_cast<long long>(buf.size());
+      for (float v : buf) nonzero += v != 0;
+    }
+    EXPECT_NEAR(static_cast<double>(nonzero) / total, keep, 0.01) << keep;
+    roi.reconstruct(kept, req, PlaneView<float>{out.data(), 128, 128, 128});
+    double err = 0;
+    for (size_t i = 0; i < out.size(); ++i) err += (out[i] - exact[i]) * (out[i] - exact[i]);
+    EXPECT_LT(err, last) << keep;
+    last = err;
+    if (keep == 1.0) {
+      EXPECT_EQ(err, 0);
+    }
+  }
+  // Band norms: the coarse image is never dropped, details get finite weights.
+  EXPECT_TRUE(std::isinf(norms.weight(0, 0)));
+  EXPECT_GT(norms.weight(w - 1, h - 1), 0);
+  EXPECT_TRUE(std::isfinite(norms.weight(w - 1, h - 1)));
 }
 
 }  // namespace
