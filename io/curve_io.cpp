@@ -116,25 +116,40 @@ bool svg_attribute(const std::string& text, const std::string& tag, const std::s
   return false;
 }
 
+// The <svg> element with a view box around `pts` (padded); returns the padding.
+double svg_header(std::ostream& out, const std::vector<Point>& pts) {
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const Point& p : pts) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+  const double pad = 0.05 * std::max(x1 - x0, y1 - y0) + 1;
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"" << x0 - pad << " " << y0 - pad << " " << x1 - x0 + 2 * pad
+      << " " << y1 - y0 + 2 * pad << "\">\n";
+  return pad;
+}
+
 }  // namespace
 
-std::vector<Point> read_curve(const std::string& path) {
+std::vector<Point> read_curve(const std::string& path, bool* closed) {
   std::ifstream in(path);
   if (!in) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string text = ss.str();
   std::vector<Point> pts;
+  bool is_closed = false;
   if (lower_extension(path) == "svg") {
     // Plain searches, not std::regex: libstdc++'s regex recurses per
     // character and overflows the stack on long path data.
     std::string value;
     if (svg_attribute(text, "<path", "d", &value)) {
       pts = parse_path(path, value);
+      is_closed = value.find_first_of("Zz") != std::string::npos;
     } else if (svg_attribute(text, "<polyline", "points", &value)) {
       pts = parse_path(path, "M " + value);
+    } else if (svg_attribute(text, "<polygon", "points", &value)) {
+      pts = parse_path(path, "M " + value);
+      is_closed = true;
     } else {
-      throw IoError(path, "no <path d=...> or <polyline points=...> in this SVG");
+      throw IoError(path, "no <path d=...>, <polyline points=...> or <polygon points=...> in this SVG");
     }
   } else {
     std::istringstream s(text);
@@ -150,7 +165,28 @@ std::vector<Point> read_curve(const std::string& path) {
   for (const Point& p : pts)
     if (kept.empty() || p.x != kept.back().x || p.y != kept.back().y) kept.push_back(p);
   if (kept.size() < 2) throw IoError(path, "the curve needs at least 2 distinct points (empty path?)");
+  if (kept.size() > 2 && kept.front().x == kept.back().x && kept.front().y == kept.back().y) {
+    kept.pop_back();  // the closing point
+    is_closed = true;
+  }
+  if (is_closed && kept.size() < 3) throw IoError(path, "a closed curve needs at least 3 distinct points");
+  if (closed) *closed = is_closed;
   return kept;
+}
+
+void write_closed_curve(const std::string& path, const std::vector<Point>& v) {
+  write_stream_atomically(path, [&](std::ostream& out) {
+    out.precision(10);
+    if (lower_extension(path) != "svg") {
+      for (const Point& p : v) out << p.x << " " << p.y << "\n";
+      out << v.front().x << " " << v.front().y << "\n";
+      return;
+    }
+    const double pad = svg_header(out, v);
+    out << "<path fill=\"none\" stroke=\"black\" stroke-width=\"" << pad / 10 << "\" d=\"";
+    for (size_t i = 0; i < v.size(); ++i) out << (i ? " L " : "M ") << v[i].x << " " << v[i].y;
+    out << " Z\"/>\n</svg>\n";
+  });
 }
 
 void write_curve(const std::string& path, int degree, int j, const std::vector<Point>& c) {
@@ -162,13 +198,8 @@ void write_curve(const std::string& path, int degree, int j, const std::vector<P
         out << p.x << " " << p.y << "\n";
       }
     } else {
-      double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-      for (const Point& p : c)
-        x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
-      const double pad = 0.05 * std::max(x1 - x0, y1 - y0) + 1;
-      out << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"" << x0 - pad << " " << y0 - pad << " "
-          << x1 - x0 + 2 * pad << " " << y1 - y0 + 2 * pad
-          << "\">\n<path fill=\"none\" stroke=\"black\" stroke-width=\"" << pad / 10 << "\" d=\"";
+      const double pad = svg_header(out, c);
+      out << "<path fill=\"none\" stroke=\"black\" stroke-width=\"" << pad / 10 << "\" d=\"";
       const int n = 1 << j;
       if (degree == 3) {
         // Each uniform span of an endpoint-interpolating cubic B-spline as a

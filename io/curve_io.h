@@ -10,10 +10,16 @@
 
 namespace lw {
 
-// The first path or polyline of an SVG file (Bezier segments sampled
-// densely), or the points of a text file. Throws IoError: unreadable, no
-// path, unsupported command (Q, S, T, A), NaN, fewer than 2 points.
-std::vector<curves::Point> read_curve(const std::string& path);
+// The first path, polyline or polygon of an SVG file (Bezier segments
+// sampled densely), or the points of a text file. `closed` (if given) says
+// whether it is a closed outline: a path with Z, a polygon, or points whose
+// last repeats the first (dropped). Throws IoError: unreadable, no path,
+// unsupported command (Q, S, T, A), NaN, fewer than 2 points.
+std::vector<curves::Point> read_curve(const std::string& path, bool* closed = nullptr);
+
+// A closed outline (a polygon) as SVG (a path ending in Z) or text (the
+// first point repeated at the end). Atomic. Throws IoError.
+void write_closed_curve(const std::string& path, const std::vector<curves::Point>& vertices);
 
 // The curve (control points at level j) as SVG (.svg: a cubic Bezier path
 // for degree 3, a dense polyline path otherwise) or text (.txt: 1000 samples).

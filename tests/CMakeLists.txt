@@ -51,6 +51,6 @@ if(LENSWAVE_VIEWER)
   gtest_discover_tests(viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 endif()
 
-add_executable(curves_tests curves/bspline_wavelets_test.cpp curves/multires_curve_test.cpp)
+add_executable(curves_tests curves/bspline_wavelets_test.cpp curves/closed_curve_test.cpp curves/multires_curve_test.cpp)
 target_link_libraries(curves_tests PRIVATE lenswave_curves GTest::gtest_main)
 gtest_discover_tests(curves_tests DISCOVERY_TIMEOUT 60)

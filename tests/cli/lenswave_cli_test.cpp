@@ -318,6 +318,24 @@ TEST(Cli, CurveCommands) {
   std::ofstream(dir() + "/nan.txt") << "0 0\nnan 1\n";
   expect_one_line_error(run("curve smooth " + dir() + "/nan.txt -o " + dir() + "/x.svg"), "finite");
   EXPECT_FALSE(std::filesystem::exists(dir() + "/x.svg"));
+  // A closed outline (an SVG polygon) goes through the periodic contour wavelets.
+  std::string ring;
+  for (int i = 0; i < 400; ++i) {
+    const double t = 2 * M_PI * i / 400, r = 40 * (1 + 0.2 * std::sin(5 * t));
+    ring += std::to_string(r * std::cos(t)) + "," + std::to_string(r * std::sin(t)) + " ";
+  }
+  std::ofstream(dir() + "/ring.svg") << "<svg><polygon points=\"" << ring << "\"/></svg>";
+  CommandResult closed = run("curve fit " + dir() + "/ring.svg --tolerance 0.5 -o " + dir() + "/ring_fit.svg");
+  ASSERT_EQ(closed.code, 0) << closed.out;
+  EXPECT_NE(closed.out.find("\"closed\": true"), std::string::npos) << closed.out;
+  EXPECT_LE(std::stod(closed.out.substr(closed.out.find("\"max_error\": ") + 13)), 0.5) << closed.out;
+  std::ifstream ring_svg(dir() + "/ring_fit.svg");
+  std::stringstream ring_text;
+  ring_text << ring_svg.rdbuf();
+  EXPECT_NE(ring_text.str().find(" Z\""), std::string::npos);
+  ASSERT_EQ(run("curve smooth " + dir() + "/ring.svg --level 1.5 -o " + dir() + "/ring_smooth.txt").code, 0);
+  expect_one_line_error(run("curve edit " + dir() + "/ring.svg --character " + dir() + "/wave.svg -o " + dir() + "/x.svg"),
+                        "open curve");
 }
 
 // Two contours on one slice: the larger is tiled, the other reported.
