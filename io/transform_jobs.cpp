@@ -6,11 +6,12 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <optional>
 
 #include "io/io_error.h"
+#include "wavelet/compression.h"
 #include "wavelet/error.h"
 #include "wavelet/integer_exactness.h"
-#include "wavelet/compression.h"
 #include "wavelet/layouts.h"
 #include "wavelet/padding.h"
 #include "wavelet/sizing.h"
@@ -169,18 +170,6 @@ namespace {
 // Every window is reconstructed here, channel by channel: `source_of(c)`
 // gives channel c's coefficients, `context_of(c)` (when set) its whole
 // padded level-d image to start from. Values in the input's units.
-// A ThresholdedSource that owns the source it filters.
-class OwningThresholdedSource : public CoefficientSource<float> {
- public:
-  OwningThresholdedSource(std::unique_ptr<CoefficientSource<float>> base, const BandNorms& norms, double tau)
-      : base_(std::move(base)), filter_(*base_, norms, tau) {}
-  void read(const Rect& r, float* dst, std::ptrdiff_t stride) const override { filter_.read(r, dst, stride); }
-
- private:
-  std::unique_ptr<CoefficientSource<float>> base_;
-  ThresholdedSource<float> filter_;
-};
-
 Image reconstruct_window(const PartHeader& h, const RoiRequest& req, const std::string& path,
                          const std::function<std::unique_ptr<CoefficientSource<float>>(int)>& source_of,
                          const std::function<const float*(int)>& context_of = nullptr, double keep = 1) {
@@ -199,14 +188,13 @@ Image reconstruct_window(const PartHeader& h, const RoiRequest& req, const std::
     img.height = req.height << req.levels_up;
     img.planes.resize(static_cast<size_t>(img.width) * img.height * h.channels.size());
     for (int c = 0; c < img.channels(); ++c) {
-      std::unique_ptr<CoefficientSource<float>> src = source_of(c);
-      if (norms) {  // each channel keeps its own largest coefficients
-        const double tau = window_threshold(*src, roi.footprint(req, context_of != nullptr), *norms, keep);
-        src = std::make_unique<OwningThresholdedSource>(std::move(src), *norms, tau);
-      }
+      const auto all = source_of(c);
+      std::optional<ThresholdedSource<float>> some;  // each channel keeps its own largest coefficients
+      if (norms) some.emplace(*all, *norms, window_threshold(*all, roi.footprint(req, context_of != nullptr), *norms, keep));
+      const CoefficientSource<float>& src = some ? static_cast<const CoefficientSource<float>&>(*some) : *all;
       const PlaneView<float> out{img.plane(c), img.width, img.width, img.height};
-      if (context_of) roi.reconstruct(*src, req, PlaneView<const float>{context_of(c), cw, cw, ch}, out);
-      else roi.reconstruct(*src, req, out);
+      if (context_of) roi.reconstruct(src, req, PlaneView<const float>{context_of(c), cw, cw, ch}, out);
+      else roi.reconstruct(src, req, out);
     }
     return img;
   } catch (const WaveletError& e) {
