@@ -11,14 +11,10 @@ namespace {
 constexpr int kBaseLevelVertices = 4;
 
 std::vector<Point> refine(const tiling::ContourFilters& f, const std::vector<Point>& c, const std::vector<Point>& d) {
-  std::vector<double> cx(c.size()), cy(c.size()), dx(d.size()), dy(d.size()), fx, fy;
-  for (size_t i = 0; i < c.size(); ++i) cx[i] = c[i].x, cy[i] = c[i].y;
-  for (size_t i = 0; i < d.size(); ++i) dx[i] = d[i].x, dy[i] = d[i].y;
-  tiling::contour_synthesize(f, cx, dx, &fx);
-  tiling::contour_synthesize(f, cy, dy, &fy);
-  std::vector<Point> out(fx.size());
-  for (size_t i = 0; i < fx.size(); ++i) out[i] = {fx[i], fy[i]};
-  return out;
+  std::vector<double> fx, fy;
+  tiling::contour_synthesize(f, xs(c), xs(d), &fx);
+  tiling::contour_synthesize(f, ys(c), ys(d), &fy);
+  return zip(fx, fy);
 }
 
 // Samples and vertices share their parameters: the error of vertex i is its
@@ -77,14 +73,11 @@ ClosedMultiresCurve::ClosedMultiresCurve(const std::vector<Point>& outline, int 
 
 void ClosedMultiresCurve::analyse(int level, std::vector<Point> c) {
   for (int j = level; j >= 1; --j) {
-    std::vector<double> x(c.size()), y(c.size()), cx, cy, dx, dy;
-    for (size_t i = 0; i < c.size(); ++i) x[i] = c[i].x, y[i] = c[i].y;
-    tiling::contour_analyze(filters_, x, &cx, &dx);
-    tiling::contour_analyze(filters_, y, &cy, &dy);
-    details_[j - 1].resize(dx.size());
-    for (size_t i = 0; i < dx.size(); ++i) details_[j - 1][i] = {dx[i], dy[i]};
-    c.resize(cx.size());
-    for (size_t i = 0; i < cx.size(); ++i) c[i] = {cx[i], cy[i]};
+    std::vector<double> cx, cy, dx, dy;
+    tiling::contour_analyze(filters_, xs(c), &cx, &dx);
+    tiling::contour_analyze(filters_, ys(c), &cy, &dy);
+    details_[j - 1] = zip(dx, dy);
+    c = zip(cx, cy);
   }
   coarse_ = c;
 }

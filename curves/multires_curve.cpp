@@ -9,22 +9,6 @@
 namespace lw::curves {
 namespace {
 
-std::vector<double> xs(const std::vector<Point>& p) {
-  std::vector<double> v;
-  for (const Point& q : p) v.push_back(q.x);
-  return v;
-}
-std::vector<double> ys(const std::vector<Point>& p) {
-  std::vector<double> v;
-  for (const Point& q : p) v.push_back(q.y);
-  return v;
-}
-std::vector<Point> zip(const std::vector<double>& x, const std::vector<double>& y) {
-  std::vector<Point> p(x.size());
-  for (size_t i = 0; i < x.size(); ++i) p[i] = {x[i], y[i]};
-  return p;
-}
-
 std::vector<Point> refine(const LevelFilterBank& bank, const std::vector<Point>& c, const std::vector<Point>& d) {
   std::vector<double> fx, fy;
   bank.reconstruct(xs(c), xs(d), &fx);
@@ -50,6 +34,22 @@ void frame(int degree, int j, const std::vector<Point>& c, double u, Point* t, P
 }
 
 }  // namespace
+
+std::vector<double> xs(const std::vector<Point>& p) {
+  std::vector<double> v;
+  for (const Point& q : p) v.push_back(q.x);
+  return v;
+}
+std::vector<double> ys(const std::vector<Point>& p) {
+  std::vector<double> v;
+  for (const Point& q : p) v.push_back(q.y);
+  return v;
+}
+std::vector<Point> zip(const std::vector<double>& x, const std::vector<double>& y) {
+  std::vector<Point> p(x.size());
+  for (size_t i = 0; i < x.size(); ++i) p[i] = {x[i], y[i]};
+  return p;
+}
 
 MultiresCurve::MultiresCurve(int degree, int finest, const std::vector<Point>& control) : degree_(degree), finest_(finest) {
   if (static_cast<int>(control.size()) != function_count(degree, finest))

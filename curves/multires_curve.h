@@ -13,6 +13,11 @@ struct Point {
   double x = 0, y = 0;
 };
 
+// A curve's coordinates apart (the filter banks work on x and y separately), and back together.
+std::vector<double> xs(const std::vector<Point>& p);
+std::vector<double> ys(const std::vector<Point>& p);
+std::vector<Point> zip(const std::vector<double>& x, const std::vector<double>& y);
+
 class MultiresCurve {
  public:
   // The curve of degree d whose control points at level `finest` are `control`
