@@ -22,7 +22,20 @@ void add_build(CLI::App& app) {
   auto quiet = std::make_shared<bool>(false);
   auto spacing = std::make_shared<std::string>();
   cmd->add_option("INPUT", *inputs, "Image(s), folder, glob, multi-page TIFF, NIfTI or raw file")->required();
-  cmd->add_option("-o,--output", *out, "Output store (.exr): one tiled part per slice")->required();
+  cmd->add_option("-o,--output", *out,
+                  "Output store: .lws (compact: reversible integer transform for 8/16-bit input, coded tiles) or .exr "
+                  "(float32 OpenEXR, readable by exrinfo/oiiotool); one tiled part per slice")
+      ->required();
+  cmd->add_option("--codec", o->codec, "lw (the compact store) or exr (float32 OpenEXR); default: from the extension")
+      ->check(CLI::IsMember({"lw", "exr"}));
+  cmd->add_option("--transform", o->transform,
+                  "integer (reversible lifting, exact at any depth; default for 8/16-bit input in a .lws store) or "
+                  "float (the filter bank in float32)")
+      ->check(CLI::IsMember({"integer", "float"}));
+  cmd->add_option("--color", o->color,
+                  "Reversible colour transform of RGB(A) before the integer transform: rct (JPEG 2000's, default), "
+                  "ycocg-r, or none")
+      ->check(CLI::IsMember({"rct", "ycocg-r", "none"}));
   cmd->add_option("--filter", o->build.filter, "Filter set (see 'lenswave filters'); default short-quadratic");
   cmd->add_option("--levels", o->build.levels,
                   "Decomposition levels; default: deepest that keeps the coarse image >= 16 px and integer data exact");
@@ -31,8 +44,8 @@ void add_build(CLI::App& app) {
       ->check(CLI::IsMember({"pad", "resample"}));
   cmd->add_option("--layout", o->build.layout, "balanced (the seed's Figure 1, default), standard or nonstandard")
       ->check(CLI::IsMember({"balanced", "standard", "nonstandard"}));
-  cmd->add_option("--tile-size", o->build.tile_size, "OpenEXR tile size (default 64)")->check(CLI::Range(8, 4096));
-  cmd->add_option("--compression", o->compression, "zip (default), zips, piz or none")
+  cmd->add_option("--tile-size", o->build.tile_size, "Tile size in samples (default 64)")->check(CLI::Range(8, 4096));
+  cmd->add_option("--compression", o->compression, "OpenEXR stores: zip (default), zips, piz or none")
       ->check(CLI::IsMember({"zip", "zips", "piz", "none"}));
   cmd->add_option("--raw", *raw, "Read INPUT as a raw volume: WxHxD:uint8|uint16|float32[:le|be]");
   cmd->add_option("--slices", *slices, "Build only slices A-B (0-based, inclusive) into their own file; join with 'merge'");

@@ -25,7 +25,7 @@ void add_info(CLI::App& app) {
   auto* cmd = app.add_subcommand("info", "Describe a store: size, slices, filter, levels, pixel type, spacing");
   auto in = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  cmd->add_option("STORE", *in, "Store (.exr)")->required();
+  cmd->add_option("STORE", *in, "Store (.lws or .exr)")->required();
   cmd->add_flag("--json", *json, "One JSON object instead of text");
   cmd->callback([=] {
     const StoreReader s(*in);
@@ -48,21 +48,29 @@ void add_info(CLI::App& app) {
           "\"last_slice\": %d, \"slice_count\": %d, \"width\": %d, \"height\": %d, \"padded_width\": %d, "
           "\"padded_height\": %d, \"channels\": [%s], \"pixel_type\": \"%s\", \"value_min\": %g, \"value_max\": %g, "
           "\"filter\": \"%s\", \"levels\": %d, \"layout\": \"%s\", \"fit\": \"%s\", \"tile_size\": %d, "
-          "\"compression\": \"%s\", \"spacing\": [%g, %g, %g]}\n",
+          "\"compression\": \"%s\", \"spacing\": [%g, %g, %g], \"codec\": \"%s\", \"transform\": \"%s\", "
+          "\"color\": \"%s\"}\n",
           json_escape(*in).c_str(), static_cast<long long>(st.st_size), h.format_version, s.slices(), first, last,
           h.slice_count, h.original_width, h.original_height, h.padded_width, h.padded_height, ch.c_str(),
           h.pixel_type.c_str(), lo, hi, h.filter.c_str(), h.levels, h.layout.c_str(), h.fit.c_str(), h.tile_size,
-          h.compression.c_str(), h.spacing[0], h.spacing[1], h.spacing[2]);
+          h.compression.c_str(), h.spacing[0], h.spacing[1], h.spacing[2], store_codec_name(h.codec),
+          transform_kind_name(h.transform), color_transform_name(h.color));
       return;
     }
-    std::printf("%s: Lenswave store, format %d, %.1f MiB\n", in->c_str(), h.format_version, st.st_size / 1048576.0);
+    std::printf("%s: Lenswave store, format %d, %.2f MiB\n", in->c_str(), h.format_version, st.st_size / 1048576.0);
     std::printf("  slices       %d (%d-%d of %d)\n", s.slices(), first, last, h.slice_count);
     std::printf("  size         %dx%d (transform %dx%d, fit %s)\n", h.original_width, h.original_height, h.padded_width,
                 h.padded_height, h.fit.c_str());
     std::printf("  channels     %s, %s, values %g..%g\n", channels.c_str(), h.pixel_type.c_str(), lo, hi);
     std::printf("  transform    %s, %d levels, %s layout (coarse image %dx%d)\n", h.filter.c_str(), h.levels,
                 h.layout.c_str(), h.padded_width >> h.levels, h.padded_height >> h.levels);
-    std::printf("  storage      %dx%d tiles, %s compression, float32\n", h.tile_size, h.tile_size, h.compression.c_str());
+    if (h.codec == StoreCodec::kCompact)
+      std::printf("  storage      %dx%d tiles, coefficient codec, %s coefficients, colour %s\n", h.tile_size, h.tile_size,
+                  h.transform == TransformKind::kInteger ? "int32 (reversible integer transform)" : "float32",
+                  color_transform_name(h.color));
+    else
+      std::printf("  storage      %dx%d tiles, OpenEXR %s compression, float32\n", h.tile_size, h.tile_size,
+                  h.compression.c_str());
     std::printf("  spacing      %g x %g x %g\n", h.spacing[0], h.spacing[1], h.spacing[2]);
     std::printf("  source       %s%s\n", h.source.c_str(), s.slices() > 1 ? " ..." : "");
   });

@@ -8,11 +8,14 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "io/atomic_file.h"
 #include "io/io_error.h"
 #include "io/store_writer.h"
 #include "wavelet/error.h"
 #include "wavelet/parallel.h"
+#include "wavelet/lifting_scheme.h"
 #include "wavelet/streaming_decompose.h"
+#include "wavelet/streaming_lifting.h"
 
 namespace lw {
 
@@ -67,7 +70,86 @@ void for_each_slice(int first, int last, int threads, const std::function<void(i
   });
 }
 
+// One slice through the reversible integer transform, streamed: rows are
+// rounded to int32 (exact for 8/16-bit input), colour-transformed, padded
+// by repeating the last column and row, and pushed through one streaming
+// lifting decomposer per channel.
+void build_integer_slice(RowReader& rows, const BalancedScheme& scheme, int levels, int W, int H, int PW, int PH, int C,
+                         ColorTransform color,
+                         const std::function<void(int, int, int, int, const int32_t*)>& put,
+                         const std::function<void(long long)>& progress) {
+  std::vector<std::unique_ptr<IntegerStreamingDecomposer>> dec;
+  for (int c = 0; c < C; ++c)
+    dec.push_back(std::make_unique<IntegerStreamingDecomposer>(
+        scheme, PW, PH, levels, [&put, c](int y, int x, int w, const int32_t* v) { put(c, y, x, w, v); }));
+  std::vector<float> row(static_cast<size_t>(W) * C);
+  std::vector<int32_t> padded(static_cast<size_t>(PW) * C);
+  for (int y = 0; y < PH; ++y) {
+    if (y < H) {
+      rows.next(row.data());
+      for (int c = 0; c < C; ++c) {
+        int32_t* p = padded.data() + static_cast<size_t>(c) * PW;
+        const float* r = row.data() + static_cast<size_t>(c) * W;
+        for (int x = 0; x < W; ++x) p[x] = static_cast<int32_t>(std::lrint(r[x]));
+      }
+      if (color != ColorTransform::kNone)
+        forward_color(color, padded.data(), padded.data() + PW, padded.data() + 2 * static_cast<size_t>(PW), W);
+      for (int c = 0; c < C; ++c) {
+        int32_t* p = padded.data() + static_cast<size_t>(c) * PW;
+        std::fill(p + W, p + PW, p[W - 1]);  // lossless padding: repeat the last column
+      }
+    }  // below the image: the last row again
+    for (int c = 0; c < C; ++c) dec[c]->push_row(padded.data() + static_cast<size_t>(c) * PW);
+    if (y % 64 == 63 || y == PH - 1) progress(static_cast<long long>(W) * std::min(64, y % 64 + 1) * H / PH);
+  }
+}
+
 }  // namespace
+
+StoreKind resolve_store_kind(const StoreBuildOptions& o, const SliceInfo& info, const std::string& out) {
+  StoreKind k;
+  const std::string ext = lower_extension(out);
+  if (o.codec == "exr") k.codec = StoreCodec::kExr;
+  else if (o.codec == "lw") k.codec = StoreCodec::kCompact;
+  else if (o.codec.empty()) k.codec = ext == "exr" ? StoreCodec::kExr : StoreCodec::kCompact;
+  else throw IoError(out, "unknown codec '" + o.codec + "' (lw: the compact store, exr: float32 OpenEXR)");
+  if (k.codec == StoreCodec::kExr && ext != "exr")
+    throw IoError(out, "an OpenEXR store (--codec exr) is named .exr");
+  if (k.codec == StoreCodec::kCompact && ext != "lws")
+    throw IoError(out, ext == "exr" ? "a compact store is not an OpenEXR file: name it .lws, or use --codec exr"
+                                    : "stores are named .lws (compact) or .exr (float32 OpenEXR)");
+  const bool lossless_layout = o.build.fit == "pad" && o.build.layout == "balanced";
+  if (o.transform == "integer") {
+    if (k.codec == StoreCodec::kExr)
+      throw IoError(out, "the OpenEXR store holds the float transform: --transform integer needs a .lws store");
+    if (!is_integer(info.pixel_type))
+      throw IoError(out, std::string("--transform integer needs 8- or 16-bit integer input (this is ") +
+                             pixel_type_name(info.pixel_type) + ")");
+    if (!lossless_layout) throw IoError(out, "--transform integer needs --fit pad and --layout balanced");
+    k.transform = TransformKind::kInteger;
+  } else if (o.transform == "float") {
+    k.transform = TransformKind::kFloat;
+  } else if (o.transform.empty()) {
+    k.transform = k.codec == StoreCodec::kCompact && is_integer(info.pixel_type) && lossless_layout
+                      ? TransformKind::kInteger
+                      : TransformKind::kFloat;
+  } else {
+    throw IoError(out, "unknown transform '" + o.transform + "' (integer, float)");
+  }
+  const bool rgb = info.channels.size() >= 3;
+  if (o.color.empty()) {
+    k.color = (k.transform == TransformKind::kInteger && rgb) ? kDefaultColor : ColorTransform::kNone;
+  } else {
+    try {
+      k.color = parse_color_transform(o.color);
+    } catch (const std::invalid_argument& e) {
+      throw IoError(out, e.what());
+    }
+    if (k.color != ColorTransform::kNone && (k.transform != TransformKind::kInteger || !rgb))
+      throw IoError(out, "--color " + o.color + " needs RGB(A) input and the integer transform");
+  }
+  return k;
+}
 
 StoreBuildStats build_store(const SliceSource& src, const std::string& out, const StoreBuildOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -81,11 +163,18 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
                                   std::to_string(count) + " slices 0-" + std::to_string(count - 1));
   if (!known_compression(o.compression))
     throw IoError(out, "unknown compression '" + o.compression + "' (zip, zips, piz, none)");
+  const StoreKind kind = resolve_store_kind(o, info, out);
+  const bool integer = kind.transform == TransformKind::kInteger;
   const FilterSet* filters;
   int levels;
+  std::array<double, 2> gains = {1, 1};
   try {
     filters = &find_filter_set(b.filter.empty() ? default_filter_name() : b.filter);
-    levels = resolve_levels(info.width, info.height, *filters, info.pixel_type, b.levels);
+    levels = resolve_levels(info.width, info.height, *filters, info.pixel_type, b.levels, integer);
+    if (integer) {
+      const BalancedScheme& s = BalancedScheme::of(*filters);
+      gains = {derive_lifting(*filters, s.level(1)).detail_gain, derive_lifting(*filters, s.level(2)).detail_gain};
+    }
   } catch (const WaveletError& e) {
     throw IoError(first_name, e.reason());
   }
@@ -138,7 +227,12 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
     h.spacing = o.spacing[0] > 0 ? o.spacing : src.spacing;
     h.source = src.name(z);
     h.tile_size = b.tile_size;
-    h.compression = o.compression;
+    h.compression = kind.codec == StoreCodec::kCompact ? "lw" : o.compression;
+    h.codec = kind.codec;
+    h.transform = kind.transform;
+    h.color = kind.color;
+    h.detail_gain = gains;
+    if (kind.codec == StoreCodec::kCompact) h.format_version = kCompactStoreFormatVersion;
     transform_size(W, H, levels, b.fit, *filters, &h.padded_width, &h.padded_height);
     parts.push_back(h);
   }
@@ -149,6 +243,12 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
     const int part = z - first;
     const int PW = parts[part].padded_width, PH = parts[part].padded_height;
     auto rows = src.open(z);
+    if (integer) {
+      build_integer_slice(*rows, scheme, levels, W, H, PW, PH, C, kind.color, [&](int c, int y, int x, int w, const int32_t* v) {
+        writer.put(part, c, y, x, w, v);
+      }, [&](long long n) { progress.add(n); });
+      return;
+    }
     if (streaming) {
       std::vector<std::unique_ptr<StreamingDecomposer>> dec;
       for (int c = 0; c < C; ++c)

@@ -21,14 +21,41 @@
 //
 // Parts are named "slice_NNNNN"; OpenEXR lists a part's channels
 // alphabetically, lenswave.channels keeps their order.
+//
+// Format 2, the compact store (io/compact_store.h, container in
+// io/container.h): the same attributes as text, plus
+//
+//   lenswave.transform      "integer" (reversible lifting, int32 coefficients)
+//                           | "float" (the float transform, float32 coefficients)
+//   lenswave.color          "rct" | "ycocg-r" | "none": colour transform of the
+//                           first three channels before the wavelet transform
+//   lenswave.tileSize       tile width and height
+//   lenswave.detailGain     integer transform: the detail bands' gain at odd and
+//                           even levels (float detail = gain x stored detail, in
+//                           the interior); the coarse band has gain 1
+//
+// and each tile of each channel is coded by codec/coefficient_codec.h.
 #pragma once
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "wavelet/color_transform.h"
+
 namespace lw {
 
-constexpr int kStoreFormatVersion = 1;
+constexpr int kStoreFormatVersion = 1;         // the float32 OpenEXR store
+constexpr int kCompactStoreFormatVersion = 2;  // the compact store
+
+// What the coefficients are: float32 of the filter bank, or int32 of its
+// reversible lifting form.
+enum class TransformKind { kFloat, kInteger };
+const char* transform_kind_name(TransformKind t);  // "float", "integer"
+
+// Which file a store is: OpenEXR (format 1) or the compact container (format 2).
+enum class StoreCodec { kExr, kCompact };
+const char* store_codec_name(StoreCodec c);  // "exr", "lw"
 
 struct PartHeader {
   int format_version = kStoreFormatVersion;
@@ -46,8 +73,21 @@ struct PartHeader {
   std::string source;
   std::string lossy;  // empty: lossless
   int tile_size = 64;
-  std::string compression = "zip";  // "zip" | "zips" | "piz" | "none"
+  std::string compression = "zip";  // "zip" | "zips" | "piz" | "none" (EXR stores)
+  StoreCodec codec = StoreCodec::kExr;
+  TransformKind transform = TransformKind::kFloat;
+  ColorTransform color = ColorTransform::kNone;
+  std::array<double, 2> detail_gain = {1, 1};  // integer transform: odd, even levels
 };
+
+// Format 2: a part header as text attributes and back. from_attributes
+// validates everything (sizes, levels, channels, tiles) and throws IoError
+// naming `path` for anything a store cannot be.
+std::map<std::string, std::string> to_attributes(const PartHeader& h);
+PartHeader from_attributes(const std::map<std::string, std::string>& a, const std::string& path);
+
+// Checks sizes and levels that every store must satisfy (both formats).
+void validate_part_header(const PartHeader& h, const std::string& path);
 
 // Compressions the store accepts, by OpenEXR's names.
 bool known_compression(const std::string& name);

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "io/atomic_file.h"
+#include "io/container.h"
 #include "io/io_error.h"
 #include "io/store_reader.h"
 
@@ -43,6 +44,27 @@ MergeResult merge_stores(const std::vector<std::string>& inputs, const std::stri
       throw IoError(inputs[parts[i].file], "slice " + std::to_string(parts[i].header.slice) + " is also in " +
                                                inputs[parts[i - 1].file]);
   MergeResult result{static_cast<int>(parts.size()), a.slice_count};
+  for (const Part& p : parts)
+    if (p.header.codec != a.codec || p.header.transform != a.transform || p.header.color != a.color)
+      throw IoError(inputs[p.file], "is a " + std::string(store_codec_name(p.header.codec)) + " store with the " +
+                                        transform_kind_name(p.header.transform) + " transform, unlike " + inputs[0]);
+  if (a.codec == StoreCodec::kCompact) {
+    // Compact stores: the coded tiles are copied blob by blob (checksums
+    // verified on the way), never decoded.
+    if (lower_extension(out) != "lws") throw IoError(out, "a merged compact store is named .lws");
+    std::vector<std::unique_ptr<ContainerReader>> files;
+    for (const std::string& path : inputs) files.push_back(std::make_unique<ContainerReader>(path));
+    std::vector<ContainerPartLayout> layouts;
+    for (const Part& p : parts) {
+      const ContainerReader& f = *files[p.file];
+      layouts.push_back({f.attributes(p.part), f.tiles_x(p.part), f.tiles_y(p.part), f.channels(p.part)});
+    }
+    ContainerWriter w(out, layouts);
+    for (size_t i = 0; i < parts.size(); ++i) w.put_part_copy(static_cast<int>(i), *files[parts[i].file], parts[i].part);
+    w.commit();
+    return result;
+  }
+  if (lower_extension(out) != "exr") throw IoError(out, "a merged OpenEXR store is named .exr");
   std::signal(SIGXFSZ, SIG_IGN);
   AtomicFile file(out);
   try {

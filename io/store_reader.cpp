@@ -40,6 +40,12 @@ struct StoreReader::Impl {
 
 StoreReader::StoreReader(const std::string& path, size_t cache_bytes) : path_(path), impl_(std::make_unique<Impl>()) {
   impl_->capacity = cache_bytes;
+  if (is_container_file(path)) {
+    compact_ = std::make_unique<CompactStoreReader>(path, cache_bytes);
+    for (int p = 0; p < compact_->parts(); ++p) headers_.push_back(compact_->header(p));
+    check_parts_agree();
+    return;
+  }
   try {
     impl_->exr = std::make_unique<Imf::MultiPartInputFile>(path.c_str());
   } catch (const std::exception& e) {
@@ -48,10 +54,39 @@ StoreReader::StoreReader(const std::string& path, size_t cache_bytes) : path_(pa
   const int parts = impl_->exr->parts();
   if (parts <= 0) throw IoError(path, "no parts");
   for (int p = 0; p < parts; ++p) headers_.push_back(from_exr_header(impl_->exr->header(p), path));
+  check_parts_agree();
+}
+
+void StoreReader::check_parts_agree() const {
   for (const PartHeader& h : headers_)
     if (h.filter != headers_[0].filter || h.levels != headers_[0].levels ||
-        h.padded_width != headers_[0].padded_width || h.padded_height != headers_[0].padded_height)
-      throw IoError(path, "slices of the store disagree on filter, levels or size");
+        h.padded_width != headers_[0].padded_width || h.padded_height != headers_[0].padded_height ||
+        h.channels != headers_[0].channels || h.transform != headers_[0].transform || h.color != headers_[0].color)
+      throw IoError(path_, "slices of the store disagree on filter, levels, size, channels or transform");
+}
+
+long long StoreReader::tiles_read() const { return compact_ ? compact_->tiles_read() : tiles_read_; }
+
+void StoreReader::reset_tiles_read() {
+  if (compact_) compact_->reset_tiles_read();
+  tiles_read_ = 0;
+}
+
+namespace {
+void check_rect(const std::string& path, const PartHeader& h, int channel, const Rect& r) {
+  if (r.x < 0 || r.y < 0 || r.x + r.width > h.padded_width || r.y + r.height > h.padded_height || channel < 0 ||
+      channel >= static_cast<int>(h.channels.size()))
+    throw IoError(path, "internal: read outside the transform");
+}
+}  // namespace
+
+void StoreReader::read(int slice, int channel, const Rect& r, int32_t* dst, std::ptrdiff_t dst_stride) const {
+  const PartHeader& h = header(slice);
+  if (r.width <= 0 || r.height <= 0) return;
+  check_rect(path_, h, channel, r);
+  if (!compact_ || h.transform != TransformKind::kInteger)
+    throw IoError(path_, "internal: integer read of a float-transform store");
+  compact_->read(slice, channel, r, dst, dst_stride);
 }
 
 StoreReader::~StoreReader() = default;
@@ -63,6 +98,7 @@ const PartHeader& StoreReader::header(int slice) const {
 }
 
 void StoreReader::clear_cache() const {
+  if (compact_) compact_->clear_cache();
   std::lock_guard<std::mutex> lock(mu_);
   impl_->lru.clear();
   impl_->index.clear();
@@ -72,9 +108,11 @@ void StoreReader::clear_cache() const {
 void StoreReader::read(int slice, int channel, const Rect& r, float* dst, std::ptrdiff_t dst_stride) const {
   const PartHeader& h = header(slice);
   if (r.width <= 0 || r.height <= 0) return;
-  if (r.x < 0 || r.y < 0 || r.x + r.width > h.padded_width || r.y + r.height > h.padded_height || channel < 0 ||
-      channel >= static_cast<int>(h.channels.size()))
-    throw IoError(path_, "internal: read outside the transform");
+  check_rect(path_, h, channel, r);
+  if (compact_) {
+    compact_->read(slice, channel, r, dst, dst_stride);
+    return;
+  }
   const int T = h.tile_size, C = static_cast<int>(h.channels.size());
   std::lock_guard<std::mutex> lock(mu_);
   Impl& m = *impl_;

@@ -67,8 +67,16 @@ struct StoreWriter::Impl {
   }
 };
 
-StoreWriter::StoreWriter(const std::string& path, const std::vector<PartHeader>& parts)
-    : impl_(std::make_unique<Impl>(path)) {
+StoreWriter::StoreWriter(const std::string& path, const std::vector<PartHeader>& parts) {
+  if (parts.empty()) throw IoError(path, "internal: a store needs at least one part");
+  if (parts[0].codec == StoreCodec::kCompact) {
+    compact_ = std::make_unique<CompactStoreWriter>(path, parts);
+    return;
+  }
+  for (const PartHeader& p : parts)
+    if (p.transform != TransformKind::kFloat || p.codec != StoreCodec::kExr)
+      throw IoError(path, "an OpenEXR store holds the float transform only (name the store .lws for the integer one)");
+  impl_ = std::make_unique<Impl>(path);
   // A full disk or file-size limit must be an error, not a signal.
   std::signal(SIGXFSZ, SIG_IGN);
   static const bool pool = [] {
@@ -91,7 +99,16 @@ StoreWriter::StoreWriter(const std::string& path, const std::vector<PartHeader>&
 
 StoreWriter::~StoreWriter() = default;
 
+void StoreWriter::put(int part, int channel, int y, int x, int width, const int32_t* samples) {
+  if (!compact_) throw IoError("store", "internal: integer samples for an OpenEXR store");
+  compact_->put(part, channel, y, x, width, samples);
+}
+
 void StoreWriter::put(int part, int channel, int y, int x, int width, const float* samples) {
+  if (compact_) {
+    compact_->put(part, channel, y, x, width, samples);
+    return;
+  }
   Impl& m = *impl_;
   const PartHeader& h = m.parts[part];
   const int T = h.tile_size;
@@ -133,6 +150,7 @@ void StoreWriter::put(int part, int channel, int y, int x, int width, const floa
 }
 
 size_t StoreWriter::pending_tiles() const {
+  if (compact_) return compact_->pending_tiles();
   std::lock_guard<std::mutex> lock(impl_->mu);
   size_t n = 0;
   for (const auto& p : impl_->pending) n += p.size();
@@ -140,6 +158,10 @@ size_t StoreWriter::pending_tiles() const {
 }
 
 void StoreWriter::commit() {
+  if (compact_) {
+    compact_->commit();
+    return;
+  }
   Impl& m = *impl_;
   for (size_t p = 0; p < m.parts.size(); ++p) {
     const PartHeader& h = m.parts[p];

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "io/io_error.h"
+#include "wavelet/color_transform.h"
 #include "wavelet/compression.h"
 #include "wavelet/error.h"
 #include "wavelet/integer_exactness.h"
@@ -35,12 +36,12 @@ std::vector<float> resize_plane(const float* src, int w, int h, int nw, int nh) 
 
 }  // namespace
 
-int default_levels(int width, int height, const std::string& filter, PixelType type) {
+int default_levels(int width, int height, const std::string& filter, PixelType type, bool integer_transform) {
   const FilterSet& f = filter_or_default(filter);
   const BalancedScheme& s = BalancedScheme::of(f);
   int levels = max_levels(width, height, s);
   while (levels > 1 && (std::min(width, height) >> levels) < 16) --levels;
-  if (is_integer(type)) {
+  if (is_integer(type) && !integer_transform) {
     const int limit = exact_levels_limit(f, pixel_type_bits(type));
     if (limit >= 0) levels = std::min(levels, limit);
   }
@@ -62,15 +63,15 @@ void transform_size(int width, int height, int levels, const std::string& fit, c
   *padded_height = nearest(height);
 }
 
-int resolve_levels(int width, int height, const FilterSet& f, PixelType type, int requested) {
-  const int levels = requested < 0 ? default_levels(width, height, f.name, type) : requested;
+int resolve_levels(int width, int height, const FilterSet& f, PixelType type, int requested, bool integer_transform) {
+  const int levels = requested < 0 ? default_levels(width, height, f.name, type, integer_transform) : requested;
   const int most = max_levels(width, height, BalancedScheme::of(f));
   if (levels > most)
     throw WaveletError("build", std::to_string(levels) + " levels are more than a " + std::to_string(width) + "x" +
                                     std::to_string(height) + " image allows with filter " + f.name + " (at most " +
                                     std::to_string(most) + ")");
   if (levels < 1) throw WaveletError("build", "the image is too small for even one level");
-  if (is_integer(type)) check_integer_exactness(f, pixel_type_bits(type), levels);
+  if (is_integer(type) && !integer_transform) check_integer_exactness(f, pixel_type_bits(type), levels);
   return levels;
 }
 
@@ -207,6 +208,64 @@ Image reconstruct_window(const PartHeader& h, const RoiRequest& req, const std::
 std::function<std::unique_ptr<CoefficientSource<float>>(int)> store_channels(const StoreReader& store, int part) {
   return [&store, part](int c) { return std::make_unique<StoreSource>(store, part, c); };
 }
+
+// A window of an integer-transform part: every channel through the integer
+// engine (exact), the colour transform undone, then float in the input's
+// units. A `context` (the whole padded level-d image, as reconstructed here)
+// goes back to the transform's domain first: the colour transform is exactly
+// invertible on integers, so that gives the very samples the window needs.
+Image reconstruct_window_integer(const StoreReader& store, int part, const RoiRequest& req, const Image* context,
+                                 double keep) {
+  const PartHeader& h = store.header(part);
+  try {
+    if (!(keep > 0 && keep <= 1)) throw std::invalid_argument("the fraction of coefficients to keep must be in (0, 1]");
+    const BalancedScheme& scheme = BalancedScheme::of(h.filter);
+    RoiReconstructor<int32_t> roi(scheme, h.padded_width, h.padded_height, h.levels);
+    roi.check(req);
+    const int C = static_cast<int>(h.channels.size());
+    const int cw = h.padded_width >> req.level, ch = h.padded_height >> req.level;
+    const size_t csize = static_cast<size_t>(cw) * ch;
+    std::vector<int32_t> ctx;
+    if (context) {
+      if (context->width != cw || context->height != ch || context->channels() != C)
+        throw WaveletError("roi", "internal: context image is not the whole padded level " + std::to_string(req.level));
+      ctx.resize(csize * C);
+      for (size_t i = 0; i < ctx.size(); ++i) ctx[i] = static_cast<int32_t>(std::lrint(context->planes[i]));
+      if (h.color != ColorTransform::kNone) forward_color(h.color, ctx.data(), ctx.data() + csize, ctx.data() + 2 * csize, csize);
+    }
+    std::unique_ptr<BandNorms> norms;
+    const double gains[2] = {h.detail_gain[0], h.detail_gain[1]};
+    if (keep < 1) norms = std::make_unique<BandNorms>(scheme, h.padded_width, h.padded_height, h.levels, gains);
+    const int ow = req.width << req.levels_up, oh = req.height << req.levels_up;
+    const size_t osize = static_cast<size_t>(ow) * oh;
+    std::vector<int32_t> out(osize * C);
+    for (int c = 0; c < C; ++c) {
+      const IntegerStoreSource all(store, part, c);
+      std::optional<ThresholdedSource<int32_t>> some;
+      if (norms) some.emplace(all, *norms, window_threshold(all, roi.footprint(req, context != nullptr), *norms, keep));
+      const CoefficientSource<int32_t>& src = some ? static_cast<const CoefficientSource<int32_t>&>(*some) : all;
+      const PlaneView<int32_t> o{out.data() + c * osize, ow, ow, oh};
+      if (context) roi.reconstruct(src, req, PlaneView<const int32_t>{ctx.data() + c * csize, cw, cw, ch}, o);
+      else roi.reconstruct(src, req, o);
+    }
+    if (h.color != ColorTransform::kNone) inverse_color(h.color, out.data(), out.data() + osize, out.data() + 2 * osize, osize);
+    Image img;
+    img.channel_names = h.channels;
+    img.pixel_type = parse_pixel_type(h.pixel_type);
+    img.width = ow;
+    img.height = oh;
+    img.planes.assign(out.begin(), out.end());
+    return img;
+  } catch (const WaveletError& e) {
+    throw IoError(store.path(), e.reason());
+  } catch (const std::invalid_argument& e) {
+    throw IoError(store.path(), e.what());
+  }
+}
+
+bool integer_part(const StoreReader& store, int part) {
+  return store.header(part).transform == TransformKind::kInteger;
+}
 }  // namespace
 
 Image reconstruct_roi(const TransformData& t, const RoiRequest& req, const std::string& source) {
@@ -239,8 +298,9 @@ Image reconstruct_level(const StoreReader& store, int part, int level, bool crop
   }
   if (level < 0 || level > h.levels)
     throw IoError(store.path(), "level " + std::to_string(level) + " is outside 0.." + std::to_string(h.levels));
-  Image full = reconstruct_window(h, {level, 0, 0, h.padded_width >> level, h.padded_height >> level, 0}, store.path(),
-                                  store_channels(store, part));
+  const RoiRequest whole{level, 0, 0, h.padded_width >> level, h.padded_height >> level, 0};
+  Image full = integer_part(store, part) ? reconstruct_window_integer(store, part, whole, nullptr, 1)
+                                         : reconstruct_window(h, whole, store.path(), store_channels(store, part));
   if (!crop_to_original) return full;
   // Crop to the samples covering the original image.
   Image img = full;
@@ -258,8 +318,10 @@ Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req,
   if (h.layout != "balanced" || h.fit != "pad") return reconstruct_roi(store, part, req, keep);
   if (context.width != h.padded_width >> req.level || context.height != h.padded_height >> req.level)
     throw IoError(store.path(), "internal: context image is not the whole padded level " + std::to_string(req.level));
-  Image img = reconstruct_window(h, req, store.path(), store_channels(store, part),
-                                 [&](int c) { return context.plane(c); }, keep);
+  Image img = integer_part(store, part)
+                  ? reconstruct_window_integer(store, part, req, &context, keep)
+                  : reconstruct_window(h, req, store.path(), store_channels(store, part),
+                                       [&](int c) { return context.plane(c); }, keep);
   img.pixel_type = PixelType::kFloat;
   return img;
 }
@@ -267,7 +329,9 @@ Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req,
 Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req, double keep) {
   if (store.header(part).layout != "balanced")
     throw IoError(store.path(), "query windows need a balanced-layout store");
-  Image img = reconstruct_window(store.header(part), req, store.path(), store_channels(store, part), nullptr, keep);
+  Image img = integer_part(store, part)
+                  ? reconstruct_window_integer(store, part, req, nullptr, keep)
+                  : reconstruct_window(store.header(part), req, store.path(), store_channels(store, part), nullptr, keep);
   img.pixel_type = PixelType::kFloat;
   return img;
 }

@@ -20,9 +20,10 @@ struct BuildOptions {
   int tile_size = 64;
 };
 
-// The default depth: as deep as the size and (for integer data) float32
-// exactness allow, keeping the coarse image's short side >= 16 samples.
-int default_levels(int width, int height, const std::string& filter, PixelType type);
+// The default depth: as deep as the size and (for integer data in the float
+// transform) float32 exactness allow, keeping the coarse image's short side
+// >= 16 samples. The integer transform is exact at any depth.
+int default_levels(int width, int height, const std::string& filter, PixelType type, bool integer_transform = false);
 
 // The transform's (padded) size for an image of width x height: lossless
 // padding to multiples of 2^levels (fit "pad") or the nearest m * 2^levels
@@ -32,7 +33,8 @@ void transform_size(int width, int height, int levels, const std::string& fit, c
 
 // The depth a build uses: `requested` (or the default when < 0), checked
 // against the size and float32 exactness. Throws WaveletError saying why not.
-int resolve_levels(int width, int height, const FilterSet& filters, PixelType type, int requested);
+int resolve_levels(int width, int height, const FilterSet& filters, PixelType type, int requested,
+                   bool integer_transform = false);
 
 // Pads (or resamples), checks and transforms every channel. `source` names
 // the input in error messages. Throws IoError.

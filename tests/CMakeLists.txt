@@ -5,16 +5,19 @@ include(GoogleTest)
 add_executable(wavelet_tests
   wavelet/balanced_scheme_test.cpp
   wavelet/balanced_transform_test.cpp
+  wavelet/color_transform_test.cpp
   wavelet/compression_test.cpp
   wavelet/extension_test.cpp
   wavelet/filter_set_test.cpp
   wavelet/haar_test.cpp
   wavelet/integer_exactness_test.cpp
   wavelet/layouts_test.cpp
+  wavelet/lifting_test.cpp
   wavelet/parallel_test.cpp
   wavelet/roi_test.cpp
   wavelet/sizing_test.cpp
-  wavelet/streaming_decompose_test.cpp)
+  wavelet/streaming_decompose_test.cpp
+  wavelet/streaming_lifting_test.cpp)
 target_link_libraries(wavelet_tests PRIVATE lenswave_wavelet GTest::gtest_main)
 gtest_discover_tests(wavelet_tests DISCOVERY_TIMEOUT 60)
 
@@ -24,12 +27,14 @@ target_link_libraries(tiling_tests PRIVATE lenswave_tiling GTest::gtest_main)
 gtest_discover_tests(tiling_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(io_tests
+  io/container_test.cpp
   io/contour_io_test.cpp
   io/image_io_test.cpp
   io/slice_source_test.cpp
   io/store_build_test.cpp
   io/store_test.cpp
   io/transform_file_test.cpp
+  io/tile_cache_test.cpp
   io/transform_jobs_test.cpp)
 target_link_libraries(io_tests PRIVATE lenswave_io GTest::gtest_main)
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60)

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <new>
+#include <type_traits>
 
 #include "wavelet/error.h"
 #include "wavelet/parallel.h"
@@ -59,16 +60,23 @@ PlaneView<T> BalancedTransform2D<T>::scratch(int w, int h) {
 
 template <class T>
 void BalancedTransform2D<T>::decompose_level(PlaneView<T> r, int k) {
-  const LineKernel<T>& kern = kernel(k);
+  const KernelFor<T>& kern = kernel(k);
   const int w = r.width, h = r.height, nw = w / 2, nh = h / 2;
   const int threads = level_threads(w, h, options_.threads);
   PlaneView<T> s = scratch(w, h);
   // Heightwise: coarse rows to the scratch's top half, details to its bottom.
-  // Threads take bands of whole output rows: each reads a few consecutive
-  // full input rows, which the caches and the prefetcher like best.
-  parallel_for(nh, threads, [&](int b, int e) {
-    kern.analyze_rows(r.data, r.stride, nh, w, s.data, s.stride, s.row(nh), s.stride, b, e);
-  });
+  if constexpr (std::is_same_v<T, int32_t>) {
+    // Lifting steps run one after another over all rows: threads take columns.
+    parallel_for(w, threads, [&](int b, int e) {
+      kern.analyze_rows(r.data + b, r.stride, nh, e - b, s.data + b, s.stride, s.row(nh) + b, s.stride);
+    });
+  } else {
+    // Threads take bands of whole output rows: each reads a few consecutive
+    // full input rows, which the caches and the prefetcher like best.
+    parallel_for(nh, threads, [&](int b, int e) {
+      kern.analyze_rows(r.data, r.stride, nh, w, s.data, s.stride, s.row(nh), s.stride, b, e);
+    });
+  }
   // Widthwise on the heightwise-coarse half, back into the plane.
   parallel_for(nh, threads, [&](int b, int e) {
     for (int y = b; y < e; ++y) kern.analyze_line(s.row(y), nw, r.row(y), r.row(y) + nw);
@@ -78,7 +86,7 @@ void BalancedTransform2D<T>::decompose_level(PlaneView<T> r, int k) {
 
 template <class T>
 void BalancedTransform2D<T>::reconstruct_level(PlaneView<T> r, int k) {
-  const LineKernel<T>& kern = kernel(k);
+  const KernelFor<T>& kern = kernel(k);
   const int w = r.width, h = r.height, nw = w / 2, nh = h / 2;
   const int threads = level_threads(w, h, options_.threads);
   PlaneView<T> s = scratch(w, h);
@@ -127,7 +135,7 @@ void balanced_decompose_1d(T* line, int n, const BalancedScheme& scheme, int lev
   std::vector<T> tmp(n);
   for (int k = 1; k <= levels; ++k) {
     const int len = n >> (k - 1);
-    LineKernel<T>(scheme.filters(), scheme.level(k)).analyze_line(line, len / 2, tmp.data(), tmp.data() + len / 2);
+    KernelFor<T>(scheme.filters(), scheme.level(k)).analyze_line(line, len / 2, tmp.data(), tmp.data() + len / 2);
     std::memcpy(line, tmp.data(), sizeof(T) * len);
   }
 }
@@ -138,7 +146,7 @@ void balanced_reconstruct_1d(T* line, int n, const BalancedScheme& scheme, int l
   std::vector<T> tmp(n);
   for (int k = levels; k >= 1; --k) {
     const int len = n >> (k - 1), h = len / 2;
-    LineKernel<T>(scheme.filters(), scheme.level(k)).synthesize_line(line, line + h, 0, h, h, 0, len, tmp.data());
+    KernelFor<T>(scheme.filters(), scheme.level(k)).synthesize_line(line, line + h, 0, h, h, 0, len, tmp.data());
     std::memcpy(line, tmp.data(), sizeof(T) * len);
   }
 }
@@ -148,7 +156,7 @@ void balanced_reconstruct_1d(T* line, int n, const BalancedScheme& scheme, int l
 namespace {
 // Depthwise step on the block x < w, y < h, z < dz of a volume, in place.
 template <class T>
-void depth_step(T* vol, int width, int height, int w, int h, int dz, const LineKernel<T>& kern,
+void depth_step(T* vol, int width, int height, int w, int h, int dz, const KernelFor<T>& kern,
                 bool forward, int threads) {
   const std::ptrdiff_t slice = static_cast<std::ptrdiff_t>(width) * height;
   const int nd = dz / 2;
@@ -207,6 +215,7 @@ void balanced_reconstruct_3d(T* vol, int width, int height, int depth, const Bal
   template void balanced_reconstruct_3d<T>(T*, int, int, int, const BalancedScheme&, int, bool, TransformOptions);
 LW_INSTANTIATE(float)
 LW_INSTANTIATE(double)
+LW_INSTANTIATE(int32_t)
 #undef LW_INSTANTIATE
 
 }  // namespace lw

@@ -2,12 +2,13 @@
 // section 5 and Figure 1). Each level decomposes the current coarse image
 // heightwise, then the heightwise-coarse half widthwise, so a W x H image's
 // transform is again W x H (see plane.h for the layout). W and H must be
-// divisible by 2^levels: pad first (padding.h) for other sizes.
+// divisible by 2^levels: pad first (padding.h) for other sizes. Float and
+// double run the filter bank; int32 its reversible lifting form (exact).
 #pragma once
 #include <memory>
 #include <vector>
 
-#include "wavelet/line_kernels.h"
+#include "wavelet/kernel_of.h"
 #include "wavelet/plane.h"
 
 namespace lw {
@@ -35,14 +36,14 @@ class BalancedTransform2D {
   void reconstruct_level(PlaneView<T> region, int k);
 
   const BalancedScheme& scheme() const { return *scheme_; }
-  const LineKernel<T>& kernel(int level) const { return kernels_[(level % 2 == 1) ? 0 : 1]; }
+  const KernelFor<T>& kernel(int level) const { return kernels_[(level % 2 == 1) ? 0 : 1]; }
 
  private:
   PlaneView<T> scratch(int w, int h);
 
   const BalancedScheme* scheme_;
   TransformOptions options_;
-  std::vector<LineKernel<T>> kernels_;
+  std::vector<KernelFor<T>> kernels_;
   struct FreeDeleter {
     void operator()(T* p) const;
   };

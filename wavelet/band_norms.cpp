@@ -35,6 +35,15 @@ BandNorms::BandNorms(const BalancedScheme& scheme, int width, int height, int le
   line_norms(scheme, height, levels, &phi_y_, &psi_y_);
 }
 
+BandNorms::BandNorms(const BalancedScheme& scheme, int width, int height, int levels, const double (&detail_gain)[2])
+    : BandNorms(scheme, width, height, levels) {
+  for (int k = 1; k <= levels; ++k) {
+    const double g = std::fabs(detail_gain[k % 2 == 1 ? 0 : 1]);
+    psi_x_[k] *= g;
+    psi_y_[k] *= g;
+  }
+}
+
 double BandNorms::weight(int x, int y) const {
   // The finest level k whose bands hold (x, y): k.1 is rows [H>>k, H>>(k-1))
   // x columns [0, W>>(k-1)); k.2 is columns [W>>k, W>>(k-1)) x rows [0, H>>k).

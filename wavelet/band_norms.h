@@ -14,6 +14,10 @@ namespace lw {
 class BandNorms {
  public:
   BandNorms(const BalancedScheme& scheme, int width, int height, int levels);
+  // For the integer transform, whose detail samples are the float ones
+  // divided by the detail gain of their level (odd, even): each detail
+  // band's weight grows by that gain.
+  BandNorms(const BalancedScheme& scheme, int width, int height, int levels, const double (&detail_gain)[2]);
   // The norm for the sample at (x, y) of the layout; infinity in the level-L
   // coarse image (never to be dropped).
   double weight(int x, int y) const;

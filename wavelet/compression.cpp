@@ -151,5 +151,7 @@ template class ThresholdedSource<float>;
 template class ThresholdedSource<double>;
 template double window_threshold(const CoefficientSource<float>&, const std::vector<Rect>&, const BandNorms&, double);
 template double window_threshold(const CoefficientSource<double>&, const std::vector<Rect>&, const BandNorms&, double);
+template class ThresholdedSource<int32_t>;
+template double window_threshold(const CoefficientSource<int32_t>&, const std::vector<Rect>&, const BandNorms&, double);
 
 }  // namespace lw

@@ -45,7 +45,7 @@ std::vector<Rect> RoiReconstructor<T>::plan(const RoiRequest& q, int top) const 
   rects[0] = {q.x << q.levels_up, q.y << q.levels_up, q.width << q.levels_up, q.height << q.levels_up};
   for (int k = t + 1; k <= top; ++k) {
     const Rect& f = rects[k - 1 - t];
-    const LineKernel<T>& kern = kernels_[(k % 2 == 1) ? 0 : 1];
+    const KernelFor<T>& kern = kernels_[(k % 2 == 1) ? 0 : 1];
     int x0, x1, y0, y1;
     kern.needed(width_ >> k, f.x, f.x + f.width, &x0, &x1);
     kern.needed(height_ >> k, f.y, f.y + f.height, &y0, &y1);
@@ -77,7 +77,7 @@ void RoiReconstructor<T>::run(const CoefficientSource<T>& src, const RoiRequest&
   const std::vector<Rect> rects = plan(q, top);
   // cur_ holds rects[k - t] at level k, densely (stride = its width).
   for (int k = top; k > t; --k) {
-    const LineKernel<T>& kern = kernels_[(k % 2 == 1) ? 0 : 1];
+    const KernelFor<T>& kern = kernels_[(k % 2 == 1) ? 0 : 1];
     const Rect& c = rects[k - t];
     const Rect& f = rects[k - 1 - t];
     const int wk = width_ >> k, hk = height_ >> k;
@@ -128,7 +128,9 @@ void RoiReconstructor<T>::reconstruct(const CoefficientSource<T>& src, const Roi
 
 template class PlaneSource<float>;
 template class PlaneSource<double>;
+template class PlaneSource<int32_t>;
 template class RoiReconstructor<float>;
 template class RoiReconstructor<double>;
+template class RoiReconstructor<int32_t>;
 
 }  // namespace lw

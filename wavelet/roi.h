@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "wavelet/line_kernels.h"
+#include "wavelet/kernel_of.h"
 #include "wavelet/plane.h"
 
 namespace lw {
@@ -66,7 +66,7 @@ class RoiReconstructor {
 
   const BalancedScheme* scheme_;
   int width_, height_, levels_;
-  std::vector<LineKernel<T>> kernels_;
+  std::vector<KernelFor<T>> kernels_;
   std::vector<T> cur_, next_, detail_, half_;
 };
 

@@ -1,0 +1,101 @@
+// Raw (uncoded) bits: LSB-first into bytes, through a 64-bit buffer. The
+// coefficient coder puts what no model can predict here (signs, the low bits
+// of large magnitudes), beside its rANS stream.
+#pragma once
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+namespace lw::codec {
+
+// Loads 8 bytes as a little-endian word, whatever the host.
+inline uint64_t load_le64(const uint8_t* p) {
+  uint64_t v;
+  std::memcpy(&v, p, 8);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+  v = __builtin_bswap64(v);
+#endif
+  return v;
+}
+
+class BitWriter {
+ public:
+  explicit BitWriter(std::vector<uint8_t>* out) : out_(out) {}
+
+  // n <= 32; the bits of `value` above n must be zero.
+  void put(uint32_t value, int n) {
+    buf_ |= static_cast<uint64_t>(value) << count_;
+    count_ += n;
+    if (count_ >= 32) {
+      for (int i = 0; i < 4; ++i) out_->push_back(static_cast<uint8_t>(buf_ >> (8 * i)));
+      buf_ >>= 32;
+      count_ -= 32;
+    }
+  }
+
+  // Writes the last partial byte, zero-padded.
+  void flush() {
+    while (count_ > 0) {
+      out_->push_back(static_cast<uint8_t>(buf_));
+      buf_ >>= 8;
+      count_ -= 8;
+    }
+    buf_ = 0;
+    count_ = 0;
+  }
+
+ private:
+  std::vector<uint8_t>* out_;
+  uint64_t buf_ = 0;
+  int count_ = 0;
+};
+
+// Reads what BitWriter wrote from [begin, end), which must be followed by at
+// least kBitReadAhead(bits) readable bytes (zeros, say): get() does not test
+// for the end, so that the decoder's loop stays short. The caller tests
+// overrun() at least every `bits` bits read, and finished() at the end.
+constexpr size_t kBitReadAhead(size_t bits) { return bits / 8 + 16; }
+
+class BitReader {
+ public:
+  BitReader() = default;
+  BitReader(const uint8_t* begin, const uint8_t* end) : begin_(begin), pos_(begin), end_(end) {}
+
+  // n <= 32.
+  uint32_t get(int n) {
+    if (count_ < n) {
+      // Whole bytes that fit beside the count_ bits held (count_ < 32, so
+      // 4..7 bytes). The bits above count_ are the next bytes' bits, which
+      // the next load ORs in again at the same places, so no mask is needed.
+      buf_ |= load_le64(pos_) << count_;
+      const int bytes = (63 - count_) >> 3;
+      pos_ += bytes;
+      count_ += 8 * bytes;
+    }
+    const uint32_t v = static_cast<uint32_t>(buf_ & ((uint64_t{1} << n) - 1));
+    buf_ >>= n;
+    count_ -= n;
+    return v;
+  }
+
+  // Bits read so far.
+  size_t consumed() const { return 8 * static_cast<size_t>(pos_ - begin_) - count_; }
+  bool overrun() const { return consumed() > 8 * static_cast<size_t>(end_ - begin_); }
+
+  // True when the reads used exactly the bytes there are, and the padding bits
+  // of the last byte are zero: what a BitWriter would have left.
+  bool finished() const {
+    const size_t bits = consumed(), size = static_cast<size_t>(end_ - begin_);
+    if ((bits + 7) / 8 != size) return false;
+    return bits % 8 == 0 || (end_[-1] >> (bits % 8)) == 0;
+  }
+
+ private:
+  const uint8_t* begin_ = nullptr;
+  const uint8_t* pos_ = nullptr;
+  const uint8_t* end_ = nullptr;
+  uint64_t buf_ = 0;
+  int count_ = 0;
+};
+
+}  // namespace lw::codec

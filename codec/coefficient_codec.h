@@ -1,0 +1,57 @@
+// Lossless coding of tiles of wavelet coefficients: arrays in, bytes out.
+// Pure compute: no files, no GL, no threads of its own (every function is
+// safe to call from many threads at once).
+//
+// Integer tiles (the reversible integer transform). One blob per tile:
+//   byte 0      mode:
+//     0  zero       every value is 0; the blob is this one byte
+//     1  direct     the values themselves, context-coded (detail bands)
+//     2  predicted  MED (LOCO-I) prediction residuals, context-coded
+//                   (smooth tiles: the coarsest band)
+//     3  stored     w*h int32, little-endian (incompressible tiles)
+//   modes 1, 2: LEB128 varints a and (if h > 1) b, then a bytes of rANS
+//   stream for the top rows [0, ceil(h/2)), b bytes for the other rows, then
+//   the raw bit stream to the end of the blob. See plane_coder.cpp.
+// A coded tile is never larger than 1 + 4*w*h bytes.
+//
+// Float tiles (the float transform of float input), bit-exact:
+//   byte 0      16 (byte-shuffled zstd)
+//   the rest    one zstd frame (content size and checksum set) of the 4*w*h
+//               bytes: the first byte of every value, then the second, ...
+//
+// Decoders check everything they read: a blob that is truncated, has bytes
+// appended, names an unknown mode, or whose streams do not end exactly where
+// the coder left them throws CodecError. They never read outside the blob,
+// never write outside the tile and always stop. (A flipped bit that still
+// decodes consistently goes unnoticed in integer tiles, which carry no
+// checksum; float tiles do, through zstd's.)
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+namespace lw {
+
+class CodecError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Tiles are 1..kMaxTileSide values on each side; larger throws CodecError.
+constexpr int kMaxTileSide = 4096;
+
+// Appends the coded form of a w x h tile of int32 coefficients (row stride
+// `stride` >= w, in values) to *out.
+void encode_int_tile(const int32_t* v, int w, int h, std::ptrdiff_t stride, std::vector<uint8_t>* out);
+
+// Decodes exactly w*h values into out (row stride >= w). Throws CodecError
+// (a short reason) on any corrupt, truncated or inconsistent input. On a
+// throw, the tile in `out` holds unspecified values.
+void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* out, std::ptrdiff_t stride);
+
+// Float32 tiles: lossless, bit-exact (NaN payloads, -0.0, denormals too).
+void encode_float_tile(const float* v, int w, int h, std::ptrdiff_t stride, std::vector<uint8_t>* out);
+void decode_float_tile(const uint8_t* data, size_t size, int w, int h, float* out, std::ptrdiff_t stride);
+
+}  // namespace lw

@@ -1,0 +1,81 @@
+// A 32-bit rANS entropy coder: 16-bit renormalisation, 15-bit probabilities.
+//
+// rANS decodes in the order opposite to encoding, but the models adapt in
+// decoding order. So the encoder first walks the symbols forward, asking the
+// same models the decoder will, and records (start, frequency) pairs; finish()
+// then codes them backwards. The decoder is a plain forward loop.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace lw::codec {
+
+constexpr int kProbBits = 15;
+constexpr uint32_t kProbScale = uint32_t{1} << kProbBits;
+constexpr uint32_t kRansLow = uint32_t{1} << 16;  // state lives in [kRansLow, 2^32)
+
+class RansEncoder {
+ public:
+  void clear() { symbols_.clear(); }
+  void reserve(size_t n) { symbols_.reserve(n); }
+
+  // One symbol occupying [start, start + freq) of kProbScale; freq >= 1.
+  void put(uint32_t start, uint32_t freq) { symbols_.push_back(start << 16 | freq); }
+
+  // Appends the coded stream: the final state (4 bytes, little-endian) and
+  // then 16-bit little-endian words, in the order the decoder reads them.
+  void finish(std::vector<uint8_t>* out);
+
+ private:
+  std::vector<uint32_t> symbols_;  // start << 16 | freq (freq <= 2^15 fits)
+  std::vector<uint16_t> words_;
+};
+
+// Decodes from [begin, end), which must be followed by at least
+// kRansReadAhead(values) readable bytes (zeros, say): advance() does not test
+// for the end, so that the decoder's loop stays short. The caller tests
+// overrun() at least every `values` values (each reads at most 2 bytes per
+// symbol, 2 symbols) and finished() at the end, which also checks that the
+// state came back to where the encoder started: that catches most corruption.
+constexpr size_t kRansReadAhead(size_t values) { return 4 * values + 8; }
+
+class RansDecoder {
+ public:
+  RansDecoder() = default;
+  RansDecoder(const uint8_t* begin, const uint8_t* end) : pos_(begin), end_(end) {
+    if (end_ - pos_ < 4) {
+      pos_ = end_ + 1;  // overrun
+      return;
+    }
+    state_ = uint32_t{pos_[0]} | uint32_t{pos_[1]} << 8 | uint32_t{pos_[2]} << 16 | uint32_t{pos_[3]} << 24;
+    pos_ += 4;
+    if (state_ < kRansLow) {  // no encoder leaves this; keep the arithmetic in range
+      state_ = kRansLow;
+      pos_ = end_ + 1;
+    }
+  }
+
+  uint32_t slot() const { return state_ & (kProbScale - 1); }
+
+  // Consumes the symbol [start, start + freq) that contains slot().
+  void advance(uint32_t start, uint32_t freq) {
+    const uint32_t x = freq * (state_ >> kProbBits) + slot() - start;
+    // Renormalise without a branch (it is taken every few symbols, at random;
+    // written as arithmetic, since compilers like to turn ?: into a jump here).
+    const uint32_t word = uint32_t{pos_[0]} | uint32_t{pos_[1]} << 8;
+    const uint32_t renormalise = x < kRansLow;
+    state_ = x << (renormalise << 4) | (word & (0u - renormalise));
+    pos_ += renormalise << 1;
+  }
+
+  bool overrun() const { return pos_ > end_; }
+  bool finished() const { return pos_ == end_ && state_ == kRansLow; }
+
+ private:
+  const uint8_t* pos_ = nullptr;
+  const uint8_t* end_ = nullptr;
+  uint32_t state_ = kRansLow;
+};
+
+}  // namespace lw::codec

@@ -1,0 +1,56 @@
+#include "wavelet/color_transform.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+namespace lw {
+namespace {
+
+// Both transforms give back every 8- and 16-bit colour exactly, and the
+// JPEG 2000 RCT has its textbook values.
+TEST(ColorTransform, RoundTripsExactly) {
+  std::mt19937 rng(2);
+  for (ColorTransform c : {ColorTransform::kRct, ColorTransform::kYCoCgR, ColorTransform::kNone})
+    for (int bits : {8, 16}) {
+      const size_t n = 20000;
+      std::vector<int32_t> r(n), g(n), b(n);
+      for (size_t i = 0; i < n; ++i) {
+        r[i] = static_cast<int32_t>(rng() % (1u << bits));
+        g[i] = static_cast<int32_t>(rng() % (1u << bits));
+        b[i] = static_cast<int32_t>(rng() % (1u << bits));
+      }
+      r[0] = g[0] = b[0] = 0;
+      r[1] = g[1] = b[1] = (1 << bits) - 1;
+      std::vector<int32_t> R = r, G = g, B = b;
+      forward_color(c, R.data(), G.data(), B.data(), n);
+      inverse_color(c, R.data(), G.data(), B.data(), n);
+      EXPECT_EQ(R, r);
+      EXPECT_EQ(G, g);
+      EXPECT_EQ(B, b);
+    }
+  int32_t r = 200, g = 100, b = 50;
+  forward_color(ColorTransform::kRct, &r, &g, &b, 1);
+  EXPECT_EQ(r, (200 + 200 + 50) / 4);
+  EXPECT_EQ(g, 50 - 100);
+  EXPECT_EQ(b, 200 - 100);
+}
+
+// Damaged data (anything in int32) must not overflow: no UB under UBSan.
+TEST(ColorTransform, ExtremeValuesDoNotOverflow) {
+  std::vector<int32_t> v = {INT32_MIN, INT32_MAX, -1, 0};
+  for (ColorTransform c : {ColorTransform::kRct, ColorTransform::kYCoCgR})
+    for (int32_t a : v)
+      for (int32_t x : v) {
+        int32_t r = a, g = x, b = a;
+        inverse_color(c, &r, &g, &b, 1);
+        forward_color(c, &r, &g, &b, 1);
+      }
+  EXPECT_EQ(parse_color_transform("rct"), ColorTransform::kRct);
+  EXPECT_THROW(parse_color_transform("hsv"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lw
