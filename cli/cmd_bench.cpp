@@ -8,6 +8,9 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "io/io_error.h"
+#include "io/store_reader.h"
+#include "io/transform_jobs.h"
 #include "wavelet/balanced_transform.h"
 #include "wavelet/parallel.h"
 #include "wavelet/roi.h"
@@ -85,6 +88,65 @@ void run_transform_bench(const BenchArgs& a) {
       median(roi_us), side, side, d, side << r, side << r, d - r, dec.size());
 }
 
+struct StoreBenchArgs {
+  std::string store;
+  int context_level = -1, levels_up = -1, size = 32, slice = 0, windows = 50;
+};
+
+// Window and context reads from a store as the viewer makes them, each with
+// an empty tile cache (the OS file cache stays warm: the file was just read).
+void run_store_bench(const StoreBenchArgs& a) {
+  StoreReader store(a.store);
+  const int part = part_of_slice(store, a.slice);
+  const PartHeader& h = store.header(part);
+  const int d = a.context_level, r = a.levels_up;
+  if (d < 0 || d > h.levels) throw IoError(a.store, "--context-level must be within 0.." + std::to_string(h.levels));
+  if (r < 0 || r > d) throw IoError(a.store, "--levels must be within 0.." + std::to_string(d) + " (the context level)");
+  const int wd = h.padded_width >> d, hd = h.padded_height >> d;
+  if (a.size < 1 || a.size > std::min(wd, hd))
+    throw IoError(a.store, "--size must be within 1.." + std::to_string(std::min(wd, hd)) + " at level " + std::to_string(d));
+  if (a.windows < 1) throw IoError(a.store, "--windows must be at least 1");
+  const int C = static_cast<int>(h.channels.size());
+  // Decode speed: every tile of the slice, all channels, from cold.
+  store.clear_cache();
+  std::vector<float> plane(static_cast<size_t>(h.padded_width) * h.padded_height);
+  auto t0 = std::chrono::steady_clock::now();
+  for (int c = 0; c < C; ++c) store.read(part, c, {0, 0, h.padded_width, h.padded_height}, plane.data(), h.padded_width);
+  const double decode_s = seconds_since(t0);
+  std::vector<double> ctx_ms, roi_ms, roi_ctx_ms;
+  Image context;
+  for (int i = 0; i < 5; ++i) {
+    store.clear_cache();
+    t0 = std::chrono::steady_clock::now();
+    context = reconstruct_level(store, part, d, false);
+    ctx_ms.push_back(seconds_since(t0) * 1e3);
+  }
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> wx(0, wd - a.size), wy(0, hd - a.size);
+  long long tiles = 0;
+  for (int i = 0; i < a.windows; ++i) {
+    const RoiRequest q{d, wx(rng), wy(rng), a.size, a.size, r};
+    store.clear_cache();
+    store.reset_tiles_read();
+    t0 = std::chrono::steady_clock::now();
+    reconstruct_roi(store, part, q);
+    roi_ms.push_back(seconds_since(t0) * 1e3);
+    tiles += store.tiles_read();
+    store.clear_cache();
+    t0 = std::chrono::steady_clock::now();
+    reconstruct_roi(store, part, q, context);
+    roi_ctx_ms.push_back(seconds_since(t0) * 1e3);
+  }
+  std::printf(
+      "{\"store\": \"%s\", \"codec\": \"%s\", \"transform\": \"%s\", \"window\": \"%dx%d at level %d -> %dx%d at level %d\", "
+      "\"roi_ms\": %.3f, \"roi_from_context_ms\": %.3f, \"context_ms\": %.3f, \"decode_mpix_s\": %.1f, "
+      "\"tiles_per_window\": %.1f, \"windows\": %d, \"threads\": %d}\n",
+      a.store.c_str(), store_codec_name(h.codec), transform_kind_name(h.transform), a.size, a.size, d, a.size << r,
+      a.size << r, d - r, median(roi_ms), median(roi_ctx_ms), median(ctx_ms),
+      static_cast<double>(plane.size()) * C / 1e6 / decode_s, static_cast<double>(tiles) / a.windows, a.windows,
+      hardware_threads());
+}
+
 }  // namespace
 
 void add_bench(CLI::App& app) {
@@ -99,6 +161,19 @@ void add_bench(CLI::App& app) {
   t->add_option("--threads", a->threads, "Threads (default: all cores)");
   t->add_option("--roi-windows", a->roi_windows, "Random windows timed for roi_us (default 300)");
   t->callback([a] { run_transform_bench(*a); });
+  auto* st = bench->add_subcommand(
+      "store",
+      "Time reads from a store as the viewer makes them (JSON): random windows of --size at --context-level "
+      "reconstructed --levels up, and the context, each with an empty tile cache; and decode MPix/s");
+  auto sa = std::make_shared<StoreBenchArgs>();
+  st->add_option("STORE", sa->store, "Store (.lws or .exr)")->required();
+  st->add_option("--context-level", sa->context_level, "Level D of the windows and the context")->required();
+  st->add_option("--levels", sa->levels_up, "Levels R each window is reconstructed up (result (size*2^R)^2 at D-R)")
+      ->required();
+  st->add_option("--size", sa->size, "Window side in level-D samples (default 32)");
+  st->add_option("--slice", sa->slice, "Dataset slice (default 0)");
+  st->add_option("--windows", sa->windows, "Random windows timed (default 50)");
+  st->callback([sa] { run_store_bench(*sa); });
 }
 
 }  // namespace lw::cli

@@ -34,43 +34,44 @@ struct alignas(32) AdaptiveCdf {
     for (int i = 0; i < kSymbols; ++i) c[i] = static_cast<uint16_t>(cdf[i]);
     c[kSymbols] = kProbScale;
   }
-  uint32_t start(int s) const { return c[s]; }
-  uint32_t freq(int s) const { return uint32_t{c[s + 1]} - c[s]; }
+  uint32_t start(uint32_t s) const { return c[s]; }
+  uint32_t freq(uint32_t s) const { return uint32_t{c[s + 1]} - c[s]; }
 
-  // The symbol whose interval holds slot (< kProbScale): how many c[i] <= slot, less one.
-  int find(uint32_t slot) const {
+  // The symbol whose interval holds slot (< kProbScale): 15 less how many
+  // c[i] lie above slot.
+  uint32_t find(uint32_t slot) const {
     const int16_t s16 = static_cast<int16_t>(slot);
 #if defined(__AVX2__)
     const __m256i above = _mm256_cmpgt_epi16(_mm256_load_si256(reinterpret_cast<const __m256i*>(c)), _mm256_set1_epi16(s16));
-    return kSymbols - 1 - __builtin_popcount(static_cast<uint32_t>(_mm256_movemask_epi8(above))) / 2;
+    return kSymbols - 1 - static_cast<uint32_t>(__builtin_popcount(static_cast<uint32_t>(_mm256_movemask_epi8(above)))) / 2;
 #elif defined(__SSE2__)
     const __m128i sv = _mm_set1_epi16(s16);
     const __m128i a0 = _mm_cmpgt_epi16(_mm_load_si128(reinterpret_cast<const __m128i*>(c)), sv);
     const __m128i a1 = _mm_cmpgt_epi16(_mm_load_si128(reinterpret_cast<const __m128i*>(c + 8)), sv);
     const uint32_t bits = static_cast<uint32_t>(_mm_movemask_epi8(_mm_packs_epi16(a0, a1)));
-    return kSymbols - 1 - __builtin_popcount(bits);
+    return kSymbols - 1 - static_cast<uint32_t>(__builtin_popcount(bits));
 #else
-    int n = 0;
+    uint32_t n = 0;
     for (int i = 0; i < kSymbols; ++i) n += static_cast<int16_t>(c[i]) <= s16;
     return n - 1;  // c[0] = 0 always counts
 #endif
   }
 
   // Moves towards "symbol s" by 2^-rate, rate in 1..14.
-  void update(int s, int rate) {
+  void update(uint32_t s, int rate) {
 #if defined(__AVX2__)
     const __m256i iota = _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     const __m256i low = _mm256_mullo_epi16(iota, _mm256_set1_epi16(kMinFreq));
-    // kProbScale - (16 - i) * kMinFreq, as (kProbScale - 16 kMinFreq) + i kMinFreq.
-    const __m256i high = _mm256_add_epi16(_mm256_set1_epi16(static_cast<int16_t>(kProbScale - kSymbols * kMinFreq)), low);
+    // kProbScale - (16 - i) * kMinFreq above s, as i kMinFreq + (kProbScale - 16 kMinFreq).
+    const __m256i lift = _mm256_set1_epi16(static_cast<int16_t>(kProbScale - kSymbols * kMinFreq));
     const __m256i above = _mm256_cmpgt_epi16(iota, _mm256_set1_epi16(static_cast<int16_t>(s)));
-    const __m256i target = _mm256_blendv_epi8(low, high, above);
+    const __m256i target = _mm256_add_epi16(low, _mm256_and_si256(above, lift));
     __m256i v = _mm256_load_si256(reinterpret_cast<const __m256i*>(c));
     v = _mm256_add_epi16(v, _mm256_sra_epi16(_mm256_sub_epi16(target, v), _mm_cvtsi32_si128(rate)));
     _mm256_store_si256(reinterpret_cast<__m256i*>(c), v);
 #else
     for (int i = 0; i < kSymbols; ++i) {
-      const int target = i > s ? static_cast<int>(kProbScale) - (kSymbols - i) * kMinFreq : i * kMinFreq;
+      const int target = i > static_cast<int>(s) ? static_cast<int>(kProbScale) - (kSymbols - i) * kMinFreq : i * kMinFreq;
       c[i] = static_cast<uint16_t>(c[i] + ((target - c[i]) >> rate));
     }
 #endif

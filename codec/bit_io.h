@@ -6,6 +6,10 @@
 #include <cstring>
 #include <vector>
 
+#if defined(__BMI2__)
+#include <immintrin.h>
+#endif
+
 namespace lw::codec {
 
 // Loads 8 bytes as a little-endian word, whatever the host.
@@ -63,16 +67,28 @@ class BitReader {
 
   // n <= 32.
   uint32_t get(int n) {
-    if (count_ < n) {
-      // Whole bytes that fit beside the count_ bits held (count_ < 32, so
-      // 4..7 bytes). The bits above count_ are the next bytes' bits, which
-      // the next load ORs in again at the same places, so no mask is needed.
-      buf_ |= load_le64(pos_) << count_;
-      const int bytes = (63 - count_) >> 3;
-      pos_ += bytes;
-      count_ += 8 * bytes;
-    }
+    if (count_ < n) hold();
+    return get_held(n);
+  }
+
+  // Tops the buffer up to at least 56 bits, without a branch: loads the
+  // whole bytes that fit beside the bits held. The bits above count_ are the
+  // next bytes' bits, which the next load ORs in again at the same places,
+  // so no mask is needed.
+  void hold() {
+    buf_ |= load_le64(pos_) << count_;
+    const int bytes = (63 - count_) >> 3;
+    pos_ += bytes;
+    count_ += 8 * bytes;
+  }
+
+  // n bits (<= 32) of those hold() made sure of.
+  uint32_t get_held(int n) {
+#if defined(__BMI2__)
+    const uint32_t v = static_cast<uint32_t>(_bzhi_u64(buf_, static_cast<unsigned>(n)));
+#else
     const uint32_t v = static_cast<uint32_t>(buf_ & ((uint64_t{1} << n) - 1));
+#endif
     buf_ >>= n;
     count_ -= n;
     return v;

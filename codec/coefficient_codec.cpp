@@ -23,8 +23,8 @@ enum IntMode : uint8_t { kZero = 0, kDirect = 1, kPredicted = 2, kStored = 3 };
 
 // Per-thread buffers, so that coding a tile allocates nothing once warm.
 struct Scratch {
-  RansEncoder top_rans, bottom_rans;
-  std::vector<uint8_t> top_bytes, bottom_bytes;
+  RansEncoder left_rans, right_rans;
+  std::vector<uint8_t> left_bytes, right_bytes;
   std::vector<uint8_t> raw_bits;
   std::vector<int32_t> residuals;
   std::vector<uint8_t> padded;  // decoding: the streams, each followed by zeros
@@ -127,25 +127,25 @@ void encode_int_tile(const int32_t* v, int w, int h, std::ptrdiff_t stride, std:
   med_residuals(v, w, h, stride, s.residuals.data());
   const bool predict = magnitude_bits(s.residuals.data(), w, h, w) < direct_bits;
 
-  s.top_rans.clear();
-  s.bottom_rans.clear();
+  s.left_rans.clear();
+  s.right_rans.clear();
   s.raw_bits.clear();
   BitWriter bits(&s.raw_bits);
   if (predict)
-    codec::encode_plane(s.residuals.data(), w, h, w, &s.top_rans, &s.bottom_rans, &bits);
+    codec::encode_plane(s.residuals.data(), w, h, w, &s.left_rans, &s.right_rans, &bits);
   else
-    codec::encode_plane(v, w, h, stride, &s.top_rans, &s.bottom_rans, &bits);
+    codec::encode_plane(v, w, h, stride, &s.left_rans, &s.right_rans, &bits);
   bits.flush();
-  s.top_bytes.clear();
-  s.top_rans.finish(&s.top_bytes);
-  s.bottom_bytes.clear();
-  if (h > 1) s.bottom_rans.finish(&s.bottom_bytes);
+  s.left_bytes.clear();
+  s.left_rans.finish(&s.left_bytes);
+  s.right_bytes.clear();
+  if (w > 1) s.right_rans.finish(&s.right_bytes);
 
   out->push_back(predict ? kPredicted : kDirect);
-  put_varint(static_cast<uint32_t>(s.top_bytes.size()), out);
-  if (h > 1) put_varint(static_cast<uint32_t>(s.bottom_bytes.size()), out);
-  out->insert(out->end(), s.top_bytes.begin(), s.top_bytes.end());
-  out->insert(out->end(), s.bottom_bytes.begin(), s.bottom_bytes.end());
+  put_varint(static_cast<uint32_t>(s.left_bytes.size()), out);
+  if (w > 1) put_varint(static_cast<uint32_t>(s.right_bytes.size()), out);
+  out->insert(out->end(), s.left_bytes.begin(), s.left_bytes.end());
+  out->insert(out->end(), s.right_bytes.begin(), s.right_bytes.end());
   out->insert(out->end(), s.raw_bits.begin(), s.raw_bits.end());
   if (out->size() - blob_start > 1 + 4 * n) {  // e.g. full-range noise
     out->resize(blob_start);
@@ -176,28 +176,28 @@ void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* ou
     case kDirect:
     case kPredicted: {
       const uint8_t* p = data + 1;
-      const size_t top_size = get_varint(&p, end);
-      const size_t bottom_size = h > 1 ? get_varint(&p, end) : 0;
-      if (top_size > static_cast<size_t>(end - p) || bottom_size > static_cast<size_t>(end - p) - top_size)
+      const size_t left_size = get_varint(&p, end);
+      const size_t right_size = w > 1 ? get_varint(&p, end) : 0;
+      if (left_size > static_cast<size_t>(end - p) || right_size > static_cast<size_t>(end - p) - left_size)
         throw CodecError("truncated tile");
       // The decoders read ahead of their data unchecked (see rans.h, bit_io.h):
       // give each stream zeros behind it for what one row of values may read.
-      const size_t bits_size = static_cast<size_t>(end - p) - top_size - bottom_size;
-      const size_t rans_pad = codec::kRansReadAhead(w), bits_pad = codec::kBitReadAhead(2 * 33 * static_cast<size_t>(w));
+      const size_t bits_size = static_cast<size_t>(end - p) - left_size - right_size;
+      const size_t rans_pad = codec::kRansReadAhead(w), bits_pad = codec::kBitReadAhead(codec::kMaxRowRawBits(w));
       std::vector<uint8_t>& buf = scratch().padded;
-      buf.assign(top_size + bottom_size + bits_size + 2 * rans_pad + bits_pad, 0);
-      uint8_t* const top_begin = buf.data();
-      uint8_t* const bottom_begin = top_begin + top_size + rans_pad;
-      uint8_t* const bits_begin = bottom_begin + bottom_size + rans_pad;
-      std::memcpy(top_begin, p, top_size);
-      std::memcpy(bottom_begin, p + top_size, bottom_size);
-      std::memcpy(bits_begin, p + top_size + bottom_size, bits_size);
-      RansDecoder top(top_begin, top_begin + top_size);
-      RansDecoder bottom(bottom_begin, bottom_begin + bottom_size);
+      buf.assign(left_size + right_size + bits_size + 2 * rans_pad + bits_pad, 0);
+      uint8_t* const left_begin = buf.data();
+      uint8_t* const right_begin = left_begin + left_size + rans_pad;
+      uint8_t* const bits_begin = right_begin + right_size + rans_pad;
+      std::memcpy(left_begin, p, left_size);
+      std::memcpy(right_begin, p + left_size, right_size);
+      std::memcpy(bits_begin, p + left_size + right_size, bits_size);
+      RansDecoder left(left_begin, left_begin + left_size);
+      RansDecoder right(right_begin, right_begin + right_size);
       BitReader bits(bits_begin, bits_begin + bits_size);
-      const bool valid = codec::decode_plane(&top, &bottom, &bits, w, h, out, stride);
+      const bool valid = codec::decode_plane(&left, &right, &bits, w, h, out, stride);
       if (!valid) throw CodecError("invalid or truncated tile data");
-      if (!top.finished() || (h > 1 && !bottom.finished())) throw CodecError("corrupt entropy stream");
+      if (!left.finished() || (w > 1 && !right.finished())) throw CodecError("corrupt entropy stream");
       if (!bits.finished()) throw CodecError("corrupt raw bits");
       if (mode == kPredicted) med_reconstruct(out, w, h, stride);
       return;

@@ -9,8 +9,8 @@
 //     2  predicted  MED (LOCO-I) prediction residuals, context-coded
 //                   (smooth tiles: the coarsest band)
 //     3  stored     w*h int32, little-endian (incompressible tiles)
-//   modes 1, 2: LEB128 varints a and (if h > 1) b, then a bytes of rANS
-//   stream for the top rows [0, ceil(h/2)), b bytes for the other rows, then
+//   modes 1, 2: LEB128 varints a and (if w > 1) b, then a bytes of rANS
+//   stream for the left columns [0, ceil(w/2)), b bytes for the others, then
 //   the raw bit stream to the end of the blob. See plane_coder.cpp.
 // A coded tile is never larger than 1 + 4*w*h bytes.
 //

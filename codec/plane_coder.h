@@ -10,22 +10,27 @@
 
 namespace lw::codec {
 
-// Context classes of the token model and the largest neighbourhood activity
-// (weights 2+2+1+1+1+1 times the largest token context, 15).
+// Context classes of the token model (half-octaves of neighbourhood activity).
 constexpr int kClasses = 32;
-constexpr int kMaxActivity = 8 * 15;
+// The escape model's adaptation rate.
+constexpr int kEscapeRate = 5;
+// Raw bits after a token below the escape (token 14: 12 low bits and the sign).
+constexpr int kMaxTokenRawBits = 13;
+// The most raw bits a row of w values reads (an escaped value: 2 + 31).
+constexpr size_t kMaxRowRawBits(size_t w) { return 33 * w; }
 
 // Codes the w x h values (row stride `stride`): one adaptive token per value,
-// into `top_rans` for rows [0, ceil(h/2)) and into `bottom_rans` for the rest
-// (unused when h == 1); the sign and the low bits of each magnitude into `bits`.
-void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, RansEncoder* top_rans,
-                  RansEncoder* bottom_rans, BitWriter* bits);
+// into `left_rans` for the columns [0, ceil(w/2)) and into `right_rans` for
+// the others (unused when w == 1); the sign and the low bits of each
+// magnitude into `bits`.
+void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, RansEncoder* left_rans,
+                  RansEncoder* right_rans, BitWriter* bits);
 
-// Decodes what encode_plane coded (bottom_rans is not used when h == 1).
-// The streams must have kRansReadAhead(w) and kBitReadAhead(2 * 33 * w)
+// Decodes what encode_plane coded (right_rans is not used when w == 1). The
+// streams must have kRansReadAhead(w) and kBitReadAhead(kMaxRowRawBits(w))
 // readable bytes behind them. Returns false on a token sequence no encoder
 // makes or data running out; the caller must also check the decoders finished().
-bool decode_plane(RansDecoder* top_rans, RansDecoder* bottom_rans, BitReader* bits, int w, int h, int32_t* out,
+bool decode_plane(RansDecoder* left_rans, RansDecoder* right_rans, BitReader* bits, int w, int h, int32_t* out,
                   std::ptrdiff_t stride);
 
 // For training the priors (codec/tools/train_priors.cpp): adds how often

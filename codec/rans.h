@@ -61,12 +61,24 @@ class RansDecoder {
   // Consumes the symbol [start, start + freq) that contains slot().
   void advance(uint32_t start, uint32_t freq) {
     const uint32_t x = freq * (state_ >> kProbBits) + slot() - start;
-    // Renormalise without a branch (it is taken every few symbols, at random;
-    // written as arithmetic, since compilers like to turn ?: into a jump here).
-    const uint32_t word = uint32_t{pos_[0]} | uint32_t{pos_[1]} << 8;
-    const uint32_t renormalise = x < kRansLow;
-    state_ = x << (renormalise << 4) | (word & (0u - renormalise));
-    pos_ += renormalise << 1;
+    // Renormalise without a branch: it is needed every few symbols, at
+    // random, so a jump would be mispredicted often. GCC makes one of the
+    // plain ?: form whatever it is told, hence the conditional moves by hand.
+    const uint32_t shifted = x << 16 | uint32_t{pos_[0]} | uint32_t{pos_[1]} << 8;
+#if defined(__x86_64__) && defined(__GNUC__)
+    const uint8_t* const next = pos_ + 2;
+    state_ = x;
+    asm("cmpl %[low], %[x]\n\t"
+        "cmovbl %[shifted], %[state]\n\t"
+        "cmovbq %[next], %[pos]"
+        : [state] "+r"(state_), [pos] "+r"(pos_)
+        : [x] "r"(x), [shifted] "r"(shifted), [next] "r"(next), [low] "i"(kRansLow)
+        : "cc");
+#else
+    const bool renormalise = x < kRansLow;
+    state_ = renormalise ? shifted : x;
+    pos_ += renormalise ? 2 : 0;
+#endif
   }
 
   bool overrun() const { return pos_ > end_; }

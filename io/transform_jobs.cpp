@@ -168,6 +168,21 @@ Image reconstruct_level(const TransformData& t, int level, int threads, const st
 }
 
 namespace {
+// One reconstructor per thread and transform geometry, reused: its buffers
+// are then warm (fresh pages cost more than the arithmetic on these machines).
+template <class T>
+RoiReconstructor<T>& reconstructor(const BalancedScheme& scheme, int width, int height, int levels) {
+  thread_local std::unique_ptr<RoiReconstructor<T>> cached;
+  thread_local const BalancedScheme* key_scheme = nullptr;
+  thread_local int key[3] = {-1, -1, -1};
+  if (!cached || key_scheme != &scheme || key[0] != width || key[1] != height || key[2] != levels) {
+    cached = std::make_unique<RoiReconstructor<T>>(scheme, width, height, levels);
+    key_scheme = &scheme;
+    key[0] = width, key[1] = height, key[2] = levels;
+  }
+  return *cached;
+}
+
 // Every window is reconstructed here, channel by channel: `source_of(c)`
 // gives channel c's coefficients, `context_of(c)` (when set) its whole
 // padded level-d image to start from. Values in the input's units.
@@ -177,7 +192,7 @@ Image reconstruct_window(const PartHeader& h, const RoiRequest& req, const std::
   try {
     if (!(keep > 0 && keep <= 1)) throw std::invalid_argument("the fraction of coefficients to keep must be in (0, 1]");
     const BalancedScheme& scheme = BalancedScheme::of(h.filter);
-    RoiReconstructor<float> roi(scheme, h.padded_width, h.padded_height, h.levels);
+    RoiReconstructor<float>& roi = reconstructor<float>(scheme, h.padded_width, h.padded_height, h.levels);
     roi.check(req);
     std::unique_ptr<BandNorms> norms;
     if (keep < 1) norms = std::make_unique<BandNorms>(scheme, h.padded_width, h.padded_height, h.levels);
@@ -220,25 +235,40 @@ Image reconstruct_window_integer(const StoreReader& store, int part, const RoiRe
   try {
     if (!(keep > 0 && keep <= 1)) throw std::invalid_argument("the fraction of coefficients to keep must be in (0, 1]");
     const BalancedScheme& scheme = BalancedScheme::of(h.filter);
-    RoiReconstructor<int32_t> roi(scheme, h.padded_width, h.padded_height, h.levels);
+    RoiReconstructor<int32_t>& roi = reconstructor<int32_t>(scheme, h.padded_width, h.padded_height, h.levels);
     roi.check(req);
     const int C = static_cast<int>(h.channels.size());
     const int cw = h.padded_width >> req.level, ch = h.padded_height >> req.level;
     const size_t csize = static_cast<size_t>(cw) * ch;
-    std::vector<int32_t> ctx;
+    // Only the context samples the window reads are converted (grow-only
+    // buffer: the rest is never looked at).
+    thread_local std::vector<int32_t> ctx;
     if (context) {
       if (context->width != cw || context->height != ch || context->channels() != C)
         throw WaveletError("roi", "internal: context image is not the whole padded level " + std::to_string(req.level));
-      ctx.resize(csize * C);
-      for (size_t i = 0; i < ctx.size(); ++i) ctx[i] = static_cast<int32_t>(std::lrint(context->planes[i]));
-      if (h.color != ColorTransform::kNone) forward_color(h.color, ctx.data(), ctx.data() + csize, ctx.data() + 2 * csize, csize);
+      if (ctx.size() < csize * C) ctx.resize(csize * C);
+      const Rect r = roi.context_rect(req);
+      thread_local std::vector<int32_t> row;
+      row.resize(static_cast<size_t>(r.width) * C);
+      for (int y = r.y; y < r.y + r.height; ++y) {
+        for (int c = 0; c < C; ++c)
+          for (int x = 0; x < r.width; ++x)
+            row[static_cast<size_t>(c) * r.width + x] =
+                static_cast<int32_t>(std::lrint(context->plane(c)[static_cast<size_t>(y) * cw + r.x + x]));
+        if (h.color != ColorTransform::kNone)
+          forward_color(h.color, row.data(), row.data() + r.width, row.data() + 2 * static_cast<size_t>(r.width), r.width);
+        for (int c = 0; c < C; ++c)
+          std::copy_n(row.data() + static_cast<size_t>(c) * r.width, r.width,
+                      ctx.data() + c * csize + static_cast<size_t>(y) * cw + r.x);
+      }
     }
     std::unique_ptr<BandNorms> norms;
     const double gains[2] = {h.detail_gain[0], h.detail_gain[1]};
     if (keep < 1) norms = std::make_unique<BandNorms>(scheme, h.padded_width, h.padded_height, h.levels, gains);
     const int ow = req.width << req.levels_up, oh = req.height << req.levels_up;
     const size_t osize = static_cast<size_t>(ow) * oh;
-    std::vector<int32_t> out(osize * C);
+    thread_local std::vector<int32_t> out;
+    out.resize(osize * C);
     for (int c = 0; c < C; ++c) {
       const IntegerStoreSource all(store, part, c);
       std::optional<ThresholdedSource<int32_t>> some;

@@ -27,6 +27,7 @@ target_link_libraries(tiling_tests PRIVATE lenswave_tiling GTest::gtest_main)
 gtest_discover_tests(tiling_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(io_tests
+  io/compact_store_test.cpp
   io/container_test.cpp
   io/contour_io_test.cpp
   io/image_io_test.cpp

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libopenimageio-dev openimageio-tools libopenexr-dev openexr
-  libcli11-dev libnifti2-dev libniftiio-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev libnifti2-dev libniftiio-dev zlib1g-dev libzstd-dev libgtest-dev libgmock-dev libbenchmark-dev
   libglfw3-dev libglm-dev libimgui-dev nlohmann-json3-dev libgl-dev libgl1-mesa-dri xvfb xauth xdotool
   python3-numpy python3-pywt time
 )

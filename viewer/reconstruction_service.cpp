@@ -9,7 +9,10 @@ namespace lw::viewer {
 
 ReconstructionService::ReconstructionService(std::shared_ptr<const StoreReader> store, int workers)
     : store_(std::move(store)) {
-  for (int i = 0; i < std::max(1, workers); ++i) readers_.push_back(std::make_unique<StoreReader>(store_->path()));
+  // A compact store's reader needs no lock and shares one tile cache: every
+  // worker uses it. OpenEXR stores get a reader per worker (one lock each).
+  if (!store_->compact())
+    for (int i = 0; i < std::max(1, workers); ++i) readers_.push_back(std::make_unique<StoreReader>(store_->path()));
   for (int i = 0; i < std::max(1, workers); ++i) threads_.emplace_back([this, i] { work(i); });
 }
 
@@ -148,7 +151,7 @@ void ReconstructionService::work(int index) {
     std::shared_ptr<ViewImage> result;
     std::string err;
     try {
-      result = compute(job.key, *readers_[index]);
+      result = compute(job.key, readers_.empty() ? *store_ : *readers_[index]);
     } catch (const std::exception& e) {
       err = e.what();
     }

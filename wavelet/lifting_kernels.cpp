@@ -65,31 +65,69 @@ IntegerLineKernel::IntegerLineKernel(const FilterSet& filters, const LineScheme&
   }
 }
 
+namespace {
+
+// One pass per strip, all taps summed in registers (int64 lanes), so the
+// compiler keeps the whole step in vector registers: the taps count is a
+// template parameter for the common short steps.
+template <int kTaps>
+void lift_strip(const IntegerLineKernel::FixedStep& st, int32_t* o, const int32_t* const* src, int x0, int len,
+                int sign, bool check, bool* out_of_range) {
+  constexpr int S = IntegerLineKernel::kFracBits;
+  const int64_t half = int64_t(1) << (S - 1);
+  int64_t w[kTaps];
+  const int32_t* s[kTaps];
+  for (int t = 0; t < kTaps; ++t) {
+    w[t] = st.taps[t].weight;
+    s[t] = src[t] + x0;
+  }
+  if (check) {
+    bool bad = false;
+    for (int x = 0; x < len; ++x) {
+      int64_t a = half;
+      for (int t = 0; t < kTaps; ++t) a += w[t] * s[t][x];
+      const int64_t v = int64_t(o[x]) + sign * (a >> S);
+      bad |= v != static_cast<int32_t>(v);
+      o[x] = static_cast<int32_t>(v);
+    }
+    *out_of_range |= bad;
+  } else {
+    // Damaged input can make anything: wrap instead of overflowing.
+    for (int x = 0; x < len; ++x) {
+      int64_t a = half;
+      for (int t = 0; t < kTaps; ++t) a += w[t] * s[t][x];
+      o[x] = static_cast<int32_t>(static_cast<uint32_t>(o[x]) + static_cast<uint32_t>(sign * (a >> S)));
+    }
+  }
+}
+
+}  // namespace
+
 void IntegerLineKernel::lift_row(const FixedStep& st, int32_t* target, const int32_t* const* src, int xcount,
                                  int sign, bool* overflow) {
-  int64_t acc[kStrip];
-  const int64_t half = int64_t(1) << (kFracBits - 1);
-  const int taps = static_cast<int>(st.taps.size());
   bool out_of_range = false;
-  for (int x0 = 0; x0 < xcount; x0 += kStrip) {
-    const int len = std::min(kStrip, xcount - x0);
-    for (int x = 0; x < len; ++x) acc[x] = half;
-    for (int t = 0; t < taps; ++t) {
-      const int64_t w = st.taps[t].weight;
-      const int32_t* s = src[t] + x0;
-      for (int x = 0; x < len; ++x) acc[x] += w * s[x];
-    }
-    int32_t* o = target + x0;
-    if (overflow) {
+  const int taps = static_cast<int>(st.taps.size());
+  if (taps <= 4) {
+    const auto run = taps == 1 ? lift_strip<1> : taps == 2 ? lift_strip<2> : taps == 3 ? lift_strip<3> : lift_strip<4>;
+    run(st, target, src, 0, xcount, sign, overflow != nullptr, &out_of_range);
+  } else {
+    // Longer steps: accumulate tap by tap in a strip that stays in L1.
+    int64_t acc[kStrip];
+    const int64_t half = int64_t(1) << (kFracBits - 1);
+    for (int x0 = 0; x0 < xcount; x0 += kStrip) {
+      const int len = std::min(kStrip, xcount - x0);
+      for (int x = 0; x < len; ++x) acc[x] = half;
+      for (int t = 0; t < taps; ++t) {
+        const int64_t w = st.taps[t].weight;
+        const int32_t* s = src[t] + x0;
+        for (int x = 0; x < len; ++x) acc[x] += w * s[x];
+      }
+      int32_t* o = target + x0;
       for (int x = 0; x < len; ++x) {
         const int64_t v = int64_t(o[x]) + sign * (acc[x] >> kFracBits);
         out_of_range |= v != static_cast<int32_t>(v);
-        o[x] = static_cast<int32_t>(v);
-      }
-    } else {
-      // Damaged input can make anything: wrap instead of overflowing.
-      for (int x = 0; x < len; ++x)
         o[x] = static_cast<int32_t>(static_cast<uint32_t>(o[x]) + static_cast<uint32_t>(sign * (acc[x] >> kFracBits)));
+      }
     }
   }
   if (overflow && out_of_range) *overflow = true;
@@ -117,7 +155,7 @@ void IntegerLineKernel::analyze_line(const int32_t* f, int n, int32_t* c, int32_
     // The other channel with its mirrored ends, so the step is one stencil.
     const int e0 = st.reach_lo, e1 = n - 1 + st.reach_hi;
     int32_t* ext = scratch<int32_t>(0, static_cast<size_t>(e1 - e0 + 1));
-    for (int e = e0; e <= e1; ++e) ext[e - e0] = ch[other][mirror(other, e, n)];
+    extend(other, ch[other], 0, n, e0, e1, ext);
     for (size_t t = 0; t < st.taps.size(); ++t) src[t] = ext + (st.taps[t].offset - e0);
     lift_row(st, ch[st.target], src, n, +1, &overflow);
   }
@@ -144,6 +182,15 @@ void IntegerLineKernel::analyze_rows(const int32_t* f, std::ptrdiff_t f_stride, 
     }
   }
   if (overflow) throw_overflow();
+}
+
+void IntegerLineKernel::extend(int channel, const int32_t* v, int base, int n, int e0, int e1, int32_t* ext) const {
+  // The samples inside [0, n) are copied as they are; only the few past the
+  // ends are mirrored.
+  const int in0 = std::max(e0, 0), in1 = std::min(e1, n - 1);
+  if (in0 <= in1) std::memcpy(ext + (in0 - e0), v + (in0 - base), sizeof(int32_t) * (in1 - in0 + 1));
+  for (int e = e0; e <= e1 && e < in0; ++e) ext[e - e0] = v[mirror(channel, e, n) - base];
+  for (int e = std::max(e0, in1 + 1); e <= e1; ++e) ext[e - e0] = v[mirror(channel, e, n) - base];
 }
 
 // --- inverse on a window ---
@@ -231,7 +278,7 @@ void IntegerLineKernel::synthesize_line(const int32_t* c, const int32_t* d, int 
     if (r.empty()) continue;
     const int e0 = r.lo + st.reach_lo, e1 = r.hi + st.reach_hi;
     int32_t* ext = scratch<int32_t>(0, static_cast<size_t>(e1 - e0 + 1));
-    for (int e = e0; e <= e1; ++e) ext[e - e0] = buf[y][mirror(y, e, n) - base[y]];
+    extend(y, buf[y], base[y], n, e0, e1, ext);
     for (size_t t = 0; t < st.taps.size(); ++t) src[t] = ext + (st.taps[t].offset - st.reach_lo);
     lift_row(st, buf[x] + (r.lo - base[x]), src, r.hi - r.lo + 1, -1, nullptr);
   }

@@ -74,6 +74,8 @@ class IntegerLineKernel {
   // the fine samples' own channels, [steps] what the coefficients must cover.
   void requirements(int n, int j0, int j1, Requirements* req) const;
   Range mirrored_hull(int channel, Range r, const FixedStep& st, int n) const;
+  // ext[e - e0] = channel sample mirror(e) for e in [e0, e1]; v[i - base] is sample i.
+  void extend(int channel, const int32_t* v, int base, int n, int e0, int e1, int32_t* ext) const;
 
   LiftingScheme lifting_;
   std::vector<FixedStep> steps_;

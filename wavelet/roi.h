@@ -54,6 +54,10 @@ class RoiReconstructor {
   void reconstruct(const CoefficientSource<T>& src, const RoiRequest& req, PlaneView<const T> context,
                    PlaneView<T> out);
 
+  // The rectangle of the level-d context that reconstruct(src, req, context,
+  // out) reads.
+  Rect context_rect(const RoiRequest& req) const { return plan(req, req.level).back(); }
+
   // The transform rectangles a request reads, coarsest first.
   std::vector<Rect> footprint(const RoiRequest& req, bool with_context) const;
 

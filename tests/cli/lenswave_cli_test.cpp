@@ -376,5 +376,67 @@ TEST(Cli, StoreBadInput) {
   expect_one_line_error(run("build " + in + " -o " + out + " --slices 2-3 -q"), "outside");
 }
 
+// Issue 10: the compact store end to end: exact, described, windows and
+// levels, lossy copies, merge, bench store, and its bad input.
+TEST(Cli, CompactStoreEndToEnd) {
+  const std::string in = make_png("compact.png", 203, 117, 3);
+  const std::string store = dir() + "/compact.lws";
+  CommandResult r = run("build " + in + " -o " + store + " -q --levels 4");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("verify " + in + " " + store);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("max abs error 0"), std::string::npos) << r.out;
+  r = run("info " + store + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* kv : {"\"codec\": \"lw\"", "\"transform\": \"integer\"", "\"color\": \"rct\"", "\"format_version\": 2"})
+    EXPECT_NE(r.out.find(kv), std::string::npos) << kv << " in " << r.out;
+  const std::string back = dir() + "/compact_back.png";
+  ASSERT_EQ(run("reconstruct " + store + " -o " + back).code, 0);
+  EXPECT_EQ(read_image(back).planes, read_image(in).planes);
+  // A window equals the crop of its level exactly.
+  ASSERT_EQ(run("roi " + store + " --context-level 3 --at 5,0 --size 16 --levels 2 -o " + dir() + "/cw.exr").code, 0);
+  ASSERT_EQ(run("reconstruct " + store + " --level 1 -o " + dir() + "/cl1.exr").code, 0);
+  const Image w = read_image(dir() + "/cw.exr"), l1 = read_image(dir() + "/cl1.exr");
+  ASSERT_EQ(w.width, 64);
+  for (int c = 0; c < 3; ++c)
+    for (int y = 0; y < 59; ++y)  // the level-1 image is 102x59: rows past 58 are padding
+      for (int x = 0; x < 64; ++x)
+        ASSERT_EQ(w.plane(c)[y * 64 + x], l1.plane(c)[y * l1.width + 20 + x]) << x << "," << y;
+  // The float transform of the same input in a compact store, and the choices refused.
+  ASSERT_EQ(run("build " + in + " -o " + dir() + "/cf.lws -q --transform float").code, 0);
+  EXPECT_NE(run("info " + dir() + "/cf.lws --json").out.find("\"transform\": \"float\""), std::string::npos);
+  expect_one_line_error(run("build " + in + " -o " + dir() + "/x.exr --transform integer"), "needs a .lws store");
+  expect_one_line_error(run("build " + in + " -o " + dir() + "/x.png"), "stores are named .lws");
+  expect_one_line_error(run("build " + in + " -o " + dir() + "/x.exr --codec lw"), "name it .lws");
+  // Lossy copies stay compact and meet their target.
+  r = run("compress " + store + " --l2-error 5 -o " + dir() + "/c_lossy.lws");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("verify " + in + " " + dir() + "/c_lossy.lws");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const size_t at = r.out.find("relative L2 error ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  EXPECT_LE(std::stod(r.out.substr(at + 18)), 5.25) << r.out;
+  expect_one_line_error(run("compress " + store + " --keep 0.5 -o " + dir() + "/x.exr"), ".lws store");
+  // bench store: one JSON line with the issue's fields.
+  r = run("bench store " + store + " --context-level 3 --levels 2 --size 8 --windows 3");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* key : {"\"roi_ms\"", "\"context_ms\"", "\"decode_mpix_s\"", "\"windows\": 3"})
+    EXPECT_NE(r.out.find(key), std::string::npos) << r.out;
+  // Damaged stores are one-line errors naming the file.
+  std::string bytes;
+  {
+    std::ifstream f(store, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  std::ofstream(dir() + "/cut.lws", std::ios::binary) << bytes.substr(0, bytes.size() - 100);
+  expect_one_line_error(run("info " + dir() + "/cut.lws"), "cut.lws");
+  std::string flipped = bytes;
+  for (size_t i = 100; i < 400; i += 37) flipped[i] = static_cast<char>(flipped[i] ^ 0x33);
+  std::ofstream(dir() + "/flip.lws", std::ios::binary) << flipped;
+  expect_one_line_error(run("verify " + in + " " + dir() + "/flip.lws"), "corrupt");
+  for (auto& e : std::filesystem::directory_iterator(dir()))
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
 }  // namespace
 }  // namespace lw

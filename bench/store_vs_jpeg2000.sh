@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# The compact store (.lws) against JPEG 2000 lossless (OpenJPEG, 6
+# resolutions) on real photographs and a 16-bit volume, side by side in one
+# run: size (and the exact round trip), build time, a 512x512 window read
+# from disk with an empty tile cache, the level-4 context.
+#   usage: bench/store_vs_jpeg2000.sh [WORK folder]     (default bench/out/store)
+# Photographs: Debian's plasma-workspace-wallpapers (downloaded with
+# apt-get download and unpacked here, not installed): four 2560x1600 photos,
+# and a 4096x2048 mosaic of 2048x1024 crops of them (real content at the
+# size the issue measured); plus the bundled samples/astronaut.png.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+work=${1:-bench/out/store}
+mkdir -p "$work"
+lw=build/cli/lenswave
+command -v opj_compress >/dev/null || apt-get install -y -qq --no-install-recommends libopenjp2-tools >/dev/null
+if [ ! -d "$work/wallpapers" ]; then
+  (cd "$work" && apt-get download plasma-workspace-wallpapers >/dev/null && dpkg -x plasma-workspace-wallpapers_*.deb wallpapers)
+fi
+wp=$work/wallpapers/usr/share/wallpapers
+photos=(BytheWater ColdRipple ColorfulCups DarkestHour)
+imgs=(samples/astronaut.png)
+for p in "${photos[@]}"; do
+  [ -f "$work/$p.png" ] || oiiotool "$wp/$p/contents/images/2560x1600.jpg" -o "$work/$p.png"
+  imgs+=("$work/$p.png")
+done
+mosaic=$work/photo_4096x2048.png
+if [ ! -f "$mosaic" ]; then
+  args=()
+  for p in "${photos[@]}"; do args+=("$work/$p.png" --cut 2048x1024+256+288); done
+  oiiotool "${args[@]}" --mosaic 2x2 -o "$mosaic"
+fi
+imgs+=("$mosaic")
+
+secs() { /usr/bin/time -f %e "$@" 2>&1 >/dev/null | tail -n 1; }
+median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN {printf "%.3f", a / b}'; }
+
+echo "== size: bytes (ratio to JPEG 2000 lossless), exact round trip"
+printf "%-34s %11s %11s %11s %11s %7s %6s\n" image raw png j2k lws lws/j2k exact
+for img in "${imgs[@]}"; do
+  name=$(basename "$img" .png)
+  read -r w h c < <(oiiotool --info "$img" | tr -d ',' | awk '{for (i = 1; i <= NF; ++i) if ($i == "x") print $(i-1), $(i+1), $(i+2)}')
+  opj_compress -i "$img" -o "$work/$name.j2k" -n 6 >/dev/null 2>&1
+  $lw build "$img" -o "$work/$name.lws" --quiet
+  exact=no; $lw verify "$img" "$work/$name.lws" >/dev/null && exact=yes
+  j2k=$(stat -c %s "$work/$name.j2k"); lws=$(stat -c %s "$work/$name.lws")
+  printf "%-34s %11d %11d %11d %11d %7.3f %6s\n" "$name" $((w * h * c)) "$(stat -c %s "$img")" "$j2k" "$lws" \
+    "$(ratio "$lws" "$j2k")" "$exact"
+done
+
+echo "== 16-bit volume: samples/head_phantom (32 slices of 256x256, synthetic), j2k = sum over slices"
+j2k=0
+for s in samples/head_phantom/*.png; do
+  opj_compress -i "$s" -o "$work/slice.j2k" -n 6 >/dev/null 2>&1
+  j2k=$((j2k + $(stat -c %s "$work/slice.j2k")))
+done
+$lw build samples/head_phantom -o "$work/head.lws" --quiet
+exact=no; $lw verify samples/head_phantom "$work/head.lws" >/dev/null && exact=yes
+lws=$(stat -c %s "$work/head.lws")
+printf "%-34s %11d %11s %11d %11d %7.3f %6s\n" head_phantom $((32 * 256 * 256 * 2)) - "$j2k" "$lws" "$(ratio "$lws" "$j2k")" "$exact"
+
+echo "== build of $(basename "$mosaic") (whole process, median of 3 s)"
+opj=$(for i in 1 2 3; do secs opj_compress -i "$mosaic" -o "$work/m.j2k" -n 6 -threads 2; done | median)
+ours=$(for i in 1 2 3; do secs $lw build "$mosaic" -o "$work/m.lws" --quiet; done | median)
+echo "opj_compress -threads 2: $opj s   lenswave build: $ours s   speed-up $(ratio "$opj" "$ours")x"
+
+echo "== a 512x512 window from disk (region 1024,512-1536,1024 of the 4096x2048 photograph)"
+opj_compress -i "$mosaic" -o "$work/m_tiled.j2k" -n 6 -t 512,512 >/dev/null 2>&1
+opj=$(for i in 1 2 3 4 5; do secs opj_decompress -i "$work/m_tiled.j2k" -o "$work/region.png" -d 1024,512,1536,1024; done | median)
+json=$($lw bench store "$work/m.lws" --context-level 4 --levels 4 --size 32 --windows 50)
+echo "$json"
+roi=$(echo "$json" | sed 's/.*"roi_ms": \([0-9.]*\).*/\1/')
+ctx=$(echo "$json" | sed 's/.*"context_ms": \([0-9.]*\).*/\1/')
+echo "opj_decompress -d (whole process): $(ratio "$opj" 0.001) ms   lenswave window (in process, empty tile cache): $roi ms   speed-up $(awk -v o="$opj" -v r="$roi" 'BEGIN {printf "%.1f", o * 1000 / r}')x"
+echo "level-4 context of the 4096x2048 store: $ctx ms (target <= 5 ms)"
+cli=$(for i in 1 2 3 4 5; do secs $lw roi "$work/m.lws" --context-level 4 --at 32,16 --levels 4 -o "$work/window.tif"; done | median)
+echo "lenswave roi as a whole process: $(ratio "$cli" 0.001) ms"
