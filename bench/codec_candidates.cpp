@@ -1,11 +1,12 @@
-// codec_candidates IMAGE...: which coder for integer coefficient tiles?
+// codec_candidates [--quick] IMAGE...: which coder for integer coefficient tiles?
 //
 // For each image: JPEG 2000's RCT (colour) and a 5-level reversible 5/3
 // transform per channel (codec/testing/lifting53.h), the Mallat bands cut
 // into 64x64 tiles, then every tile coded on its own by each candidate.
 // Prints the total bytes per coder (all channels), encode/decode MPix/s
-// (single thread), and for lenswave the bytes by band group. Every decode is
-// checked against the input.
+// (single thread, best of several passes, thread CPU time), and for
+// lenswave the bytes by level. Every decode is checked against the input.
+// --quick: lenswave only (zstd -19 takes a while).
 #include <OpenImageIO/imageio.h>
 #include <zstd.h>
 
@@ -66,7 +67,7 @@ std::vector<TileData> make_tiles(std::vector<Plane> planes) {
   std::vector<TileData> tiles;
   for (Plane& p : planes) {
     lw::codec::testing::forward53(p, kLevels);
-    for (const Tile& t : lw::codec::testing::band_tiles(p.w, p.h, kLevels, kTileSide, std::getenv("TILE_H") ? std::atoi(std::getenv("TILE_H")) : kTileSide)) {
+    for (const Tile& t : lw::codec::testing::band_tiles(p.w, p.h, kLevels, kTileSide)) {
       TileData d{std::vector<int32_t>(static_cast<size_t>(t.w) * t.h), t.w, t.h, t.band};
       for (int y = 0; y < t.h; ++y)
         std::copy_n(&p.at(t.x, t.y + y), t.w, d.v.begin() + static_cast<size_t>(y) * t.w);
@@ -224,8 +225,11 @@ Result run(const Candidate& c, const std::vector<TileData>& tiles, int bands) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: %s IMAGE...\n", argv[0]);
+  int first = 1;
+  const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
+  if (quick) ++first;
+  if (argc <= first) {
+    std::fprintf(stderr, "usage: %s [--quick] IMAGE...\n", argv[0]);
     return 2;
   }
   std::vector<Candidate> candidates;
@@ -236,7 +240,6 @@ int main(int argc, char** argv) {
                         [](const uint8_t* d, size_t n, const TileData& t, int32_t* v) {
                           lw::decode_int_tile(d, n, t.w, t.h, v, t.w);
                         }});
-  const bool quick = std::getenv("CODEC_CANDIDATES_QUICK") != nullptr;  // lenswave only
   if (!quick) {
     candidates.push_back(zstd_candidate(3, false));
     candidates.push_back(zstd_candidate(19, false));
@@ -247,7 +250,7 @@ int main(int argc, char** argv) {
 #endif
   }
   int failures = 0;
-  for (int a = 1; a < argc; ++a) {
+  for (int a = first; a < argc; ++a) {
     std::vector<Plane> planes;
     int bits = 0;
     if (!load(argv[a], &planes, &bits)) return 1;

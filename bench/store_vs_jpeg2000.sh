@@ -8,6 +8,9 @@
 # apt-get download and unpacked here, not installed): four 2560x1600 photos,
 # and a 4096x2048 mosaic of 2048x1024 crops of them (real content at the
 # size the issue measured); plus the bundled samples/astronaut.png.
+# opj_compress misreads some 8-bit PNGs (astronaut.png decodes back to other
+# pixels), so it is given a PPM made by oiiotool, and every .j2k is decoded
+# and compared with its input ("j2k ok").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-bench/out/store}
@@ -37,36 +40,44 @@ median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN {printf "%.3f", a / b}'; }
 
 echo "== size: bytes (ratio to JPEG 2000 lossless), exact round trip"
-printf "%-34s %11s %11s %11s %11s %7s %6s\n" image raw png j2k lws lws/j2k exact
+printf "%-34s %11s %11s %11s %11s %7s %6s %6s\n" image raw png j2k lws lws/j2k exact j2k-ok
 for img in "${imgs[@]}"; do
   name=$(basename "$img" .png)
   read -r w h c < <(oiiotool --info "$img" | tr -d ',' | awk '{for (i = 1; i <= NF; ++i) if ($i == "x") print $(i-1), $(i+1), $(i+2)}')
-  opj_compress -i "$img" -o "$work/$name.j2k" -n 6 >/dev/null 2>&1
+  oiiotool "$img" -o "$work/$name.ppm"
+  opj_compress -i "$work/$name.ppm" -o "$work/$name.j2k" -n 6 >/dev/null 2>&1
+  opj_decompress -i "$work/$name.j2k" -o "$work/$name.back.ppm" >/dev/null 2>&1
+  jok=no; oiiotool "$work/$name.ppm" "$work/$name.back.ppm" --diff >/dev/null 2>&1 && jok=yes
   $lw build "$img" -o "$work/$name.lws" --quiet
   exact=no; $lw verify "$img" "$work/$name.lws" >/dev/null && exact=yes
   j2k=$(stat -c %s "$work/$name.j2k"); lws=$(stat -c %s "$work/$name.lws")
-  printf "%-34s %11d %11d %11d %11d %7.3f %6s\n" "$name" $((w * h * c)) "$(stat -c %s "$img")" "$j2k" "$lws" \
-    "$(ratio "$lws" "$j2k")" "$exact"
+  printf "%-34s %11d %11d %11d %11d %7s %6s %6s\n" "$name" $((w * h * c)) "$(stat -c %s "$img")" "$j2k" "$lws" \
+    "$(ratio "$lws" "$j2k")" "$exact" "$jok"
 done
 
 echo "== 16-bit volume: samples/head_phantom (32 slices of 256x256, synthetic), j2k = sum over slices"
+echo "   (16-bit gray PNG is read right by opj_compress; oiiotool's 16-bit PGM is not)"
 j2k=0
+jok=yes
 for s in samples/head_phantom/*.png; do
   opj_compress -i "$s" -o "$work/slice.j2k" -n 6 >/dev/null 2>&1
+  opj_decompress -i "$work/slice.j2k" -o "$work/slice.back.png" >/dev/null 2>&1
+  oiiotool "$s" "$work/slice.back.png" --diff >/dev/null 2>&1 || jok=no
   j2k=$((j2k + $(stat -c %s "$work/slice.j2k")))
 done
 $lw build samples/head_phantom -o "$work/head.lws" --quiet
 exact=no; $lw verify samples/head_phantom "$work/head.lws" >/dev/null && exact=yes
 lws=$(stat -c %s "$work/head.lws")
-printf "%-34s %11d %11s %11d %11d %7.3f %6s\n" head_phantom $((32 * 256 * 256 * 2)) - "$j2k" "$lws" "$(ratio "$lws" "$j2k")" "$exact"
+printf "%-34s %11d %11s %11d %11d %7s %6s %6s\n" head_phantom $((32 * 256 * 256 * 2)) - "$j2k" "$lws" "$(ratio "$lws" "$j2k")" "$exact" "$jok"
 
 echo "== build of $(basename "$mosaic") (whole process, median of 3 s)"
-opj=$(for i in 1 2 3; do secs opj_compress -i "$mosaic" -o "$work/m.j2k" -n 6 -threads 2; done | median)
+oiiotool "$mosaic" -o "$work/mosaic.ppm"
+opj=$(for i in 1 2 3; do secs opj_compress -i "$work/mosaic.ppm" -o "$work/m.j2k" -n 6 -threads 2; done | median)
 ours=$(for i in 1 2 3; do secs $lw build "$mosaic" -o "$work/m.lws" --quiet; done | median)
 echo "opj_compress -threads 2: $opj s   lenswave build: $ours s   speed-up $(ratio "$opj" "$ours")x"
 
 echo "== a 512x512 window from disk (region 1024,512-1536,1024 of the 4096x2048 photograph)"
-opj_compress -i "$mosaic" -o "$work/m_tiled.j2k" -n 6 -t 512,512 >/dev/null 2>&1
+opj_compress -i "$work/mosaic.ppm" -o "$work/m_tiled.j2k" -n 6 -t 512,512 >/dev/null 2>&1
 opj=$(for i in 1 2 3 4 5; do secs opj_decompress -i "$work/m_tiled.j2k" -o "$work/region.png" -d 1024,512,1536,1024; done | median)
 json=$($lw bench store "$work/m.lws" --context-level 4 --levels 4 --size 32 --windows 50)
 echo "$json"

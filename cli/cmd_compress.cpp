@@ -22,7 +22,7 @@ void add_compress(CLI::App& app) {
   auto pct = std::make_shared<double>(-1);
   auto keep = std::make_shared<double>(-1);
   auto compression = std::make_shared<std::string>();
-  cmd->add_option("STORE", *in, "Store (.exr) made by 'lenswave build'")->required();
+  cmd->add_option("STORE", *in, "Store (.lws or .exr) made by 'lenswave build'")->required();
   cmd->add_option("-o,--output", *out, "The lossy store")->required();
   auto* e = cmd->add_option("--l2-error", *pct, "Relative L2 error to meet, in percent (e.g. 5)");
   auto* k = cmd->add_option("--keep", *keep, "Fraction of coefficients to keep (e.g. 0.1)");

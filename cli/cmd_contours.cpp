@@ -26,7 +26,9 @@ struct SliceField {
 
 // A Lenswave store, or nullptr when the input is something else.
 std::unique_ptr<StoreReader> try_store(const std::vector<std::string>& inputs) {
-  if (inputs.size() != 1 || lower_extension(inputs[0]) != "exr") return nullptr;
+  if (inputs.size() != 1) return nullptr;
+  if (lower_extension(inputs[0]) == "lws") return std::make_unique<StoreReader>(inputs[0]);
+  if (lower_extension(inputs[0]) != "exr") return nullptr;
   try {
     return std::make_unique<StoreReader>(inputs[0]);
   } catch (const IoError&) {
@@ -49,7 +51,7 @@ void add_contours(CLI::App& app) {
   auto slices = std::make_shared<std::string>();
   auto channel = std::make_shared<int>(0);
   auto level = std::make_shared<int>(0);
-  cmd->add_option("INPUT", *inputs, "Image(s), folder, glob, multi-page TIFF, NIfTI, or a store (.exr)")->required();
+  cmd->add_option("INPUT", *inputs, "Image(s), folder, glob, multi-page TIFF, NIfTI, or a store (.lws or .exr)")->required();
   cmd->add_option("-o,--output", *out, "Contour stack: text (.txt) or JSON (.json)")->required();
   cmd->add_option("--iso", *iso, "Iso level: the region is value >= LEVEL (default 0.5, for 0/1 masks)");
   cmd->add_option("--slices", *slices, "Only slices A-B (0-based, inclusive)");

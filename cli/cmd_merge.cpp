@@ -10,7 +10,7 @@ void add_merge(CLI::App& app) {
   auto ins = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();
   cmd->add_option("STORES", *ins, "Range stores, in any order")->required();
-  cmd->add_option("-o,--output", *out, "Merged store (.exr)")->required();
+  cmd->add_option("-o,--output", *out, "Merged store (.lws or .exr, as the inputs)")->required();
   cmd->callback([=] {
     const MergeResult r = merge_stores(*ins, *out);
     if (r.slices != r.dataset_slices)

@@ -21,7 +21,7 @@ void add_roi(CLI::App& app) {
   auto req = std::make_shared<RoiRequest>();
   auto slice = std::make_shared<int>(0);
   auto keep = std::make_shared<double>(1.0);
-  cmd->add_option("STORE", *in, "Store (.exr) made by 'lenswave build'")->required();
+  cmd->add_option("STORE", *in, "Store (.lws or .exr) made by 'lenswave build'")->required();
   cmd->add_option("--slice", *slice, "Slice (or time step) index, 0-based (default 0)");
   cmd->add_option("--context-level", req->level, "Level D of the context image the window sits on")->required();
   cmd->add_option("--at", *at, "X,Y: the window's top-left corner in level-D samples")->required();

@@ -58,7 +58,7 @@ class BitWriter {
 // least kBitReadAhead(bits) readable bytes (zeros, say): get() does not test
 // for the end, so that the decoder's loop stays short. The caller tests
 // overrun() at least every `bits` bits read, and finished() at the end.
-constexpr size_t kBitReadAhead(size_t bits) { return bits / 8 + 16; }
+constexpr size_t kBitReadAhead(size_t bits) { return bits / 8 + 24; }
 
 class BitReader {
  public:

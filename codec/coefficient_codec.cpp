@@ -19,14 +19,14 @@ using codec::BitWriter;
 using codec::RansDecoder;
 using codec::RansEncoder;
 
-enum IntMode : uint8_t { kZero = 0, kDirect = 1, kPredicted = 2, kStored = 3 };
+enum IntMode : uint8_t { kZero = 0, kDirect = 1, kMed = 2, kStored = 3, kPlanar = 4 };
 
 // Per-thread buffers, so that coding a tile allocates nothing once warm.
 struct Scratch {
   RansEncoder left_rans, right_rans;
   std::vector<uint8_t> left_bytes, right_bytes;
   std::vector<uint8_t> raw_bits;
-  std::vector<int32_t> residuals;
+  std::vector<int32_t> residuals, planar;
   std::vector<uint8_t> padded;  // decoding: the streams, each followed by zeros
 };
 Scratch& scratch() {
@@ -37,32 +37,41 @@ Scratch& scratch() {
 inline uint32_t to_u32(int32_t v) { return static_cast<uint32_t>(v); }
 inline int32_t to_i32(uint32_t u) { return static_cast<int32_t>(u); }  // modulo 2^32 (C++20 rule; GCC, Clang)
 
-// LOCO-I's median edge detector from the left (a), upper (b) and upper-left
+// Predictors for smooth tiles, from the left (a), upper (b) and upper-left
 // (c) neighbours; the first row predicts from the left, the first column
-// from above.
-inline int32_t med_prediction(const int32_t* p, std::ptrdiff_t stride, int x, int y) {
+// from above. MED is LOCO-I's median edge detector (good on image-like
+// bands); planar, a + b - c, is exact on ramps, where MED is off by a
+// gradient everywhere.
+enum class Predictor { kMed, kPlanar };
+
+template <Predictor P>
+inline int32_t prediction(const int32_t* p, std::ptrdiff_t stride, int x, int y) {
   if (y == 0) return x == 0 ? 0 : p[-1];
   if (x == 0) return p[-stride];
   const int32_t a = p[-1], b = p[-stride], c = p[-stride - 1];
-  if (c >= std::max(a, b)) return std::min(a, b);
-  if (c <= std::min(a, b)) return std::max(a, b);
-  return static_cast<int32_t>(int64_t{a} + b - c);  // between a and b here, so it fits
+  if (P == Predictor::kMed) {
+    if (c >= std::max(a, b)) return std::min(a, b);
+    if (c <= std::min(a, b)) return std::max(a, b);
+  }
+  return to_i32(to_u32(a) + to_u32(b) - to_u32(c));  // modulo 2^32 (only the planar case can wrap)
 }
 
 // Residuals modulo 2^32, so that every int32 tile round-trips.
-void med_residuals(const int32_t* v, int w, int h, std::ptrdiff_t stride, int32_t* r) {
+template <Predictor P>
+void residuals(const int32_t* v, int w, int h, std::ptrdiff_t stride, int32_t* r) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const int32_t* p = v + y * stride + x;
-      r[static_cast<size_t>(y) * w + x] = to_i32(to_u32(*p) - to_u32(med_prediction(p, stride, x, y)));
+      r[static_cast<size_t>(y) * w + x] = to_i32(to_u32(*p) - to_u32(prediction<P>(p, stride, x, y)));
     }
 }
 
-void med_reconstruct(int32_t* v, int w, int h, std::ptrdiff_t stride) {
+template <Predictor P>
+void reconstruct(int32_t* v, int w, int h, std::ptrdiff_t stride) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       int32_t* p = v + y * stride + x;
-      *p = to_i32(to_u32(*p) + to_u32(med_prediction(p, stride, x, y)));
+      *p = to_i32(to_u32(*p) + to_u32(prediction<P>(p, stride, x, y)));
     }
 }
 
@@ -122,10 +131,21 @@ void encode_int_tile(const int32_t* v, int w, int h, std::ptrdiff_t stride, std:
     out->push_back(kZero);
     return;
   }
+  // Detail bands (a few bits a value) are coded directly; image-like tiles
+  // (the coarsest band) as residuals of whichever predictor looks cheaper.
   Scratch& s = scratch();
-  s.residuals.resize(n);
-  med_residuals(v, w, h, stride, s.residuals.data());
-  const bool predict = magnitude_bits(s.residuals.data(), w, h, w) < direct_bits;
+  IntMode mode = kDirect;
+  if (direct_bits > 3 * n) {
+    s.residuals.resize(n);
+    s.planar.resize(n);
+    residuals<Predictor::kMed>(v, w, h, stride, s.residuals.data());
+    residuals<Predictor::kPlanar>(v, w, h, stride, s.planar.data());
+    const uint64_t med_bits = magnitude_bits(s.residuals.data(), w, h, w);
+    const uint64_t planar_bits = magnitude_bits(s.planar.data(), w, h, w);
+    if (std::min(med_bits, planar_bits) < direct_bits) mode = med_bits <= planar_bits ? kMed : kPlanar;
+    if (mode == kPlanar) s.residuals.swap(s.planar);
+  }
+  const bool predict = mode != kDirect;
 
   s.left_rans.clear();
   s.right_rans.clear();
@@ -141,7 +161,7 @@ void encode_int_tile(const int32_t* v, int w, int h, std::ptrdiff_t stride, std:
   s.right_bytes.clear();
   if (w > 1) s.right_rans.finish(&s.right_bytes);
 
-  out->push_back(predict ? kPredicted : kDirect);
+  out->push_back(mode);
   put_varint(static_cast<uint32_t>(s.left_bytes.size()), out);
   if (w > 1) put_varint(static_cast<uint32_t>(s.right_bytes.size()), out);
   out->insert(out->end(), s.left_bytes.begin(), s.left_bytes.end());
@@ -174,7 +194,8 @@ void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* ou
       return;
     }
     case kDirect:
-    case kPredicted: {
+    case kMed:
+    case kPlanar: {
       const uint8_t* p = data + 1;
       const size_t left_size = get_varint(&p, end);
       const size_t right_size = w > 1 ? get_varint(&p, end) : 0;
@@ -199,7 +220,8 @@ void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* ou
       if (!valid) throw CodecError("invalid or truncated tile data");
       if (!left.finished() || (w > 1 && !right.finished())) throw CodecError("corrupt entropy stream");
       if (!bits.finished()) throw CodecError("corrupt raw bits");
-      if (mode == kPredicted) med_reconstruct(out, w, h, stride);
+      if (mode == kMed) reconstruct<Predictor::kMed>(out, w, h, stride);
+      if (mode == kPlanar) reconstruct<Predictor::kPlanar>(out, w, h, stride);
       return;
     }
     default:

@@ -6,10 +6,12 @@
 //   byte 0      mode:
 //     0  zero       every value is 0; the blob is this one byte
 //     1  direct     the values themselves, context-coded (detail bands)
-//     2  predicted  MED (LOCO-I) prediction residuals, context-coded
-//                   (smooth tiles: the coarsest band)
+//     2  MED        MED (LOCO-I) prediction residuals, context-coded
+//                   (image-like tiles: the coarsest band)
 //     3  stored     w*h int32, little-endian (incompressible tiles)
-//   modes 1, 2: LEB128 varints a and (if w > 1) b, then a bytes of rANS
+//     4  planar     residuals of a + b - c (left + up - up-left), context-coded
+//                   (smooth ramps, which MED misses by a gradient)
+//   modes 1, 2, 4: LEB128 varints a and (if w > 1) b, then a bytes of rANS
 //   stream for the left columns [0, ceil(w/2)), b bytes for the others, then
 //   the raw bit stream to the end of the blob. See plane_coder.cpp.
 // A coded tile is never larger than 1 + 4*w*h bytes.

@@ -13,7 +13,10 @@
 // in half-octave classes. In a wavelet detail band the magnitudes cluster
 // (edges, texture) while their signs and low bits are nearly random, so this
 // is where the information is; it is what EBCOT's significance contexts
-// capture, here in a single pass.
+// capture, here in a single pass. L and LL count as a magnitude typical of
+// their token (3 for 3-4, 6 for 5-8, ...): so the next context is known as
+// soon as this token is, before its raw bits, which keeps the decoder's
+// loop-carried chain short, and costs about 0.05% in size.
 //
 // Speed. An adaptive decoder is a chain of dependent steps per value (state
 // -> symbol -> next state; symbol -> next context -> its distribution ->
@@ -74,22 +77,28 @@ inline uint32_t activity_class(uint32_t a) {
   return kClassOf.of[a < kExactActivities ? a : kExactActivities + (a >> 10)];
 }
 
-// The adaptation rate (a step of 2^-rate) for values coded before row y:
-// fast while the models know little, steadier later.
+// The adaptation rate (a step of 2^-rate) for the row after values_before_row
+// values: from the priors' first guess to steadier. (Tuned on photographs:
+// per-row rates cost nothing per value and came within 0.05% of counting
+// per context.)
 inline int adaptation_rate(int values_before_row) {
-  return values_before_row < 256 ? 4 : values_before_row < 1024 ? 5 : values_before_row < 4096 ? 6 : 7;
+  return values_before_row < 128 ? 5 : values_before_row < 512 ? 6 : values_before_row < 2048 ? 7 : 8;
 }
 
 // For tokens 0..14: raw bits after the token (the magnitude's low bits and
-// the sign; none for zero), and the smallest magnitude of the token.
+// the sign; none for zero), and the smallest magnitude of the token; for
+// tokens 0..15 the magnitude that stands for the token as a left neighbour
+// (3 for 3-4, 6 for 5-8, ...).
 struct TokenTables {
   uint8_t raw_bits[kEscapeToken];
   uint32_t base[kEscapeToken];
-  constexpr TokenTables() : raw_bits(), base() {
+  uint32_t neighbour[kEscapeToken + 1];
+  constexpr TokenTables() : raw_bits(), base(), neighbour() {
     for (int t = 0; t < kEscapeToken; ++t) {
       raw_bits[t] = static_cast<uint8_t>(t == 0 ? 0 : t < 2 ? 1 : t - 1);
       base[t] = t < 2 ? t : 1 + (1u << (t - 2));
     }
+    for (int t = 0; t <= kEscapeToken; ++t) neighbour[t] = t <= 2 ? t : 3u << (t - 3);
   }
 };
 constexpr TokenTables kToken;
@@ -147,6 +156,9 @@ class MagnitudeRows {
 };
 
 inline uint16_t capped(uint32_t m) { return static_cast<uint16_t>(std::min(m, kMagnitudeCap)); }
+
+// The magnitude that stands for token t (0..15) as a left neighbour.
+inline uint32_t token_magnitude(uint32_t t) { return kToken.neighbour[t]; }
 
 // --- encoding ---------------------------------------------------------------
 
@@ -234,14 +246,22 @@ void count_contexts(const int32_t* v, int w, int h, std::ptrdiff_t stride, uint6
     rows.start_row();
     const int32_t* row = v + y * stride;
     uint16_t* cur = rows.cur();
+    uint32_t left = 0, left2 = 0;
     for (int x = 0; x < w_left; ++x) {  // the left half, rightwards
       const uint32_t m = magnitude(row[x]);
-      ++counts[activity_class(rows.above()[x] + 2u * cur[x - 1] + cur[x - 2])][std::min(token_of(m), kEscapeToken)];
+      const uint32_t s = static_cast<uint32_t>(std::min(token_of(m), kEscapeToken));
+      ++counts[activity_class(rows.above()[x] + 2 * left + left2)][s];
+      left2 = left;
+      left = token_magnitude(s);
       cur[x] = capped(m);
     }
+    left = left2 = 0;
     for (int x = w - 1; x >= w_left; --x) {  // the right half, leftwards
       const uint32_t m = magnitude(row[x]);
-      ++counts[activity_class(rows.above()[x] + 2u * cur[x + 1] + cur[x + 2])][std::min(token_of(m), kEscapeToken)];
+      const uint32_t s = static_cast<uint32_t>(std::min(token_of(m), kEscapeToken));
+      ++counts[activity_class(rows.above()[x] + 2 * left + left2)][s];
+      left2 = left;
+      left = token_magnitude(s);
       cur[x] = capped(m);
     }
   }
@@ -258,15 +278,20 @@ void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, RansEnc
     const int32_t* const row = v + y * stride;
     const uint32_t* const above = rows.above();
     uint16_t* const cur = rows.cur();
+    uint32_t la = 0, la2 = 0, lb = 0, lb2 = 0;  // the halves' L and LL
     for (int xa = 0; xa < w_left; ++xa) {
       const int xb = w - 1 - xa;
-      AdaptiveCdf& ma = models.model(above[xa] + 2u * cur[xa - 1] + cur[xa - 2]);
+      AdaptiveCdf& ma = models.model(above[xa] + 2 * la + la2);
       const int sa = encode_value(row[xa], ma, models, left_rans, bits);
       cur[xa] = capped(magnitude(row[xa]));
+      la2 = la;
+      la = token_magnitude(static_cast<uint32_t>(sa));
       if (xa < w_right) {
-        AdaptiveCdf& mb = models.model(above[xb] + 2u * cur[xb + 1] + cur[xb + 2]);
+        AdaptiveCdf& mb = models.model(above[xb] + 2 * lb + lb2);
         const int sb = encode_value(row[xb], mb, models, right_rans, bits);
         cur[xb] = capped(magnitude(row[xb]));
+        lb2 = lb;
+        lb = token_magnitude(static_cast<uint32_t>(sb));
         ma.update(sa, rate);  // after both searches, as the decoder
         mb.update(sb, rate);
       } else {
@@ -297,24 +322,27 @@ bool decode_plane(RansDecoder* left_io, RansDecoder* right_io, BitReader* bits_i
     int32_t* const row = out + y * stride;
     const uint32_t* const above = rows.above();
     uint16_t* const cur = rows.cur();
-    // The left half's "L" and "LL" are cur[x - 1] and cur[x - 2]; the right
-    // half's are cur[x + 1] and cur[x + 2], its mirror image.
+    uint32_t la = 0, la2 = 0, lb = 0, lb2 = 0;  // the halves' L and LL (the right half's is mirrored)
     for (int xa = 0; xa < w_right; ++xa) {  // both halves
       const int xb = w - 1 - xa;
       bits.hold();  // >= 56 bits, 2 * kMaxTokenRawBits needed
-      AdaptiveCdf& ma = models.model(above[xa] + 2u * cur[xa - 1] + cur[xa - 2]);
+      AdaptiveCdf& ma = models.model(above[xa] + 2 * la + la2);
       const Decoded a = decode_value(ma, models, left_rans, bits, &row[xa], &valid);
-      AdaptiveCdf& mb = models.model(above[xb] + 2u * cur[xb + 1] + cur[xb + 2]);
-      const Decoded b = decode_value(mb, models, right_rans, bits, &row[xb], &valid);
       cur[xa] = a.magnitude;
+      la2 = la;
+      la = models.token.neighbour[a.symbol];
+      AdaptiveCdf& mb = models.model(above[xb] + 2 * lb + lb2);
+      const Decoded b = decode_value(mb, models, right_rans, bits, &row[xb], &valid);
       cur[xb] = b.magnitude;
+      lb2 = lb;
+      lb = models.token.neighbour[b.symbol];
       ma.update(a.symbol, rate);
       mb.update(b.symbol, rate);
     }
     if (w_left > w_right) {  // odd width: the middle value, in the left half
       const int xa = w_left - 1;
       bits.hold();
-      AdaptiveCdf& ma = models.model(above[xa] + 2u * cur[xa - 1] + cur[xa - 2]);
+      AdaptiveCdf& ma = models.model(above[xa] + 2 * la + la2);
       const Decoded a = decode_value(ma, models, left_rans, bits, &row[xa], &valid);
       cur[xa] = a.magnitude;
       ma.update(a.symbol, rate);

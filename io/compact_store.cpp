@@ -173,6 +173,13 @@ void CompactStoreWriter::put_copy(int part, const ContainerReader& source, int s
   impl_->out->put_part_copy(part, source, source_part);
 }
 
+void CompactStoreWriter::set_value_range(int part, float lo, float hi) {
+  PartHeader& h = impl_->parts.at(part);
+  h.value_min = lo;
+  h.value_max = hi;
+  impl_->out->set_attributes(part, to_attributes(h));
+}
+
 size_t CompactStoreWriter::pending_tiles() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
   size_t n = 0;

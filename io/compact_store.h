@@ -30,6 +30,8 @@ class CompactStoreWriter {
   void put(int part, int channel, int y, int x, int width, const int32_t* samples);
   // Writes the blob of a tile copied from another compact store (merge).
   void put_copy(int part, const ContainerReader& source, int source_part);
+  // The value range of a part, when it is found while streaming (before commit).
+  void set_value_range(int part, float lo, float hi);
   void commit();
   size_t pending_tiles() const;
 

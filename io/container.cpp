@@ -286,6 +286,14 @@ void ContainerWriter::put_part_copy(int part, const ContainerReader& source, int
       }
 }
 
+void ContainerWriter::set_attributes(int part, ContainerAttributes attributes) {
+  Impl& m = *impl_;
+  std::lock_guard<std::mutex> lock(m.mu);
+  m.layout(part);  // checks the index
+  if (m.committed) throw IoError(m.path, "internal: attributes set after commit");
+  m.parts[part].attributes = std::move(attributes);
+}
+
 void ContainerWriter::commit() {
   Impl& m = *impl_;
   std::lock_guard<std::mutex> lock(m.mu);

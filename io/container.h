@@ -87,6 +87,11 @@ class ContainerWriter {
   // nothing under the final name.
   void commit();
 
+  // Replaces a part's attributes before commit() (the index is written
+  // last, so values known only at the end, such as a value range found
+  // while streaming, can still go in). Thread-safe.
+  void set_attributes(int part, ContainerAttributes attributes);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -77,7 +77,8 @@ void for_each_slice(int first, int last, int threads, const std::function<void(i
 void build_integer_slice(RowReader& rows, const BalancedScheme& scheme, int levels, int W, int H, int PW, int PH, int C,
                          ColorTransform color,
                          const std::function<void(int, int, int, int, const int32_t*)>& put,
-                         const std::function<void(long long)>& progress) {
+                         const std::function<void(long long)>& progress, float* lo, float* hi) {
+  int32_t vlo = INT32_MAX, vhi = INT32_MIN;
   std::vector<std::unique_ptr<IntegerStreamingDecomposer>> dec;
   for (int c = 0; c < C; ++c)
     dec.push_back(std::make_unique<IntegerStreamingDecomposer>(
@@ -90,7 +91,11 @@ void build_integer_slice(RowReader& rows, const BalancedScheme& scheme, int leve
       for (int c = 0; c < C; ++c) {
         int32_t* p = padded.data() + static_cast<size_t>(c) * PW;
         const float* r = row.data() + static_cast<size_t>(c) * W;
-        for (int x = 0; x < W; ++x) p[x] = static_cast<int32_t>(std::lrint(r[x]));
+        for (int x = 0; x < W; ++x) {
+          p[x] = static_cast<int32_t>(std::lrint(r[x]));
+          vlo = std::min(vlo, p[x]);
+          vhi = std::max(vhi, p[x]);
+        }
       }
       if (color != ColorTransform::kNone)
         forward_color(color, padded.data(), padded.data() + PW, padded.data() + 2 * static_cast<size_t>(PW), W);
@@ -102,6 +107,8 @@ void build_integer_slice(RowReader& rows, const BalancedScheme& scheme, int leve
     for (int c = 0; c < C; ++c) dec[c]->push_row(padded.data() + static_cast<size_t>(c) * PW);
     if (y % 64 == 63 || y == PH - 1) progress(static_cast<long long>(W) * std::min(64, y % 64 + 1) * H / PH);
   }
+  *lo = static_cast<float>(vlo);
+  *hi = static_cast<float>(vhi);
 }
 
 }  // namespace
@@ -184,9 +191,12 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
   Progress checking(o, 0, per_slice * (last - first + 1)), progress(o, 1, per_slice * (last - first + 1));
 
   // Pass 1: read every slice once to check it (size, channels, finite
-  // values) and find its value range, before any output exists.
+  // values) and find its value range, before any output exists. Integer
+  // builds skip it: integers are finite, a compact store's header is
+  // written last (the range is found while streaming), and a slice that
+  // does not match fails the build before the temporary becomes the store.
   std::vector<float> vmin(count, 0.f), vmax(count, 0.f);
-  for_each_slice(first, last, b.threads, [&](int z) {
+  if (!integer) for_each_slice(first, last, b.threads, [&](int z) {
     auto rows = src.open(z);
     std::vector<float> row(static_cast<size_t>(W) * C);
     float lo = INFINITY, hi = -INFINITY;
@@ -244,9 +254,11 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
     const int PW = parts[part].padded_width, PH = parts[part].padded_height;
     auto rows = src.open(z);
     if (integer) {
+      float lo = 0, hi = 0;
       build_integer_slice(*rows, scheme, levels, W, H, PW, PH, C, kind.color, [&](int c, int y, int x, int w, const int32_t* v) {
         writer.put(part, c, y, x, w, v);
-      }, [&](long long n) { progress.add(n); });
+      }, [&](long long n) { progress.add(n); }, &lo, &hi);
+      writer.set_value_range(part, lo, hi);
       return;
     }
     if (streaming) {

@@ -149,6 +149,11 @@ void StoreWriter::put(int part, int channel, int y, int x, int width, const floa
   flush();
 }
 
+void StoreWriter::set_value_range(int part, float lo, float hi) {
+  if (!compact_) throw IoError("store", "internal: an OpenEXR store's header is written first");
+  compact_->set_value_range(part, lo, hi);
+}
+
 size_t StoreWriter::pending_tiles() const {
   if (compact_) return compact_->pending_tiles();
   std::lock_guard<std::mutex> lock(impl_->mu);

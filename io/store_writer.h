@@ -25,6 +25,8 @@ class StoreWriter {
   // `width` samples of channel `channel`, transform row y from column x, of part `part`.
   void put(int part, int channel, int y, int x, int width, const float* samples);
   void put(int part, int channel, int y, int x, int width, const int32_t* samples);
+  // Compact stores only: a part's value range found while streaming.
+  void set_value_range(int part, float lo, float hi);
   // Checks that every tile of every part was written, closes, renames.
   void commit();
 

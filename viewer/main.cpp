@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
   std::string screenshot, size;
   std::vector<std::string> rois;
   int bench = 0;
-  app.add_option("STORE", o.store, "Store (.exr) from 'lenswave build', or a plain image (built on the fly)");
+  app.add_option("STORE", o.store, "Store (.lws or .exr) from 'lenswave build', or a plain image (built on the fly)");
   app.add_option("--session", o.session, "Session JSON to load (windows, levels, slice, display)");
   app.add_option("--screenshot", screenshot, "Render one frame to this PNG (plus PNG.json with the close-up layout) and exit");
   app.add_option("--size", size, "Window size WxH (default 1600x900)");

@@ -130,7 +130,7 @@ void ViewerApp::open(const std::string& path) {
       throw;
   }
   const std::string tmp = "/tmp/lenswave-view-" + std::to_string(getpid()) + "-" +
-                          std::to_string(static_cast<long long>(now_s() * 1000)) + ".exr";
+                          std::to_string(static_cast<long long>(now_s() * 1000)) + ".lws";
   status_ = "building " + path + " ...";
   building_ = std::async(std::launch::async, [path, tmp] {
     StoreBuildOptions b;

@@ -68,8 +68,7 @@ struct Tile {
 };
 
 // The bands of a `levels`-step Mallat layout cut into side x side tiles.
-inline std::vector<Tile> band_tiles(int w, int h, int levels, int side = 64, int side_y = 0) {
-  if (side_y == 0) side_y = side;
+inline std::vector<Tile> band_tiles(int w, int h, int levels, int side = 64) {
   std::vector<int> ws{w}, hs{h};
   for (int l = 0; l < levels && (ws.back() > 1 || hs.back() > 1); ++l) {
     ws.push_back((ws.back() + 1) / 2);
@@ -86,9 +85,9 @@ inline std::vector<Tile> band_tiles(int w, int h, int levels, int side = 64, int
   std::vector<Tile> tiles;
   for (size_t b = 0; b < bands.size(); ++b) {
     const Rect& r = bands[b];
-    for (int ty = 0; ty < r.h; ty += side_y)
+    for (int ty = 0; ty < r.h; ty += side)
       for (int tx = 0; tx < r.w; tx += side)
-        tiles.push_back({r.x + tx, r.y + ty, std::min(side, r.w - tx), std::min(side_y, r.h - ty), static_cast<int>(b)});
+        tiles.push_back({r.x + tx, r.y + ty, std::min(side, r.w - tx), std::min(side, r.h - ty), static_cast<int>(b)});
   }
   return tiles;
 }

@@ -13,6 +13,12 @@ run time, so every build decodes every store alike (no libm differences).
 Usage:
   codec_train_priors TRAINING_IMAGES... > counts.txt
   python3 codec/tools/make_token_priors.py counts.txt > codec/token_priors.h
+
+The table in the tree was trained on images kept apart from the ones the
+coder is measured on (astronaut, chelsea, coffee, motorcycle_left): Debian
+python3-skimage's camera, gravel, grass, brick, coins and ihc, and this
+repository's samples/monthly_globe/month_04.png and
+samples/head_phantom/slice_{000,008,024}.png.
 """
 import math
 import sys

@@ -101,6 +101,8 @@ TEST(CompactStore, ExactForEveryFilterBitDepthAndChannelCount) {
         EXPECT_EQ(store.header(0).transform, TransformKind::kInteger);
         EXPECT_EQ(store.header(0).color, channels >= 3 ? (n % 2 == 0 ? ColorTransform::kYCoCgR : kDefaultColor)
                                                        : ColorTransform::kNone);
+        EXPECT_EQ(store.header(0).value_min, *std::min_element(img.planes.begin(), img.planes.end()));
+        EXPECT_EQ(store.header(0).value_max, *std::max_element(img.planes.begin(), img.planes.end()));
         const Image back = reconstruct_level(store, 0, 0);
         ASSERT_EQ(back.width, w);
         ASSERT_EQ(back.height, h);
