@@ -36,9 +36,12 @@ void add_build(CLI::App& app) {
                   "Reversible colour transform of RGB(A) before the integer transform: rct (JPEG 2000's, default), "
                   "ycocg-r, or none")
       ->check(CLI::IsMember({"rct", "ycocg-r", "none"}));
-  cmd->add_option("--filter", o->build.filter, "Filter set (see 'lenswave filters'); default short-quadratic");
+  cmd->add_option("--filter", o->build.filter,
+                  "Filter set (see 'lenswave filters'); default bior2.2 (JPEG 2000's 5/3) for the integer transform, "
+                  "short-quadratic (the seed's) for the float one");
   cmd->add_option("--levels", o->build.levels,
-                  "Decomposition levels; default: deepest that keeps the coarse image >= 16 px and integer data exact");
+                  "Decomposition levels; default: deepest that keeps the coarse image >= 16 px (and, in the float "
+                  "transform, integer data exact)");
   cmd->add_option("--fit", o->build.fit,
                   "pad: pad losslessly to m*2^L and crop back (default, streams); resample: resize to m*2^L as the seed")
       ->check(CLI::IsMember({"pad", "resample"}));

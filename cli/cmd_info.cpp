@@ -52,25 +52,26 @@ void add_info(CLI::App& app) {
           "\"color\": \"%s\"}\n",
           json_escape(*in).c_str(), static_cast<long long>(st.st_size), h.format_version, s.slices(), first, last,
           h.slice_count, h.original_width, h.original_height, h.padded_width, h.padded_height, ch.c_str(),
-          h.pixel_type.c_str(), lo, hi, h.filter.c_str(), h.levels, h.layout.c_str(), h.fit.c_str(), h.tile_size,
-          h.compression.c_str(), h.spacing[0], h.spacing[1], h.spacing[2], store_codec_name(h.codec),
+          pixel_type_name(h.pixel_type), lo, hi, h.filter.c_str(), h.levels, layout_name(h.layout), fit_name(h.fit),
+          h.tile_size, h.codec == StoreCodec::kCompact ? "lw" : exr_compression_name(h.compression), h.spacing[0],
+          h.spacing[1], h.spacing[2], store_codec_name(h.codec),
           transform_kind_name(h.transform), color_transform_name(h.color));
       return;
     }
     std::printf("%s: Lenswave store, format %d, %.2f MiB\n", in->c_str(), h.format_version, st.st_size / 1048576.0);
     std::printf("  slices       %d (%d-%d of %d)\n", s.slices(), first, last, h.slice_count);
     std::printf("  size         %dx%d (transform %dx%d, fit %s)\n", h.original_width, h.original_height, h.padded_width,
-                h.padded_height, h.fit.c_str());
-    std::printf("  channels     %s, %s, values %g..%g\n", channels.c_str(), h.pixel_type.c_str(), lo, hi);
+                h.padded_height, fit_name(h.fit));
+    std::printf("  channels     %s, %s, values %g..%g\n", channels.c_str(), pixel_type_name(h.pixel_type), lo, hi);
     std::printf("  transform    %s, %d levels, %s layout (coarse image %dx%d)\n", h.filter.c_str(), h.levels,
-                h.layout.c_str(), h.padded_width >> h.levels, h.padded_height >> h.levels);
+                layout_name(h.layout), h.padded_width >> h.levels, h.padded_height >> h.levels);
     if (h.codec == StoreCodec::kCompact)
       std::printf("  storage      %dx%d tiles, coefficient codec, %s coefficients, colour %s\n", h.tile_size, h.tile_size,
                   h.transform == TransformKind::kInteger ? "int32 (reversible integer transform)" : "float32",
                   color_transform_name(h.color));
     else
       std::printf("  storage      %dx%d tiles, OpenEXR %s compression, float32\n", h.tile_size, h.tile_size,
-                  h.compression.c_str());
+                  exr_compression_name(h.compression));
     std::printf("  spacing      %g x %g x %g\n", h.spacing[0], h.spacing[1], h.spacing[2]);
     std::printf("  source       %s%s\n", h.source.c_str(), s.slices() > 1 ? " ..." : "");
   });

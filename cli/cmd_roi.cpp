@@ -40,7 +40,7 @@ void add_roi(CLI::App& app) {
     const StoreReader store(*in);
     const int part = part_of_slice(store, *slice);
     Image img = reconstruct_roi(store, part, r, *keep);
-    const PixelType original = parse_pixel_type(store.header(part).pixel_type);
+    const PixelType original = store.header(part).pixel_type;
     write_image(*out, img, format_holds_float(*out) ? PixelType::kFloat : original);
   });
 }

@@ -13,6 +13,7 @@
 // AVX2 register (two SSE2 ones), with a plain loop elsewhere.
 #pragma once
 #include <cstdint>
+#include <cstring>
 
 #include "codec/rans.h"
 
@@ -24,9 +25,21 @@
 
 namespace lw::codec {
 
+// For update(): the CDF of "symbol s, almost surely", for each s: i kMinFreq
+// up to s, kProbScale - (16 - i) kMinFreq above.
+struct alignas(32) CdfTargets {
+  alignas(32) int16_t of[16][16];
+  constexpr CdfTargets() : of() {
+    for (int s = 0; s < 16; ++s)
+      for (int i = 0; i < 16; ++i)
+        of[s][i] = static_cast<int16_t>(i > s ? static_cast<int>(kProbScale) - (16 - i) : i);
+  }
+};
+inline constexpr CdfTargets kTargets{};
+
 struct alignas(32) AdaptiveCdf {
   static constexpr int kSymbols = 16;
-  static constexpr int kMinFreq = 1;
+  static constexpr int kMinFreq = 1;  // kTargets assumes 1 and 16 symbols
   // c[0..15] < 2^15 compare as int16 lanes; c[16] is the constant kProbScale.
   uint16_t c[kSymbols + 1];
 
@@ -36,12 +49,25 @@ struct alignas(32) AdaptiveCdf {
   }
   uint32_t start(uint32_t s) const { return c[s]; }
   uint32_t freq(uint32_t s) const { return uint32_t{c[s + 1]} - c[s]; }
+  // start(s) and freq(s) with one 32-bit load of c[s], c[s + 1].
+  void interval(uint32_t s, uint32_t* start, uint32_t* freq) const {
+    uint32_t pair;
+    std::memcpy(&pair, c + s, 4);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+    pair = pair >> 16 | pair << 16;
+#endif
+    *start = pair & 0xffff;
+    *freq = (pair >> 16) - *start;
+  }
 
   // The symbol whose interval holds slot (< kProbScale): 15 less how many
   // c[i] lie above slot.
   uint32_t find(uint32_t slot) const {
     const int16_t s16 = static_cast<int16_t>(slot);
-#if defined(__AVX2__)
+#if defined(__AVX512BW__) && defined(__AVX512VL__)
+    const __mmask16 above = _mm256_cmpgt_epi16_mask(_mm256_load_si256(reinterpret_cast<const __m256i*>(c)), _mm256_set1_epi16(s16));
+    return kSymbols - 1 - static_cast<uint32_t>(__builtin_popcount(static_cast<uint32_t>(above)));
+#elif defined(__AVX2__)
     const __m256i above = _mm256_cmpgt_epi16(_mm256_load_si256(reinterpret_cast<const __m256i*>(c)), _mm256_set1_epi16(s16));
     return kSymbols - 1 - static_cast<uint32_t>(__builtin_popcount(static_cast<uint32_t>(_mm256_movemask_epi8(above)))) / 2;
 #elif defined(__SSE2__)
@@ -58,22 +84,16 @@ struct alignas(32) AdaptiveCdf {
   }
 
   // Moves towards "symbol s" by 2^-rate, rate in 1..14.
-  void update(uint32_t s, int rate) {
+  void update(uint32_t s, int rate) { update(s, rate, kTargets); }
+  // The same with a copy of kTargets (one on the stack needs no register).
+  void update(uint32_t s, int rate, const CdfTargets& targets) {
 #if defined(__AVX2__)
-    const __m256i iota = _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    const __m256i low = _mm256_mullo_epi16(iota, _mm256_set1_epi16(kMinFreq));
-    // kProbScale - (16 - i) * kMinFreq above s, as i kMinFreq + (kProbScale - 16 kMinFreq).
-    const __m256i lift = _mm256_set1_epi16(static_cast<int16_t>(kProbScale - kSymbols * kMinFreq));
-    const __m256i above = _mm256_cmpgt_epi16(iota, _mm256_set1_epi16(static_cast<int16_t>(s)));
-    const __m256i target = _mm256_add_epi16(low, _mm256_and_si256(above, lift));
+    const __m256i target = _mm256_load_si256(reinterpret_cast<const __m256i*>(targets.of[s]));
     __m256i v = _mm256_load_si256(reinterpret_cast<const __m256i*>(c));
     v = _mm256_add_epi16(v, _mm256_sra_epi16(_mm256_sub_epi16(target, v), _mm_cvtsi32_si128(rate)));
     _mm256_store_si256(reinterpret_cast<__m256i*>(c), v);
 #else
-    for (int i = 0; i < kSymbols; ++i) {
-      const int target = i > static_cast<int>(s) ? static_cast<int>(kProbScale) - (kSymbols - i) * kMinFreq : i * kMinFreq;
-      c[i] = static_cast<uint16_t>(c[i] + ((target - c[i]) >> rate));
-    }
+    for (int i = 0; i < kSymbols; ++i) c[i] = static_cast<uint16_t>(c[i] + ((targets.of[s][i] - c[i]) >> rate));
 #endif
   }
 };

@@ -24,32 +24,49 @@ inline uint64_t load_le64(const uint8_t* p) {
 
 class BitWriter {
  public:
-  explicit BitWriter(std::vector<uint8_t>* out) : out_(out) {}
+  // Appends to *out (which it resizes as it goes; flush() trims it).
+  explicit BitWriter(std::vector<uint8_t>* out) : out_(out), pos_(out->size()) { out_->resize(pos_ + kSlack); }
 
-  // n <= 32; the bits of `value` above n must be zero.
-  void put(uint32_t value, int n) {
-    buf_ |= static_cast<uint64_t>(value) << count_;
-    count_ += n;
-    if (count_ >= 32) {
-      for (int i = 0; i < 4; ++i) out_->push_back(static_cast<uint8_t>(buf_ >> (8 * i)));
-      buf_ >>= 32;
-      count_ -= 32;
-    }
+  // Makes room for `bits` more bits, so that that many put() no longer grow
+  // the buffer (an optimisation only: put() grows it when needed).
+  void reserve(size_t bits) {
+    if (out_->size() < pos_ + bits / 8 + kSlack) out_->resize(pos_ + bits / 8 + kSlack);
   }
 
-  // Writes the last partial byte, zero-padded.
+  // n <= 32; the bits of `value` above n must be zero. Branch-free but for
+  // the (predictable) room test: fewer than 8 bits are held between calls,
+  // the whole bytes go out with one 8-byte store.
+  void put(uint32_t value, int n) {
+    if (__builtin_expect(pos_ + 8 > out_->size(), 0)) out_->resize(2 * out_->size() + kSlack);
+    buf_ |= static_cast<uint64_t>(value) << count_;
+    count_ += n;
+    store_le64(out_->data() + pos_, buf_);
+    const int bytes = count_ >> 3;
+    pos_ += static_cast<size_t>(bytes);
+    buf_ >>= 8 * bytes;
+    count_ &= 7;
+  }
+
+  // Writes the last partial byte, zero-padded, and trims the vector to what
+  // was written.
   void flush() {
-    while (count_ > 0) {
-      out_->push_back(static_cast<uint8_t>(buf_));
-      buf_ >>= 8;
-      count_ -= 8;
-    }
+    if (pos_ + 8 > out_->size()) out_->resize(pos_ + kSlack);
+    if (count_ > 0) out_->data()[pos_++] = static_cast<uint8_t>(buf_);
+    out_->resize(pos_);
     buf_ = 0;
     count_ = 0;
   }
 
  private:
+  static constexpr size_t kSlack = 64;
+  static void store_le64(uint8_t* p, uint64_t v) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+    v = __builtin_bswap64(v);
+#endif
+    std::memcpy(p, &v, 8);
+  }
   std::vector<uint8_t>* out_;
+  size_t pos_;
   uint64_t buf_ = 0;
   int count_ = 0;
 };

@@ -151,15 +151,18 @@ void encode_int_tile(const int32_t* v, int w, int h, std::ptrdiff_t stride, std:
   s.right_rans.clear();
   s.raw_bits.clear();
   BitWriter bits(&s.raw_bits);
+  bits.reserve(16 * n);  // typical; it grows if needed
   if (predict)
     codec::encode_plane(s.residuals.data(), w, h, w, &s.left_rans, &s.right_rans, &bits);
   else
     codec::encode_plane(v, w, h, stride, &s.left_rans, &s.right_rans, &bits);
   bits.flush();
   s.left_bytes.clear();
-  s.left_rans.finish(&s.left_bytes);
   s.right_bytes.clear();
-  if (w > 1) s.right_rans.finish(&s.right_bytes);
+  if (w > 1)
+    RansEncoder::finish_pair(&s.left_rans, &s.left_bytes, &s.right_rans, &s.right_bytes);
+  else
+    s.left_rans.finish(&s.left_bytes);
 
   out->push_back(mode);
   put_varint(static_cast<uint32_t>(s.left_bytes.size()), out);
@@ -206,13 +209,16 @@ void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* ou
       const size_t bits_size = static_cast<size_t>(end - p) - left_size - right_size;
       const size_t rans_pad = codec::kRansReadAhead(w), bits_pad = codec::kBitReadAhead(codec::kMaxRowRawBits(w));
       std::vector<uint8_t>& buf = scratch().padded;
-      buf.assign(left_size + right_size + bits_size + 2 * rans_pad + bits_pad, 0);
+      buf.resize(left_size + right_size + bits_size + 2 * rans_pad + bits_pad);  // no need to clear it all
       uint8_t* const left_begin = buf.data();
       uint8_t* const right_begin = left_begin + left_size + rans_pad;
       uint8_t* const bits_begin = right_begin + right_size + rans_pad;
       std::memcpy(left_begin, p, left_size);
+      std::memset(left_begin + left_size, 0, rans_pad);
       std::memcpy(right_begin, p + left_size, right_size);
+      std::memset(right_begin + right_size, 0, rans_pad);
       std::memcpy(bits_begin, p + left_size + right_size, bits_size);
+      std::memset(bits_begin + bits_size, 0, bits_pad);
       RansDecoder left(left_begin, left_begin + left_size);
       RansDecoder right(right_begin, right_begin + right_size);
       BitReader bits(bits_begin, bits_begin + bits_size);

@@ -29,7 +29,19 @@
 // a step updates them after both searches. The raw bits of both halves share
 // one stream, in step order. Models adapt at a rate that slows with the row
 // number (from the priors' first guess to steadier), one rate per row, which
-// costs nothing per value.
+// costs nothing per value. (Four chains, quarters of a row, were tried: no
+// faster on an AVX-512 Zen core, whose decoder loop is bound by instructions
+// rather than by the chains' latency, and 0.7% larger for the contexts lost
+// where the inner quarters start.)
+//
+// The encoder is branch-free per value but for escapes (a mispredicted
+// "is it zero?" cost it a third of its time): zero takes no raw bits through
+// the same table lookups as every other token, and the bit writer stores
+// 8 bytes unconditionally; its rANS symbols go through a raw pointer, and
+// the two streams are coded backwards in one interleaved loop.
+//
+// Neighbour magnitudes count at most 2^14 - 1 (kMagnitudeCap), which keeps
+// the activity-to-class table one direct lookup.
 #include "codec/plane_coder.h"
 
 #include <algorithm>
@@ -44,38 +56,39 @@ namespace {
 
 constexpr int kEscapeToken = AdaptiveCdf::kSymbols - 1;  // tokens >= 15 escape
 constexpr int kPad = 2;                                   // zero columns each side of a row
-constexpr uint32_t kMagnitudeCap = 0xffff;                // neighbours count at most this
+constexpr uint32_t kMagnitudeCap = 0x3fff;                // neighbours count at most this
 
-inline int bit_length(uint32_t x) { return x == 0 ? 0 : 32 - __builtin_clz(x); }
+// Branch-free (2x + 1 is never 0).
+inline int bit_length(uint32_t x) { return 63 - __builtin_clzll(uint64_t{x} << 1 | 1); }
 
 inline uint32_t magnitude(int32_t v) { return v < 0 ? 0u - static_cast<uint32_t>(v) : static_cast<uint32_t>(v); }
 
 // 0 for 0, 1 for 1, then 1 + bit_length(m - 1): 2, 3-4, 5-8, ... up to 32.
-inline int token_of(uint32_t m) { return m == 0 ? 0 : 1 + bit_length(m - 1); }
+// Branch-free: for m = 0, m - 1 wraps and the mask clears the result.
+inline int token_of(uint32_t m) { return (1 + bit_length(m - 1)) & -static_cast<int>(m != 0); }
 
 // Activity to class, in half-octaves: 0, 1, 2, 3, 4-5, 6-7, 8-11, 12-15, ...
-// up to kClasses - 1. A table lookup (it is on the decoder's chain): exact
-// below 4096, then through activity >> 10, which keeps the top two bits.
-constexpr uint32_t kExactActivities = 4096;
+// up to kClasses - 1. A plain table lookup of every activity there can be
+// (it is on the decoder's chain, which a range test would lengthen): 128 KiB,
+// of which a photograph's bands touch the first few lines.
 constexpr uint32_t kMaxActivity = 8 * kMagnitudeCap;
 struct ClassTable {
-  uint8_t of[kExactActivities + (kMaxActivity >> 10) + 1];
+  uint8_t of[kMaxActivity + 1];
   constexpr ClassTable() : of() {
-    for (uint32_t i = 0; i < sizeof(of); ++i) {
-      const uint32_t a = i < kExactActivities ? i : (i - kExactActivities) << 10;
-      uint32_t b = 0, h = a;
-      if (a >= 4) {
-        while ((a >> (b + 1)) != 0) ++b;
+    uint32_t h = 0;
+    for (uint32_t a = 0; a <= kMaxActivity; ++a) {
+      if (a >= 4) {  // 2 b + the bit below the top one, b the top bit's place
+        const uint32_t b = 31 - static_cast<uint32_t>(__builtin_clz(a));
         h = 2 * b + ((a >> (b - 1)) & 1);
+      } else {
+        h = a;
       }
-      of[i] = static_cast<uint8_t>(h < kClasses ? h : kClasses - 1);
+      of[a] = static_cast<uint8_t>(h < kClasses ? h : kClasses - 1);
     }
   }
 };
 constexpr ClassTable kClassOf;
-inline uint32_t activity_class(uint32_t a) {
-  return kClassOf.of[a < kExactActivities ? a : kExactActivities + (a >> 10)];
-}
+inline uint32_t activity_class(uint32_t a) { return kClassOf.of[a]; }
 
 // The adaptation rate (a step of 2^-rate) for the row after values_before_row
 // values: from the priors' first guess to steadier. (Tuned on photographs:
@@ -109,6 +122,7 @@ struct Models {
   AdaptiveCdf tokens[kClasses];
   AdaptiveCdf escape;  // token - 15, for the rare huge magnitudes
   TokenTables token = kToken;
+  CdfTargets targets = kTargets;
 
   AdaptiveCdf& model(uint32_t activity) { return tokens[activity_class(activity)]; }
 
@@ -125,10 +139,11 @@ struct Models {
 // comes from the rows above, made once per row for both halves.
 class MagnitudeRows {
  public:
-  explicit MagnitudeRows(int w) : w_(w) {
+  // The buffers are per thread, so that a warm thread allocates nothing.
+  explicit MagnitudeRows(int w) : w_(w), store_(store_buffer()), above_(above_buffer()) {
     const size_t row = static_cast<size_t>(w) + 2 * kPad;
     store_.assign(3 * row, 0);
-    above_.assign(static_cast<size_t>(w), 0);
+    above_.resize(static_cast<size_t>(w));  // start_row() writes it before it is read
     up2_ = store_.data() + kPad;
     up_ = up2_ + row;
     cur_ = up_ + row;
@@ -147,9 +162,17 @@ class MagnitudeRows {
   }
 
  private:
+  static std::vector<uint16_t>& store_buffer() {
+    thread_local std::vector<uint16_t> b;
+    return b;
+  }
+  static std::vector<uint32_t>& above_buffer() {
+    thread_local std::vector<uint32_t> b;
+    return b;
+  }
   int w_;
-  std::vector<uint16_t> store_;
-  std::vector<uint32_t> above_;
+  std::vector<uint16_t>& store_;
+  std::vector<uint32_t>& above_;
   uint16_t* up2_;
   uint16_t* up_;
   uint16_t* cur_;
@@ -164,23 +187,34 @@ inline uint32_t token_magnitude(uint32_t t) { return kToken.neighbour[t]; }
 
 // Codes v's token (and escape) with the current models, and its raw bits.
 // Returns the token symbol; the caller makes its model update.
-inline int encode_value(int32_t v, const AdaptiveCdf& model, Models& models, RansEncoder* rans, BitWriter* bits) {
+// Where a hot loop puts its rANS symbols (see RansEncoder::open()).
+struct SymbolOut {
+  uint32_t* p;
+  void put(uint32_t start, uint32_t freq) { *p++ = start << 16 | freq; }
+};
+
+inline int encode_value(int32_t v, const AdaptiveCdf& model, Models& models, SymbolOut* rans, BitWriter* bits) {
   const uint32_t m = magnitude(v);
   const int t = token_of(m);
   const int symbol = std::min(t, kEscapeToken);
-  rans->put(model.start(symbol), model.freq(symbol));
-  if (t == 0) return symbol;
-  if (t >= kEscapeToken) {
+  uint32_t start, freq;
+  model.interval(static_cast<uint32_t>(symbol), &start, &freq);
+  rans->put(start, freq);
+  const uint32_t sign = v < 0 ? 1u : 0u;
+  if (__builtin_expect(t >= kEscapeToken, 0)) {
     const int e = t - kEscapeToken;  // 0..17
     const int esym = std::min(e, AdaptiveCdf::kSymbols - 1);
     rans->put(models.escape.start(esym), models.escape.freq(esym));
     models.escape.update(esym, kEscapeRate);
     if (esym == AdaptiveCdf::kSymbols - 1) bits->put(static_cast<uint32_t>(e - esym), 2);
+    // The bits of m - 1 below its top bit, then the sign.
+    const int n = t - 2;
+    bits->put(((m - 1) - (uint32_t{1} << n)) << 1 | sign, n + 1);
+    return symbol;
   }
-  // The bits of m - 1 below its top bit (none for tokens 1 and 2), then the sign.
-  const int n = std::max(t - 2, 0);
-  const uint32_t low = t >= 2 ? (m - 1) - (uint32_t{1} << n) : 0;
-  bits->put(low << 1 | (v < 0 ? 1u : 0u), n + 1);
+  // Branch-free: the bits of m - 1 below its top bit (none for tokens 1 and
+  // 2), then the sign; nothing for zero.
+  bits->put((m - models.token.base[symbol]) << 1 | sign, models.token.raw_bits[symbol]);
   return symbol;
 }
 
@@ -216,7 +250,9 @@ __attribute__((always_inline)) inline Decoded decode_value(const AdaptiveCdf& mo
                                                            RansDecoder& rans, BitReader& bits, int32_t* value,
                                                            bool* valid) {
   const uint32_t symbol = model.find(rans.slot());
-  rans.advance(model.start(symbol), model.freq(symbol));
+  uint32_t start, freq;
+  model.interval(symbol, &start, &freq);
+  rans.advance(start, freq);
   if (symbol == kEscapeToken) {  // rare
     // Through copies, so that rans and bits themselves never have their
     // address taken and can stay in registers.
@@ -268,37 +304,47 @@ void count_contexts(const int32_t* v, int w, int h, std::ptrdiff_t stride, uint6
 }
 
 void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, RansEncoder* left_rans,
-                  RansEncoder* right_rans, BitWriter* bits) {
+                  RansEncoder* right_rans, BitWriter* bits_io) {
   const int w_left = (w + 1) / 2, w_right = w - w_left;
   Models models;
   MagnitudeRows rows(w);
+  BitWriter bits = *bits_io;  // a local, so that its state can stay in registers
   for (int y = 0; y < h; ++y, rows.next_row()) {
     rows.start_row();
     const int rate = adaptation_rate(y * w);
     const int32_t* const row = v + y * stride;
     const uint32_t* const above = rows.above();
     uint16_t* const cur = rows.cur();
+    // At most 2 symbols a value (token, escape).
+    SymbolOut out_a{left_rans->open(2 * static_cast<size_t>(w_left))};
+    SymbolOut out_b{w_right > 0 ? right_rans->open(2 * static_cast<size_t>(w_right)) : nullptr};
     uint32_t la = 0, la2 = 0, lb = 0, lb2 = 0;  // the halves' L and LL
-    for (int xa = 0; xa < w_left; ++xa) {
+    for (int xa = 0; xa < w_right; ++xa) {
       const int xb = w - 1 - xa;
       AdaptiveCdf& ma = models.model(above[xa] + 2 * la + la2);
-      const int sa = encode_value(row[xa], ma, models, left_rans, bits);
+      const int sa = encode_value(row[xa], ma, models, &out_a, &bits);
       cur[xa] = capped(magnitude(row[xa]));
       la2 = la;
       la = token_magnitude(static_cast<uint32_t>(sa));
-      if (xa < w_right) {
-        AdaptiveCdf& mb = models.model(above[xb] + 2 * lb + lb2);
-        const int sb = encode_value(row[xb], mb, models, right_rans, bits);
-        cur[xb] = capped(magnitude(row[xb]));
-        lb2 = lb;
-        lb = token_magnitude(static_cast<uint32_t>(sb));
-        ma.update(sa, rate);  // after both searches, as the decoder
-        mb.update(sb, rate);
-      } else {
-        ma.update(sa, rate);
-      }
+      AdaptiveCdf& mb = models.model(above[xb] + 2 * lb + lb2);
+      const int sb = encode_value(row[xb], mb, models, &out_b, &bits);
+      cur[xb] = capped(magnitude(row[xb]));
+      lb2 = lb;
+      lb = token_magnitude(static_cast<uint32_t>(sb));
+      ma.update(sa, rate, models.targets);  // after both searches, as the decoder
+      mb.update(sb, rate, models.targets);
     }
+    if (w_left > w_right) {  // odd width: the middle value, in the left half
+      const int xa = w_left - 1;
+      AdaptiveCdf& ma = models.model(above[xa] + 2 * la + la2);
+      const int sa = encode_value(row[xa], ma, models, &out_a, &bits);
+      cur[xa] = capped(magnitude(row[xa]));
+      ma.update(sa, rate, models.targets);
+    }
+    left_rans->close(out_a.p);
+    if (w_right > 0) right_rans->close(out_b.p);
   }
+  *bits_io = bits;
 }
 
 bool decode_plane(RansDecoder* left_io, RansDecoder* right_io, BitReader* bits_io, int w, int h, int32_t* out,
@@ -336,8 +382,8 @@ bool decode_plane(RansDecoder* left_io, RansDecoder* right_io, BitReader* bits_i
       cur[xb] = b.magnitude;
       lb2 = lb;
       lb = models.token.neighbour[b.symbol];
-      ma.update(a.symbol, rate);
-      mb.update(b.symbol, rate);
+      ma.update(a.symbol, rate, models.targets);
+      mb.update(b.symbol, rate, models.targets);
     }
     if (w_left > w_right) {  // odd width: the middle value, in the left half
       const int xa = w_left - 1;
@@ -345,7 +391,7 @@ bool decode_plane(RansDecoder* left_io, RansDecoder* right_io, BitReader* bits_i
       AdaptiveCdf& ma = models.model(above[xa] + 2 * la + la2);
       const Decoded a = decode_value(ma, models, left_rans, bits, &row[xa], &valid);
       cur[xa] = a.magnitude;
-      ma.update(a.symbol, rate);
+      ma.update(a.symbol, rate, models.targets);
     }
   }
   *left_io = left_rans;

@@ -7,6 +7,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace lw::codec {
@@ -23,9 +24,22 @@ class RansEncoder {
   // One symbol occupying [start, start + freq) of kProbScale; freq >= 1.
   void put(uint32_t start, uint32_t freq) { symbols_.push_back(start << 16 | freq); }
 
+  // For a hot loop: room for up to n more symbols, written through the
+  // pointer returned as put() would (start << 16 | freq); then close() with
+  // the pointer past the last one written.
+  uint32_t* open(size_t n) {
+    const size_t at = symbols_.size();
+    symbols_.resize(at + n);
+    return symbols_.data() + at;
+  }
+  void close(const uint32_t* end) { symbols_.resize(static_cast<size_t>(end - symbols_.data())); }
+
   // Appends the coded stream: the final state (4 bytes, little-endian) and
   // then 16-bit little-endian words, in the order the decoder reads them.
   void finish(std::vector<uint8_t>* out);
+  // The same for two encoders at once (the same bytes as a->finish(out_a),
+  // b->finish(out_b)), interleaved so that the CPU overlaps their chains.
+  static void finish_pair(RansEncoder* a, std::vector<uint8_t>* out_a, RansEncoder* b, std::vector<uint8_t>* out_b);
 
  private:
   std::vector<uint32_t> symbols_;  // start << 16 | freq (freq <= 2^15 fits)
@@ -64,7 +78,12 @@ class RansDecoder {
     // Renormalise without a branch: it is needed every few symbols, at
     // random, so a jump would be mispredicted often. GCC makes one of the
     // plain ?: form whatever it is told, hence the conditional moves by hand.
-    const uint32_t shifted = x << 16 | uint32_t{pos_[0]} | uint32_t{pos_[1]} << 8;
+    uint16_t word;  // the next 16-bit little-endian word, in one load
+    std::memcpy(&word, pos_, 2);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+    word = static_cast<uint16_t>(word >> 8 | word << 8);
+#endif
+    const uint32_t shifted = x << 16 | word;
 #if defined(__x86_64__) && defined(__GNUC__)
     const uint8_t* const next = pos_ + 2;
     state_ = x;

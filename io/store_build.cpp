@@ -176,7 +176,7 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
   int levels;
   std::array<double, 2> gains = {1, 1};
   try {
-    filters = &find_filter_set(b.filter.empty() ? default_filter_name() : b.filter);
+    filters = &find_filter_set(!b.filter.empty() ? b.filter : integer ? default_integer_filter_name() : default_filter_name());
     levels = resolve_levels(info.width, info.height, *filters, info.pixel_type, b.levels, integer);
     if (integer) {
       const BalancedScheme& s = BalancedScheme::of(*filters);
@@ -224,11 +224,11 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
     PartHeader h;
     h.filter = filters->name;
     h.levels = levels;
-    h.layout = b.layout;
+    h.layout = parse_layout(b.layout);
     h.original_width = W;
     h.original_height = H;
-    h.fit = b.fit;
-    h.pixel_type = pixel_type_name(info.pixel_type);
+    h.fit = parse_fit(b.fit);
+    h.pixel_type = info.pixel_type;
     h.value_min = vmin[z];
     h.value_max = vmax[z];
     h.channels = info.channels;
@@ -237,7 +237,7 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
     h.spacing = o.spacing[0] > 0 ? o.spacing : src.spacing;
     h.source = src.name(z);
     h.tile_size = b.tile_size;
-    h.compression = kind.codec == StoreCodec::kCompact ? "lw" : o.compression;
+    h.compression = parse_exr_compression(o.compression);
     h.codec = kind.codec;
     h.transform = kind.transform;
     h.color = kind.color;

@@ -71,8 +71,9 @@ std::vector<CompressedSlice> compress_store(const std::string& in, const std::st
   std::vector<PartHeader> headers;
   for (int p = 0; p < store.slices(); ++p) {
     PartHeader h = store.header(p);
-    if (h.layout != "balanced") throw IoError(in, "compress needs the balanced layout (this store is " + h.layout + ")");
-    if (!o.compression.empty()) h.compression = o.compression;
+    if (h.layout != Layout::kBalanced)
+      throw IoError(in, std::string("compress needs the balanced layout (this store is ") + layout_name(h.layout) + ")");
+    if (!o.compression.empty()) h.compression = parse_exr_compression(o.compression);
     char what[96];
     if (by_error) std::snprintf(what, sizeof what, "l2-error %g%%", o.l2_error * 100);
     else std::snprintf(what, sizeof what, "keep %g", o.keep);

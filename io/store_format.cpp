@@ -16,6 +16,7 @@
 
 #include "io/io_error.h"
 #include "io/store_exr.h"
+#include "wavelet/error.h"
 
 namespace lw {
 namespace {
@@ -25,11 +26,24 @@ const char* kVersion = "lenswave.formatVersion";
 struct CompressionName {
   const char* name;
   Imf::Compression value;
+  ExrCompression ours;
 };
-const CompressionName kCompressions[] = {{"zip", Imf::ZIP_COMPRESSION},
-                                         {"zips", Imf::ZIPS_COMPRESSION},
-                                         {"piz", Imf::PIZ_COMPRESSION},
-                                         {"none", Imf::NO_COMPRESSION}};
+const CompressionName kCompressions[] = {{"zip", Imf::ZIP_COMPRESSION, ExrCompression::kZip},
+                                         {"zips", Imf::ZIPS_COMPRESSION, ExrCompression::kZips},
+                                         {"piz", Imf::PIZ_COMPRESSION, ExrCompression::kPiz},
+                                         {"none", Imf::NO_COMPRESSION, ExrCompression::kNone}};
+
+// The header's named values, checked once here.
+void parse_enums(const std::string& layout, const std::string& fit, const std::string& pixel_type, PartHeader* h,
+                 const std::string& path) {
+  try {
+    h->layout = parse_layout(layout);
+    h->fit = parse_fit(fit);
+    h->pixel_type = parse_pixel_type(pixel_type);
+  } catch (const std::exception& e) {
+    throw IoError(path, std::string("bad store header: ") + e.what());
+  }
+}
 
 template <class A>
 const A& need(const Imf::Header& h, const std::string& path, const char* name) {
@@ -64,6 +78,26 @@ void validate_part_header(const PartHeader& h, const std::string& path) {
 const char* transform_kind_name(TransformKind t) { return t == TransformKind::kInteger ? "integer" : "float"; }
 const char* store_codec_name(StoreCodec c) { return c == StoreCodec::kCompact ? "lw" : "exr"; }
 
+const char* fit_name(Fit f) { return f == Fit::kResample ? "resample" : "pad"; }
+
+Fit parse_fit(const std::string& s) {
+  if (s == "pad") return Fit::kPad;
+  if (s == "resample") return Fit::kResample;
+  throw std::invalid_argument("unknown fit '" + s + "' (known: pad, resample)");
+}
+
+const char* exr_compression_name(ExrCompression c) {
+  for (const CompressionName& n : kCompressions)
+    if (n.ours == c) return n.name;
+  return "zip";
+}
+
+ExrCompression parse_exr_compression(const std::string& s) {
+  for (const CompressionName& n : kCompressions)
+    if (s == n.name) return n.ours;
+  throw std::invalid_argument("unknown compression '" + s + "' (zip, zips, piz, none)");
+}
+
 bool known_compression(const std::string& name) {
   for (const CompressionName& c : kCompressions)
     if (name == c.name) return true;
@@ -74,7 +108,7 @@ Imf::Header to_exr_header(const PartHeader& h) {
   Imf::Header hdr(h.padded_width, h.padded_height);
   hdr.compression() = Imf::ZIP_COMPRESSION;
   for (const CompressionName& c : kCompressions)
-    if (h.compression == c.name) hdr.compression() = c.value;
+    if (h.compression == c.ours) hdr.compression() = c.value;
   hdr.setTileDescription(Imf::TileDescription(h.tile_size, h.tile_size, Imf::ONE_LEVEL));
   hdr.lineOrder() = Imf::RANDOM_Y;  // tiles go out in the order they finish
   hdr.setName(part_name(h.slice));
@@ -83,11 +117,11 @@ Imf::Header to_exr_header(const PartHeader& h) {
   hdr.insert(kVersion, Imf::IntAttribute(h.format_version));
   hdr.insert("lenswave.filter", Imf::StringAttribute(h.filter));
   hdr.insert("lenswave.levels", Imf::IntAttribute(h.levels));
-  hdr.insert("lenswave.layout", Imf::StringAttribute(h.layout));
+  hdr.insert("lenswave.layout", Imf::StringAttribute(layout_name(h.layout)));
   hdr.insert("lenswave.originalSize", Imf::V2iAttribute(Imath::V2i(h.original_width, h.original_height)));
   hdr.insert("lenswave.paddedSize", Imf::V2iAttribute(Imath::V2i(h.padded_width, h.padded_height)));
-  hdr.insert("lenswave.fit", Imf::StringAttribute(h.fit));
-  hdr.insert("lenswave.pixelType", Imf::StringAttribute(h.pixel_type));
+  hdr.insert("lenswave.fit", Imf::StringAttribute(fit_name(h.fit)));
+  hdr.insert("lenswave.pixelType", Imf::StringAttribute(pixel_type_name(h.pixel_type)));
   hdr.insert("lenswave.valueRange", Imf::V2fAttribute(Imath::V2f(h.value_min, h.value_max)));
   std::string order;
   for (const std::string& c : h.channels) order += (order.empty() ? "" : ",") + c;
@@ -111,15 +145,16 @@ PartHeader from_exr_header(const Imf::Header& hdr, const std::string& path) {
   if (h.format_version < 1) throw IoError(path, "invalid lenswave.formatVersion " + std::to_string(h.format_version));
   h.filter = need<Imf::StringAttribute>(hdr, path, "lenswave.filter").value();
   h.levels = need<Imf::IntAttribute>(hdr, path, "lenswave.levels").value();
-  h.layout = need<Imf::StringAttribute>(hdr, path, "lenswave.layout").value();
+  const std::string layout = need<Imf::StringAttribute>(hdr, path, "lenswave.layout").value();
   const Imath::V2i o = need<Imf::V2iAttribute>(hdr, path, "lenswave.originalSize").value();
   const Imath::V2i p = need<Imf::V2iAttribute>(hdr, path, "lenswave.paddedSize").value();
   h.original_width = o.x;
   h.original_height = o.y;
   h.padded_width = p.x;
   h.padded_height = p.y;
-  h.fit = need<Imf::StringAttribute>(hdr, path, "lenswave.fit").value();
-  h.pixel_type = need<Imf::StringAttribute>(hdr, path, "lenswave.pixelType").value();
+  const std::string fit = need<Imf::StringAttribute>(hdr, path, "lenswave.fit").value();
+  const std::string pixel_type = need<Imf::StringAttribute>(hdr, path, "lenswave.pixelType").value();
+  parse_enums(layout, fit, pixel_type, &h, path);
   if (const auto* r = hdr.findTypedAttribute<Imf::V2fAttribute>("lenswave.valueRange")) {
     h.value_min = r->value().x;
     h.value_max = r->value().y;
@@ -139,8 +174,10 @@ PartHeader from_exr_header(const Imf::Header& hdr, const std::string& path) {
   if (hdr.tileDescription().xSize != hdr.tileDescription().ySize || h.tile_size < 8 || h.tile_size > 4096 ||
       hdr.tileDescription().mode != Imf::ONE_LEVEL)
     throw IoError(path, "the store's tiles are not square single-level tiles of 8..4096 samples");
+  bool known = false;
   for (const CompressionName& c : kCompressions)
-    if (hdr.compression() == c.value) h.compression = c.name;
+    if (hdr.compression() == c.value) h.compression = c.ours, known = true;
+  if (!known) throw IoError(path, "the store's OpenEXR compression is not one Lenswave writes (zip, zips, piz, none)");
 
   std::vector<std::string> stored;
   for (auto it = hdr.channels().begin(); it != hdr.channels().end(); ++it) {
@@ -236,11 +273,11 @@ std::map<std::string, std::string> to_attributes(const PartHeader& h) {
   a["lenswave.formatVersion"] = std::to_string(kCompactStoreFormatVersion);
   a["lenswave.filter"] = h.filter;
   a["lenswave.levels"] = std::to_string(h.levels);
-  a["lenswave.layout"] = h.layout;
+  a["lenswave.layout"] = layout_name(h.layout);
   a["lenswave.originalSize"] = numbers({double(h.original_width), double(h.original_height)});
   a["lenswave.paddedSize"] = numbers({double(h.padded_width), double(h.padded_height)});
-  a["lenswave.fit"] = h.fit;
-  a["lenswave.pixelType"] = h.pixel_type;
+  a["lenswave.fit"] = fit_name(h.fit);
+  a["lenswave.pixelType"] = pixel_type_name(h.pixel_type);
   a["lenswave.valueRange"] = numbers({h.value_min, h.value_max});
   a["lenswave.channels"] = join(h.channels);
   a["lenswave.slice"] = std::to_string(h.slice);
@@ -270,7 +307,7 @@ PartHeader from_attributes(const std::map<std::string, std::string>& attributes,
   h.filter = a.text("filter");
   if (h.filter.empty() || h.filter.find('\0') != std::string::npos) a.bad("filter");
   h.levels = a.integer("levels");
-  h.layout = a.text("layout");
+  const std::string& layout = a.text("layout");
   const std::vector<double> o = a.numbers("originalSize", 2), p = a.numbers("paddedSize", 2);
   for (double v : {o[0], o[1], p[0], p[1]})
     if (v != std::floor(v) || v < 0 || v > 2147483647.0) a.bad("originalSize / paddedSize");
@@ -278,8 +315,7 @@ PartHeader from_attributes(const std::map<std::string, std::string>& attributes,
   h.original_height = static_cast<int>(o[1]);
   h.padded_width = static_cast<int>(p[0]);
   h.padded_height = static_cast<int>(p[1]);
-  h.fit = a.text("fit");
-  h.pixel_type = a.text("pixelType");
+  parse_enums(layout, a.text("fit"), a.text("pixelType"), &h, path);
   const std::vector<double> r = a.numbers("valueRange", 2);
   h.value_min = static_cast<float>(r[0]);
   h.value_max = static_cast<float>(r[1]);
@@ -312,7 +348,6 @@ PartHeader from_attributes(const std::map<std::string, std::string>& attributes,
     const std::vector<double> g = a.numbers("detailGain", 2);
     h.detail_gain = {g[0], g[1]};
   }
-  h.compression = "lw";
   validate_part_header(h, path);
   return h;
 }

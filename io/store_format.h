@@ -41,7 +41,9 @@
 #include <string>
 #include <vector>
 
+#include "io/image.h"
 #include "wavelet/color_transform.h"
+#include "wavelet/layouts.h"
 
 namespace lw {
 
@@ -53,6 +55,16 @@ constexpr int kCompactStoreFormatVersion = 2;  // the compact store
 enum class TransformKind { kFloat, kInteger };
 const char* transform_kind_name(TransformKind t);  // "float", "integer"
 
+// How the input was brought to m * 2^L: lossless edge padding, or resizing.
+enum class Fit { kPad, kResample };
+const char* fit_name(Fit f);            // "pad", "resample"
+Fit parse_fit(const std::string& s);    // throws std::invalid_argument
+
+// OpenEXR stores' compression.
+enum class ExrCompression { kZip, kZips, kPiz, kNone };
+const char* exr_compression_name(ExrCompression c);          // "zip", "zips", "piz", "none"
+ExrCompression parse_exr_compression(const std::string& s);  // throws std::invalid_argument
+
 // Which file a store is: OpenEXR (format 1) or the compact container (format 2).
 enum class StoreCodec { kExr, kCompact };
 const char* store_codec_name(StoreCodec c);  // "exr", "lw"
@@ -61,11 +73,11 @@ struct PartHeader {
   int format_version = kStoreFormatVersion;
   std::string filter;
   int levels = 0;
-  std::string layout = "balanced";
+  Layout layout = Layout::kBalanced;
   int original_width = 0, original_height = 0;
   int padded_width = 0, padded_height = 0;
-  std::string fit = "pad";
-  std::string pixel_type = "float";
+  Fit fit = Fit::kPad;
+  PixelType pixel_type = PixelType::kFloat;
   float value_min = 0, value_max = 0;
   std::vector<std::string> channels;
   int slice = 0, slice_count = 1;
@@ -73,7 +85,7 @@ struct PartHeader {
   std::string source;
   std::string lossy;  // empty: lossless
   int tile_size = 64;
-  std::string compression = "zip";  // "zip" | "zips" | "piz" | "none" (EXR stores)
+  ExrCompression compression = ExrCompression::kZip;  // OpenEXR stores
   StoreCodec codec = StoreCodec::kExr;
   TransformKind transform = TransformKind::kFloat;
   ColorTransform color = ColorTransform::kNone;
@@ -91,5 +103,8 @@ void validate_part_header(const PartHeader& h, const std::string& path);
 
 // Compressions the store accepts, by OpenEXR's names.
 bool known_compression(const std::string& name);
+
+// Header values are parsed once, when a store is opened: every string of
+// the file is checked there, and code compares enums.
 
 }  // namespace lw

@@ -96,11 +96,11 @@ TransformData build_transform(const Image& img, const BuildOptions& o, const std
     TransformHeader& h = t.header;
     h.filter = f.name;
     h.levels = levels;
-    h.layout = layout_name(layout);
+    h.layout = layout;
     h.original_width = img.width;
     h.original_height = img.height;
-    h.fit = o.fit;
-    h.pixel_type = pixel_type_name(img.pixel_type);
+    h.fit = parse_fit(o.fit);
+    h.pixel_type = img.pixel_type;
     h.channels = img.channel_names;
     h.tile_size = o.tile_size;
     h.value_min = img.planes.empty() ? 0.f : *std::min_element(img.planes.begin(), img.planes.end());
@@ -130,15 +130,15 @@ Image reconstruct_level(const TransformData& t, int level, int threads, const st
   try {
     const TransformHeader& h = t.header;
     const BalancedScheme& s = BalancedScheme::of(h.filter);
-    const Layout layout = parse_layout(h.layout);
+    const Layout layout = h.layout;
     if (level < 0 || level > h.levels)
       throw WaveletError("reconstruct", "level " + std::to_string(level) + " is outside 0.." + std::to_string(h.levels));
     const int W = h.padded_width, H = h.padded_height;
     Image img;
     img.channel_names = h.channels;
-    img.pixel_type = parse_pixel_type(h.pixel_type);
+    img.pixel_type = h.pixel_type;
     // Crop to the samples that cover the original image at this level.
-    const bool pad = h.fit == "pad";
+    const bool pad = h.fit == Fit::kPad;
     const int cw = pad ? (h.original_width + (1 << level) - 1) >> level : W >> level;
     const int ch = pad ? (h.original_height + (1 << level) - 1) >> level : H >> level;
     const bool back_to_original = !pad && level == 0;
@@ -199,7 +199,7 @@ Image reconstruct_window(const PartHeader& h, const RoiRequest& req, const std::
     const int cw = h.padded_width >> req.level, ch = h.padded_height >> req.level;
     Image img;
     img.channel_names = h.channels;
-    img.pixel_type = parse_pixel_type(h.pixel_type);
+    img.pixel_type = h.pixel_type;
     img.width = req.width << req.levels_up;
     img.height = req.height << req.levels_up;
     img.planes.resize(static_cast<size_t>(img.width) * img.height * h.channels.size());
@@ -281,7 +281,7 @@ Image reconstruct_window_integer(const StoreReader& store, int part, const RoiRe
     if (h.color != ColorTransform::kNone) inverse_color(h.color, out.data(), out.data() + osize, out.data() + 2 * osize, osize);
     Image img;
     img.channel_names = h.channels;
-    img.pixel_type = parse_pixel_type(h.pixel_type);
+    img.pixel_type = h.pixel_type;
     img.width = ow;
     img.height = oh;
     img.planes.assign(out.begin(), out.end());
@@ -300,7 +300,7 @@ bool integer_part(const StoreReader& store, int part) {
 
 Image reconstruct_roi(const TransformData& t, const RoiRequest& req, const std::string& source) {
   const TransformHeader& h = t.header;
-  if (h.layout != "balanced") throw IoError(source, "query windows need a balanced-layout transform");
+  if (h.layout != Layout::kBalanced) throw IoError(source, "query windows need a balanced-layout transform");
   Image img = reconstruct_window(h, req, source, [&](int c) {
     return std::make_unique<PlaneSource<float>>(
         PlaneView<const float>{t.plane(c), h.padded_width, h.padded_width, h.padded_height});
@@ -321,7 +321,7 @@ int part_of_slice(const StoreReader& store, int slice) {
 
 Image reconstruct_level(const StoreReader& store, int part, int level, bool crop_to_original) {
   const PartHeader& h = store.header(part);
-  if (h.layout != "balanced" || h.fit != "pad") {
+  if (h.layout != Layout::kBalanced || h.fit != Fit::kPad) {
     // Other layouts (and resampled builds) go through the whole transform.
     TransformData t = read_transform(store.path(), part);
     return reconstruct_level(t, level, 0, store.path());
@@ -345,7 +345,7 @@ Image reconstruct_level(const StoreReader& store, int part, int level, bool crop
 
 Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req, const Image& context, double keep) {
   const PartHeader& h = store.header(part);
-  if (h.layout != "balanced" || h.fit != "pad") return reconstruct_roi(store, part, req, keep);
+  if (h.layout != Layout::kBalanced || h.fit != Fit::kPad) return reconstruct_roi(store, part, req, keep);
   if (context.width != h.padded_width >> req.level || context.height != h.padded_height >> req.level)
     throw IoError(store.path(), "internal: context image is not the whole padded level " + std::to_string(req.level));
   Image img = integer_part(store, part)
@@ -357,7 +357,7 @@ Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req,
 }
 
 Image reconstruct_roi(const StoreReader& store, int part, const RoiRequest& req, double keep) {
-  if (store.header(part).layout != "balanced")
+  if (store.header(part).layout != Layout::kBalanced)
     throw IoError(store.path(), "query windows need a balanced-layout store");
   Image img = integer_part(store, part)
                   ? reconstruct_window_integer(store, part, req, nullptr, keep)

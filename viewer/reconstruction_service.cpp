@@ -116,7 +116,7 @@ std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key, const 
     // The context as shown: cropped to the original image's footprint.
     const PartHeader& h = store_->header(part);
     img = *whole;
-    if (h.fit == "pad") {
+    if (h.fit == Fit::kPad) {
       img.width = std::min(whole->width, (h.original_width + (1 << level) - 1) >> level);
       img.height = std::min(whole->height, (h.original_height + (1 << level) - 1) >> level);
       img.planes.resize(static_cast<size_t>(img.width) * img.height * img.channels());

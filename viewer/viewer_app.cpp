@@ -182,13 +182,13 @@ int ViewerApp::context_width() const {
   if (!store_) return 0;
   const PartHeader& h = store_->header(0);
   const int d = session_.context_level;
-  return h.fit == "pad" ? (h.original_width + (1 << d) - 1) >> d : h.padded_width >> d;
+  return h.fit == Fit::kPad ? (h.original_width + (1 << d) - 1) >> d : h.padded_width >> d;
 }
 int ViewerApp::context_height() const {
   if (!store_) return 0;
   const PartHeader& h = store_->header(0);
   const int d = session_.context_level;
-  return h.fit == "pad" ? (h.original_height + (1 << d) - 1) >> d : h.padded_height >> d;
+  return h.fit == Fit::kPad ? (h.original_height + (1 << d) - 1) >> d : h.padded_height >> d;
 }
 
 RoiRequest ViewerApp::request_of(const QueryWindow& w) const {
@@ -514,7 +514,7 @@ void ViewerApp::draw_controls_panel(float px, float py, float pw, float ph) {
   if (store_) {
     const PartHeader& h = store_->header(0);
     ImGui::TextWrapped("%s: %dx%d, %d slice(s), %s, %s, L=%d", session_.store.c_str(), h.original_width,
-                       h.original_height, slices(), h.pixel_type.c_str(), h.filter.c_str(), h.levels);
+                       h.original_height, slices(), pixel_type_name(h.pixel_type), h.filter.c_str(), h.levels);
     int d = session_.context_level;
     if (ImGui::SliderInt("context level", &d, 0, levels())) set_context_level(d);
     if (slices() > 1) {

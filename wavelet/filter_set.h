@@ -37,5 +37,10 @@ const FilterSet& find_filter_set(const std::string& name);
 
 // The default of the seed's prototype (section 6.1): short quadratic B-spline.
 inline const char* default_filter_name() { return "short-quadratic"; }
+// The default of the reversible integer transform (lossless compact stores):
+// bior2.2, whose lifting form is JPEG 2000's 5/3; its stores measured
+// 15-25% smaller than short-quadratic's on photographs
+// (bench/store_choices.sh).
+inline const char* default_integer_filter_name() { return "bior2.2"; }
 
 }  // namespace lw

@@ -74,39 +74,43 @@ Image test_image(int w, int h, int channels, PixelType t, unsigned seed) {
   return img;
 }
 
-// Every filter set x 8/16-bit x gray/RGB/RGBA x random sizes and depths:
-// the compact store gives back every sample bit for bit.
-TEST(CompactStore, ExactForEveryFilterBitDepthAndChannelCount) {
+// Every filter set x 8/16-bit x gray/RGB/RGBA x random sizes x every depth
+// the size allows: the compact store gives back every sample bit for bit.
+TEST(CompactStore, ExactForEveryFilterBitDepthChannelCountAndDepth) {
   const std::string dir = test::temp_dir("compact_exact");
   std::mt19937 rng(21);
   int n = 0;
   for (const FilterSet& f : filter_sets())
     for (PixelType t : {PixelType::kUInt8, PixelType::kUInt16})
       for (int channels : {1, 3, 4}) {
-        const int w = 9 + static_cast<int>(rng() % 120), h = 9 + static_cast<int>(rng() % 90);
+        const int w = 9 + static_cast<int>(rng() % 90), h = 9 + static_cast<int>(rng() % 70);
         const Image img = test_image(w, h, channels, t, static_cast<unsigned>(n));
         MemorySource src({img});
-        StoreBuildOptions o;
-        o.build.filter = f.name;
         const BalancedScheme& s = BalancedScheme::of(f);
-        o.build.levels = 1 + static_cast<int>(rng() % std::max(1, std::min(max_levels(w, s), max_levels(h, s))));
-        o.build.tile_size = 16 << (rng() % 3);
-        if (channels > 1 && n % 2) o.color = "ycocg-r";
-        const std::string path = dir + "/s" + std::to_string(n++) + ".lws";
-        SCOPED_TRACE(f.name + " " + pixel_type_name(t) + " " + std::to_string(channels) + " channels " +
-                     std::to_string(w) + "x" + std::to_string(h) + " L=" + std::to_string(o.build.levels));
-        build_store(src, path, o);
-        const StoreReader store(path);
-        ASSERT_TRUE(store.compact());
-        EXPECT_EQ(store.header(0).transform, TransformKind::kInteger);
-        EXPECT_EQ(store.header(0).color, channels >= 3 ? (n % 2 == 0 ? ColorTransform::kYCoCgR : kDefaultColor)
-                                                       : ColorTransform::kNone);
-        EXPECT_EQ(store.header(0).value_min, *std::min_element(img.planes.begin(), img.planes.end()));
-        EXPECT_EQ(store.header(0).value_max, *std::max_element(img.planes.begin(), img.planes.end()));
-        const Image back = reconstruct_level(store, 0, 0);
-        ASSERT_EQ(back.width, w);
-        ASSERT_EQ(back.height, h);
-        EXPECT_EQ(back.planes, img.planes);
+        const int most = std::min(max_levels(w, s), max_levels(h, s));
+        for (int levels = 1; levels <= most; ++levels, ++n) {
+          StoreBuildOptions o;
+          o.build.filter = f.name;
+          o.build.levels = levels;
+          o.build.tile_size = 16 << (rng() % 3);
+          const bool ycocg = channels > 1 && n % 2;
+          if (ycocg) o.color = "ycocg-r";
+          const std::string path = dir + "/s.lws";
+          SCOPED_TRACE(f.name + " " + pixel_type_name(t) + " " + std::to_string(channels) + " channels " +
+                       std::to_string(w) + "x" + std::to_string(h) + " L=" + std::to_string(levels));
+          build_store(src, path, o);
+          const StoreReader store(path);
+          ASSERT_TRUE(store.compact());
+          EXPECT_EQ(store.header(0).transform, TransformKind::kInteger);
+          EXPECT_EQ(store.header(0).color,
+                    channels >= 3 ? (ycocg ? ColorTransform::kYCoCgR : kDefaultColor) : ColorTransform::kNone);
+          EXPECT_EQ(store.header(0).value_min, *std::min_element(img.planes.begin(), img.planes.end()));
+          EXPECT_EQ(store.header(0).value_max, *std::max_element(img.planes.begin(), img.planes.end()));
+          const Image back = reconstruct_level(store, 0, 0);
+          ASSERT_EQ(back.width, w);
+          ASSERT_EQ(back.height, h);
+          ASSERT_EQ(back.planes, img.planes);
+        }
       }
 }
 

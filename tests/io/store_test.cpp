@@ -19,7 +19,7 @@ PartHeader header(int w, int h, int levels, int slice, std::vector<std::string> 
   p.levels = levels;
   p.original_width = p.padded_width = w;
   p.original_height = p.padded_height = h;
-  p.pixel_type = "float";
+  p.pixel_type = PixelType::kFloat;
   p.channels = std::move(ch);
   p.slice = slice;
   p.slice_count = 3;

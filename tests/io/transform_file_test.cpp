@@ -28,7 +28,7 @@ TransformData sample() {
   h.original_height = 45;
   h.padded_width = 72;
   h.padded_height = 48;
-  h.pixel_type = "uint16";
+  h.pixel_type = PixelType::kUInt16;
   h.channels = {"R", "G", "B"};
   t.planes.resize(72 * 48 * 3);
   for (size_t i = 0; i < t.planes.size(); ++i) t.planes[i] = static_cast<float>(i) * 0.5f - 100.f;
@@ -44,8 +44,8 @@ TEST(TransformFile, RoundTripKeepsHeaderDataAndChannelOrder) {
   EXPECT_EQ(back.header.levels, 3);
   EXPECT_EQ(back.header.original_width, 70);
   EXPECT_EQ(back.header.padded_height, 48);
-  EXPECT_EQ(back.header.pixel_type, "uint16");
-  EXPECT_EQ(back.header.layout, "balanced");
+  EXPECT_EQ(back.header.pixel_type, PixelType::kUInt16);
+  EXPECT_EQ(back.header.layout, Layout::kBalanced);
   EXPECT_EQ(back.header.channels, (std::vector<std::string>{"R", "G", "B"}));
   EXPECT_EQ(back.planes, t.planes);
 }
