@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-bench/out/store}
-lw=build/cli/lenswave
+lw=${LW:-build/cli/lenswave}
 imgs=(samples/astronaut.png "$work"/BytheWater.png "$work"/ColdRipple.png "$work"/ColorfulCups.png "$work"/DarkestHour.png)
 printf "%-22s %-8s" filter color
 for img in "${imgs[@]}"; do printf " %12s" "$(basename "$img" .png | cut -c1-12)"; done

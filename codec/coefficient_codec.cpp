@@ -19,7 +19,22 @@ using codec::BitWriter;
 using codec::RansDecoder;
 using codec::RansEncoder;
 
-enum IntMode : uint8_t { kZero = 0, kDirect = 1, kMed = 2, kStored = 3, kPlanar = 4 };
+enum IntMode : uint8_t {
+  kZero = 0,
+  kDirect = 1,
+  kMed = 2,
+  kStored = 3,
+  kPlanar = 4,
+  kRowLifted = 5,  // 1 level; 6 and 7: 2 and 3 levels
+  kRowLifted2 = 6,
+  kRowLifted3 = 7,
+};
+
+// Row-lifted tiles (modes 5, 6, 7): 1, 2 or 3 levels of the 5/3 lifting
+// along each row (see lift_row()). Measured on the balanced store of
+// 2560x1600 photographs: 1 level alone saves 1.7-4.5%, the best of 1-3 per
+// tile 1.8-5.5%.
+constexpr int kMaxRowLevels = 3;
 
 // Per-thread buffers, so that coding a tile allocates nothing once warm.
 struct Scratch {
@@ -27,6 +42,8 @@ struct Scratch {
   std::vector<uint8_t> left_bytes, right_bytes;
   std::vector<uint8_t> raw_bits;
   std::vector<int32_t> residuals, planar;
+  std::vector<int32_t> lifted, lift_tmp;
+  std::vector<uint8_t> lifted_blob;
   std::vector<uint8_t> padded;  // decoding: the streams, each followed by zeros
 };
 Scratch& scratch() {
@@ -75,6 +92,87 @@ void reconstruct(int32_t* v, int w, int h, std::ptrdiff_t stride) {
     }
 }
 
+// Row lifting (modes 5-7): the reversible integer 5/3 step of JPEG 2000 along
+// each row, tile-locally (symmetric extension at the tile's own edges),
+//   d = o - floor((e0 + e1) / 2),  c = e + floor((d0 + d1 + 2) / 4),
+// lows to the front (ceil(n/2)), highs behind them, repeated on the lows
+// for 1 to kMaxRowLevels levels; each row is then coded as [low | high],
+// which the plane coder's two halves (lows rightwards, highs leftwards)
+// keep apart. For tiles whose rows are still smooth (a band split only
+// heightwise). The steps add and subtract modulo 2^32 a function of int32
+// values computed in int64, so every int32 row round-trips and nothing
+// overflows; extreme tiles simply code badly and lose the choice.
+
+// floor(a / 2), floor(a / 4): arithmetic shifts (C++20's rule; GCC, Clang).
+inline int64_t floor_half(int64_t a) { return a >> 1; }
+inline int64_t floor_quarter(int64_t a) { return a >> 2; }
+inline int32_t add_mod(int32_t a, int64_t b) { return to_i32(to_u32(a) + static_cast<uint32_t>(static_cast<uint64_t>(b))); }
+inline int32_t sub_mod(int32_t a, int64_t b) { return to_i32(to_u32(a) - static_cast<uint32_t>(static_cast<uint64_t>(b))); }
+
+// One step on x[0..n) (n >= 2), through tmp (n values).
+void lift_row(int32_t* x, int n, int32_t* tmp) {
+  const int nl = (n + 1) / 2, nh = n / 2;
+  int32_t* lo = tmp;
+  int32_t* hi = tmp + nl;
+  for (int i = 0; i < nh; ++i) {
+    const int64_t e0 = x[2 * i], e1 = 2 * i + 2 < n ? x[2 * i + 2] : x[2 * i];
+    hi[i] = sub_mod(x[2 * i + 1], floor_half(e0 + e1));
+  }
+  for (int i = 0; i < nl; ++i) {
+    const int64_t d0 = i > 0 ? hi[i - 1] : hi[0];
+    const int64_t d1 = i < nh ? hi[i] : hi[nh - 1];
+    lo[i] = add_mod(x[2 * i], floor_quarter(d0 + d1 + 2));
+  }
+  std::copy_n(tmp, n, x);
+}
+
+// Its inverse, with the edges peeled off the loops.
+void unlift_row(int32_t* x, int n, int32_t* tmp) {
+  const int nl = (n + 1) / 2, nh = n / 2;
+  const int32_t* lo = x;
+  const int32_t* hi = x + nl;
+  // The evens, into tmp[0..nl): d0 = hi[i - 1], d1 = hi[i], mirrored at the ends.
+  int32_t* even = tmp;
+  int32_t* odd = tmp + nl;
+  even[0] = sub_mod(lo[0], floor_quarter(int64_t{hi[0]} + hi[0] + 2));
+  for (int i = 1; i < nh; ++i) even[i] = sub_mod(lo[i], floor_quarter(int64_t{hi[i - 1]} + hi[i] + 2));
+  if (nl > nh) even[nl - 1] = sub_mod(lo[nl - 1], floor_quarter(int64_t{hi[nh - 1]} + hi[nh - 1] + 2));
+  // The odds: e0 = even[i], e1 = even[i + 1] (mirrored: even[i] at the end).
+  const int inner = nl > nh ? nh : nh - 1;
+  for (int i = 0; i < inner; ++i) odd[i] = add_mod(hi[i], floor_half(int64_t{even[i]} + even[i + 1]));
+  if (inner < nh) odd[nh - 1] = add_mod(hi[nh - 1], floor_half(int64_t{even[nh - 1]} + even[nh - 1]));
+  for (int i = 0; i < nh; ++i) {
+    x[2 * i] = even[i];
+    x[2 * i + 1] = odd[i];
+  }
+  if (nl > nh) x[n - 1] = even[nl - 1];
+}
+
+// The lengths of the successive lows a row of w values is lifted on, for
+// `levels` steps (fewer if the row runs out); returns how many.
+int row_lengths(int w, int levels, int* lengths) {
+  int k = 0;
+  for (int n = w; k < levels && n >= 2; n = (n + 1) / 2) lengths[k++] = n;
+  return k;
+}
+
+// Lifts every row of the w x h tile r (stride w, already lifted `done`
+// steps) once more, on its current lows.
+void lift_rows_once(int32_t* r, int w, int h, int done, std::vector<int32_t>& tmp) {
+  int lengths[8];
+  if (row_lengths(w, done + 1, lengths) <= done) return;
+  tmp.resize(static_cast<size_t>(w));
+  for (int y = 0; y < h; ++y) lift_row(r + static_cast<size_t>(y) * w, lengths[done], tmp.data());
+}
+
+void unlift_rows(int32_t* v, int w, int h, std::ptrdiff_t stride, int levels, std::vector<int32_t>& tmp) {
+  tmp.resize(static_cast<size_t>(w));
+  int lengths[8];
+  const int k = row_lengths(w, levels, lengths);
+  for (int y = 0; y < h; ++y)
+    for (int l = k - 1; l >= 0; --l) unlift_row(v + y * stride, lengths[l], tmp.data());
+}
+
 inline int bit_length(uint32_t x) { return x == 0 ? 0 : 32 - __builtin_clz(x); }
 inline uint32_t magnitude(int32_t v) { return v < 0 ? 0u - to_u32(v) : to_u32(v); }
 
@@ -119,6 +217,33 @@ void store_raw(const int32_t* v, int w, int h, std::ptrdiff_t stride, std::vecto
     }
 }
 
+// Appends a blob of modes 1, 2, 4-7: the mode, the stream sizes, the
+// streams of the coded plane v.
+void append_coded(Scratch& s, const int32_t* v, int w, int h, std::ptrdiff_t stride, IntMode mode,
+                  std::vector<uint8_t>* out) {
+  const size_t n = static_cast<size_t>(w) * h;
+  s.left_rans.clear();
+  s.right_rans.clear();
+  s.raw_bits.clear();
+  BitWriter bits(&s.raw_bits);
+  bits.reserve(16 * n);  // typical; it grows if needed
+  codec::encode_plane(v, w, h, stride, &s.left_rans, &s.right_rans, &bits);
+  bits.flush();
+  s.left_bytes.clear();
+  s.right_bytes.clear();
+  if (w > 1)
+    RansEncoder::finish_pair(&s.left_rans, &s.left_bytes, &s.right_rans, &s.right_bytes);
+  else
+    s.left_rans.finish(&s.left_bytes);
+
+  out->push_back(mode);
+  put_varint(static_cast<uint32_t>(s.left_bytes.size()), out);
+  if (w > 1) put_varint(static_cast<uint32_t>(s.right_bytes.size()), out);
+  out->insert(out->end(), s.left_bytes.begin(), s.left_bytes.end());
+  out->insert(out->end(), s.right_bytes.begin(), s.right_bytes.end());
+  out->insert(out->end(), s.raw_bits.begin(), s.raw_bits.end());
+}
+
 }  // namespace
 
 void encode_int_tile(const int32_t* v, int w, int h, std::ptrdiff_t stride, std::vector<uint8_t>* out) {
@@ -135,6 +260,7 @@ void encode_int_tile(const int32_t* v, int w, int h, std::ptrdiff_t stride, std:
   // (the coarsest band) as residuals of whichever predictor looks cheaper.
   Scratch& s = scratch();
   IntMode mode = kDirect;
+  uint64_t coded_bits = direct_bits;  // the estimate for the plane coded
   if (direct_bits > 3 * n) {
     s.residuals.resize(n);
     s.planar.resize(n);
@@ -143,33 +269,46 @@ void encode_int_tile(const int32_t* v, int w, int h, std::ptrdiff_t stride, std:
     const uint64_t med_bits = magnitude_bits(s.residuals.data(), w, h, w);
     const uint64_t planar_bits = magnitude_bits(s.planar.data(), w, h, w);
     if (std::min(med_bits, planar_bits) < direct_bits) mode = med_bits <= planar_bits ? kMed : kPlanar;
+    coded_bits = std::min({direct_bits, med_bits, planar_bits});
     if (mode == kPlanar) s.residuals.swap(s.planar);
   }
-  const bool predict = mode != kDirect;
-
-  s.left_rans.clear();
-  s.right_rans.clear();
-  s.raw_bits.clear();
-  BitWriter bits(&s.raw_bits);
-  bits.reserve(16 * n);  // typical; it grows if needed
-  if (predict)
-    codec::encode_plane(s.residuals.data(), w, h, w, &s.left_rans, &s.right_rans, &bits);
+  if (mode != kDirect)
+    append_coded(s, s.residuals.data(), w, h, w, mode, out);
   else
-    codec::encode_plane(v, w, h, stride, &s.left_rans, &s.right_rans, &bits);
-  bits.flush();
-  s.left_bytes.clear();
-  s.right_bytes.clear();
-  if (w > 1)
-    RansEncoder::finish_pair(&s.left_rans, &s.left_bytes, &s.right_rans, &s.right_bytes);
-  else
-    s.left_rans.finish(&s.left_bytes);
-
-  out->push_back(mode);
-  put_varint(static_cast<uint32_t>(s.left_bytes.size()), out);
-  if (w > 1) put_varint(static_cast<uint32_t>(s.right_bytes.size()), out);
-  out->insert(out->end(), s.left_bytes.begin(), s.left_bytes.end());
-  out->insert(out->end(), s.right_bytes.begin(), s.right_bytes.end());
-  out->insert(out->end(), s.raw_bits.begin(), s.raw_bits.end());
+    append_coded(s, v, w, h, stride, mode, out);
+  // Row lifting (any tile not all zero), kept where smaller: coded at the
+  // levels (1 and 2; 3 only where 2 won) whose magnitude bits are at most
+  // those of the plane coded above. That cheap filter halves the encoder's
+  // extra time on bands split both ways and costs nothing in size on the
+  // balanced store (a 6% tighter one cost 0.1-0.2%).
+  if (w >= 2) {
+    s.lifted.resize(n);
+    uint64_t lifted_bits[kMaxRowLevels + 1] = {};
+    int levels_max = 0;
+    for (int y = 0; y < h; ++y) std::copy_n(v + y * stride, w, s.lifted.begin() + static_cast<size_t>(y) * w);
+    for (int levels = 1; levels <= kMaxRowLevels && (w >> (levels - 1)) >= 2; ++levels) {
+      lift_rows_once(s.lifted.data(), w, h, levels - 1, s.lift_tmp);
+      lifted_bits[levels] = magnitude_bits(s.lifted.data(), w, h, w);
+      levels_max = levels;
+    }
+    bool any = false;
+    for (int levels = 1; levels <= levels_max; ++levels) any |= lifted_bits[levels] <= coded_bits;
+    if (any) {
+      for (int y = 0; y < h; ++y) std::copy_n(v + y * stride, w, s.lifted.begin() + static_cast<size_t>(y) * w);
+      for (int levels = 1; levels <= levels_max; ++levels) {
+        lift_rows_once(s.lifted.data(), w, h, levels - 1, s.lift_tmp);
+        if (lifted_bits[levels] > coded_bits) continue;
+        s.lifted_blob.clear();
+        append_coded(s, s.lifted.data(), w, h, w, static_cast<IntMode>(kRowLifted + levels - 1), &s.lifted_blob);
+        if (s.lifted_blob.size() >= out->size() - blob_start) {
+          if (levels >= 2) break;  // deeper rarely wins then
+          continue;
+        }
+        out->resize(blob_start);
+        out->insert(out->end(), s.lifted_blob.begin(), s.lifted_blob.end());
+      }
+    }
+  }
   if (out->size() - blob_start > 1 + 4 * n) {  // e.g. full-range noise
     out->resize(blob_start);
     store_raw(v, w, h, stride, out);
@@ -198,7 +337,10 @@ void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* ou
     }
     case kDirect:
     case kMed:
-    case kPlanar: {
+    case kPlanar:
+    case kRowLifted:
+    case kRowLifted2:
+    case kRowLifted3: {
       const uint8_t* p = data + 1;
       const size_t left_size = get_varint(&p, end);
       const size_t right_size = w > 1 ? get_varint(&p, end) : 0;
@@ -228,6 +370,7 @@ void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* ou
       if (!bits.finished()) throw CodecError("corrupt raw bits");
       if (mode == kMed) reconstruct<Predictor::kMed>(out, w, h, stride);
       if (mode == kPlanar) reconstruct<Predictor::kPlanar>(out, w, h, stride);
+      if (mode >= kRowLifted) unlift_rows(out, w, h, stride, mode - kRowLifted + 1, scratch().lift_tmp);
       return;
     }
     default:

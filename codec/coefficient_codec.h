@@ -11,7 +11,13 @@
 //     3  stored     w*h int32, little-endian (incompressible tiles)
 //     4  planar     residuals of a + b - c (left + up - up-left), context-coded
 //                   (smooth ramps, which MED misses by a gradient)
-//   modes 1, 2, 4: LEB128 varints a and (if w > 1) b, then a bytes of rANS
+//     5, 6, 7  row-lifted  the values after 1, 2, 3 levels of the reversible
+//                   5/3 lifting along each row (JPEG 2000's, tile-local,
+//                   symmetric extension at the tile's left and right edges,
+//                   modulo 2^32), each row stored as [low | high | ...],
+//                   context-coded (bands split only heightwise, whose rows
+//                   are still smooth)
+//   modes 1, 2, 4-7: LEB128 varints a and (if w > 1) b, then a bytes of rANS
 //   stream for the left columns [0, ceil(w/2)), b bytes for the others, then
 //   the raw bit stream to the end of the blob. See plane_coder.cpp.
 // A coded tile is never larger than 1 + 4*w*h bytes.

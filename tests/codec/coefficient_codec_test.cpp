@@ -21,8 +21,9 @@ namespace {
 constexpr int32_t kGuard = 0x5a5a5a5a;
 constexpr uint32_t kFloatGuard = 0x7fc0dead;  // a NaN no tile here holds
 
-enum class Dist { kZeros, kLaplacian, kSpikes, kSmooth, kFullRange, kWavelet };
-const Dist kAllDists[] = {Dist::kZeros, Dist::kLaplacian, Dist::kSpikes, Dist::kSmooth, Dist::kFullRange, Dist::kWavelet};
+enum class Dist { kZeros, kLaplacian, kSpikes, kSmooth, kFullRange, kWavelet, kHeightDetail };
+const Dist kAllDists[] = {Dist::kZeros,     Dist::kLaplacian, Dist::kSpikes,      Dist::kSmooth,
+                          Dist::kFullRange, Dist::kWavelet,   Dist::kHeightDetail};
 
 // A w x h tile (stride w) of the given kind.
 std::vector<int32_t> make_tile(Dist d, int w, int h, std::mt19937& rng) {
@@ -74,6 +75,17 @@ std::vector<int32_t> make_tile(Dist d, int w, int h, std::mt19937& rng) {
       const int band_x = (rng() & 1) ? w : 0, band_y = (band_x == 0 || (rng() & 1)) ? h : 0;  // HL, LH or HH
       for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) v[static_cast<size_t>(y) * w + x] = p.at(band_x + x, band_y + y);
+      break;
+    }
+    case Dist::kHeightDetail: {  // a band split only heightwise: rows smooth, rows unlike each other
+      std::normal_distribution<double> noise(0, 1.5), amplitude(0, 60);
+      std::uniform_real_distribution<double> phase(0, 6.3);
+      const double fx = std::uniform_real_distribution<double>(0.05, 0.3)(rng);
+      for (int y = 0; y < h; ++y) {
+        const double a = amplitude(rng), b = amplitude(rng) / 4, ph = phase(rng);
+        for (int x = 0; x < w; ++x)
+          v[static_cast<size_t>(y) * w + x] = static_cast<int32_t>(std::lround(a * std::sin(x * fx + ph) + b * std::cos(x * 0.013) + noise(rng)));
+      }
       break;
     }
   }
@@ -142,7 +154,7 @@ TEST(CoefficientCodec, RoundTripsEveryDistributionAtManySizes) {
       ++tiles;
     }
   }
-  EXPECT_EQ(tiles, 360);
+  EXPECT_EQ(tiles, 420);
 }
 
 TEST(CoefficientCodec, RoundTripsLongThinTilesAndExtremes) {
@@ -268,10 +280,78 @@ TEST(CoefficientCodec, RandomBytesThrowOrDecode) {
   for (int iter = 0; iter < 3000; ++iter) {
     std::vector<uint8_t> junk(rng() % 300);
     for (uint8_t& b : junk) b = static_cast<uint8_t>(rng());
-    if (!junk.empty()) junk[0] = static_cast<uint8_t>(rng() % 5);  // mostly known modes
+    if (!junk.empty()) junk[0] = static_cast<uint8_t>(rng() % 8);  // mostly known modes
     if (junk.size() > 1 && iter % 2) junk[1] = static_cast<uint8_t>(rng() % 64);  // short first stream
     const int w = 1 + static_cast<int>(rng() % 40), h = 1 + static_cast<int>(rng() % 40);
     expect_safe_decode(junk, w, h);
+  }
+}
+
+// Row-lifted tiles (modes 5-7, 1-3 levels): rows that are still smooth (a band split only
+// heightwise) pick it; it round-trips at every width, odd ones and 2 included.
+TEST(CoefficientCodec, RowLiftedModeOnSmoothRows) {
+  std::mt19937 rng(31);
+  int lifted = 0, tried = 0;
+  for (auto [w, h] : {std::pair{64, 64}, std::pair{63, 64}, std::pair{64, 7}, std::pair{5, 9}, std::pair{2, 30},
+                      std::pair{3, 3}, std::pair{200, 40}, std::pair{129, 2}}) {
+    for (int iter = 0; iter < 3; ++iter) {
+      const std::vector<int32_t> v = make_tile(Dist::kHeightDetail, w, h, rng);
+      const std::vector<uint8_t> blob = encode_strided(v, w, h, w + 2);
+      ASSERT_FALSE(blob.empty());
+      ++tried;
+      const bool row_lifted = blob[0] >= 5 && blob[0] <= 7;
+      if (row_lifted) ++lifted;
+      ASSERT_EQ(decode_guarded(blob, w, h, w + 5), v) << w << "x" << h;
+    }
+  }
+  EXPECT_GE(lifted, tried * 2 / 3) << lifted << " of " << tried;
+  // Smooth rows with vertical steps as large as int32 allows: the lifting
+  // wraps modulo 2^32 but still round-trips (whichever mode wins).
+  for (int32_t big : {std::numeric_limits<int32_t>::max(), std::numeric_limits<int32_t>::min(), (1 << 30) + 7}) {
+    std::vector<int32_t> v(64 * 64);
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) v[y * 64 + x] = (x + y) % 3 == 0 ? big : (y % 2 ? big / 3 * -2 : big > 0 ? big - x : big + x);
+    ASSERT_EQ(decode_guarded(encode_strided(v, 64, 64, 64), 64, 64, 64), v) << big;
+    for (int32_t& x : v) x = (x & 1) ? std::numeric_limits<int32_t>::min() : std::numeric_limits<int32_t>::max();
+    const std::vector<uint8_t> blob = encode_strided(v, 64, 64, 64);
+    ASSERT_EQ(decode_guarded(blob, 64, 64, 64), v) << big;
+  }
+  // Alternating extremes: the lifted form is no smaller; another mode wins.
+  std::vector<int32_t> alt(64 * 64);
+  for (int i = 0; i < 64 * 64; ++i)
+    alt[i] = (i + i / 64) % 2 ? std::numeric_limits<int32_t>::min() : std::numeric_limits<int32_t>::max();
+  const std::vector<uint8_t> alt_blob = encode_strided(alt, 64, 64, 64);
+  ASSERT_EQ(decode_guarded(alt_blob, 64, 64, 64), alt);
+  EXPECT_LT(alt_blob[0], 5) << "mode " << int{alt_blob[0]};
+}
+
+// Damaged row-lifted blobs throw CodecError or decode to something; a valid
+// stream with values whose inverse lifting leaves int32 just wraps.
+TEST(CoefficientCodec, RowLiftedDamageAndForgedBlobs) {
+  std::mt19937 rng(32);
+  const std::vector<int32_t> v = make_tile(Dist::kHeightDetail, 64, 64, rng);
+  const std::vector<uint8_t> blob = encode_strided(v, 64, 64, 64);
+  ASSERT_TRUE(blob[0] >= 5 && blob[0] <= 7) << int{blob[0]};
+  for (size_t len = 0; len < blob.size(); len += 7) {
+    std::vector<uint8_t> cut(blob.begin(), blob.begin() + len);
+    EXPECT_THROW(decode_guarded(cut, 64, 64, 67), CodecError) << len;
+  }
+  for (int iter = 0; iter < 300; ++iter) {
+    std::vector<uint8_t> bad = blob;
+    bad[rng() % bad.size()] ^= static_cast<uint8_t>(1 + rng() % 255);
+    expect_safe_decode(bad, 64, 64);
+  }
+  // A direct (mode 1) blob of extreme values relabelled as modes 5-7.
+  for (int w : {1, 2, 3, 64}) {
+    std::vector<int32_t> ext(static_cast<size_t>(w) * 9);
+    for (size_t i = 0; i < ext.size(); ++i)
+      ext[i] = i % 3 == 0 ? std::numeric_limits<int32_t>::max() : i % 3 == 1 ? std::numeric_limits<int32_t>::min() : -1;
+    std::vector<uint8_t> forged = encode_strided(ext, w, 9, w);
+    if (forged[0] != 1 && !(forged[0] >= 5 && forged[0] <= 7)) continue;
+    for (uint8_t mode : {5, 6, 7}) {
+      forged[0] = mode;
+      expect_safe_decode(forged, w, 9);
+    }
   }
 }
 
