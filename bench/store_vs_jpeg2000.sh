@@ -78,12 +78,15 @@ echo "opj_compress -threads 2: $opj s   lenswave build: $ours s   speed-up $(rat
 
 echo "== a 512x512 window from disk (region 1024,512-1536,1024 of the 4096x2048 photograph)"
 opj_compress -i "$work/mosaic.ppm" -o "$work/m_tiled.j2k" -n 6 -t 512,512 >/dev/null 2>&1
-opj=$(for i in 1 2 3 4 5; do secs opj_decompress -i "$work/m_tiled.j2k" -o "$work/region.png" -d 1024,512,1536,1024; done | median)
+# To PPM (writing a PNG would add its own compression), one thread and two.
+opj=$(for i in 1 2 3 4 5; do secs opj_decompress -i "$work/m_tiled.j2k" -o "$work/region.ppm" -d 1024,512,1536,1024; done | median)
+opj2=$(for i in 1 2 3 4 5; do secs opj_decompress -i "$work/m_tiled.j2k" -o "$work/region.ppm" -d 1024,512,1536,1024 -threads 2; done | median)
 json=$($lw bench store "$work/m.lws" --context-level 4 --levels 4 --size 32 --windows 50)
 echo "$json"
 roi=$(echo "$json" | sed 's/.*"roi_ms": \([0-9.]*\).*/\1/')
 ctx=$(echo "$json" | sed 's/.*"context_ms": \([0-9.]*\).*/\1/')
-echo "opj_decompress -d (whole process): $(ratio "$opj" 0.001) ms   lenswave window (in process, empty tile cache): $roi ms   speed-up $(awk -v o="$opj" -v r="$roi" 'BEGIN {printf "%.1f", o * 1000 / r}')x"
+echo "lenswave window (in process, empty tile cache): $roi ms"
+echo "opj_decompress -d to PPM (whole process): $(ratio "$opj" 0.001) ms (speed-up $(awk -v o="$opj" -v r="$roi" 'BEGIN {printf "%.1f", o * 1000 / r}')x), with -threads 2: $(ratio "$opj2" 0.001) ms (speed-up $(awk -v o="$opj2" -v r="$roi" 'BEGIN {printf "%.1f", o * 1000 / r}')x)"
 echo "level-4 context of the 4096x2048 store: $ctx ms (target <= 5 ms)"
 cli=$(for i in 1 2 3 4 5; do secs $lw roi "$work/m.lws" --context-level 4 --at 32,16 --levels 4 -o "$work/window.tif"; done | median)
 echo "lenswave roi as a whole process: $(ratio "$cli" 0.001) ms"
