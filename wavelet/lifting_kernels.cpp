@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "wavelet/error.h"
+#include "wavelet/scratch.h"
 
 namespace lw {
 namespace {
@@ -16,13 +17,9 @@ namespace {
 int floor_div2(int x) { return (x >= 0) ? x / 2 : -((-x + 1) / 2); }
 int ceil_div2(int x) { return -floor_div2(-x); }
 
-// Grow-only per-thread scratch (fresh pages are slow to first write here).
 template <class T>
 T* scratch(int slot, size_t count) {
-  thread_local std::vector<T> buffers[4];
-  std::vector<T>& b = buffers[slot];
-  if (b.size() < count) b.resize(count);
-  return b.data();
+  return thread_scratch<T>(slot, count);
 }
 
 constexpr int kStrip = 512;  // samples per accumulator pass: stays in L1

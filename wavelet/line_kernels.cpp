@@ -4,20 +4,16 @@
 #include <cstring>
 
 #include "wavelet/error.h"
+#include "wavelet/scratch.h"
 
 namespace lw {
 namespace {
 
 int floor_div2(int x) { return (x >= 0) ? x / 2 : -((-x + 1) / 2); }
 
-// Grow-only per-thread scratch: touched once, then reused across lines,
-// levels and calls (fresh pages are slow to first write on these machines).
 template <class T>
 T* scratch(int slot, size_t count) {
-  thread_local std::vector<T> buffers[4];
-  std::vector<T>& b = buffers[slot];
-  if (b.size() < count) b.resize(count);
-  return b.data();
+  return thread_scratch<T>(slot, count);
 }
 
 }  // namespace
