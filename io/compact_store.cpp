@@ -7,6 +7,7 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <tuple>
 #include <type_traits>
 #include <unordered_map>
 
@@ -261,6 +262,29 @@ void CompactStoreReader::read_rect(int part, int channel, const Rect& r, Out* ds
         for (int x = 0; x < x1 - x0; ++x) d[x] = static_cast<Out>(s[x]);
     }
   }
+}
+
+void CompactStoreReader::prefetch(int part, const std::vector<int>& channels, const std::vector<Rect>& rects) const {
+  const PartHeader& h = headers_[part];
+  const int T_ = h.tile_size;
+  std::vector<TileKey> keys;
+  for (const Rect& r : rects) {
+    if (r.width <= 0 || r.height <= 0) continue;
+    for (int ty = r.y / T_; ty <= (r.y + r.height - 1) / T_; ++ty)
+      for (int tx = r.x / T_; tx <= (r.x + r.width - 1) / T_; ++tx)
+        for (int c : channels) keys.push_back({part, tx, ty, c});
+  }
+  std::sort(keys.begin(), keys.end(), [](const TileKey& a, const TileKey& b) {
+    return std::tie(a.ty, a.tx, a.channel) < std::tie(b.ty, b.tx, b.channel);
+  });
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  const bool integer = h.transform == TransformKind::kInteger;
+  parallel_for(static_cast<int>(keys.size()), 0, [&](int b, int e) {
+    for (int i = b; i < e; ++i) {
+      if (integer) tile<int32_t>(part, keys[i].tx, keys[i].ty, keys[i].channel);
+      else tile<float>(part, keys[i].tx, keys[i].ty, keys[i].channel);
+    }
+  });
 }
 
 void CompactStoreReader::read(int part, int channel, const Rect& r, int32_t* dst, std::ptrdiff_t stride) const {

@@ -55,6 +55,11 @@ class CompactStoreReader {
   void read(int part, int channel, const Rect& r, int32_t* dst, std::ptrdiff_t stride) const;
   void read(int part, int channel, const Rect& r, float* dst, std::ptrdiff_t stride) const;
 
+  // Decodes every tile the rectangles of these channels overlap, in
+  // parallel, into the cache: a window's whole footprint at once keeps
+  // all cores busy where rectangle-by-rectangle reads would not.
+  void prefetch(int part, const std::vector<int>& channels, const std::vector<Rect>& rects) const;
+
   long long tiles_read() const { return tiles_read_; }
   void reset_tiles_read() { tiles_read_ = 0; }
   void clear_cache() const { cache_.clear(); }

@@ -269,6 +269,11 @@ Image reconstruct_window_integer(const StoreReader& store, int part, const RoiRe
     const size_t osize = static_cast<size_t>(ow) * oh;
     thread_local std::vector<int32_t> out;
     out.resize(osize * C);
+    if (const CompactStoreReader* compact = store.compact_reader()) {
+      std::vector<int> channels(C);
+      for (int c = 0; c < C; ++c) channels[c] = c;
+      compact->prefetch(part, channels, roi.footprint(req, context != nullptr));
+    }
     for (int c = 0; c < C; ++c) {
       const IntegerStoreSource all(store, part, c);
       std::optional<ThresholdedSource<int32_t>> some;
