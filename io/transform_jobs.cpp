@@ -290,6 +290,10 @@ Image reconstruct_window_integer(const StoreReader& store, int part, const RoiRe
     img.width = ow;
     img.height = oh;
     img.planes.assign(out.begin(), out.end());
+    // Kept warm for the next window, but not the size of a whole image.
+    constexpr size_t kKeep = (64u << 20) / sizeof(int32_t);
+    if (out.capacity() > kKeep) std::vector<int32_t>().swap(out);
+    if (ctx.capacity() > kKeep) std::vector<int32_t>().swap(ctx);
     return img;
   } catch (const WaveletError& e) {
     throw IoError(store.path(), e.reason());
