@@ -13,7 +13,7 @@
 #include "io/store_writer.h"
 #include "wavelet/error.h"
 #include "wavelet/parallel.h"
-#include "wavelet/lifting_scheme.h"
+#include "wavelet/lifting_kernels.h"
 #include "wavelet/streaming_decompose.h"
 #include "wavelet/streaming_lifting.h"
 
@@ -180,7 +180,9 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
     levels = resolve_levels(info.width, info.height, *filters, info.pixel_type, b.levels, integer);
     if (integer) {
       const BalancedScheme& s = BalancedScheme::of(*filters);
-      gains = {derive_lifting(*filters, s.level(1)).detail_gain, derive_lifting(*filters, s.level(2)).detail_gain};
+      // Through the engine, whose derivations are cached: the streams below use the same ones.
+      gains = {IntegerLineKernel(*filters, s.level(1)).lifting().detail_gain,
+               IntegerLineKernel(*filters, s.level(2)).lifting().detail_gain};
     }
   } catch (const WaveletError& e) {
     throw IoError(first_name, e.reason());
