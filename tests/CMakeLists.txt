@@ -60,3 +60,6 @@ endif()
 add_executable(curves_tests curves/bspline_wavelets_test.cpp curves/closed_curve_test.cpp curves/multires_curve_test.cpp)
 target_link_libraries(curves_tests PRIVATE lenswave_curves GTest::gtest_main)
 gtest_discover_tests(curves_tests DISCOVERY_TIMEOUT 60)
+
+# Fuzz targets: their corpora and found crashes replayed (tests/fuzz/).
+add_subdirectory(fuzz)

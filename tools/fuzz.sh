@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (clang, ASan + UBSan, build-fuzz/: only the
+# libraries they need) and runs each for SECONDS (default 60).
+# Usage: tools/fuzz.sh [SECONDS] [TARGET...]   TARGET: store image contours curve
+# Each run starts from tests/fuzz/<target>/corpus/ plus what earlier runs
+# kept (build-fuzz/corpus/<target>/). A crash leaves its input in
+# build-fuzz/artifacts/<target>/ and makes the script exit 1: copy it to
+# tests/fuzz/<target>/regressions/ (replayed by fuzz_regression_tests) and fix.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+shift || true
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(store image contours curve)
+dir=${FUZZ_BUILD_DIR:-build-fuzz}  # a fresh folder measures a clean build
+CC=clang CXX=clang++ cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLENSWAVE_FUZZ=ON \
+  -DLENSWAVE_TESTS=OFF -DLENSWAVE_BENCH=OFF -DLENSWAVE_VIEWER=OFF >/dev/null
+cmake --build "$dir" -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
+# Leak checks stay off: OpenImageIO's and OpenEXR's global thread pools and
+# caches outlive an input by design.
+export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+failed=()
+for t in "${targets[@]}"; do
+  mkdir -p "$dir/corpus/$t" "$dir/artifacts/$t"
+  dict=()
+  [ -f "tests/fuzz/$t/dictionary" ] && dict=(-dict="tests/fuzz/$t/dictionary")
+  echo "fuzz_$t: ${seconds}s" >&2
+  if ! "$dir/tests/fuzz/fuzz_$t" "$dir/corpus/$t" "tests/fuzz/$t/corpus" "${dict[@]}" -max_total_time="$seconds" \
+      -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$dir/artifacts/$t/" \
+      >"$dir/fuzz_$t.log" 2>&1; then
+    failed+=("$t")
+    tail -n 40 "$dir/fuzz_$t.log" >&2
+  fi
+  grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::peak_rss_mb)" "$dir/fuzz_$t.log" >&2 || true
+done
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "fuzz: findings in: ${failed[*]} (inputs in $dir/artifacts/)" >&2
+  exit 1
+fi
