@@ -71,6 +71,7 @@ void add_curve(CLI::App& app) {
   auto level = std::make_shared<double>(2);
   smooth->add_option("--level", *level, "Continuous level in [0, J] (default 2)");
   smooth->callback([=] {
+    check_curve_output(*out);  // before any work
     guarded(*in, [&] {
       bool closed = false;
       const std::vector<curves::Point> points = read_curve(*in, &closed);
@@ -94,6 +95,7 @@ void add_curve(CLI::App& app) {
   edit->add_option("--move", *move, "K:DX,DY: move control point K of level J by (DX, DY)");
   edit->add_option("--character", *character, "Curve whose details (levels >= J) replace the input's");
   edit->callback([=] {
+    check_curve_output(*out);  // before any work
     guarded(*in, [&] {
       if (move->empty() == character->empty()) throw std::invalid_argument("give --move K:DX,DY or --character CURVE");
       int k = 0;
@@ -128,6 +130,7 @@ void add_curve(CLI::App& app) {
   fit->add_option("--tolerance", *tolerance, "Largest distance allowed from an input point to the curve (default 1)")
       ->check(CLI::PositiveNumber);
   fit->callback([=] {
+    check_curve_output(*out);  // before any work
     guarded(*in, [&] {
       bool closed = false;
       const std::vector<curves::Point> points = read_curve(*in, &closed);

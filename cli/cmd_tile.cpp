@@ -18,7 +18,7 @@ void add_tile(CLI::App& app) {
       "tile",
       "Tile contours on adjacent slices into a surface mesh.\n"
       "Contour files: one \"x y\" per line, a blank line between contours, \"z VALUE\" before a contour sets its\n"
-      "height (default: its index); or JSON (*.json): {\"contours\": [{\"z\": 0, \"points\": [[x, y], ...]}]}.\n"
+      "height (default: its index in the whole stack, files in order); or JSON (*.json): {\"contours\": [{\"z\": 0, \"points\": [[x, y], ...]}]}.\n"
       "All contours of all files, in order, form the stack and each consecutive pair is tiled into one band of\n"
       "the mesh. Consecutive contours with the same z are one slice: the largest (by area) is tiled and the others\n"
       "are reported and left out (branching is not supported). 'lenswave contours' extracts contours from images.");
@@ -52,8 +52,11 @@ void add_tile(CLI::App& app) {
     if (!stack->empty()) files->push_back(*stack);
     if (files->empty()) throw IoError(*out, "give contour files (a pair A B, or --stack FILE)");
     std::vector<tiling::Contour> contours;
-    for (const std::string& f : *files)
-      for (const tiling::Contour& c : read_contours(f)) {
+    int read = 0;  // contours of the earlier files: a contour without z sits at its index in the whole stack
+    for (const std::string& f : *files) {
+      const std::vector<tiling::Contour> from_file = read_contours(f, read);
+      read += static_cast<int>(from_file.size());
+      for (const tiling::Contour& c : from_file) {
         // Several contours on one slice: keep the largest, say what was left out.
         if (!contours.empty() && contours.back().z == c.z) {
           tiling::Contour& kept = contours.back();
@@ -65,6 +68,7 @@ void add_tile(CLI::App& app) {
         }
         contours.push_back(c);
       }
+    }
     if (contours.size() < 2) throw IoError((*files)[0], "tiling needs at least two contours (two slices)");
     if (*threshold > 0 && *method != "wavelet")
       throw IoError((*files)[0], "--threshold applies to --method wavelet only");

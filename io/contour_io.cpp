@@ -56,7 +56,7 @@ void check_contour(const std::string& path, int index, const std::string& where,
     throw IoError(path, "contour " + std::to_string(index + 1) + " intersects itself (edge " + std::to_string(bad + 1) + ")");
 }
 
-std::vector<tiling::Contour> read_json_contours(const std::string& path, std::ifstream& in) {
+std::vector<tiling::Contour> read_json_contours(const std::string& path, std::ifstream& in, int first_index) {
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(in);
@@ -70,7 +70,7 @@ std::vector<tiling::Contour> read_json_contours(const std::string& path, std::if
     const int index = static_cast<int>(out.size());
     const std::string name = "contour " + std::to_string(index + 1);
     tiling::Contour c;
-    c.z = index;
+    c.z = first_index + index;
     const nlohmann::json* pts = &item;
     if (item.is_object()) {
       if (item.contains("z")) {
@@ -97,16 +97,16 @@ std::vector<tiling::Contour> read_json_contours(const std::string& path, std::if
 
 }  // namespace
 
-std::vector<tiling::Contour> read_contours(const std::string& path) {
+std::vector<tiling::Contour> read_contours(const std::string& path, int first_index) {
   std::ifstream in(path);
   if (!in) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
-  if (lower_extension(path) == "json") return read_json_contours(path, in);
+  if (lower_extension(path) == "json") return read_json_contours(path, in, first_index);
   std::vector<tiling::Contour> out;
   tiling::Contour cur;
   bool have_z = false;
   const auto finish = [&](int line) {
     if (cur.points.empty()) return;
-    if (!have_z) cur.z = static_cast<double>(out.size());
+    if (!have_z) cur.z = static_cast<double>(first_index) + static_cast<double>(out.size());
     check_contour(path, static_cast<int>(out.size()), " (ending at line " + std::to_string(line) + ")", cur);
     out.push_back(cur);
     cur = {};
@@ -154,7 +154,13 @@ void append_cap(const tiling::Contour& c, int first, bool facing_up, Mesh* mesh)
   }
 }
 
+void check_contours_output(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext != "txt" && ext != "json") throw IoError(path, "contour format by extension: .txt or .json");
+}
+
 void write_contours(const std::string& path, const std::vector<tiling::Contour>& contours) {
+  check_contours_output(path);
   write_stream_atomically(path, [&](std::ostream& out) {
     out.precision(10);
     if (lower_extension(path) == "json") {

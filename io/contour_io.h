@@ -1,8 +1,9 @@
 // Contours and meshes in and out, for the tiling module.
 //
 // Contour text: one "x y" per line; a blank line ends a contour; a line
-// "z VALUE" gives the height of the contour it precedes (default: its index);
-// '#' starts a comment. A file of bare "x y" lines is one closed contour.
+// "z VALUE" gives the height of the contour it precedes (default: its index
+// in the stack, below); '#' starts a comment. A file of bare "x y" lines is
+// one closed contour. A point line is exactly two numbers.
 // Contour JSON (*.json): {"contours": [{"z": 0, "points": [[x, y], ...]}, ...]}
 // (or just the array; a contour may be a bare array of points).
 #pragma once
@@ -14,11 +15,18 @@
 
 namespace lw {
 
-// Throws IoError: unreadable file, bad numbers, NaN, contours under 3 points,
-// self-intersecting contours.
-std::vector<tiling::Contour> read_contours(const std::string& path);
+// A contour without a z gets first_index + its index in this file: its
+// index in the whole stack when the caller passes how many contours earlier
+// files held. Throws IoError: unreadable file, bad numbers or extra tokens
+// (naming the line), NaN, contours under 3 points, self-intersecting contours.
+std::vector<tiling::Contour> read_contours(const std::string& path, int first_index = 0);
 
-// Text or JSON (by the .json extension), readable by read_contours; atomic.
+// Throws IoError unless `path` ends in .txt or .json (what write_contours
+// writes); call it before the work that makes the contours.
+void check_contours_output(const std::string& path);
+
+// Text (.txt) or JSON (.json), readable by read_contours; atomic. Throws
+// IoError for any other extension.
 void write_contours(const std::string& path, const std::vector<tiling::Contour>& contours);
 
 struct Mesh {

@@ -33,16 +33,26 @@ std::vector<Point> parse_path(const std::string& file, const std::string& d) {
     i += end - begin;
     return v;
   };
+  bool started = false, ended = false;  // one subpath: a curve is one M ... [Z]
   for (;;) {
     skip();
     if (i >= d.size()) break;
+    const size_t at = i;
     if (std::isalpha(static_cast<unsigned char>(d[i]))) {
       cmd = d[i++];
       if (!std::strchr("MmLlHhVvCcZz", cmd))
         throw IoError(file, std::string("path command '") + cmd + "' is not supported (M, L, H, V, C, Z are)");
     } else if (cmd == 0) {
-      throw IoError(file, "path data must start with M");
+      throw IoError(file, ended ? "path data goes on after Z at character " + std::to_string(at + 1) +
+                                      " (a curve is one subpath)"
+                                : std::string("path data must start with M"));
     }
+    const char lower = static_cast<char>(std::tolower(static_cast<unsigned char>(cmd)));
+    if (!started && lower != 'm') throw IoError(file, "path data must start with M");
+    if ((started && lower == 'm') || (ended && lower != 'z'))
+      throw IoError(file, "path data has a second subpath at character " + std::to_string(at + 1) +
+                              " (a curve is one subpath: one M, at most one Z at the end)");
+    started = true;
     const bool rel = std::islower(static_cast<unsigned char>(cmd));
     const Point base = rel ? cur : Point{0, 0};
     switch (std::tolower(static_cast<unsigned char>(cmd))) {
@@ -81,8 +91,11 @@ std::vector<Point> parse_path(const std::string& file, const std::string& d) {
         break;
       }
       case 'z':
-        cur = start;
-        out.push_back(cur);
+        if (!ended) {
+          cur = start;
+          out.push_back(cur);
+        }
+        ended = true;
         cmd = 0;
         break;
     }
@@ -174,7 +187,13 @@ std::vector<Point> read_curve(const std::string& path, bool* closed) {
   return kept;
 }
 
+void check_curve_output(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext != "svg" && ext != "txt") throw IoError(path, "curve format by extension: .svg or .txt");
+}
+
 void write_closed_curve(const std::string& path, const std::vector<Point>& v) {
+  check_curve_output(path);
   write_stream_atomically(path, [&](std::ostream& out) {
     out.precision(10);
     if (lower_extension(path) != "svg") {
@@ -190,6 +209,7 @@ void write_closed_curve(const std::string& path, const std::vector<Point>& v) {
 }
 
 void write_curve(const std::string& path, int degree, int j, const std::vector<Point>& c) {
+  check_curve_output(path);
   write_stream_atomically(path, [&](std::ostream& out) {
     out.precision(10);
     if (lower_extension(path) != "svg") {

@@ -13,12 +13,18 @@ namespace lw {
 // The first path, polyline or polygon of an SVG file (Bezier segments
 // sampled densely), or the points of a text file. `closed` (if given) says
 // whether it is a closed outline: a path with Z, a polygon, or points whose
-// last repeats the first (dropped). Throws IoError: unreadable, no path,
-// unsupported command (Q, S, T, A), NaN, fewer than 2 points.
+// last repeats the first (dropped). A path is one subpath (one M, Z only at
+// the end). Throws IoError: unreadable, no path, a second subpath,
+// unsupported command (Q, S, T, A), NaN, a text line that is not exactly
+// "x y", fewer than 2 points.
 std::vector<curves::Point> read_curve(const std::string& path, bool* closed = nullptr);
 
+// Throws IoError unless `path` ends in .svg or .txt (what the writers
+// write); call it before the work that makes the curve.
+void check_curve_output(const std::string& path);
+
 // A closed outline (a polygon) as SVG (a path ending in Z) or text (the
-// first point repeated at the end). Atomic. Throws IoError.
+// first point repeated at the end), by extension. Atomic. Throws IoError.
 void write_closed_curve(const std::string& path, const std::vector<curves::Point>& vertices);
 
 // The curve (control points at level j) as SVG (.svg: a cubic Bezier path

@@ -12,8 +12,10 @@ struct PointTextLine {
   double value = 0;     // kKeyword
 };
 
-// `keyword` (or nullptr) is the one word allowed before a number. Throws
-// IoError(path, "line N: ...") for anything else, NaN and Inf included.
+// `keyword` (or nullptr) is the one word allowed before a number. A point
+// line is exactly two numbers, a keyword line the keyword and one. Throws
+// IoError(path, "line N: ...") for anything else: extra tokens, words, NaN
+// and Inf.
 PointTextLine parse_point_line(std::string line, const std::string& path, int lineno, const char* keyword = nullptr);
 
 }  // namespace lw

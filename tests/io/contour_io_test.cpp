@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "io/io_error.h"
@@ -41,6 +42,55 @@ TEST(ContourIo, BadInputIsOneClearError) {
   fails(write("bowtie.txt", "0 0\n1 1\n1 0\n0 1\n"), "intersects itself");
   fails(write("empty.txt", ""), "no contour");
   fails(test::temp_dir("contours") + "/missing.txt", "cannot open");
+}
+
+// Issue 11, defect 6: a contour without z sits at its index in the whole
+// stack, which the caller passes as first_index; a given z is kept.
+TEST(ContourIo, DefaultZIsTheIndexInTheStack) {
+  const auto two = read_contours(write("plain2.txt", "0 0\n1 0\n0 1\n\n0 0\n2 0\n0 2\n"), 3);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[0].z, 3);
+  EXPECT_EQ(two[1].z, 4);
+  const auto given = read_contours(write("given.txt", "z 7.5\n0 0\n1 0\n0 1\n"), 3);
+  EXPECT_EQ(given[0].z, 7.5);
+  const auto json = read_contours(write("plain.json", "[[[0,0],[1,0],[0,1]], {\"z\": 9, \"points\": [[0,0],[1,0],[0,1]]}]"), 5);
+  ASSERT_EQ(json.size(), 2u);
+  EXPECT_EQ(json[0].z, 5);
+  EXPECT_EQ(json[1].z, 9);
+}
+
+// Issue 11, defect 10: a point line is exactly two numbers; anything after
+// them is refused naming the file and the line, not ignored.
+TEST(ContourIo, ExtraTokensAreRefusedNamingTheLine) {
+  const auto fails = [](const std::string& path, const std::string& what) {
+    try {
+      read_contours(path);
+      ADD_FAILURE() << path;
+    } catch (const IoError& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.rfind(path + ": ", 0), 0u) << m;
+      EXPECT_NE(m.find(what), std::string::npos) << m;
+      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    }
+  };
+  fails(write("junk.txt", "0 0\n1 0 junk\n0 1\n"), "line 2: expected \"x y\" (two finite numbers), got 3 values");
+  fails(write("three.txt", "0 0 0\n1 0\n0 1\n"), "line 1: expected \"x y\"");
+  fails(write("glued.txt", "0 0\n1 0junk\n0 1\n"), "line 2: expected \"x y\" (finite numbers)");
+  fails(write("one.txt", "0 0\n1\n0 1\n"), "line 2: expected \"x y\" (two finite numbers), got 1 value");
+  fails(write("zjunk.txt", "z 1 2\n0 0\n1 0\n0 1\n"), "line 1: expected \"z VALUE\"");
+  fails(write("inf.txt", "0 0\n1 inf\n0 1\n"), "line 2: expected \"x y\" (finite numbers)");
+  // Comments and Windows line ends stay fine.
+  EXPECT_EQ(read_contours(write("crlf.txt", "0 0  # corner\r\n1 0\r\n0 1\r\n"))[0].points.size(), 3u);
+}
+
+// Issue 11, defect 9: contours are written as .txt or .json only.
+TEST(ContourIo, UnknownOutputExtensionIsRefused) {
+  const std::string pdf = test::temp_dir("contours") + "/c.pdf";
+  const std::vector<tiling::Contour> one = read_contours(write("out.txt", "0 0\n1 0\n0 1\n"));
+  EXPECT_THROW(check_contours_output(pdf), IoError);
+  EXPECT_THROW(write_contours(pdf, one), IoError);
+  EXPECT_FALSE(std::filesystem::exists(pdf));
+  EXPECT_NO_THROW(check_contours_output(test::temp_dir("contours") + "/c.JSON"));
 }
 
 // JSON in both shapes, and write_contours round-trips text and JSON.
