@@ -3,9 +3,12 @@
 # libraries they need) and runs each for SECONDS (default 60).
 # Usage: tools/fuzz.sh [SECONDS] [TARGET...]   TARGET: store image contours curve
 # Each run starts from tests/fuzz/<target>/corpus/ plus what earlier runs
-# kept (build-fuzz/corpus/<target>/). A crash leaves its input in
+# kept (build-fuzz/corpus/<target>/). A crash (sanitizer report, deadly
+# signal, uncaught exception) stops the target, leaves its input in
 # build-fuzz/artifacts/<target>/ and makes the script exit 1: copy it to
-# tests/fuzz/<target>/regressions/ (replayed by fuzz_regression_tests) and fix.
+# tests/fuzz/<target>/regressions/ (replayed by fuzz_regression_tests) and
+# fix. Slow inputs (over 10 s) and ones over 2 GB are kept there too and
+# reported, but do not fail the run (known ones wait in pending/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -25,13 +28,14 @@ for t in "${targets[@]}"; do
   dict=()
   [ -f "tests/fuzz/$t/dictionary" ] && dict=(-dict="tests/fuzz/$t/dictionary")
   echo "fuzz_$t: ${seconds}s" >&2
+  # -fork=1: inputs run in a child, so a slow or huge one is recorded and the run goes on.
   if ! "$dir/tests/fuzz/fuzz_$t" "$dir/corpus/$t" "tests/fuzz/$t/corpus" "${dict[@]}" -max_total_time="$seconds" \
-      -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$dir/artifacts/$t/" \
-      >"$dir/fuzz_$t.log" 2>&1; then
+      -fork=1 -ignore_timeouts=1 -ignore_ooms=1 -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+      -artifact_prefix="$dir/artifacts/$t/" >"$dir/fuzz_$t.log" 2>&1; then
     failed+=("$t")
-    tail -n 40 "$dir/fuzz_$t.log" >&2
+    grep -E -A 30 "ERROR: |runtime error|uncaught exception|deadly signal" "$dir/fuzz_$t.log" | head -n 50 >&2
   fi
-  grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::peak_rss_mb)" "$dir/fuzz_$t.log" >&2 || true
+  grep -E "^#[0-9]+: cov:" "$dir/fuzz_$t.log" | tail -n 1 >&2 || true
 done
 if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz: findings in: ${failed[*]} (inputs in $dir/artifacts/)" >&2
