@@ -154,12 +154,12 @@ void add_bench(CLI::App& app) {
   bench->require_subcommand(1);
   auto* t = bench->add_subcommand("transform", "Time decomposition, reconstruction and ROI reconstruction in memory (JSON)");
   auto a = std::make_shared<BenchArgs>();
-  t->add_option("--width", a->width, "Image width (default 4096)")->required();
-  t->add_option("--height", a->height, "Image height (default 4096)")->required();
-  t->add_option("--levels", a->levels, "Levels (default 5)");
+  t->add_option("--width", a->width, "Image width (default 4096)")->required()->check(CLI::Range(16, 1 << 16));
+  t->add_option("--height", a->height, "Image height (default 4096)")->required()->check(CLI::Range(16, 1 << 16));
+  t->add_option("--levels", a->levels, "Levels (default 5)")->check(CLI::Range(1, 30));
   t->add_option("--filter", a->filter, "Filter set (default short-quadratic)");
-  t->add_option("--threads", a->threads, "Threads (default: all cores)");
-  t->add_option("--roi-windows", a->roi_windows, "Random windows timed for roi_us (default 300)");
+  t->add_option("--threads", a->threads, "Threads (default: all cores)")->check(CLI::Range(1, 1024));
+  t->add_option("--roi-windows", a->roi_windows, "Random windows timed for roi_us (default 300)")->check(CLI::Range(1, 1000000));
   t->callback([a] { run_transform_bench(*a); });
   auto* st = bench->add_subcommand(
       "store",
@@ -170,9 +170,9 @@ void add_bench(CLI::App& app) {
   st->add_option("--context-level", sa->context_level, "Level D of the windows and the context")->required();
   st->add_option("--levels", sa->levels_up, "Levels R each window is reconstructed up (result (size*2^R)^2 at D-R)")
       ->required();
-  st->add_option("--size", sa->size, "Window side in level-D samples (default 32)");
+  st->add_option("--size", sa->size, "Window side in level-D samples (default 32)")->check(CLI::Range(1, 1 << 20));
   st->add_option("--slice", sa->slice, "Dataset slice (default 0)");
-  st->add_option("--windows", sa->windows, "Random windows timed (default 50)");
+  st->add_option("--windows", sa->windows, "Random windows timed (default 50)")->check(CLI::Range(1, 1000000));
   st->callback([sa] { run_store_bench(*sa); });
 }
 

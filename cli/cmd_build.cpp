@@ -1,7 +1,9 @@
+#include <cmath>
 #include <cstdio>
 
 #include "cli/commands.h"
 #include "cli/progress.h"
+#include "io/atomic_file.h"
 #include "io/io_error.h"
 #include "io/store_build.h"
 
@@ -41,7 +43,8 @@ void add_build(CLI::App& app) {
                   "short-quadratic (the seed's) for the float one");
   cmd->add_option("--levels", o->build.levels,
                   "Decomposition levels; default: deepest that keeps the coarse image >= 16 px (and, in the float "
-                  "transform, integer data exact)");
+                  "transform, integer data exact)")
+      ->check(CLI::Range(1, 30));
   cmd->add_option("--fit", o->build.fit,
                   "pad: pad losslessly to m*2^L and crop back (default, streams); resample: resize to m*2^L as the seed")
       ->check(CLI::IsMember({"pad", "resample"}));
@@ -52,7 +55,7 @@ void add_build(CLI::App& app) {
       ->check(CLI::IsMember({"zip", "zips", "piz", "none"}));
   cmd->add_option("--raw", *raw, "Read INPUT as a raw volume: WxHxD:uint8|uint16|float32[:le|be]");
   cmd->add_option("--slices", *slices, "Build only slices A-B (0-based, inclusive) into their own file; join with 'merge'");
-  cmd->add_option("--threads", o->build.threads, "Slices built at once (default: all cores)");
+  cmd->add_option("--threads", o->build.threads, "Slices built at once (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_option("--spacing", *spacing, "Voxel size X,Y,Z to record (default: from NIfTI, else 1,1,1)");
   cmd->add_flag("--allow-nonfinite", o->allow_nonfinite, "Store NaN/Inf pixels instead of refusing the input");
   cmd->add_flag("--stats", *stats, "Print time and throughput when done");
@@ -74,12 +77,16 @@ void add_build(CLI::App& app) {
       }
     }
     const auto source = open_slices(*inputs, raw->empty() ? nullptr : &spec);
+    std::vector<std::string> files = *inputs;
+    for (int i = 0; i < source->count(); ++i) files.push_back(source->name(i));
+    refuse_output_over_input(*out, files);
     ProgressBar check("check", *quiet), build("build", *quiet);
     StoreBuildOptions opts = *o;
     if (!spacing->empty()) {
       char tail = 0;
       if (std::sscanf(spacing->c_str(), "%f,%f,%f%c", &opts.spacing[0], &opts.spacing[1], &opts.spacing[2], &tail) != 3 ||
-          opts.spacing[0] <= 0 || opts.spacing[1] <= 0 || opts.spacing[2] <= 0)
+          !(opts.spacing[0] > 0 && opts.spacing[1] > 0 && opts.spacing[2] > 0) || !std::isfinite(opts.spacing[0]) ||
+          !std::isfinite(opts.spacing[1]) || !std::isfinite(opts.spacing[2]))
         throw IoError(*out, "--spacing wants X,Y,Z (three positive numbers), got '" + *spacing + "'");
     }
     opts.progress = [&](int phase, long long done, long long total) {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "cli/commands.h"
+#include "io/atomic_file.h"
 #include "io/io_error.h"
 #include "io/store_compress.h"
 #include "io/store_format.h"
@@ -24,13 +25,15 @@ void add_compress(CLI::App& app) {
   auto compression = std::make_shared<std::string>();
   cmd->add_option("STORE", *in, "Store (.lws or .exr) made by 'lenswave build'")->required();
   cmd->add_option("-o,--output", *out, "The lossy store")->required();
-  auto* e = cmd->add_option("--l2-error", *pct, "Relative L2 error to meet, in percent (e.g. 5)");
-  auto* k = cmd->add_option("--keep", *keep, "Fraction of coefficients to keep (e.g. 0.1)");
+  auto* e = cmd->add_option("--l2-error", *pct, "Relative L2 error to meet, in percent (e.g. 5)")
+                ->check(finite_range(0.0, 100.0));
+  auto* k = cmd->add_option("--keep", *keep, "Fraction of coefficients to keep (e.g. 0.1)")->check(finite_range(0.0, 1.0));
   e->excludes(k);
   cmd->add_option("--compression", *compression, "EXR compression of the output (default: as the input)")
       ->check(CLI::IsMember({"zip", "zips", "piz", "none"}));
   cmd->callback([=] {
     if (*pct < 0 && *keep < 0) throw IoError(*in, "give --l2-error PCT or --keep FRACTION");
+    refuse_output_over_input(*out, {*in});
     CompressOptions o;
     o.l2_error = *pct >= 0 ? *pct / 100 : -1;
     o.keep = *keep;

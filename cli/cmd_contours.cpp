@@ -53,12 +53,17 @@ void add_contours(CLI::App& app) {
   auto level = std::make_shared<int>(0);
   cmd->add_option("INPUT", *inputs, "Image(s), folder, glob, multi-page TIFF, NIfTI, or a store (.lws or .exr)")->required();
   cmd->add_option("-o,--output", *out, "Contour stack: text (.txt) or JSON (.json)")->required();
-  cmd->add_option("--iso", *iso, "Iso level: the region is value >= LEVEL (default 0.5, for 0/1 masks)");
+  cmd->add_option("--iso", *iso, "Iso level: the region is value >= LEVEL (default 0.5, for 0/1 masks)")
+      ->check(finite_range(-3e38, 3e38));
   cmd->add_option("--slices", *slices, "Only slices A-B (0-based, inclusive)");
   cmd->add_option("--channel", *channel, "Channel to contour (default 0)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--level", *level, "Stores: contour the reconstruction at level K (coarser, faster; default 0)")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([=] {
+    const std::string ext = lower_extension(*out);
+    if (ext != "txt" && ext != "json")
+      throw IoError(*out, "a contour stack is written as text (.txt) or JSON (.json), not '." + ext + "'");
+    refuse_output_over_input(*out, *inputs);
     const std::unique_ptr<StoreReader> store = try_store(*inputs);
     std::unique_ptr<SliceSource> source;
     int count = 0;

@@ -1,6 +1,7 @@
 #include <cstdio>
 
 #include "cli/commands.h"
+#include "io/atomic_file.h"
 #include "io/store_merge.h"
 
 namespace lw::cli {
@@ -12,6 +13,7 @@ void add_merge(CLI::App& app) {
   cmd->add_option("STORES", *ins, "Range stores, in any order")->required();
   cmd->add_option("-o,--output", *out, "Merged store (.lws or .exr, as the inputs)")->required();
   cmd->callback([=] {
+    refuse_output_over_input(*out, *ins);
     const MergeResult r = merge_stores(*ins, *out);
     if (r.slices != r.dataset_slices)
       std::fprintf(stderr, "lenswave: merge: note: %d of the dataset's %d slices present\n", r.slices, r.dataset_slices);

@@ -1,4 +1,5 @@
 #include "cli/commands.h"
+#include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "io/store_reader.h"
 #include "io/transform_jobs.h"
@@ -18,6 +19,7 @@ void add_reconstruct(CLI::App& app) {
   cmd->add_option("--level", *level, "Level K: 0 = original size (default), L = the coarse image");
   cmd->add_option("--slice", *slice, "Slice (or time step) index, 0-based (default 0)");
   cmd->callback([=] {
+    refuse_output_over_input(*out, {*in});
     const StoreReader store(*in);
     const Image img = reconstruct_level(store, part_of_slice(store, *slice), *level);
     write_image(*out, img, *level == 0 ? img.pixel_type : PixelType::kFloat);

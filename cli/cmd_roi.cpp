@@ -1,17 +1,13 @@
 #include <cstdio>
 
 #include "cli/commands.h"
+#include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "io/io_error.h"
 #include "io/store_reader.h"
 #include "io/transform_jobs.h"
 
 namespace lw::cli {
-
-bool parse_pair(const std::string& s, int* x, int* y) {
-  char tail = 0;
-  return std::sscanf(s.c_str(), "%d,%d%c", x, y, &tail) == 2;
-}
 
 void add_roi(CLI::App& app) {
   auto* cmd = app.add_subcommand("roi", "Reconstruct one query window of the context image, R levels up");
@@ -32,8 +28,9 @@ void add_roi(CLI::App& app) {
       ->required();
   cmd->add_option("--keep", *keep,
                   "Use only this fraction of the coefficients the window reads, the largest (band-weighted); default 1")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(finite_range(0.0, 1.0));
   cmd->callback([=] {
+    refuse_output_over_input(*out, {*in});
     RoiRequest r = *req;
     r.height = r.width;
     if (!parse_pair(*at, &r.x, &r.y)) throw IoError(*in, "--at wants X,Y (two integers), got '" + *at + "'");

@@ -2,6 +2,8 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include "cli/arguments.h"
+
 namespace lw::cli {
 
 void add_filters(CLI::App& app);
@@ -17,8 +19,5 @@ void add_tile(CLI::App& app);
 void add_contours(CLI::App& app);
 void add_compress(CLI::App& app);
 void add_curve(CLI::App& app);
-
-// Parses "X,Y" (the --at option).
-bool parse_pair(const std::string& s, int* x, int* y);
 
 }  // namespace lw::cli

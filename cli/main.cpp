@@ -25,7 +25,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and friends print as CLI11 prints them; real errors get one line.
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    const std::string cmd = app.get_subcommands().empty() ? "" : app.get_subcommands()[0]->get_name();
+    std::fprintf(stderr, "%s\n", lw::cli::one_line_usage_error(cmd, e).c_str());
+    return e.get_exit_code();
   } catch (const std::exception& e) {
     const char* cmd = app.get_subcommands().empty() ? "" : app.get_subcommands()[0]->get_name().c_str();
     std::fprintf(stderr, "lenswave: %s: %s\n", cmd, e.what());

@@ -11,6 +11,7 @@ add_library(lenswave_io STATIC
   slice_source.cpp
   store_build.cpp
   store_compress.cpp
+  exr_header_check.cpp
   store_format.cpp
   store_merge.cpp
   store_reader.cpp

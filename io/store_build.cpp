@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
+#include <climits>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +15,7 @@
 #include "io/store_writer.h"
 #include "wavelet/error.h"
 #include "wavelet/parallel.h"
+#include "wavelet/sizing.h"
 #include "wavelet/lifting_kernels.h"
 #include "wavelet/streaming_decompose.h"
 #include "wavelet/streaming_lifting.h"
@@ -20,13 +23,25 @@
 namespace lw {
 
 void parse_slice_range(const std::string& s, int* first, int* last) {
-  char tail = 0;
-  if (std::sscanf(s.c_str(), "%d-%d%c", first, last, &tail) == 2 && *first >= 0 && *last >= *first) return;
-  if (std::sscanf(s.c_str(), "%d%c", first, &tail) == 1 && *first >= 0) {
-    *last = *first;
-    return;
+  // from_chars: a number too large for int is an error, not a wrapped value.
+  const char* b = s.data();
+  const char* e = b + s.size();
+  int a = 0, z = 0;
+  auto r = std::from_chars(b, e, a);
+  bool ok = r.ec == std::errc() && r.ptr != b && a >= 0;
+  if (ok && r.ptr == e) {
+    z = a;
+  } else if (ok && *r.ptr == '-') {
+    auto r2 = std::from_chars(r.ptr + 1, e, z);
+    ok = r2.ec == std::errc() && r2.ptr == e && r2.ptr != r.ptr + 1 && z >= a;
+  } else {
+    ok = false;
   }
-  throw std::invalid_argument("--slices wants A-B (0-based, inclusive), got '" + s + "'");
+  if (!ok)
+    throw std::invalid_argument("--slices wants A-B (0-based, inclusive, each 0.." + std::to_string(INT_MAX) +
+                                "), got '" + s + "'");
+  *first = a;
+  *last = z;
 }
 
 namespace {
@@ -198,6 +213,7 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
   // written last (the range is found while streaming), and a slice that
   // does not match fails the build before the temporary becomes the store.
   std::vector<float> vmin(count, 0.f), vmax(count, 0.f);
+  const double largest = integer ? 0 : largest_float_input(*filters, levels);
   if (!integer) for_each_slice(first, last, b.threads, [&](int z) {
     auto rows = src.open(z);
     std::vector<float> row(static_cast<size_t>(W) * C);
@@ -216,6 +232,14 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
         hi = std::max(hi, v);
       }
       if (y % 64 == 63 || y == H - 1) checking.add(static_cast<long long>(W) * (y % 64 + 1));
+    }
+    if (std::max(-static_cast<double>(lo), static_cast<double>(hi)) > largest) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "values reach %g; the float transform with %s at %d levels takes magnitudes up to %.3g "
+                    "(scale the data, or use fewer --levels)",
+                    std::fabs(lo) > std::fabs(hi) ? lo : hi, filters->name.c_str(), levels, largest);
+      throw IoError(src.name(z), buf);
     }
     vmin[z] = std::isfinite(lo) ? lo : 0.f;
     vmax[z] = std::isfinite(hi) ? hi : 0.f;
@@ -301,6 +325,7 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
     BuildOptions bo = b;
     bo.levels = levels;
     bo.threads = 1;
+    bo.allow_nonfinite = o.allow_nonfinite;
     const TransformData t = build_transform(img, bo, src.name(z));
     for (int c = 0; c < C; ++c)
       for (int y = 0; y < PH; ++y) writer.put(part, c, y, 0, PW, t.plane(c) + static_cast<size_t>(y) * PW);

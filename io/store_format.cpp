@@ -17,6 +17,7 @@
 #include "io/io_error.h"
 #include "io/store_exr.h"
 #include "wavelet/error.h"
+#include "wavelet/filter_set.h"
 
 namespace lw {
 namespace {
@@ -73,6 +74,17 @@ void validate_part_header(const PartHeader& h, const std::string& path) {
   if (h.slice < 0 || h.slice_count < 1 || h.slice >= h.slice_count)
     throw IoError(path, "invalid lenswave.slice / sliceCount");
   if (h.channels.empty() || h.channels.size() > 64) throw IoError(path, "no channels, or too many");
+  try {
+    find_filter_set(h.filter);
+  } catch (const WaveletError&) {
+    std::string shown;  // printable, so a damaged name does not vanish or garble the terminal
+    for (unsigned char ch : h.filter.substr(0, 40)) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, ch >= 32 && ch < 127 ? "%c" : "\\x%02x", ch);
+      shown += buf;
+    }
+    throw IoError(path, "the store's filter set '" + shown + "' is not one Lenswave knows (see 'lenswave filters')");
+  }
 }
 
 const char* transform_kind_name(TransformKind t) { return t == TransformKind::kInteger ? "integer" : "float"; }
@@ -117,6 +129,9 @@ Imf::Header to_exr_header(const PartHeader& h) {
   hdr.insert(kVersion, Imf::IntAttribute(h.format_version));
   hdr.insert("lenswave.filter", Imf::StringAttribute(h.filter));
   hdr.insert("lenswave.levels", Imf::IntAttribute(h.levels));
+  // Repeats the tile description so that a damaged one is caught: OpenEXR
+  // decodes a tile of the wrong declared size into wrong pixels or worse.
+  hdr.insert("lenswave.tileSize", Imf::IntAttribute(h.tile_size));
   hdr.insert("lenswave.layout", Imf::StringAttribute(layout_name(h.layout)));
   hdr.insert("lenswave.originalSize", Imf::V2iAttribute(Imath::V2i(h.original_width, h.original_height)));
   hdr.insert("lenswave.paddedSize", Imf::V2iAttribute(Imath::V2i(h.padded_width, h.padded_height)));
@@ -174,6 +189,10 @@ PartHeader from_exr_header(const Imf::Header& hdr, const std::string& path) {
   if (hdr.tileDescription().xSize != hdr.tileDescription().ySize || h.tile_size < 8 || h.tile_size > 4096 ||
       hdr.tileDescription().mode != Imf::ONE_LEVEL)
     throw IoError(path, "the store's tiles are not square single-level tiles of 8..4096 samples");
+  if (const auto* a = hdr.findTypedAttribute<Imf::IntAttribute>("lenswave.tileSize"))
+    if (a->value() != h.tile_size)
+      throw IoError(path, "the tile description (" + std::to_string(h.tile_size) + ") disagrees with lenswave.tileSize (" +
+                              std::to_string(a->value()) + "): the header is damaged");
   bool known = false;
   for (const CompressionName& c : kCompressions)
     if (hdr.compression() == c.value) h.compression = c.ours, known = true;

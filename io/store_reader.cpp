@@ -6,10 +6,12 @@
 
 #include <cstring>
 #include <list>
+#include <set>
 #include <unordered_map>
 #include <exception>
 #include <vector>
 
+#include "io/exr_header_check.h"
 #include "io/io_error.h"
 #include "io/store_exr.h"
 
@@ -46,6 +48,7 @@ StoreReader::StoreReader(const std::string& path, size_t cache_bytes) : path_(pa
     check_parts_agree();
     return;
   }
+  check_exr_headers(path);
   try {
     impl_->exr = std::make_unique<Imf::MultiPartInputFile>(path.c_str());
   } catch (const std::exception& e) {
@@ -63,6 +66,13 @@ void StoreReader::check_parts_agree() const {
         h.padded_width != headers_[0].padded_width || h.padded_height != headers_[0].padded_height ||
         h.channels != headers_[0].channels || h.transform != headers_[0].transform || h.color != headers_[0].color)
       throw IoError(path_, "slices of the store disagree on filter, levels, size, channels or transform");
+  // Each part is one dataset slice: distinct, and inside the dataset.
+  std::set<int> seen;
+  for (const PartHeader& h : headers_) {
+    if (h.slice_count != headers_[0].slice_count || h.slice >= h.slice_count)
+      throw IoError(path_, "slices of the store disagree on lenswave.sliceCount");
+    if (!seen.insert(h.slice).second) throw IoError(path_, "two parts hold slice " + std::to_string(h.slice));
+  }
 }
 
 long long StoreReader::tiles_read() const { return compact_ ? compact_->tiles_read() : tiles_read_; }

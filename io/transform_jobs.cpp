@@ -64,6 +64,8 @@ void transform_size(int width, int height, int levels, const std::string& fit, c
 }
 
 int resolve_levels(int width, int height, const FilterSet& f, PixelType type, int requested, bool integer_transform) {
+  if (requested == 0 || requested < -1)
+    throw WaveletError("build", "--levels must be at least 1 (got " + std::to_string(requested) + "); leave it out for the default");
   const int levels = requested < 0 ? default_levels(width, height, f.name, type, integer_transform) : requested;
   const int most = max_levels(width, height, BalancedScheme::of(f));
   if (levels > most)
@@ -83,13 +85,24 @@ TransformData build_transform(const Image& img, const BuildOptions& o, const std
     const int levels = resolve_levels(img.width, img.height, f, img.pixel_type, o.levels);
     if (o.fit != "pad" && o.fit != "resample")
       throw WaveletError("build", "unknown fit '" + o.fit + "' (known: pad, resample)");
+    const double largest = largest_float_input(f, levels);
     for (int c = 0; c < img.channels(); ++c) {
       const float* p = img.plane(c);
       const size_t n = static_cast<size_t>(img.width) * img.height;
-      for (size_t i = 0; i < n; ++i)
-        if (!std::isfinite(p[i]))
-          throw WaveletError("build", "pixel " + std::to_string(i % img.width) + "," + std::to_string(i / img.width) +
-                                          " of channel " + img.channel_names[c] + " is NaN or infinite");
+      for (size_t i = 0; i < n; ++i) {
+        const auto where = [&] {
+          return "pixel " + std::to_string(i % img.width) + "," + std::to_string(i / img.width) + " of channel " +
+                 img.channel_names[c];
+        };
+        if (!std::isfinite(p[i])) {
+          if (o.allow_nonfinite) continue;
+          throw WaveletError("build", where() + " is NaN or infinite");
+        }
+        if (std::fabs(p[i]) > largest)
+          throw WaveletError("build", where() + " is " + std::to_string(p[i]) + "; the float transform with " + f.name +
+                                          " at " + std::to_string(levels) + " levels takes magnitudes up to " +
+                                          std::to_string(largest) + " (scale the data, or use fewer levels)");
+      }
     }
 
     TransformData t;

@@ -18,6 +18,7 @@ struct BuildOptions {
   std::string layout = "balanced";
   int threads = 0;             // 0: all cores
   int tile_size = 64;
+  bool allow_nonfinite = false;  // keep NaN/Inf pixels instead of refusing them
 };
 
 // The default depth: as deep as the size and (for integer data in the float

@@ -27,6 +27,7 @@ target_link_libraries(tiling_tests PRIVATE lenswave_tiling GTest::gtest_main)
 gtest_discover_tests(tiling_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(io_tests
+  io/atomic_file_test.cpp
   io/compact_store_test.cpp
   io/container_test.cpp
   io/contour_io_test.cpp
@@ -44,7 +45,7 @@ gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60)
 # The real command, run as a user would.
 add_executable(cli_tests cli/lenswave_cli_test.cpp cli/cmd_tile_test.cpp)
 target_link_libraries(cli_tests PRIVATE lenswave_io GTest::gtest_main)
-target_compile_definitions(cli_tests PRIVATE LENSWAVE_BIN="$<TARGET_FILE:lenswave>")
+target_compile_definitions(cli_tests PRIVATE LENSWAVE_BIN="$<TARGET_FILE:lenswave>" LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests lenswave)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 

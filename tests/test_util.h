@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -43,10 +44,23 @@ PlaneView<T> view(std::vector<T>& v, int w, int h) {
   return {v.data(), w, w, h};
 }
 
-// A private folder for this test process: /tmp/lenswave_<tag>_<pid>.
+// A private folder for this test process: /tmp/lenswave_<tag>_<pid>,
+// removed when the process ends (set LENSWAVE_KEEP_TEST_DIRS to keep it).
 inline std::string temp_dir(const std::string& tag) {
+  struct Cleanup {
+    std::vector<std::string> dirs;
+    ~Cleanup() {
+      if (std::getenv("LENSWAVE_KEEP_TEST_DIRS")) return;
+      for (const std::string& d : dirs) {
+        std::error_code ec;
+        std::filesystem::remove_all(d, ec);
+      }
+    }
+  };
+  static Cleanup cleanup;
   const std::string d = std::filesystem::temp_directory_path() / ("lenswave_" + tag + "_" + std::to_string(getpid()));
   std::filesystem::create_directories(d);
+  if (std::find(cleanup.dirs.begin(), cleanup.dirs.end(), d) == cleanup.dirs.end()) cleanup.dirs.push_back(d);
   return d;
 }
 

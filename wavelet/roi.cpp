@@ -32,7 +32,7 @@ void RoiReconstructor<T>::check(const RoiRequest& q) const {
     fail("levels up " + std::to_string(q.levels_up) + " must be within 0.." + std::to_string(q.level) +
          " (the context level)");
   const int w = width_ >> q.level, h = height_ >> q.level;
-  if (q.width <= 0 || q.height <= 0 || q.x < 0 || q.y < 0 || q.x + q.width > w || q.y + q.height > h)
+  if (q.width <= 0 || q.height <= 0 || q.x < 0 || q.y < 0 || q.x > w - q.width || q.y > h - q.height)
     fail("window " + std::to_string(q.width) + "x" + std::to_string(q.height) + " at " + std::to_string(q.x) +
          "," + std::to_string(q.y) + " is not inside the " + std::to_string(w) + "x" + std::to_string(h) +
          " image of level " + std::to_string(q.level));

@@ -1,6 +1,8 @@
 #include "wavelet/sizing.h"
 
 #include <algorithm>
+#include <cfloat>
+#include <cmath>
 #include <string>
 
 #include "wavelet/error.h"
@@ -43,6 +45,16 @@ void check_levels(int width, int height, int levels, const BalancedScheme& schem
   if (width <= 0 || height <= 0) throw WaveletError(operation, "empty image");
   check_levels_1d(width, levels, scheme, operation);
   check_levels_1d(height, levels, scheme, operation);
+}
+
+double largest_float_input(const FilterSet& f, int levels) {
+  double norm = 1;
+  for (const std::vector<double>* taps : {&f.a, &f.b, &f.p, &f.q}) {
+    double l1 = 0;
+    for (double t : *taps) l1 += std::fabs(t);
+    norm = std::max(norm, l1);
+  }
+  return FLT_MAX / 16 / std::pow(norm, 2.0 * levels + 2);
 }
 
 }  // namespace lw

@@ -21,4 +21,11 @@ void check_levels(int width, int height, int levels, const BalancedScheme& schem
                   const char* operation);
 void check_levels_1d(int n, int levels, const BalancedScheme& scheme, const char* operation);
 
+// The largest input magnitude the float32 transform takes at this depth
+// without overflowing: every 2D level filters each sample twice, and no
+// filter multiplies a magnitude by more than its l1 norm, so FLT_MAX over the
+// largest norm to the power 2 * levels + 2 (the reconstruction's synthesis
+// on top), with a factor 16 for boundary filters and error sums.
+double largest_float_input(const FilterSet& filters, int levels);
+
 }  // namespace lw

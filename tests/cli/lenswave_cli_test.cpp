@@ -84,7 +84,7 @@ TEST(Cli, RoiIsTheCropOfTheLevelImage) {
   for (int c = 0; c < 3; ++c)
     for (int y = 0; y < 128; ++y)
       for (int x = 0; x < 128; ++x)
-        ASSERT_NEAR(w.plane(c)[y * 128 + x], l1.plane(c)[(y + 28) * l1.width + x + 20], 1e-3);
+        ASSERT_EQ(w.plane(c)[y * 128 + x], l1.plane(c)[(y + 28) * l1.width + x + 20]);
 }
 
 void expect_one_line_error(const CommandResult& r, const std::string& must_contain) {
@@ -439,6 +439,121 @@ TEST(Cli, CompactStoreEndToEnd) {
   expect_one_line_error(run("verify " + in + " " + dir() + "/flip.lws"), "corrupt");
   for (auto& e : std::filesystem::directory_iterator(dir()))
     EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+}  // namespace
+}  // namespace lw
+
+namespace lw {
+namespace {
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+void write_bytes(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+void put_u32(std::string* s, size_t at, uint32_t v) {
+  for (int i = 0; i < 4; ++i) (*s)[at + i] = static_cast<char>((v >> (8 * i)) & 0xff);
+}
+
+// Issue 11, defect 1: a store whose tile description disagrees with what
+// the store is was a double free or wrong pixels; now refused on open.
+TEST(Cli, DamagedTileDescriptionIsRefused) {
+  const std::string store = dir() + "/tiles.exr";
+  ASSERT_EQ(run("build " + std::string(LENSWAVE_SOURCE_DIR) + "/samples/astronaut.png -o " + store + " -q").code, 0);
+  const std::string good = read_bytes(store);
+  const size_t at = good.find(std::string("tiles\0tiledesc\0", 15));
+  ASSERT_NE(at, std::string::npos);
+  const size_t xsize = at + 15 + 4;  // after the attribute's size field
+  for (auto [w, h] : std::vector<std::pair<uint32_t, uint32_t>>{{64, 100}, {65, 65}, {1000, 1000}, {32, 32}}) {
+    std::string bad = good;
+    put_u32(&bad, xsize, w);
+    put_u32(&bad, xsize + 4, h);
+    const std::string path = dir() + "/tiles_" + std::to_string(w) + "x" + std::to_string(h) + ".exr";
+    write_bytes(path, bad);
+    const std::string why = w == h ? "lenswave.tileSize" : "tiles";
+    expect_one_line_error(run("reconstruct " + path + " -o " + dir() + "/t.png"), why);
+    expect_one_line_error(run("roi " + path + " --context-level 3 --at 0,0 --levels 1 -o " + dir() + "/t.exr"), why);
+    expect_one_line_error(run("verify " + std::string(LENSWAVE_SOURCE_DIR) + "/samples/astronaut.png " + path), why);
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir() + "/t.png"));
+}
+
+// Defect 8 (last part) and 10: a damaged string attribute's size field, and
+// a filter name of NUL bytes.
+TEST(Cli, DamagedHeaderAttributesAreRefused) {
+  const std::string store = dir() + "/attrs.exr";
+  ASSERT_EQ(run("build " + make_png("attrs.png", 96, 64) + " -o " + store + " -q").code, 0);
+  const std::string good = read_bytes(store);
+  const size_t at = good.find(std::string("lenswave.filter\0string\0", 23));
+  ASSERT_NE(at, std::string::npos);
+  std::string huge = good;
+  put_u32(&huge, at + 23, 0x7ffffff0);
+  write_bytes(dir() + "/huge_attr.exr", huge);
+  const CommandResult r = run("info " + dir() + "/huge_attr.exr");
+  expect_one_line_error(r, "claims 2147483632 bytes");
+  std::string nul = good;
+  const uint32_t n = static_cast<unsigned char>(good[at + 23]);
+  for (uint32_t i = 0; i < n; ++i) nul[at + 27 + i] = '\0';
+  write_bytes(dir() + "/nul_filter.exr", nul);
+  expect_one_line_error(run("info " + dir() + "/nul_filter.exr"), "filter set '\\x00");
+}
+
+// Defects 2 and 8: numbers out of range are one-line user errors.
+TEST(Cli, NumbersOutOfRangeAreOneLineErrors) {
+  const std::string in = make_png("nums.png", 128, 96);
+  const std::string store = dir() + "/nums.lws";
+  ASSERT_EQ(run("build " + in + " -o " + store + " -q").code, 0);
+  const std::string roi = "roi " + store + " --context-level 2 --levels 1 -o " + dir() + "/n.exr ";
+  expect_one_line_error(run(roi + "--at 2147483647,0 --size 1"), "not inside");
+  expect_one_line_error(run(roi + "--at 0,2147483647 --size 1"), "not inside");
+  expect_one_line_error(run(roi + "--at 99999999999,0"), "--at wants X,Y");
+  expect_one_line_error(run(roi + "--at 1,2,3"), "--at wants X,Y");
+  expect_one_line_error(run(roi + "--at 0,0 --keep nan"), "--keep");
+  expect_one_line_error(run(roi + "--at 0,0 --size 0"), "--size");
+  const std::string out = " -o " + dir() + "/nums2.lws -q";
+  expect_one_line_error(run("build " + in + out + " --slices 99999999999-99999999999"), "--slices wants");
+  expect_one_line_error(run("build " + in + out + " --slices 3-1"), "--slices wants");
+  expect_one_line_error(run("build " + in + out + " --levels -1"), "--levels");
+  expect_one_line_error(run("build " + in + out + " --levels 0"), "--levels");
+  expect_one_line_error(run("build " + in + out + " --spacing nan,1,1"), "--spacing");
+  EXPECT_FALSE(std::filesystem::exists(dir() + "/nums2.lws"));
+  const std::string lossy = dir() + "/nums_lossy.lws";
+  for (const char* keep : {"-1", "nan", "inf", "1.5", "abc"})
+    expect_one_line_error(run("compress " + store + " -o " + lossy + " --keep " + keep), "--keep");
+  expect_one_line_error(run("compress " + store + " -o " + lossy + " --l2-error -3"), "--l2-error");
+  EXPECT_FALSE(std::filesystem::exists(lossy));
+  // --help still prints the whole help.
+  const CommandResult help = run("roi --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_GT(lines(help.out), 5);
+}
+
+// Defects 5 and 9: an output that is an input, or an extension that does
+// not say what is written, is refused and the input is left as it was.
+TEST(Cli, OutputsNeverReplaceInputsAndMatchTheirExtension) {
+  const std::string in = make_png("same.png", 64, 48);
+  const std::string before = read_bytes(in);
+  expect_one_line_error(run("build " + in + " -o " + in + " -q"), "is also an input");
+  EXPECT_EQ(read_bytes(in), before);
+  const std::string store = dir() + "/same.exr";
+  ASSERT_EQ(run("build " + in + " -o " + store + " -q").code, 0);
+  const std::string store_bytes = read_bytes(store);
+  expect_one_line_error(run("compress " + store + " --keep 0.5 -o " + store), "is also an input");
+  std::filesystem::remove(dir() + "/same_link.exr");
+  std::filesystem::create_symlink(store, dir() + "/same_link.exr");
+  expect_one_line_error(run("compress " + store + " --keep 0.5 -o " + dir() + "/same_link.exr"), "is also an input");
+  expect_one_line_error(run("reconstruct " + store + " -o " + store), "is also an input");
+  expect_one_line_error(run("merge " + store + " -o " + store), "is also an input");
+  EXPECT_EQ(read_bytes(store), store_bytes);
+  expect_one_line_error(run("build " + in + " -o " + dir() + "/out.png -q"), "out.png");
+  EXPECT_FALSE(std::filesystem::exists(dir() + "/out.png"));
+  expect_one_line_error(run("contours " + in + " --iso 100 -o " + dir() + "/c.pdf"), ".txt");
+  EXPECT_FALSE(std::filesystem::exists(dir() + "/c.pdf"));
 }
 
 }  // namespace

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "io/io_error.h"
 #include "io/store_merge.h"
 #include "io/store_reader.h"
+#include "io/transform_jobs.h"
+#include "wavelet/filter_set.h"
+#include "wavelet/sizing.h"
 #include "tests/io/io_test_util.h"
 #include "wavelet/balanced_transform.h"
 
@@ -97,6 +101,49 @@ TEST(StoreBuild, RefusesNonFiniteUnlessAllowed) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/out.exr"));
   o.allow_nonfinite = true;
   EXPECT_NO_THROW(build_store(*src, dir + "/out.exr", o));
+  // Issue 11: also off the streaming path (resampling, other layouts).
+  for (const char* fit : {"pad", "resample"})
+    for (const char* layout : {"balanced", "standard"}) {
+      StoreBuildOptions p = o;
+      p.build.fit = fit;
+      p.build.layout = layout;
+      EXPECT_NO_THROW(build_store(*src, dir + "/out_" + fit + layout + ".exr", p)) << fit << " " << layout;
+      p.allow_nonfinite = false;
+      EXPECT_THROW(build_store(*src, dir + "/no_" + fit + layout + ".exr", p), IoError) << fit << " " << layout;
+    }
+}
+
+// Issue 11: finite floats the float transform would overflow are refused,
+// naming the limit, on every build path; values below it build and verify.
+TEST(StoreBuild, RefusesMagnitudesTheFloatTransformWouldOverflow) {
+  const std::string dir = test::temp_dir("huge");
+  Image img = test::noise_image(64, 48, {"Y"}, PixelType::kFloat, 5);
+  img.planes[100] = 3e38f;
+  write_image(dir + "/huge.exr", img, PixelType::kFloat);
+  const auto src = open_slices({dir + "/huge.exr"});
+  for (const char* fit : {"pad", "resample"}) {
+    StoreBuildOptions o;
+    o.build.fit = fit;
+    try {
+      build_store(*src, dir + "/out.exr", o);
+      FAIL() << fit;
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("takes magnitudes up to"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("huge.exr"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out.exr"));
+  }
+  // Just under the limit builds, and comes back finite.
+  const double limit = largest_float_input(find_filter_set(default_filter_name()), 2);
+  img.planes[100] = static_cast<float>(limit * 0.99);
+  write_image(dir + "/big.exr", img, PixelType::kFloat);
+  StoreBuildOptions o;
+  o.build.levels = 2;
+  build_store(*open_slices({dir + "/big.exr"}), dir + "/big_store.exr", o);
+  const StoreReader r(dir + "/big_store.exr");
+  const Image back = reconstruct_level(r, 0, 0);
+  for (float v : back.planes) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_NEAR(back.planes[100] / img.planes[100], 1.0, 1e-4);
 }
 
 TEST(StoreBuild, BadRequestsLeaveNoOutput) {

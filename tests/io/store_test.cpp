@@ -131,7 +131,7 @@ TEST(Store, RejectsBadFiles) {
   };
   // Not an EXR at all; an EXR that is not a store; truncated; newer version; absurd sizes.
   std::ofstream(dir + "/text.exr") << "hello";
-  fails_with(dir + "/text.exr", "cannot read OpenEXR");
+  fails_with(dir + "/text.exr", "not an OpenEXR file");
   Image plain = test::noise_image(16, 16, {"Y"}, PixelType::kFloat, 1);
   write_image(dir + "/plain.exr", plain, PixelType::kFloat);
   fails_with(dir + "/plain.exr", "not a Lenswave store");

@@ -9,14 +9,13 @@
 #include "io/image_io.h"
 #include "io/io_error.h"
 #include "io/store_reader.h"
+#include "tests/test_util.h"
 
 namespace lw {
 namespace {
 
 std::string temp_path(const std::string& name) {
-  const std::string d = std::filesystem::temp_directory_path() / ("lenswave_tf_" + std::to_string(getpid()));
-  std::filesystem::create_directories(d);
-  return d + "/" + name;
+  return test::temp_dir("tf") + "/" + name;
 }
 
 TransformData sample() {

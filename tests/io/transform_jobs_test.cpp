@@ -70,7 +70,7 @@ TEST(TransformJobs, RoiMatchesTheLevelImage) {
   for (int c = 0; c < 3; ++c)
     for (int y = 0; y < 32; ++y)
       for (int x = 0; x < 32; ++x)
-        ASSERT_NEAR(roi.plane(c)[y * 32 + x], l1.plane(c)[(y + 8) * l1.width + x + 16], 1e-5 * 255);
+        ASSERT_EQ(roi.plane(c)[y * 32 + x], l1.plane(c)[(y + 8) * l1.width + x + 16]);
 }
 
 TEST(TransformJobs, ClearErrors) {

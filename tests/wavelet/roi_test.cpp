@@ -60,8 +60,9 @@ TEST(Roi, EqualsCropOfFullReconstruction) {
             worst = std::max(worst, std::fabs(double(out[y * (ww << r) + x]) - want));
             worst2 = std::max(worst2, std::fabs(double(out2[y * (ww << r) + x]) - want));
           }
-        ASSERT_LE(worst, 1e-5 * 255) << f.name << " d=" << d << " r=" << r;
-        ASSERT_LE(worst2, 1e-5 * 255) << f.name << " context d=" << d << " r=" << r;
+        // The same kernels on the same samples: bit-identical, as the README says.
+        ASSERT_EQ(worst, 0) << f.name << " d=" << d << " r=" << r;
+        ASSERT_EQ(worst2, 0) << f.name << " context d=" << d << " r=" << r;
       }
     }
   }
