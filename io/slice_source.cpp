@@ -225,16 +225,33 @@ class NiftiSource : public SliceSource {
  public:
   explicit NiftiSource(const std::string& path) : path_(path) {
     nifti_set_debug_level(0);
-    nifti_image* nim = nifti_image_read(path.c_str(), 1);
-    if (!nim || !nim->data) {
-      if (nim) nifti_image_free(nim);
-      throw IoError(path, "cannot read NIfTI volume");
-    }
+    // The header first: libnifti allocates whatever the header declares,
+    // so the declared size is checked against the file before any data.
+    nifti_image* nim = nifti_image_read(path.c_str(), 0);
+    if (!nim) throw IoError(path, "cannot read NIfTI volume");
     const auto free_nim = [&] { nifti_image_free(nim); };
     const long long nx = nim->nx, ny = nim->ny, nz = std::max<int64_t>(1, nim->nz) * std::max<int64_t>(1, nim->nt);
-    if (nx <= 0 || ny <= 0 || nx > (1 << 20) || ny > (1 << 20)) {
+    if (nx <= 0 || ny <= 0 || nx > (1 << 20) || ny > (1 << 20) || nz > (1 << 20) || nim->nbyper <= 0) {
       free_nim();
       throw IoError(path, "impossible NIfTI dimensions");
+    }
+    {
+      const std::string data_file = nim->iname ? nim->iname : path;
+      std::error_code ec;
+      const long long have = static_cast<long long>(std::filesystem::file_size(data_file, ec));
+      const long long need = nx * ny * nz * nim->nbyper;
+      // gzip cannot compress by more than about 1032:1.
+      const long long can_hold = nifti_is_gzfile(data_file.c_str()) ? have * 1032 : have - nim->iname_offset;
+      if (!ec && need > can_hold) {
+        free_nim();
+        throw IoError(path, "declares " + std::to_string(nx) + "x" + std::to_string(ny) + "x" + std::to_string(nz) +
+                                " voxels (" + std::to_string(need) + " bytes) but its data file holds only " +
+                                std::to_string(have) + " bytes");
+      }
+    }
+    if (nifti_image_load(nim) != 0 || !nim->data) {
+      free_nim();
+      throw IoError(path, "cannot read the NIfTI voxel data");
     }
     info_.width = static_cast<int>(nx);
     info_.height = static_cast<int>(ny);

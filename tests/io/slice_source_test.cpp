@@ -96,6 +96,26 @@ TEST(SliceSource, NiftiKeepsValuesAndSpacing) {
   EXPECT_EQ(read_slice(*s, 2)[3], static_cast<float>((2 * 35 + 3) * 97 - 1000));
 }
 
+// Issue 11 (fuzzing): a NIfTI header that declares far more voxels than
+// its file holds is refused before libnifti allocates them.
+TEST(SliceSource, NiftiDeclaringMoreThanItsFileHoldsIsRefused) {
+  const std::string dir = test::temp_dir("nifti_huge");
+  for (const char* name : {"/small.nii", "/small.nii.gz"}) {
+    const int64_t dims[] = {3, 30000, 30000, 40, 1, 1, 1, 1};
+    nifti_image* nim = nifti_make_new_nim(dims, DT_UINT8, 0);  // no data: only the header is written
+    const std::string path = dir + name;
+    nifti_set_filenames(nim, path.c_str(), 0, 1);
+    nifti_image_write_hdr_img(nim, 0, "wb");
+    nifti_image_free(nim);
+    try {
+      open_slices({path});
+      ADD_FAILURE() << path << " opened";
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("declares 30000x30000x40 voxels"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(SliceSource, RawVolumes) {
   const std::string dir = test::temp_dir("raw");
   const std::string path = dir + "/v.raw";
