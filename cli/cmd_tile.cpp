@@ -51,6 +51,7 @@ void add_tile(CLI::App& app) {
   cmd->callback([=] {
     if (!stack->empty()) files->push_back(*stack);
     if (files->empty()) throw IoError(*out, "give contour files (a pair A B, or --stack FILE)");
+    check_mesh_output(*out);  // before any work
     std::vector<tiling::Contour> contours;
     int read = 0;  // contours of the earlier files: a contour without z sits at its index in the whole stack
     for (const std::string& f : *files) {

@@ -182,9 +182,14 @@ void write_contours(const std::string& path, const std::vector<tiling::Contour>&
   });
 }
 
-void write_mesh(const std::string& path, const Mesh& mesh) {
+void check_mesh_output(const std::string& path) {
   const std::string ext = lower_extension(path);
   if (ext != "obj" && ext != "ply" && ext != "stl") throw IoError(path, "mesh format by extension: .obj, .ply or .stl");
+}
+
+void write_mesh(const std::string& path, const Mesh& mesh) {
+  check_mesh_output(path);
+  const std::string ext = lower_extension(path);
   write_stream_atomically(path, [&](std::ostream& out) {
     if (ext == "obj") {
       out << "# Lenswave tiling\n";

@@ -44,6 +44,9 @@ int append_band(const tiling::Contour& p, const tiling::Contour& q, const tiling
 // `first`: its polygon triangulated, facing up (+z) or down.
 void append_cap(const tiling::Contour& c, int first, bool facing_up, Mesh* mesh);
 
+// Throws IoError unless `path` ends in .obj, .ply or .stl.
+void check_mesh_output(const std::string& path);
+
 // .obj, .ply (ASCII) or .stl (binary) by extension; atomic. Throws IoError.
 void write_mesh(const std::string& path, const Mesh& mesh);
 

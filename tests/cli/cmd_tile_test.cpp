@@ -58,12 +58,16 @@ TEST(CliTile, PlainFilesStackInOrder) {
 }
 
 // Defect 10: "0 0 junk" is refused naming file and line; no mesh is written.
+// Defect 9: an output extension that is no mesh format is refused up front.
 TEST(CliTile, ExtraTokensAreOneLineErrors) {
   std::ofstream(dir() + "/A.txt") << "0 0\n4 0\n4 4\n0 4\n";
   std::ofstream(dir() + "/junk.txt") << "0 0 junk\n4 0\n4 4\n";
   const std::string out = dir() + "/junk.obj";
   expect_one_line_error(run("tile " + dir() + "/A.txt " + dir() + "/junk.txt -o " + out), "junk.txt: line 1: expected");
   EXPECT_FALSE(std::filesystem::exists(out));
+  // An unknown mesh extension is refused before the tiling runs.
+  expect_one_line_error(run("tile " + dir() + "/A.txt " + dir() + "/A.txt -o " + dir() + "/m.xyz"),
+                        "m.xyz: mesh format by extension");
 }
 
 // Defects 9 and 10 for curves: an output extension that is neither .svg nor
