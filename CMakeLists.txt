@@ -12,6 +12,18 @@ option(LENSWAVE_NATIVE "Optimise for the CPU of the build machine" ON)
 option(LENSWAVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LENSWAVE_TESTS "Build the tests" ON)
 option(LENSWAVE_BENCH "Build the Google Benchmark programs" ON)
+# The Python module (python/). Not with the sanitizers: an ASan library
+# loaded into a plain /usr/bin/python3 needs LD_PRELOAD games.
+option(LENSWAVE_PYTHON "Build the Python module lenswave (pybind11)" ON)
+if(LENSWAVE_SANITIZE)
+  set(LENSWAVE_PYTHON OFF)
+endif()
+if(LENSWAVE_PYTHON)
+  # The module links the same static libraries as the CLI into a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  # ...without the cost of PIC: our functions are never interposed.
+  add_compile_options(-fno-semantic-interposition)
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(LENSWAVE_NATIVE)
@@ -56,4 +68,7 @@ endif()
 include(codec/targets.cmake)
 if(LENSWAVE_BENCH)
   add_subdirectory(bench)
+endif()
+if(LENSWAVE_PYTHON)
+  add_subdirectory(python)
 endif()

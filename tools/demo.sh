@@ -5,11 +5,13 @@
 # window 3 levels up, and the full image (which must equal the input pixel
 # for pixel), compares its size with the float32 OpenEXR store; then builds
 # and verifies the head phantom volume and the monthly time-lapse, and takes
-# a viewer screenshot. Results go to out/.
+# a viewer screenshot. Results go to out/. Installs the Python module
+# `lenswave` for /usr/bin/python3.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install_deps.sh
 bash tools/build.sh
+bash tools/install_python.sh
 lw=build/cli/lenswave
 mkdir -p out
 $lw build samples/astronaut.png -o out/astronaut.lws --levels 5
@@ -19,6 +21,9 @@ $lw reconstruct out/astronaut.lws -o out/astronaut_back.png
 # oiiotool --diff exits non-zero when any pixel differs.
 oiiotool samples/astronaut.png out/astronaut_back.png --diff >/dev/null
 echo "round trip: every pixel of samples/astronaut.png came back exactly"
+# The same store from Python: the window above, as a numpy array.
+/usr/bin/python3 -c "import lenswave; s = lenswave.open('out/astronaut.lws'); w = s.roi(3, 20, 6, levels_up=3)
+print('python:', s, '- window', w.shape, w.dtype)"
 $lw build samples/astronaut.png -o out/astronaut.exr --levels 5 --quiet
 echo "store sizes: compact $(stat -c %s out/astronaut.lws) bytes, float32 OpenEXR $(stat -c %s out/astronaut.exr) bytes, PNG $(stat -c %s samples/astronaut.png) bytes"
 # A 16-bit slice stack and a time-lapse: build, describe, verify (exact).

@@ -1,0 +1,77 @@
+#!/usr/bin/python3
+"""The Python module against PyWavelets, same float32 array, one run.
+
+lenswave.decompose / lenswave.reconstruct against pywt.wavedec2 /
+pywt.waverec2 (mode 'symmetric'), 5 levels, for bior2.2 (both libraries'),
+haar and Daubechies-4 (lenswave 'd4', pywt 'db2'); Lenswave on 1 thread and
+on all cores. Then two Python threads each decomposing its own copy at
+once (threads=1): with the GIL released they take about as long as one.
+
+  usage: PYTHONPATH=build/python bench/python_vs_pywt.py [--size 4096] [--levels 5] [--repeats 3]
+"""
+import argparse
+import os
+import threading
+import time
+
+import numpy as np
+import pywt
+
+import lenswave
+
+PAIRS = [("bior2.2", "bior2.2"), ("haar", "haar"), ("d4", "db2")]
+
+
+def median_time(f, repeats):
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = f()
+        times.append(time.perf_counter() - t0)
+    return sorted(times)[len(times) // 2], out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--size", type=int, default=4096)
+    ap.add_argument("--levels", type=int, default=5)
+    ap.add_argument("--repeats", type=int, default=3)
+    a = ap.parse_args()
+    n, L = a.size, a.levels
+    rng = np.random.default_rng(7)
+    y, x = np.mgrid[0:n, 0:n].astype(np.float32)
+    img = (128 + 100 * np.sin(x * 0.01) * np.cos(y * 0.013) + rng.uniform(-8, 8, (n, n))).astype(np.float32)
+    mpix = n * n / 1e6
+    cores = os.cpu_count()
+    print(f"{n}x{n} float32, {L} levels, MPix/s (median of {a.repeats}); lenswave {lenswave.__version__} from "
+          f"{lenswave.__file__}, PyWavelets {pywt.__version__}, {cores} cores")
+    print(f"{'filter':22}{'decompose':>11}{'reconstruct':>13}{'dec ratio':>11}{'rec ratio':>11}")
+    for lw_name, pw_name in PAIRS:
+        t_pd, coeffs = median_time(lambda: pywt.wavedec2(img, pw_name, mode="symmetric", level=L), a.repeats)
+        t_pr, back = median_time(lambda: pywt.waverec2(coeffs, pw_name, mode="symmetric"), a.repeats)
+        assert np.allclose(back[:n, :n], img, atol=1e-2)
+        print(f"{'pywt ' + pw_name:22}{mpix / t_pd:11.1f}{mpix / t_pr:13.1f}")
+        for threads in (1, 0):
+            t_ld, c = median_time(lambda: lenswave.decompose(img, lw_name, L, threads=threads), a.repeats)
+            t_lr, back = median_time(lambda: lenswave.reconstruct(c, lw_name, L, threads=threads), a.repeats)
+            assert c.shape == img.shape and np.allclose(back, img, atol=1e-2)
+            label = f"lenswave {lw_name}, {threads or cores}t"
+            print(f"{label:22}{mpix / t_ld:11.1f}{mpix / t_lr:13.1f}{t_pd / t_ld:10.1f}x{t_pr / t_lr:10.1f}x")
+    # The GIL: two threads at once against one call.
+    copies = [img.copy(), img.copy()]
+    t_one, _ = median_time(lambda: lenswave.decompose(copies[0], "bior2.2", L, threads=1), a.repeats)
+
+    def two_at_once():
+        ts = [threading.Thread(target=lenswave.decompose, args=(c, "bior2.2", L), kwargs={"threads": 1}) for c in copies]
+        for t in ts:
+            t.start()
+        for t in ts:
+            t.join()
+
+    t_two, _ = median_time(two_at_once, a.repeats)
+    print(f"two Python threads decomposing at once (1 engine thread each): {t_two / t_one:.2f}x the time of one "
+          f"({t_one * 1e3:.0f} ms vs {t_two * 1e3:.0f} ms; 2.00x would mean the GIL is held)")
+
+
+if __name__ == "__main__":
+    main()

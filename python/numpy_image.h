@@ -1,0 +1,36 @@
+// numpy arrays <-> the core's images. Shapes follow numpy's image habit:
+// (H, W) for one channel, (H, W, C) with channels last; io/ and wavelet/
+// keep channel-after-channel planes (io/image.h).
+#pragma once
+#include <pybind11/numpy.h>
+
+#include <string>
+#include <vector>
+
+#include "io/image.h"
+
+namespace lw::py {
+
+namespace pb = pybind11;
+
+// A native-order numpy dtype of this kind ('u', 'i', 'f') and item size.
+bool dtype_is(const pb::dtype& dt, char kind, int size);
+// numpy's name of a dtype ("uint8", "float32", ...).
+std::string dtype_name(const pb::dtype& dt);
+
+// The store's pixel type of a numpy dtype: uint8, uint16, int16, float16
+// (half), float32; float64 is stored as float32. Throws TypeError (via
+// pybind11::type_error) naming `what` for any other dtype.
+PixelType pixel_type_of(const pb::dtype& dt, const std::string& what);
+
+// `img` as a C-contiguous array of (H, W) or (H, W, C). Integer types are
+// rounded and clamped to their range as the command line writes them
+// (io/image_io.cpp); half comes back as float16, float as float32.
+pb::array image_to_array(const Image& img, PixelType type);
+
+// Planes (channel after channel, row-major) of an (H, W) or (H, W, C)
+// array, as float or double. Throws ValueError for other shapes.
+template <class T>
+std::vector<T> array_to_planes(const pb::array& a, int* width, int* height, int* channels, const std::string& what);
+
+}  // namespace lw::py
