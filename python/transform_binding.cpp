@@ -49,7 +49,7 @@ int default_depth(int width, int height, const BalancedScheme& s) {
 }
 
 // Transforms every channel plane with the engine, then hands back the
-// top-left out_w x out_h of each, interleaved into the input's shape.
+// top-left (W >> to_level) x (H >> to_level) of each in the input's shape.
 template <class T>
 pb::array run(const pb::array& a, const std::string& filter, std::optional<int> levels, int to_level, int threads,
               bool forward, const char* operation) {
@@ -63,19 +63,29 @@ pb::array run(const pb::array& a, const std::string& filter, std::optional<int> 
   const int ow = forward ? W : W >> to_level, oh = forward ? H : H >> to_level;
   std::vector<pb::ssize_t> shape = {oh, ow};
   if (a.ndim() == 3) shape.push_back(C);
-  pb::array_t<T> out(shape);
-  T* dst = out.mutable_data();
+  const size_t n = static_cast<size_t>(W) * H;
   {
     pb::gil_scoped_release nogil;
     BalancedTransform2D<T> engine(s, {threads});
-    const size_t n = static_cast<size_t>(W) * H;
     for (int c = 0; c < C; ++c) {
       const PlaneView<T> p{planes.data() + c * n, W, W, H};
       if (forward) engine.decompose(p, L);
       else engine.reconstruct(p, L, to_level);
-      for (int y = 0; y < oh; ++y)
-        for (int x = 0; x < ow; ++x) dst[(static_cast<size_t>(y) * ow + x) * C + c] = p.at(x, y);
     }
+  }
+  if (C == 1 && ow == W) {
+    // One whole plane: hand numpy the buffer itself (no copy).
+    auto* owned = new std::vector<T>(std::move(planes));
+    const pb::capsule free_it(owned, [](void* v) { delete static_cast<std::vector<T>*>(v); });
+    return pb::array_t<T>(shape, owned->data(), free_it);
+  }
+  pb::array_t<T> out(shape);
+  T* dst = out.mutable_data();
+  {
+    pb::gil_scoped_release nogil;
+    for (int c = 0; c < C; ++c)
+      for (int y = 0; y < oh; ++y)
+        for (int x = 0; x < ow; ++x) dst[(static_cast<size_t>(y) * ow + x) * C + c] = planes[c * n + static_cast<size_t>(y) * W + x];
   }
   return std::move(out);
 }
