@@ -4,8 +4,8 @@
 lenswave.decompose / lenswave.reconstruct against pywt.wavedec2 /
 pywt.waverec2 (mode 'symmetric'), 5 levels, for bior2.2 (both libraries'),
 haar and Daubechies-4 (lenswave 'd4', pywt 'db2'); Lenswave on 1 thread and
-on all cores. Then two Python threads each decomposing its own copy at
-once (threads=1): with the GIL released they take about as long as one.
+on all cores. Then the longest stall of the main thread while another thread decomposes
+(about the whole call if the GIL were held).
 
   usage: PYTHONPATH=build/python bench/python_vs_pywt.py [--size 4096] [--levels 5] [--repeats 3]
 """
@@ -57,21 +57,26 @@ def main():
             assert c.shape == img.shape and np.allclose(back, img, atol=1e-2)
             label = f"lenswave {lw_name}, {threads or cores}t"
             print(f"{label:22}{mpix / t_ld:11.1f}{mpix / t_lr:13.1f}{t_pd / t_ld:10.1f}x{t_pr / t_lr:10.1f}x")
-    # The GIL: two threads at once against one call.
-    copies = [img.copy(), img.copy()]
-    t_one, _ = median_time(lambda: lenswave.decompose(copies[0], "bior2.2", L, threads=1), a.repeats)
+    # The GIL: while another thread decomposes, this one keeps running
+    # Python. Its longest stall is about the call's length if the GIL is held.
+    done = threading.Event()
+    span = {}
 
-    def two_at_once():
-        ts = [threading.Thread(target=lenswave.decompose, args=(c, "bior2.2", L), kwargs={"threads": 1}) for c in copies]
-        for t in ts:
-            t.start()
-        for t in ts:
-            t.join()
+    def worker():
+        t0 = time.perf_counter()
+        lenswave.decompose(img, "bior2.2", L, threads=1)
+        span["call"] = time.perf_counter() - t0
+        done.set()
 
-    t_two, _ = median_time(two_at_once, a.repeats)
-    print(f"two Python threads decomposing at once (1 engine thread each): {t_two / t_one:.2f}x the time of one "
-          f"({t_one * 1e3:.0f} ms vs {t_two * 1e3:.0f} ms; 2.00x would mean the GIL is held)")
-
+    t = threading.Thread(target=worker)
+    last, stall = time.perf_counter(), 0.0
+    t.start()
+    while not done.is_set():
+        now = time.perf_counter()
+        stall, last = max(stall, now - last), now
+    t.join()
+    print(f"GIL: during a {span['call'] * 1e3:.0f} ms decompose in another thread this one stalled at most "
+          f"{stall * 1e3:.1f} ms")
 
 if __name__ == "__main__":
     main()
