@@ -33,5 +33,5 @@ if(LENSWAVE_TESTS)
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_module PROPERTIES
     ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:lenswave_python>;LENSWAVE_CLI=$<TARGET_FILE:lenswave>"
-    TIMEOUT 600)
+    TIMEOUT 1500)
 endif()

@@ -137,3 +137,17 @@ def test_store_properties_and_paths(lenswave, tmp_path):
     np.testing.assert_array_equal(s.reconstruct(), a)
     info = run_cli("info", tmp_path / "rgba.lws", "--json").stdout
     assert '"filter": "haar"' in info and '"levels": 3' in info and '"width": 70' in info
+
+
+def test_threads_share_one_store(lenswave, tmp_path):
+    # The GIL is released inside reads: windows read from several Python
+    # threads at once equal the same windows read one after another.
+    from concurrent.futures import ThreadPoolExecutor
+    a = smooth_image(256, 256, 3, np.uint8)
+    s = lenswave.build(a, tmp_path / "t.lws", levels=4, axes="yxc")
+    spots = [(x, y) for x in range(0, 12, 3) for y in range(0, 12, 4)]
+    alone = [s.roi(4, x, y, size=4, levels_up=3) for x, y in spots]
+    with ThreadPoolExecutor(4) as pool:
+        together = list(pool.map(lambda p: s.roi(4, p[0], p[1], size=4, levels_up=3), spots))
+    for one, other in zip(alone, together):
+        np.testing.assert_array_equal(one, other)
