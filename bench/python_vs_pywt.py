@@ -31,6 +31,31 @@ def median_time(f, repeats):
     return sorted(times)[len(times) // 2], out
 
 
+def stall_while(f, repeats):
+    """Runs f in another thread; returns the median of (its time, the longest
+    gap between two steps of a loop in this thread meanwhile)."""
+    calls, stalls = [], []
+    for _ in range(repeats):
+        done, span = threading.Event(), {}
+
+        def worker():
+            t0 = time.perf_counter()
+            f()
+            span["call"] = time.perf_counter() - t0
+            done.set()
+
+        t = threading.Thread(target=worker)
+        t.start()
+        last, stall = time.perf_counter(), 0.0
+        while not done.is_set():
+            now = time.perf_counter()
+            stall, last = max(stall, now - last), now
+        t.join()
+        calls.append(span["call"])
+        stalls.append(stall)
+    return sorted(calls)[repeats // 2], sorted(stalls)[repeats // 2]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--size", type=int, default=4096)
@@ -58,25 +83,12 @@ def main():
             label = f"lenswave {lw_name}, {threads or cores}t"
             print(f"{label:22}{mpix / t_ld:11.1f}{mpix / t_lr:13.1f}{t_pd / t_ld:10.1f}x{t_pr / t_lr:10.1f}x")
     # The GIL: while another thread decomposes, this one keeps running
-    # Python. Its longest stall is about the call's length if the GIL is held.
-    done = threading.Event()
-    span = {}
-
-    def worker():
-        t0 = time.perf_counter()
-        lenswave.decompose(img, "bior2.2", L, threads=1)
-        span["call"] = time.perf_counter() - t0
-        done.set()
-
-    t = threading.Thread(target=worker)
-    last, stall = time.perf_counter(), 0.0
-    t.start()
-    while not done.is_set():
-        now = time.perf_counter()
-        stall, last = max(stall, now - last), now
-    t.join()
-    print(f"GIL: during a {span['call'] * 1e3:.0f} ms decompose in another thread this one stalled at most "
-          f"{stall * 1e3:.1f} ms")
+    # Python. Its longest stall is about the call's length if the GIL is held;
+    # time.sleep for as long gives the machine's own scheduling stalls.
+    call = stall_while(lambda: lenswave.decompose(img, "bior2.2", L, threads=1), a.repeats)
+    rest = stall_while(lambda: time.sleep(call[0]), a.repeats)
+    print(f"GIL: while another thread runs a {call[0] * 1e3:.0f} ms decompose this one stalls at most "
+          f"{call[1] * 1e3:.1f} ms (median of {a.repeats}); {rest[1] * 1e3:.1f} ms while it sleeps as long")
 
 if __name__ == "__main__":
     main()
