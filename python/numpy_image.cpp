@@ -69,7 +69,7 @@ pb::array image_to_array(const Image& img, PixelType type) {
 }
 
 template <class T>
-std::vector<T> array_to_planes(const pb::array& a, int* width, int* height, int* channels, const std::string& what) {
+pb::array_t<T> array_to_planes(const pb::array& a, int* width, int* height, int* channels, const std::string& what) {
   if (a.ndim() != 2 && a.ndim() != 3)
     throw pb::value_error(what + ": wants an (H, W) or (H, W, C) array, got " + std::to_string(a.ndim()) + " dimensions");
   if (a.shape(0) < 1 || a.shape(1) < 1 || (a.ndim() == 3 && a.shape(2) < 1))
@@ -79,7 +79,9 @@ std::vector<T> array_to_planes(const pb::array& a, int* width, int* height, int*
   *width = static_cast<int>(a.shape(1));
   *channels = a.ndim() == 3 ? static_cast<int>(a.shape(2)) : 1;
   const size_t n = static_cast<size_t>(*width) * *height;
-  std::vector<T> planes(n * *channels);
+  pb::array_t<T> planes({static_cast<pb::ssize_t>(*channels), static_cast<pb::ssize_t>(*height),
+                         static_cast<pb::ssize_t>(*width)});
+  T* dst = planes.mutable_data();
   // Any real dtype and any strides: numpy makes the C-contiguous copy of
   // that dtype, the loop below converts.
   const auto convert = [&](auto tag) {
@@ -88,7 +90,7 @@ std::vector<T> array_to_planes(const pb::array& a, int* width, int* height, int*
     if (!c) throw pb::type_error(what + ": cannot read the array as " + dtype_name(pb::dtype::of<S>()));
     const S* src = c.data();
     pb::gil_scoped_release nogil;
-    planes_from(src, n, *channels, planes.data());
+    planes_from(src, n, *channels, dst);
   };
   const pb::dtype dt = a.dtype();
   if (dt.kind() == 'b' || dt.kind() == 'c' || dt.kind() == 'O' || dt.kind() == 'U' || dt.kind() == 'S' ||
@@ -103,8 +105,8 @@ std::vector<T> array_to_planes(const pb::array& a, int* width, int* height, int*
   return planes;
 }
 
-template std::vector<float> array_to_planes<float>(const pb::array&, int*, int*, int*, const std::string&);
-template std::vector<double> array_to_planes<double>(const pb::array&, int*, int*, int*, const std::string&);
-template std::vector<int32_t> array_to_planes<int32_t>(const pb::array&, int*, int*, int*, const std::string&);
+template pb::array_t<float> array_to_planes<float>(const pb::array&, int*, int*, int*, const std::string&);
+template pb::array_t<double> array_to_planes<double>(const pb::array&, int*, int*, int*, const std::string&);
+template pb::array_t<int32_t> array_to_planes<int32_t>(const pb::array&, int*, int*, int*, const std::string&);
 
 }  // namespace lw::py

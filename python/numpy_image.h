@@ -29,8 +29,10 @@ PixelType pixel_type_of(const pb::dtype& dt, const std::string& what);
 pb::array image_to_array(const Image& img, PixelType type);
 
 // Planes (channel after channel, row-major) of an (H, W) or (H, W, C)
-// array, as float or double. Throws ValueError for other shapes.
+// array as a new (C, H, W) array of T. numpy allocates it (large arrays on
+// huge pages: fresh small pages cost more than a transform here) and it is
+// filled once, without zeroing first. Throws ValueError for other shapes.
 template <class T>
-std::vector<T> array_to_planes(const pb::array& a, int* width, int* height, int* channels, const std::string& what);
+pb::array_t<T> array_to_planes(const pb::array& a, int* width, int* height, int* channels, const std::string& what);
 
 }  // namespace lw::py

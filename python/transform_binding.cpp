@@ -54,7 +54,8 @@ template <class T>
 pb::array run(const pb::array& a, const std::string& filter, std::optional<int> levels, int to_level, int threads,
               bool forward, const char* operation) {
   int W = 0, H = 0, C = 0;
-  std::vector<T> planes = array_to_planes<T>(a, &W, &H, &C, operation);
+  pb::array_t<T> planes_array = array_to_planes<T>(a, &W, &H, &C, operation);
+  T* planes = planes_array.mutable_data();
   const BalancedScheme& s = scheme_of(filter, operation);
   if (!forward && !levels) throw pb::value_error(std::string(operation) + ": levels is needed to reconstruct");
   const int L = levels ? *levels : default_depth(W, H, s);
@@ -68,17 +69,12 @@ pb::array run(const pb::array& a, const std::string& filter, std::optional<int> 
     pb::gil_scoped_release nogil;
     BalancedTransform2D<T> engine(s, {threads});
     for (int c = 0; c < C; ++c) {
-      const PlaneView<T> p{planes.data() + c * n, W, W, H};
+      const PlaneView<T> p{planes + c * n, W, W, H};
       if (forward) engine.decompose(p, L);
       else engine.reconstruct(p, L, to_level);
     }
   }
-  if (C == 1 && ow == W) {
-    // One whole plane: hand numpy the buffer itself (no copy).
-    auto* owned = new std::vector<T>(std::move(planes));
-    const pb::capsule free_it(owned, [](void* v) { delete static_cast<std::vector<T>*>(v); });
-    return pb::array_t<T>(shape, owned->data(), free_it);
-  }
+  if (C == 1 && ow == W) return planes_array.attr("reshape")(pb::make_tuple(H, W));  // one whole plane: no copy
   pb::array_t<T> out(shape);
   T* dst = out.mutable_data();
   {
