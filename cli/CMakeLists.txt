@@ -16,3 +16,4 @@ add_executable(lenswave
   cmd_view.cpp
   progress.cpp)
 target_link_libraries(lenswave PRIVATE lenswave_io CLI11::CLI11)
+install(TARGETS lenswave RUNTIME DESTINATION bin)

@@ -19,6 +19,37 @@ std::string json_escape(const std::string& s) {
   return o;
 }
 
+// "transform": [...], "keys": {...}, or null.
+std::string georef_json(const GeoReference& g) {
+  if (!g.valid) return "null";
+  std::string o = "{\"transform\": [";
+  char b[64];
+  for (int i = 0; i < 6; ++i) {
+    std::snprintf(b, sizeof b, "%s%.17g", i ? ", " : "", g.transform[i]);
+    o += b;
+  }
+  o += "], \"keys\": {";
+  for (size_t i = 0; i < g.keys.size(); ++i) {
+    const GeoKey& k = g.keys[i];
+    o += (i ? ", \"" : "\"") + json_escape(k.name) + "\": ";
+    o += k.kind == GeoKey::kShort ? k.value : "\"" + json_escape(k.value) + "\"";
+  }
+  return o + "}}";
+}
+
+std::string georef_text(const GeoReference& g) {
+  const auto& t = g.transform;
+  char b[256];
+  std::snprintf(b, sizeof b, "origin %.12g, %.12g, pixel %.12g x %.12g", t[0], t[3], t[1], t[5]);
+  std::string o = b;
+  if (t[2] != 0 || t[4] != 0) {
+    std::snprintf(b, sizeof b, ", rotation terms %.12g, %.12g", t[2], t[4]);
+    o += b;
+  }
+  for (const GeoKey& k : g.keys) o += "\n               " + k.name + " = " + k.value;
+  return o;
+}
+
 }  // namespace
 
 void add_info(CLI::App& app) {
@@ -49,13 +80,13 @@ void add_info(CLI::App& app) {
           "\"padded_height\": %d, \"channels\": [%s], \"pixel_type\": \"%s\", \"value_min\": %g, \"value_max\": %g, "
           "\"filter\": \"%s\", \"levels\": %d, \"layout\": \"%s\", \"fit\": \"%s\", \"tile_size\": %d, "
           "\"compression\": \"%s\", \"spacing\": [%g, %g, %g], \"codec\": \"%s\", \"transform\": \"%s\", "
-          "\"color\": \"%s\"}\n",
+          "\"color\": \"%s\", \"georef\": %s}\n",
           json_escape(*in).c_str(), static_cast<long long>(st.st_size), h.format_version, s.slices(), first, last,
           h.slice_count, h.original_width, h.original_height, h.padded_width, h.padded_height, ch.c_str(),
           pixel_type_name(h.pixel_type), lo, hi, h.filter.c_str(), h.levels, layout_name(h.layout), fit_name(h.fit),
           h.tile_size, h.codec == StoreCodec::kCompact ? "lw" : exr_compression_name(h.compression), h.spacing[0],
           h.spacing[1], h.spacing[2], store_codec_name(h.codec),
-          transform_kind_name(h.transform), color_transform_name(h.color));
+          transform_kind_name(h.transform), color_transform_name(h.color), georef_json(h.geo).c_str());
       return;
     }
     std::printf("%s: Lenswave store, format %d, %.2f MiB\n", in->c_str(), h.format_version, st.st_size / 1048576.0);
@@ -73,6 +104,7 @@ void add_info(CLI::App& app) {
       std::printf("  storage      %dx%d tiles, OpenEXR %s compression, float32\n", h.tile_size, h.tile_size,
                   exr_compression_name(h.compression));
     std::printf("  spacing      %g x %g x %g\n", h.spacing[0], h.spacing[1], h.spacing[2]);
+    if (h.geo.valid) std::printf("  georef       %s\n", georef_text(h.geo).c_str());
     std::printf("  source       %s%s\n", h.source.c_str(), s.slices() > 1 ? " ..." : "");
   });
 }

@@ -1,4 +1,5 @@
 #include "cli/commands.h"
+#include "io/georef.h"
 #include "io/image_io.h"
 #include "io/store_reader.h"
 #include "io/transform_jobs.h"
@@ -19,8 +20,11 @@ void add_reconstruct(CLI::App& app) {
   cmd->add_option("--slice", *slice, "Slice (or time step) index, 0-based (default 0)");
   cmd->callback([=] {
     const StoreReader store(*in);
-    const Image img = reconstruct_level(store, part_of_slice(store, *slice), *level);
-    write_image(*out, img, *level == 0 ? img.pixel_type : PixelType::kFloat);
+    const int part = part_of_slice(store, *slice);
+    const Image img = reconstruct_level(store, part, *level);
+    const PartHeader& h = store.header(part);
+    const GeoReference geo = level_window_georef(h.geo, level_sampling(h, *level));
+    write_image(*out, img, *level == 0 ? img.pixel_type : PixelType::kFloat, h.geo.valid ? &geo : nullptr);
   });
 }
 

@@ -1,6 +1,7 @@
 #include <cstdio>
 
 #include "cli/commands.h"
+#include "io/georef.h"
 #include "io/image_io.h"
 #include "io/io_error.h"
 #include "io/store_reader.h"
@@ -40,8 +41,12 @@ void add_roi(CLI::App& app) {
     const StoreReader store(*in);
     const int part = part_of_slice(store, *slice);
     Image img = reconstruct_roi(store, part, r, *keep);
-    const PixelType original = store.header(part).pixel_type;
-    write_image(*out, img, format_holds_float(*out) ? PixelType::kFloat : original);
+    const PartHeader& h = store.header(part);
+    // The window's top-left sample of level D - R is (x, y) * 2^R.
+    const GeoReference geo = level_window_georef(h.geo, level_sampling(h, r.level - r.levels_up),
+                                                 static_cast<long long>(r.x) << r.levels_up,
+                                                 static_cast<long long>(r.y) << r.levels_up);
+    write_image(*out, img, format_holds_float(*out) ? PixelType::kFloat : h.pixel_type, h.geo.valid ? &geo : nullptr);
   });
 }
 

@@ -1,11 +1,15 @@
-# Files to arrays and back: OpenImageIO for images, OpenEXR for transforms.
+# Files to arrays and back: OpenEXR for transforms and stores, OpenImageIO
+# for other images through the module liblenswave_oiio.so, loaded on first
+# use (io/image_backend.h), so that store commands never load OIIO.
 add_library(lenswave_io STATIC
   atomic_file.cpp
   compact_store.cpp
   container.cpp
   contour_io.cpp
   curve_io.cpp
+  georef.cpp
   image.cpp
+  image_backend.cpp
   image_io.cpp
   point_text.cpp
   slice_source.cpp
@@ -20,6 +24,22 @@ add_library(lenswave_io STATIC
   transform_jobs.cpp)
 target_include_directories(lenswave_io PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(nlohmann_json CONFIG REQUIRED)
-target_link_libraries(lenswave_io PUBLIC lenswave_wavelet lenswave_codec lenswave_tiling lenswave_curves PkgConfig::OIIO PkgConfig::OPENEXR ${NIFTI_LIBRARIES}
-                      PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(lenswave_io PUBLIC lenswave_wavelet lenswave_codec lenswave_tiling lenswave_curves PkgConfig::OPENEXR ${NIFTI_LIBRARIES}
+                      PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_link_libraries(lenswave_io PRIVATE ZLIB::ZLIB)
+
+# The OpenImageIO backend (and libtiff for GeoTIFF tags). Built beside the
+# lenswave program (cli/) so that it is found next to the executable; the
+# build-tree path is the fallback for tests and the viewer.
+find_package(TIFF REQUIRED)
+add_library(lenswave_oiio MODULE oiio_backend.cpp geotiff_tags.cpp quiet_png.cpp image.cpp)
+target_include_directories(lenswave_oiio PRIVATE ${PROJECT_SOURCE_DIR})
+find_package(PNG REQUIRED)
+target_link_libraries(lenswave_oiio PRIVATE PkgConfig::OIIO TIFF::TIFF PNG::PNG ${CMAKE_DL_LIBS})
+set_target_properties(lenswave_oiio PROPERTIES OUTPUT_NAME lenswave_oiio PREFIX "lib"
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/cli CXX_VISIBILITY_PRESET hidden)
+target_link_options(lenswave_oiio PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/oiio_module.map)
+set_property(TARGET lenswave_oiio APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/oiio_module.map)
+target_compile_definitions(lenswave_io PRIVATE LENSWAVE_OIIO_MODULE_BUILD_PATH="$<TARGET_FILE:lenswave_oiio>")
+add_dependencies(lenswave_io lenswave_oiio)
+install(TARGETS lenswave_oiio LIBRARY DESTINATION lib/lenswave)

@@ -1,27 +1,24 @@
 #include "io/image_io.h"
 
-#include <OpenImageIO/imageio.h>
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
+#include <half.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "io/atomic_file.h"
 #include "io/io_error.h"
 
 namespace lw {
 namespace {
-
-OIIO::TypeDesc to_oiio(PixelType t) {
-  switch (t) {
-    case PixelType::kUInt8: return OIIO::TypeDesc::UINT8;
-    case PixelType::kUInt16: return OIIO::TypeDesc::UINT16;
-    case PixelType::kInt16: return OIIO::TypeDesc::INT16;
-    case PixelType::kHalf: return OIIO::TypeDesc::HALF;
-    case PixelType::kFloat: return OIIO::TypeDesc::FLOAT;
-  }
-  return OIIO::TypeDesc::FLOAT;
-}
 
 template <class S>
 void deinterleave(const std::vector<S>& src, Image& img) {
@@ -33,75 +30,10 @@ void deinterleave(const std::vector<S>& src, Image& img) {
   }
 }
 
-}  // namespace
-
-bool format_holds_float(const std::string& path) {
-  const std::string e = lower_extension(path);
-  return e == "exr" || e == "tif" || e == "tiff";
-}
-
-Image read_image(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) {
-    std::string why = OIIO::geterror();
-    if (why.empty()) why = "cannot open image";
-    throw IoError(path, why);
-  }
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw IoError(path, "empty image");
-  if (spec.depth > 1) throw IoError(path, "volume (depth > 1) images are not read by this command");
-  if (static_cast<long long>(spec.width) * spec.height * spec.nchannels > (1LL << 33))
-    throw IoError(path, "image too large to hold in memory");
-  Image img;
-  img.width = spec.width;
-  img.height = spec.height;
-  for (int c = 0; c < spec.nchannels; ++c)
-    img.channel_names.push_back(c < static_cast<int>(spec.channelnames.size()) ? spec.channelnames[c]
-                                                                                : "C" + std::to_string(c));
-  const size_t count = static_cast<size_t>(spec.width) * spec.height * spec.nchannels;
-  img.planes.resize(count);
-  bool ok = false;
-  const OIIO::TypeDesc fmt = spec.format;
-  if (fmt == OIIO::TypeDesc::UINT8) {
-    img.pixel_type = PixelType::kUInt8;
-    std::vector<uint8_t> buf(count);
-    ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, buf.data());
-    if (ok) deinterleave(buf, img);
-  } else if (fmt == OIIO::TypeDesc::UINT16) {
-    img.pixel_type = PixelType::kUInt16;
-    std::vector<uint16_t> buf(count);
-    ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT16, buf.data());
-    if (ok) deinterleave(buf, img);
-  } else if (fmt == OIIO::TypeDesc::INT16) {
-    img.pixel_type = PixelType::kInt16;
-    std::vector<int16_t> buf(count);
-    ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::INT16, buf.data());
-    if (ok) deinterleave(buf, img);
-  } else if (fmt == OIIO::TypeDesc::HALF || fmt == OIIO::TypeDesc::FLOAT || fmt == OIIO::TypeDesc::DOUBLE) {
-    img.pixel_type = fmt == OIIO::TypeDesc::HALF ? PixelType::kHalf : PixelType::kFloat;
-    std::vector<float> buf(count);
-    ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, buf.data());
-    if (ok) deinterleave(buf, img);
-  } else {
-    throw IoError(path, std::string("unsupported pixel type ") + fmt.c_str() +
-                            " (Lenswave reads 8/16-bit unsigned, 16-bit signed, half and float images)");
-  }
-  if (!ok) throw IoError(path, "cannot read pixels: " + in->geterror());
-  return img;
-}
-
-void write_image(const std::string& path, const Image& img, PixelType type) {
-  if (!is_integer(type) && !format_holds_float(path))
-    throw IoError(path, "float output needs a format that holds it: use .exr or .tif");
-  AtomicFile file(path);
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out) throw IoError(path, "no image format for this file name: " + OIIO::geterror());
-  const int ch = img.channels();
-  OIIO::ImageSpec spec(img.width, img.height, ch, to_oiio(type));
-  spec.channelnames = img.channel_names;
-  if (lower_extension(path) == "exr") spec.attribute("compression", "zip");
-  if (!out->open(file.temp_path(), spec)) throw IoError(path, out->geterror());
+// Samples rounded and clamped for integer types, interleaved.
+std::vector<float> interleave(const Image& img, PixelType type) {
   const size_t n = static_cast<size_t>(img.width) * img.height;
+  const int ch = img.channels();
   std::vector<float> inter(n * ch);
   const double top = pixel_type_max(type), bottom = pixel_type_min(type);
   for (int c = 0; c < ch; ++c) {
@@ -112,26 +44,147 @@ void write_image(const std::string& path, const Image& img, PixelType type) {
       inter[i * ch + c] = v;
     }
   }
-  bool ok;
-  if (is_integer(type)) {
-    // Exact integers: convert ourselves, OIIO would treat floats as 0..1.
-    if (type == PixelType::kUInt8) {
-      std::vector<uint8_t> b(inter.size());
-      for (size_t i = 0; i < b.size(); ++i) b[i] = static_cast<uint8_t>(inter[i]);
-      ok = out->write_image(OIIO::TypeDesc::UINT8, b.data());
-    } else if (type == PixelType::kUInt16) {
-      std::vector<uint16_t> b(inter.size());
-      for (size_t i = 0; i < b.size(); ++i) b[i] = static_cast<uint16_t>(inter[i]);
-      ok = out->write_image(OIIO::TypeDesc::UINT16, b.data());
-    } else {
-      std::vector<int16_t> b(inter.size());
-      for (size_t i = 0; i < b.size(); ++i) b[i] = static_cast<int16_t>(inter[i]);
-      ok = out->write_image(OIIO::TypeDesc::INT16, b.data());
+  return inter;
+}
+
+void write_exr(const std::string& file, const std::string& shown, const Image& img, PixelType type) {
+  const size_t n = static_cast<size_t>(img.width) * img.height;
+  const bool as_half = type != PixelType::kFloat;
+  // OpenImageIO's convention for integer data in EXR, kept so files read the
+  // same as before: uint8 / 255, uint16 / 65535, int16 / 32767, as half.
+  const float scale = is_integer(type) ? static_cast<float>(1.0 / pixel_type_max(type)) : 1.0f;
+  try {
+    Imf::Header header(img.width, img.height);
+    header.compression() = Imf::ZIP_COMPRESSION;
+    Imf::FrameBuffer fb;
+    std::vector<std::vector<float>> floats;
+    std::vector<std::vector<half>> halves;
+    for (int c = 0; c < img.channels(); ++c) {
+      const float* src = img.plane(c);
+      std::vector<float> v(src, src + n);
+      if (is_integer(type)) {
+        const double top = pixel_type_max(type), bottom = pixel_type_min(type);
+        for (float& x : v) x = static_cast<float>(std::clamp(std::nearbyint(static_cast<double>(x)), bottom, top)) * scale;
+      }
+      const std::string& name = img.channel_names[c];
+      if (as_half) {
+        halves.emplace_back(v.begin(), v.end());
+        header.channels().insert(name, Imf::Channel(Imf::HALF));
+        fb.insert(name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(halves.back().data()), sizeof(half),
+                                   sizeof(half) * img.width));
+      } else {
+        floats.push_back(std::move(v));
+        header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+        fb.insert(name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(floats.back().data()), sizeof(float),
+                                   sizeof(float) * img.width));
+      }
     }
-  } else {
-    ok = out->write_image(OIIO::TypeDesc::FLOAT, inter.data());
+    Imf::OutputFile out(file.c_str(), header);
+    out.setFrameBuffer(fb);
+    out.writePixels(img.height);
+  } catch (const std::exception& e) {
+    throw IoError(shown, std::string("cannot write: ") + e.what());
   }
-  if (!ok || !out->close()) throw IoError(path, "cannot write: " + out->geterror());
+}
+
+}  // namespace
+
+bool format_holds_float(const std::string& path) {
+  const std::string e = lower_extension(path);
+  return e == "exr" || e == "tif" || e == "tiff";
+}
+
+void check_plausible_size(const std::string& path, double declared_bytes, double file_bytes) {
+  constexpr double kMaxRatio = 4096, kSlack = 65536;
+  if (declared_bytes > file_bytes * kMaxRatio + kSlack) {
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "declares %.3g bytes of pixels but the file holds %.0f bytes (more than %g:1 compression): "
+                  "truncated or corrupt",
+                  declared_bytes, file_bytes, kMaxRatio);
+    throw IoError(path, b);
+  }
+}
+
+std::unique_ptr<ImageFileReader> open_image_file(const std::string& path) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT) throw IoError(path, "no such file");
+    throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
+  }
+  if (S_ISDIR(st.st_mode)) throw IoError(path, "is a folder, not an image");
+  if (access(path.c_str(), R_OK) != 0) throw IoError(path, std::string("cannot read: ") + std::strerror(errno));
+  if (S_ISREG(st.st_mode) && st.st_size == 0) throw IoError(path, "empty file (0 bytes)");
+  auto in = image_backend().open(path);
+  const ImageFileInfo& s = in->info();
+  if (s.width <= 0 || s.height <= 0 || s.channel_names.empty()) throw IoError(path, "empty image");
+  if (!s.unsupported_type.empty())
+    throw IoError(path, "unsupported pixel type " + s.unsupported_type +
+                            " (Lenswave reads 8/16-bit unsigned, 16-bit signed, half and float images)");
+  if (S_ISREG(st.st_mode)) check_plausible_size(path, s.declared_bytes, static_cast<double>(st.st_size));
+  return in;
+}
+
+Image read_image(const std::string& path, GeoReference* geo) {
+  auto in = open_image_file(path);
+  const ImageFileInfo& spec = in->info();
+  if (spec.depth > 1) throw IoError(path, "volume (depth > 1) images are not read by this command");
+  const long long nch = static_cast<long long>(spec.channel_names.size());
+  if (static_cast<long long>(spec.width) * spec.height * nch > (1LL << 33))
+    throw IoError(path, "image too large to hold in memory");
+  Image img;
+  img.width = spec.width;
+  img.height = spec.height;
+  img.channel_names = spec.channel_names;
+  img.pixel_type = spec.pixel_type;
+  if (geo) *geo = spec.geo;
+  const size_t count = static_cast<size_t>(spec.width) * spec.height * nch;
+  img.planes.resize(count);
+  const auto read = [&](auto sample) {
+    std::vector<decltype(sample)> buf(count);
+    in->read_rows(0, spec.height, img.pixel_type, buf.data());
+    deinterleave(buf, img);
+  };
+  switch (img.pixel_type) {
+    case PixelType::kUInt8: read(uint8_t{}); break;
+    case PixelType::kUInt16: read(uint16_t{}); break;
+    case PixelType::kInt16: read(int16_t{}); break;
+    default: read(float{}); break;
+  }
+  return img;
+}
+
+void write_image(const std::string& path, const Image& img, PixelType type, const GeoReference* geo) {
+  if (!is_integer(type) && !format_holds_float(path))
+    throw IoError(path, "float output needs a format that holds it: use .exr or .tif");
+  AtomicFile file(path);
+  if (lower_extension(path) == "exr") {
+    write_exr(file.temp_path(), path, img, type);
+    file.commit();
+    return;
+  }
+  const ImageBackend& backend = image_backend();
+  const std::vector<float> inter = interleave(img, type);
+  ImageFileWrite w;
+  w.width = img.width;
+  w.height = img.height;
+  w.channel_names = img.channel_names;
+  w.type = type;
+  w.geo = geo;
+  // Exact integers: converted here, OIIO would treat floats as 0..1.
+  const auto put = [&](auto sample) {
+    std::vector<decltype(sample)> b(inter.size());
+    for (size_t i = 0; i < b.size(); ++i) b[i] = static_cast<decltype(sample)>(inter[i]);
+    w.pixels = b.data();
+    backend.write(file.temp_path(), path, w);
+  };
+  switch (type) {
+    case PixelType::kUInt8: put(uint8_t{}); break;
+    case PixelType::kUInt16: put(uint16_t{}); break;
+    case PixelType::kInt16: put(int16_t{}); break;
+    case PixelType::kHalf:
+    case PixelType::kFloat: put(float{}); break;
+  }
   file.commit();
 }
 

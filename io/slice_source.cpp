@@ -1,6 +1,5 @@
 #include "io/slice_source.h"
 
-#include <OpenImageIO/imageio.h>
 #include <glob.h>
 #include <nifti2_io.h>
 #include <sys/stat.h>
@@ -14,6 +13,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "io/image_io.h"
 #include "io/io_error.h"
 
 namespace lw {
@@ -60,35 +60,14 @@ RawSpec parse_raw_spec(const std::string& spec) {
 
 namespace {
 
-// --- images through OpenImageIO, a band of rows at a time ---
+// --- images through OpenImageIO (io/image_backend.h), a band of rows at a time ---
 
-PixelType pixel_type_of(const OIIO::TypeDesc& t, const std::string& path) {
-  if (t == OIIO::TypeDesc::UINT8) return PixelType::kUInt8;
-  if (t == OIIO::TypeDesc::UINT16) return PixelType::kUInt16;
-  if (t == OIIO::TypeDesc::INT16) return PixelType::kInt16;
-  if (t == OIIO::TypeDesc::HALF) return PixelType::kHalf;
-  if (t == OIIO::TypeDesc::FLOAT || t == OIIO::TypeDesc::DOUBLE) return PixelType::kFloat;
-  throw IoError(path, std::string("unsupported pixel type ") + t.c_str() +
-                          " (Lenswave reads 8/16-bit unsigned, 16-bit signed, half and float images)");
-}
-
-OIIO::TypeDesc read_type(PixelType t) {
-  switch (t) {
-    case PixelType::kUInt8: return OIIO::TypeDesc::UINT8;
-    case PixelType::kUInt16: return OIIO::TypeDesc::UINT16;
-    case PixelType::kInt16: return OIIO::TypeDesc::INT16;
-    default: return OIIO::TypeDesc::FLOAT;
-  }
-}
-
-SliceInfo info_of(const OIIO::ImageSpec& spec, const std::string& path) {
+SliceInfo info_of(const ImageFileInfo& spec, const std::string& path) {
   SliceInfo s;
   s.width = spec.width;
   s.height = spec.height;
-  for (int c = 0; c < spec.nchannels; ++c)
-    s.channels.push_back(c < static_cast<int>(spec.channelnames.size()) ? spec.channelnames[c] : "C" + std::to_string(c));
-  s.pixel_type = pixel_type_of(spec.format, path);
-  if (s.width <= 0 || s.height <= 0 || spec.nchannels <= 0) throw IoError(path, "empty image");
+  s.channels = spec.channel_names;
+  s.pixel_type = spec.pixel_type;
   if (spec.depth > 1) throw IoError(path, "3D (depth > 1) image files are not supported; give slices or NIfTI");
   return s;
 }
@@ -104,26 +83,23 @@ void check_matches(const SliceInfo& got, const SliceInfo& want, const std::strin
     throw IoError(path, "is " + describe(got) + ", but the first slice " + first + " is " + describe(want));
 }
 
-class OiioRows : public RowReader {
+size_t sample_bytes(PixelType t) { return t == PixelType::kUInt8 ? 1 : is_integer(t) ? 2 : sizeof(float); }
+
+class ImageRows : public RowReader {
  public:
-  OiioRows(const std::string& path, int subimage, const SliceInfo& want, const std::string& first) : path_(path) {
-    in_ = OIIO::ImageInput::open(path);
-    if (!in_) throw IoError(path, OIIO::geterror().empty() ? "cannot open image" : OIIO::geterror());
-    if (subimage > 0 && !in_->seek_subimage(subimage, 0))
-      throw IoError(path, "cannot read page " + std::to_string(subimage) + ": " + in_->geterror());
-    info_ = info_of(in_->spec(), path);
+  ImageRows(const std::string& path, int subimage, const SliceInfo& want, const std::string& first) {
+    in_ = open_image_file(path);
+    if (subimage > 0) in_->seek(subimage);
+    info_ = info_of(in_->info(), path);
     check_matches(info_, want, path, first);
-    subimage_ = subimage;
-    const OIIO::ImageSpec& s = in_->spec();
+    const ImageFileInfo& s = in_->info();
     band_rows_ = s.tile_height > 0 ? s.tile_height : 64;
-    type_ = read_type(info_.pixel_type);
-    band_.resize(static_cast<size_t>(band_rows_) * s.width * s.nchannels * type_.size());
+    band_.resize(static_cast<size_t>(band_rows_) * s.width * info_.channels.size() * sample_bytes(info_.pixel_type));
   }
 
   void next(float* planes) override {
-    const OIIO::ImageSpec& s = in_->spec();
     if (row_ >= band_y0_ + band_count_) load_band();
-    const int ch = s.nchannels, w = s.width;
+    const int ch = static_cast<int>(info_.channels.size()), w = info_.width;
     const size_t base = static_cast<size_t>(row_ - band_y0_) * w * ch;
     const auto put = [&](auto* src) {
       for (int c = 0; c < ch; ++c)
@@ -140,35 +116,29 @@ class OiioRows : public RowReader {
 
  private:
   void load_band() {
-    const OIIO::ImageSpec& s = in_->spec();
     band_y0_ = row_;
-    band_count_ = std::min(band_rows_, s.height - row_);
-    bool ok;
-    if (s.tile_width > 0)
-      ok = in_->read_tiles(subimage_, 0, s.x, s.x + s.width, s.y + band_y0_, s.y + band_y0_ + band_count_, 0, 1, 0,
-                           s.nchannels, type_, band_.data());
-    else
-      ok = in_->read_scanlines(subimage_, 0, s.y + band_y0_, s.y + band_y0_ + band_count_, 0, 0, s.nchannels, type_,
-                               band_.data());
-    if (!ok) throw IoError(path_, "cannot read rows " + std::to_string(band_y0_) + ".." +
-                                      std::to_string(band_y0_ + band_count_ - 1) + ": " + in_->geterror());
+    band_count_ = std::min(band_rows_, info_.height - row_);
+    in_->read_rows(band_y0_, band_y0_ + band_count_, info_.pixel_type, band_.data());
   }
 
-  std::string path_;
-  std::unique_ptr<OIIO::ImageInput> in_;
+  std::unique_ptr<ImageFileReader> in_;
   SliceInfo info_;
-  OIIO::TypeDesc type_;
-  int subimage_ = 0, band_rows_ = 64, band_y0_ = 0, band_count_ = 0, row_ = 0;
+  int band_rows_ = 64, band_y0_ = 0, band_count_ = 0, row_ = 0;
   std::vector<unsigned char> band_;
 };
 
-SliceInfo probe(const std::string& path, int* subimages) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw IoError(path, OIIO::geterror().empty() ? "cannot open image" : OIIO::geterror());
-  const SliceInfo s = info_of(in->spec(), path);
-  int n = 1;
-  while (in->seek_subimage(n, 0)) ++n;
-  *subimages = n;
+SliceInfo probe(const std::string& path, int* subimages, GeoReference* geo) {
+  auto in = open_image_file(path);
+  const SliceInfo s = info_of(in->info(), path);
+  *subimages = in->subimages();
+  if (geo) *geo = in->info().geo;
+  // Fail fast on data that is not there: the first band of rows must decode
+  // (a header that promises more than the file holds shows here, not after
+  // the whole image has been streamed).
+  const ImageFileInfo& f = in->info();
+  const int rows = std::min(f.height, f.tile_height > 0 ? f.tile_height : 1);
+  std::vector<unsigned char> band(static_cast<size_t>(rows) * f.width * f.channel_names.size() * sample_bytes(s.pixel_type));
+  in->read_rows(0, rows, s.pixel_type, band.data());
   return s;
 }
 
@@ -176,13 +146,13 @@ class FileListSource : public SliceSource {
  public:
   explicit FileListSource(std::vector<std::string> files) : files_(std::move(files)) {
     int pages;
-    info_ = probe(files_[0], &pages);
+    info_ = probe(files_[0], &pages, &geo);
   }
   int count() const override { return static_cast<int>(files_.size()); }
   const SliceInfo& info() const override { return info_; }
   std::string name(int z) const override { return files_[z]; }
   std::unique_ptr<RowReader> open(int z) const override {
-    return std::make_unique<OiioRows>(files_[z], 0, info_, files_[0]);
+    return std::make_unique<ImageRows>(files_[z], 0, info_, files_[0]);
   }
 
  private:
@@ -197,7 +167,7 @@ class MultiPageSource : public SliceSource {
   const SliceInfo& info() const override { return info_; }
   std::string name(int z) const override { return path_ + " page " + std::to_string(z); }
   std::unique_ptr<RowReader> open(int z) const override {
-    return std::make_unique<OiioRows>(path_, z, info_, path_ + " page 0");
+    return std::make_unique<ImageRows>(path_, z, info_, path_ + " page 0");
   }
 
  private:
@@ -338,24 +308,8 @@ class RawSource : public SliceSource {
 // --- choosing ---
 
 std::set<std::string> image_extensions() {
-  // OIIO's "tiff:tif,tx;jpeg:jpg,jpe,jpeg;..." list of what it reads.
-  std::set<std::string> out;
-  const std::string list = OIIO::get_string_attribute("extension_list");
-  size_t i = 0;
-  while (i < list.size()) {
-    size_t colon = list.find(':', i), semi = list.find(';', i);
-    if (semi == std::string::npos) semi = list.size();
-    if (colon != std::string::npos && colon < semi) {
-      size_t j = colon + 1;
-      while (j < semi) {
-        size_t comma = std::min(list.find(',', j), semi);
-        out.insert(list.substr(j, comma - j));
-        j = comma + 1;
-      }
-    }
-    i = semi + 1;
-  }
-  return out;
+  const std::vector<std::string> e = image_backend().extensions();
+  return std::set<std::string>(e.begin(), e.end());
 }
 
 std::string lower_ext(const std::string& path) {
@@ -405,8 +359,13 @@ std::unique_ptr<SliceSource> open_slices(const std::vector<std::string>& inputs,
   }
   if (is_nifti(in)) return std::make_unique<NiftiSource>(in);
   int pages = 1;
-  const SliceInfo info = probe(in, &pages);
-  if (pages > 1) return std::make_unique<MultiPageSource>(in, pages, info);
+  GeoReference geo;
+  const SliceInfo info = probe(in, &pages, &geo);
+  if (pages > 1) {
+    auto s = std::make_unique<MultiPageSource>(in, pages, info);
+    s->geo = geo;
+    return s;
+  }
   return std::make_unique<FileListSource>(std::vector<std::string>{in});
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "io/georef.h"
 #include "io/image.h"
 
 namespace lw {
@@ -37,6 +38,8 @@ class SliceSource {
   virtual std::unique_ptr<RowReader> open(int slice) const = 0;
   // Voxel size (x, y, z); 1 where the input does not say.
   std::array<float, 3> spacing = {1, 1, 1};
+  // The first slice's georeferencing (GeoTIFF inputs); invalid otherwise.
+  GeoReference geo;
 };
 
 // Raw volume: "WxHxD:uint8|uint16|float32[:le|be]" (little-endian default).

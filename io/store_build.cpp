@@ -238,6 +238,7 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
     h.slice_count = count;
     h.spacing = o.spacing[0] > 0 ? o.spacing : src.spacing;
     h.source = src.name(z);
+    h.geo = src.geo;
     h.tile_size = b.tile_size;
     h.compression = parse_exr_compression(o.compression);
     h.codec = kind.codec;

@@ -21,6 +21,14 @@
 namespace lw {
 namespace {
 
+GeoReference georef_of(const std::string& text, const std::string& path) {
+  try {
+    return parse_georef(text);
+  } catch (const std::invalid_argument& e) {
+    throw IoError(path, std::string("invalid lenswave.georef: ") + e.what());
+  }
+}
+
 const char* kVersion = "lenswave.formatVersion";
 
 struct CompressionName {
@@ -131,6 +139,7 @@ Imf::Header to_exr_header(const PartHeader& h) {
   hdr.insert("lenswave.spacing", Imf::V3fAttribute(Imath::V3f(h.spacing[0], h.spacing[1], h.spacing[2])));
   hdr.insert("lenswave.source", Imf::StringAttribute(h.source));
   if (!h.lossy.empty()) hdr.insert("lenswave.lossy", Imf::StringAttribute(h.lossy));
+  if (h.geo.valid) hdr.insert("lenswave.georef", Imf::StringAttribute(format_georef(h.geo)));
   return hdr;
 }
 
@@ -165,6 +174,7 @@ PartHeader from_exr_header(const Imf::Header& hdr, const std::string& path) {
     h.spacing = {a->value().x, a->value().y, a->value().z};
   if (const auto* a = hdr.findTypedAttribute<Imf::StringAttribute>("lenswave.source")) h.source = a->value();
   if (const auto* a = hdr.findTypedAttribute<Imf::StringAttribute>("lenswave.lossy")) h.lossy = a->value();
+  if (const auto* a = hdr.findTypedAttribute<Imf::StringAttribute>("lenswave.georef")) h.geo = georef_of(a->value(), path);
 
   const Imath::Box2i dw = hdr.dataWindow();
   if (dw.min.x != 0 || dw.min.y != 0 || dw.max.x + 1 != h.padded_width || dw.max.y + 1 != h.padded_height)
@@ -285,6 +295,7 @@ std::map<std::string, std::string> to_attributes(const PartHeader& h) {
   a["lenswave.spacing"] = numbers({h.spacing[0], h.spacing[1], h.spacing[2]});
   a["lenswave.source"] = h.source;
   if (!h.lossy.empty()) a["lenswave.lossy"] = h.lossy;
+  if (h.geo.valid) a["lenswave.georef"] = format_georef(h.geo);
   a["lenswave.tileSize"] = std::to_string(h.tile_size);
   a["lenswave.transform"] = transform_kind_name(h.transform);
   a["lenswave.color"] = color_transform_name(h.color);
@@ -333,6 +344,7 @@ PartHeader from_attributes(const std::map<std::string, std::string>& attributes,
   h.spacing = {static_cast<float>(sp[0]), static_cast<float>(sp[1]), static_cast<float>(sp[2])};
   if (const std::string* s = a.find("source")) h.source = *s;
   if (const std::string* s = a.find("lossy")) h.lossy = *s;
+  if (const std::string* s = a.find("georef")) h.geo = georef_of(*s, path);
   h.tile_size = a.integer("tileSize");
   const std::string& t = a.text("transform");
   if (t == "integer") h.transform = TransformKind::kInteger;

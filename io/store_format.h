@@ -18,6 +18,8 @@
 //   lenswave.spacing        v3f     voxel size x, y, z (1,1,1 when unknown)
 //   lenswave.source         string  the input file of this slice
 //   lenswave.lossy          string  only in stores made by 'compress': what was dropped
+//   lenswave.georef         string  only for GeoTIFF inputs: level-0 georeferencing
+//                                   (io/georef.h, format_georef)
 //
 // Parts are named "slice_NNNNN"; OpenEXR lists a part's channels
 // alphabetically, lenswave.channels keeps their order.
@@ -41,6 +43,7 @@
 #include <string>
 #include <vector>
 
+#include "io/georef.h"
 #include "io/image.h"
 #include "wavelet/color_transform.h"
 #include "wavelet/layouts.h"
@@ -90,6 +93,7 @@ struct PartHeader {
   TransformKind transform = TransformKind::kFloat;
   ColorTransform color = ColorTransform::kNone;
   std::array<double, 2> detail_gain = {1, 1};  // integer transform: odd, even levels
+  GeoReference geo;  // lenswave.georef (io/georef.h's text form); GeoTIFF inputs only
 };
 
 // Format 2: a part header as text attributes and back. from_attributes

@@ -1,13 +1,12 @@
 #include "io/transform_jobs.h"
 
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
 #include <optional>
 
+#include "io/image_backend.h"
 #include "io/io_error.h"
 #include "wavelet/color_transform.h"
 #include "wavelet/compression.h"
@@ -26,12 +25,7 @@ const FilterSet& filter_or_default(const std::string& name) {
 
 // Bilinear-family resize of one plane through OIIO (the seed resamples to m * 2^L).
 std::vector<float> resize_plane(const float* src, int w, int h, int nw, int nh) {
-  OIIO::ImageBuf in(OIIO::ImageSpec(w, h, 1, OIIO::TypeDesc::FLOAT), const_cast<float*>(src));
-  OIIO::ImageBuf out(OIIO::ImageSpec(nw, nh, 1, OIIO::TypeDesc::FLOAT));
-  OIIO::ImageBufAlgo::resize(out, in);
-  std::vector<float> r(static_cast<size_t>(nw) * nh);
-  out.get_pixels(OIIO::ROI(0, nw, 0, nh), OIIO::TypeDesc::FLOAT, r.data());
-  return r;
+  return image_backend().resize(src, w, h, nw, nh);
 }
 
 }  // namespace

@@ -30,6 +30,7 @@ add_executable(io_tests
   io/compact_store_test.cpp
   io/container_test.cpp
   io/contour_io_test.cpp
+  io/georef_test.cpp
   io/image_io_test.cpp
   io/slice_source_test.cpp
   io/store_build_test.cpp
@@ -41,7 +42,7 @@ target_link_libraries(io_tests PRIVATE lenswave_io GTest::gtest_main)
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60)
 
 # The real command, run as a user would.
-add_executable(cli_tests cli/lenswave_cli_test.cpp)
+add_executable(cli_tests cli/lenswave_cli_test.cpp cli/lenswave_images_test.cpp)
 target_link_libraries(cli_tests PRIVATE lenswave_io GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE LENSWAVE_BIN="$<TARGET_FILE:lenswave>")
 add_dependencies(cli_tests lenswave)

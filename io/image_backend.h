@@ -1,0 +1,77 @@
+// Image files through OpenImageIO, behind a small interface so that only the
+// commands that read or write a plain image pay for loading it: Debian's
+// libOpenImageIO pulls in ~260 shared libraries (~230 ms and ~130 MiB at
+// start-up), while stores are read with OpenEXR and Lenswave's own code.
+// The implementation lives in the module liblenswave_oiio.so
+// (io/oiio_backend.cpp), loaded on the first call to image_backend().
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/georef.h"
+#include "io/image.h"
+
+namespace lw {
+
+struct ImageFileInfo {
+  int width = 0, height = 0, depth = 1;
+  std::vector<std::string> channel_names;  // one per channel; "C<i>" where the file names none
+  PixelType pixel_type = PixelType::kFloat;
+  std::string unsupported_type;  // the file's sample type when it is none of PixelType's, else ""
+  int tile_width = 0, tile_height = 0;  // 0 for scanline files
+  // Bytes the pixels of one subimage take decoded at the file's own sample
+  // size (width x height x channels x bytes per sample).
+  double declared_bytes = 0;
+  GeoReference geo;  // valid when the file is a GeoTIFF
+};
+
+// One open image file: its first subimage, or the one seek() chose.
+class ImageFileReader {
+ public:
+  virtual ~ImageFileReader() = default;
+  virtual const ImageFileInfo& info() const = 0;
+  virtual int subimages() = 0;            // pages of a multi-page file (1 for most)
+  virtual void seek(int subimage) = 0;    // throws IoError
+  // Rows [y0, y1) of the current subimage, every channel, interleaved
+  // (pixel after pixel), as `type` without normalisation: uint8, uint16,
+  // int16, or float for half and float. Throws IoError.
+  virtual void read_rows(int y0, int y1, PixelType type, void* out) = 0;
+};
+
+// What a written image holds, interleaved (pixel after pixel).
+struct ImageFileWrite {
+  int width = 0, height = 0;
+  std::vector<std::string> channel_names;
+  PixelType type = PixelType::kUInt8;  // the file's sample type
+  const void* pixels = nullptr;  // width x height x channels samples: of `type` for integers, float otherwise
+  const GeoReference* geo = nullptr;  // written as GeoTIFF tags where the format has them (TIFF)
+};
+
+class ImageBackend {
+ public:
+  virtual ~ImageBackend() = default;
+  // Opens `path` for reading. Throws IoError with the library's reason.
+  virtual std::unique_ptr<ImageFileReader> open(const std::string& path) const = 0;
+  // Writes `file` (the format chosen by its extension); `shown` names it in
+  // errors. Throws IoError.
+  virtual void write(const std::string& file, const std::string& shown, const ImageFileWrite& image) const = 0;
+  // Resizes one w x h float plane to nw x nh (OIIO's default filter).
+  virtual std::vector<float> resize(const float* src, int w, int h, int nw, int nh) const = 0;
+  // File extensions OpenImageIO reads, lower case, without dots.
+  virtual std::vector<std::string> extensions() const = 0;
+};
+
+// The OpenImageIO backend, loaded on first use from (in order) the file
+// named by $LENSWAVE_OIIO_MODULE, the executable's folder, ../lib/lenswave
+// beside it, and the build tree. Throws IoError naming liblenswave_oiio.so
+// when it cannot be loaded.
+const ImageBackend& image_backend();
+
+// True once image_backend() has loaded the module in this process.
+bool image_backend_loaded();
+
+}  // namespace lw
+
+// The module's one exported symbol.
+extern "C" const lw::ImageBackend* lenswave_oiio_backend();

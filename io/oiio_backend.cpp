@@ -1,0 +1,176 @@
+// liblenswave_oiio.so: io/image_backend.h implemented with OpenImageIO (and
+// libtiff for the GeoTIFF tags OIIO does not report). Loaded on first use by
+// io/image_backend.cpp; nothing else in Lenswave includes OIIO.
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+
+#include <OpenImageIO/filesystem.h>
+
+#include <algorithm>
+#include <cctype>
+
+#include "io/geotiff_tags.h"
+#include "io/image_backend.h"
+#include "io/io_error.h"
+#include "io/quiet_png.h"
+
+namespace lw {
+namespace {
+
+OIIO::TypeDesc to_oiio(PixelType t) {
+  switch (t) {
+    case PixelType::kUInt8: return OIIO::TypeDesc::UINT8;
+    case PixelType::kUInt16: return OIIO::TypeDesc::UINT16;
+    case PixelType::kInt16: return OIIO::TypeDesc::INT16;
+    case PixelType::kHalf: return OIIO::TypeDesc::HALF;
+    case PixelType::kFloat: return OIIO::TypeDesc::FLOAT;
+  }
+  return OIIO::TypeDesc::FLOAT;
+}
+
+std::string first_line(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  const size_t nl = s.find('\n');
+  return nl == std::string::npos ? s : s.substr(0, nl);
+}
+
+// OIIO's reason (its first line), with libpng's own message where it kept
+// one, or `fallback` when there is none. geterror() clears the error, so it
+// is read once.
+std::string reason(const std::string& oiio, const char* fallback) {
+  std::string why = first_line(oiio);
+  const std::string png = take_png_message();
+  if (!png.empty() && png.find(why) != std::string::npos) why = "libpng: " + png;  // the same, with its chunk
+  else if (!png.empty() && why.find(png) == std::string::npos) why += why.empty() ? "libpng: " + png : " (libpng: " + png + ")";
+  return why.empty() ? fallback : why;
+}
+
+bool is_tiff(const std::string& format) { return format == "tiff"; }
+
+ImageFileInfo info_of(const OIIO::ImageSpec& spec) {
+  ImageFileInfo s;
+  s.width = spec.width;
+  s.height = spec.height;
+  s.depth = spec.depth;
+  for (int c = 0; c < spec.nchannels; ++c)
+    s.channel_names.push_back(c < static_cast<int>(spec.channelnames.size()) && !spec.channelnames[c].empty()
+                                  ? spec.channelnames[c]
+                                  : "C" + std::to_string(c));
+  const OIIO::TypeDesc t = spec.format;
+  if (t == OIIO::TypeDesc::UINT8) s.pixel_type = PixelType::kUInt8;
+  else if (t == OIIO::TypeDesc::UINT16) s.pixel_type = PixelType::kUInt16;
+  else if (t == OIIO::TypeDesc::INT16) s.pixel_type = PixelType::kInt16;
+  else if (t == OIIO::TypeDesc::HALF) s.pixel_type = PixelType::kHalf;
+  else if (t == OIIO::TypeDesc::FLOAT || t == OIIO::TypeDesc::DOUBLE) s.pixel_type = PixelType::kFloat;
+  else s.unsupported_type = t.c_str();
+  s.tile_width = spec.tile_width;
+  s.tile_height = spec.tile_height;
+  // Bits per sample as stored (1-bit and 4-bit TIFFs decode to uint8).
+  const int bits = spec.get_int_attribute("oiio:BitsPerSample", static_cast<int>(t.size() * 8));
+  s.declared_bytes = static_cast<double>(spec.width) * spec.height * std::max(1, spec.depth) * spec.nchannels *
+                     std::max(1, bits) / 8.0;
+  return s;
+}
+
+class OiioReader : public ImageFileReader {
+ public:
+  OiioReader(std::unique_ptr<OIIO::ImageInput> in, std::string path) : in_(std::move(in)), path_(std::move(path)) {
+    info_ = info_of(in_->spec());
+    if (is_tiff(in_->format_name())) info_.geo = read_geotiff_tags(path_);
+  }
+  const ImageFileInfo& info() const override { return info_; }
+  int subimages() override {
+    int n = 1;
+    while (in_->seek_subimage(n, 0)) ++n;
+    in_->seek_subimage(subimage_, 0);
+    return n;
+  }
+  void seek(int subimage) override {
+    if (!in_->seek_subimage(subimage, 0))
+      throw IoError(path_, "cannot read page " + std::to_string(subimage) + ": " + reason(in_->geterror(), "no such page"));
+    subimage_ = subimage;
+    GeoReference geo = info_.geo;
+    info_ = info_of(in_->spec());
+    info_.geo = geo;
+  }
+  void read_rows(int y0, int y1, PixelType type, void* out) override {
+    const OIIO::ImageSpec& s = in_->spec();
+    const OIIO::TypeDesc t = is_integer(type) ? to_oiio(type) : OIIO::TypeDesc::FLOAT;
+    bool ok;
+    if (s.tile_width > 0)
+      ok = in_->read_tiles(subimage_, 0, s.x, s.x + s.width, s.y + y0, s.y + y1, 0, 1, 0, s.nchannels, t, out);
+    else
+      ok = in_->read_scanlines(subimage_, 0, s.y + y0, s.y + y1, 0, 0, s.nchannels, t, out);
+    if (!ok)
+      throw IoError(path_, "cannot read rows " + std::to_string(y0) + ".." + std::to_string(y1 - 1) + " (truncated or corrupt): " +
+                               reason(in_->geterror(), "the file ends early or is corrupt"));
+  }
+
+ private:
+  std::unique_ptr<OIIO::ImageInput> in_;
+  std::string path_;
+  ImageFileInfo info_;
+  int subimage_ = 0;
+};
+
+class OiioBackend : public ImageBackend {
+ public:
+  std::unique_ptr<ImageFileReader> open(const std::string& path) const override {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw IoError(path, "not an image OpenImageIO can read: " + (reason(OIIO::geterror(), "unknown format")));
+    return std::make_unique<OiioReader>(std::move(in), path);
+  }
+
+  void write(const std::string& file, const std::string& shown, const ImageFileWrite& im) const override {
+    auto out = OIIO::ImageOutput::create(file);
+    if (!out) throw IoError(shown, "no image format for this file name: " + (reason(OIIO::geterror(), "unknown extension")));
+    OIIO::ImageSpec spec(im.width, im.height, static_cast<int>(im.channel_names.size()), to_oiio(im.type));
+    spec.channelnames = im.channel_names;
+    if (!out->open(file, spec)) throw IoError(shown, (reason(out->geterror(), "cannot create the file")));
+    const bool ok = out->write_image(is_integer(im.type) ? to_oiio(im.type) : OIIO::TypeDesc::FLOAT, im.pixels);
+    if (!ok || !out->close()) throw IoError(shown, "cannot write: " + (reason(out->geterror(), "write failed")));
+    out.reset();
+    std::string ext = OIIO::Filesystem::extension(file, false);
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (im.geo && im.geo->valid && (ext == "tif" || ext == "tiff"))
+      write_geotiff_tags(file, shown, *im.geo);
+  }
+
+  std::vector<float> resize(const float* src, int w, int h, int nw, int nh) const override {
+    OIIO::ImageBuf in(OIIO::ImageSpec(w, h, 1, OIIO::TypeDesc::FLOAT), const_cast<float*>(src));
+    OIIO::ImageBuf out(OIIO::ImageSpec(nw, nh, 1, OIIO::TypeDesc::FLOAT));
+    OIIO::ImageBufAlgo::resize(out, in);
+    std::vector<float> r(static_cast<size_t>(nw) * nh);
+    out.get_pixels(OIIO::ROI(0, nw, 0, nh), OIIO::TypeDesc::FLOAT, r.data());
+    return r;
+  }
+
+  std::vector<std::string> extensions() const override {
+    // "tiff:tif,tx;jpeg:jpg,jpe,jpeg;..."
+    std::vector<std::string> out;
+    const std::string list = OIIO::get_string_attribute("extension_list");
+    size_t i = 0;
+    while (i < list.size()) {
+      size_t colon = list.find(':', i), semi = list.find(';', i);
+      if (semi == std::string::npos) semi = list.size();
+      if (colon != std::string::npos && colon < semi) {
+        size_t j = colon + 1;
+        while (j < semi) {
+          size_t comma = std::min(list.find(',', j), semi);
+          out.push_back(list.substr(j, comma - j));
+          j = comma + 1;
+        }
+      }
+      i = semi + 1;
+    }
+    return out;
+  }
+};
+
+}  // namespace
+}  // namespace lw
+
+extern "C" __attribute__((visibility("default"))) const lw::ImageBackend* lenswave_oiio_backend() {
+  static const lw::OiioBackend backend;
+  return &backend;
+}
