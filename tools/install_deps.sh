@@ -9,6 +9,7 @@ packages=(
   libglfw3-dev libglm-dev libimgui-dev nlohmann-json3-dev libgl-dev libgl1-mesa-dri xvfb xauth xdotool
   python3-numpy python3-pywt time
   libtiff-dev libpng-dev gdal-bin libopenjp2-tools
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
