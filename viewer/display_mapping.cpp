@@ -69,6 +69,28 @@ std::array<unsigned char, 3> display_rgb(const float* v, int channels, const Dis
   return {byte(cached[i][0]), byte(cached[i][1]), byte(cached[i][2])};
 }
 
+void map_to_rgba(const float* v, int channels, size_t count, const DisplaySettings& d, unsigned char* rgba) {
+  const auto byte = [](float x) { return static_cast<unsigned char>(std::lround(std::clamp(x, 0.f, 1.f) * 255.f)); };
+  if (channels >= 3) {
+    for (size_t i = 0; i < count; ++i, v += channels, rgba += 4) {
+      for (int c = 0; c < 3; ++c) rgba[c] = byte(normalized(v[c], d));
+      rgba[3] = 255;
+    }
+    return;
+  }
+  const auto table = colormap_table(d.colormap);
+  unsigned char lut[256][3];
+  for (int i = 0; i < 256; ++i)
+    for (int c = 0; c < 3; ++c) lut[i][c] = byte(table[i][c]);
+  for (size_t i = 0; i < count; ++i, v += channels, rgba += 4) {
+    const int k = std::clamp(static_cast<int>(normalized(v[0], d) * 255.f + 0.5f), 0, 255);
+    rgba[0] = lut[k][0];
+    rgba[1] = lut[k][1];
+    rgba[2] = lut[k][2];
+    rgba[3] = 255;
+  }
+}
+
 std::vector<float> histogram(const std::vector<float>& values, float lo, float hi, int bins) {
   std::vector<float> h(bins, 0.f);
   if (!(hi > lo)) return h;

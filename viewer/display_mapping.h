@@ -1,7 +1,7 @@
 // How sample values become screen colours: window/level (contrast limits),
 // gamma and a colormap for single-channel data; RGB shown as is (with the
-// same window/level). The fragment shader (shaders/display.frag) does this
-// on the GPU; this CPU twin serves tests, exports and the histogram.
+// same window/level). map_to_rgba does it for the viewer's textures (see
+// viewer/gl_image.h for why on the CPU); display_rgb, one pixel, for tests.
 #pragma once
 #include <array>
 #include <string>
@@ -13,6 +13,7 @@ struct DisplaySettings {
   float low = 0, high = 255;  // contrast limits in the input's units
   float gamma = 1;
   std::string colormap = "gray";  // gray | viridis | magma | inferno
+  bool linear = false;            // display interpolation: bilinear on the samples (false: nearest)
 };
 
 const std::vector<std::string>& colormap_names();
@@ -24,6 +25,10 @@ std::vector<std::array<float, 3>> colormap_table(const std::string& name);
 float normalized(float v, const DisplaySettings& d);
 // 8-bit RGB of a pixel: `channels` values (1: through the colormap; 3/4: RGB).
 std::array<unsigned char, 3> display_rgb(const float* v, int channels, const DisplaySettings& d);
+
+// `count` pixels of `channels` interleaved values to RGBA8 (alpha 255), the
+// same bytes as display_rgb for each; the viewer's display path.
+void map_to_rgba(const float* v, int channels, size_t count, const DisplaySettings& d, unsigned char* rgba);
 
 // Histogram of finite values over [lo, hi] in `bins` bins.
 std::vector<float> histogram(const std::vector<float>& values, float lo, float hi, int bins);

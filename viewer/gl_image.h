@@ -1,30 +1,27 @@
-// GPU side of a displayed image: the float samples in one texture and their
-// display mapping (shaders/display.frag), rendered into an RGBA8 texture
-// that ImGui draws. Re-rendered only when the samples or settings change.
+// GPU side of a displayed image: its samples mapped for display
+// (display_mapping.h, on the CPU) into an RGBA8 texture that ImGui draws,
+// sampled nearest or linear (bilinear between the samples' colours) by the
+// fragment shader. Re-mapped only when the samples or the settings change.
+//
+// Why not a GL pass per image: under llvmpipe (Xvfb, software GL) each
+// offscreen pass flushes and waits for a scene, about a millisecond and a
+// half per completed close-up, and mapping in a custom fragment shader at
+// screen resolution misses llvmpipe's fast path for plain textured quads
+// (3x slower frames at 1600x900); mapping 256x256 samples on the CPU costs
+// well under a millisecond (bench/viewer_frames.sh).
 #pragma once
 #define GLFW_INCLUDE_NONE
 #define GL_GLEXT_PROTOTYPES
 #include <GL/glcorearb.h>
+#include <imgui.h>
 
 #include <memory>
-#include <string>
+#include <vector>
 
 #include "viewer/display_mapping.h"
 #include "viewer/reconstruction_service.h"
 
 namespace lw::viewer {
-
-// The display shader and colormap textures, shared by every GlImage.
-class DisplayPass {
- public:
-  DisplayPass();  // needs a current GL 3.3 context; throws std::runtime_error
-  ~DisplayPass();
-  void run(GLuint samples, int channels, int width, int height, const DisplaySettings& d, GLuint fbo);
-
- private:
-  GLuint program_ = 0, vao_ = 0, lut_ = 0;
-  std::string lut_name_;
-};
 
 class GlImage {
  public:
@@ -33,16 +30,19 @@ class GlImage {
   GlImage(const GlImage&) = delete;
   GlImage& operator=(const GlImage&) = delete;
 
-  // Shows `image` with `d`; keeps the previous picture while image is null.
-  void update(const std::shared_ptr<const ViewImage>& image, const DisplaySettings& d, DisplayPass& pass);
+  // Shows `image` with `d`; keeps the previous samples while image is null.
+  void update(const std::shared_ptr<const ViewImage>& image, const DisplaySettings& d);
   bool ready() const { return source_ != nullptr; }
-  GLuint texture() const { return display_; }
+  GLuint texture() const { return texture_; }
   const std::shared_ptr<const ViewImage>& source() const { return source_; }
+  // Adds it to `dl` over the screen rectangle a..b, showing its part uv0..uv1.
+  void draw(ImDrawList* dl, ImVec2 a, ImVec2 b, ImVec2 uv0 = {0, 0}, ImVec2 uv1 = {1, 1}) const;
 
  private:
   std::shared_ptr<const ViewImage> source_;
   DisplaySettings shown_;
-  GLuint samples_ = 0, display_ = 0, fbo_ = 0;
+  std::vector<unsigned char> rgba_;
+  GLuint texture_ = 0;
   int w_ = 0, h_ = 0;
 };
 

@@ -15,15 +15,21 @@ int main(int argc, char** argv) {
   app.add_option("--session", o.session, "Session JSON to load (windows, levels, slice, display)");
   app.add_option("--screenshot", screenshot, "Render one frame to this PNG (plus PNG.json with the close-up layout) and exit");
   app.add_option("--size", size, "Window size WxH (default 1600x900)");
-  app.add_option("--slice", o.slice, "Slice to show (0-based)");
+  app.add_option("--slice", o.slice, "Slice to show (0-based, as the dataset numbers it: a --slices 2-3 store holds 2 and 3)");
   app.add_option("--context-level", o.context_level, "Context level d");
   app.add_option("--roi", rois,
                  "Query window X,Y,R[,KEEP]: top-left at context level d, reconstructed R levels up, from the fraction "
                  "KEEP of its coefficients (default 1: all; repeatable)");
   app.add_option("--colormap", o.colormap, "gray, viridis, magma or inferno (single-channel data)");
   app.add_flag("--one-to-one", o.one_to_one, "Show close-ups at one screen pixel per sample");
+  std::string interpolation;
+  app.add_option("--interpolation", interpolation, "Display interpolation: nearest (default) or linear")
+      ->check(CLI::IsMember({"nearest", "linear"}));
+  app.add_option("--unit", o.unit, "Name of the store's spacing unit for scale bars and readouts (default: units)");
+  app.add_option("--state-file", o.state_file, "Write the viewer's state (slice, windows, mouse) as JSON after each frame that changes it");
   app.add_option("--bench-frames", bench, "Scrub N slices with 8 windows at r=3; print median and p95 frame time");
   CLI11_PARSE(app, argc, argv);
+  o.linear = interpolation == "linear";
   if (!size.empty() && std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2) {
     std::fprintf(stderr, "lenswave-view: --size wants WxH, got '%s'\n", size.c_str());
     return 2;

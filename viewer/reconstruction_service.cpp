@@ -7,8 +7,11 @@
 
 namespace lw::viewer {
 
-ReconstructionService::ReconstructionService(std::shared_ptr<const StoreReader> store, int workers)
-    : store_(std::move(store)) {
+ReconstructionService::ReconstructionService(std::shared_ptr<const StoreReader> store, int workers,
+                                             std::function<void()> on_result)
+    : store_(std::move(store)),
+      on_result_(std::move(on_result)),
+      cache_(size_t(1) << 30, [](const std::shared_ptr<const ViewImage>& v) { return v->data.size() * sizeof(float); }) {
   // A compact store's reader needs no lock and shares one tile cache: every
   // worker uses it. OpenEXR stores get a reader per worker (one lock each).
   if (!store_->compact())
@@ -25,33 +28,29 @@ ReconstructionService::~ReconstructionService() {
   for (std::thread& t : threads_) t.join();
 }
 
-std::shared_ptr<const ViewImage> ReconstructionService::context(int slice, int level) {
-  return get({slice, level, 0, 0, 0, 0, 1.f}, true);
+std::shared_ptr<const ViewImage> ReconstructionService::context(int part, int level) {
+  return get({part, level, 0, 0, 0, 0, 1.f}, true);
 }
 
-ReconstructionService::Key ReconstructionService::key_of(int slice, const CloseupRequest& w) {
-  return {slice, w.roi.level, w.roi.x, w.roi.y, w.roi.width, w.roi.levels_up, w.keep};
+ReconstructionService::Key ReconstructionService::key_of(int part, const CloseupRequest& w) {
+  return {part, w.roi.level, w.roi.x, w.roi.y, w.roi.width, w.roi.levels_up, w.keep};
 }
 
-std::shared_ptr<const ViewImage> ReconstructionService::closeup(int slice, const CloseupRequest& w) {
-  return get(key_of(slice, w), true);
+std::shared_ptr<const ViewImage> ReconstructionService::closeup(int part, const CloseupRequest& w) {
+  return get(key_of(part, w), true);
 }
 
-void ReconstructionService::prefetch(int slice, int level, const std::vector<CloseupRequest>& windows) {
-  get({slice, level, 0, 0, 0, 0, 1.f}, false);
-  for (const CloseupRequest& w : windows) get(key_of(slice, w), false);
+void ReconstructionService::prefetch(int part, int level, const std::vector<CloseupRequest>& windows) {
+  get({part, level, 0, 0, 0, 0, 1.f}, false);
+  for (const CloseupRequest& w : windows) get(key_of(part, w), false);
 }
 
 std::shared_ptr<const ViewImage> ReconstructionService::get(const Key& key, bool urgent) {
   std::lock_guard<std::mutex> lock(mu_);
-  auto it = cache_.find(key);
-  if (it != cache_.end()) {
-    lru_.remove(key);
-    lru_.push_front(key);
-    return it->second;
-  }
+  if (const auto* hit = cache_.find(key)) return *hit;
+  if (failed_.count(key)) return nullptr;
   if (!in_flight_.count(key)) {
-    in_flight_[key] = true;
+    in_flight_.insert(key);
     if (urgent) queue_.push_front({key, true});
     else queue_.push_back({key, false});
     cv_.notify_one();
@@ -66,10 +65,10 @@ std::shared_ptr<const ViewImage> ReconstructionService::get(const Key& key, bool
   return nullptr;
 }
 
-void ReconstructionService::focus(int slice, int radius) {
+void ReconstructionService::focus(int part, int radius) {
   std::lock_guard<std::mutex> lock(mu_);
   for (auto it = queue_.begin(); it != queue_.end();) {
-    if (std::abs(std::get<0>(it->key) - slice) > radius) {
+    if (std::abs(std::get<0>(it->key) - part) > radius) {
       in_flight_.erase(it->key);
       it = queue_.erase(it);
     } else {
@@ -97,19 +96,16 @@ std::string ReconstructionService::take_error() {
 }
 
 std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key, const StoreReader& reader) {
-  const auto [slice, level, x, y, size, r, keep] = key;
-  const int part = part_of_slice(reader, slice);
+  const auto [part, level, x, y, size, r, keep] = key;
   std::shared_ptr<const Image> whole;
   {
     std::lock_guard<std::mutex> lock(mu_);
-    auto it = levels_.find({slice, level});
-    if (it != levels_.end()) whole = it->second;
+    if (const auto* hit = levels_.find({part, level})) whole = *hit;
   }
   if (!whole) {
     whole = std::make_shared<const Image>(reconstruct_level(reader, part, level, false));
     std::lock_guard<std::mutex> lock(mu_);
-    levels_[{slice, level}] = whole;
-    if (levels_.size() > 64) levels_.erase(levels_.begin());  // small: a few slices' coarse levels
+    levels_.put({part, level}, whole);
   }
   Image img;
   if (size == 0) {
@@ -159,18 +155,17 @@ void ReconstructionService::work(int index) {
     --busy_;
     in_flight_.erase(job.key);
     if (result) {
-      bytes_ += result->data.size() * sizeof(float);
-      cache_[job.key] = result;
-      lru_.push_front(job.key);
-      while (bytes_ > capacity_ && lru_.size() > 1) {
-        bytes_ -= cache_[lru_.back()]->data.size() * sizeof(float);
-        cache_.erase(lru_.back());
-        lru_.pop_back();
-      }
-    } else if (error_.empty()) {
-      error_ = err;
+      cache_.put(job.key, std::move(result));
+    } else {
+      failed_.insert(job.key);
+      if (error_.empty()) error_ = err;
     }
     if (queue_.empty() && busy_ == 0) idle_cv_.notify_all();
+    if (on_result_) {
+      lock.unlock();
+      on_result_();
+      lock.lock();
+    }
   }
 }
 

@@ -1,13 +1,18 @@
 // Reconstructions for the viewer, off the UI thread: context images and
 // query-window close-ups, computed by worker threads through the engine
-// (RoiReconstructor via io/), cached per (slice, window, level), with
-// neighbouring slices prefetched. The UI asks every frame and shows what is
-// ready; nothing here touches GL.
+// (RoiReconstructor via io/), cached per (part, window, level) in an LRU
+// cache, with neighbouring parts prefetched. The UI asks every frame and
+// shows what is ready; `on_result` wakes it when something arrives (the
+// viewer passes glfwPostEmptyEvent). Nothing here touches GL.
+//
+// "part" is the store's part index (0 .. slices()-1), not the dataset slice
+// a part holds (a `--slices 2-3` store has parts 0 and 1 = slices 2 and 3).
 #pragma once
 #include <condition_variable>
 #include <deque>
-#include <list>
+#include <functional>
 #include <map>
+#include <set>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -16,6 +21,7 @@
 
 #include "io/image.h"
 #include "io/store_reader.h"
+#include "viewer/lru_cache.h"
 #include "wavelet/roi.h"
 
 namespace lw::viewer {
@@ -36,17 +42,19 @@ struct CloseupRequest {
 
 class ReconstructionService {
  public:
-  ReconstructionService(std::shared_ptr<const StoreReader> store, int workers);
+  // `on_result` runs on a worker thread after each result is stored.
+  ReconstructionService(std::shared_ptr<const StoreReader> store, int workers, std::function<void()> on_result = {});
   ~ReconstructionService();
 
   // The image if ready (else nullptr, and it is queued ahead of prefetches).
-  std::shared_ptr<const ViewImage> context(int slice, int level);
-  std::shared_ptr<const ViewImage> closeup(int slice, const CloseupRequest& window);
-  // Low priority: the same images for other slices.
-  void prefetch(int slice, int level, const std::vector<CloseupRequest>& windows);
-  // The slice on screen: queued work for slices further than `radius`
+  // A request that failed is not retried (take_error says why).
+  std::shared_ptr<const ViewImage> context(int part, int level);
+  std::shared_ptr<const ViewImage> closeup(int part, const CloseupRequest& window);
+  // Low priority: the same images for other parts.
+  void prefetch(int part, int level, const std::vector<CloseupRequest>& windows);
+  // The part on screen: queued work for parts further than `radius`
   // away is dropped, so fast scrubbing never waits behind stale requests.
-  void focus(int slice, int radius);
+  void focus(int part, int radius);
   // True when nothing is queued or running.
   bool idle();
   // Blocks until every queued request is done (scripted modes).
@@ -55,8 +63,8 @@ class ReconstructionService {
   std::string take_error();
 
  private:
-  using Key = std::tuple<int, int, int, int, int, int, float>;  // slice, level, x, y, size, r, keep (size 0: context)
-  static Key key_of(int slice, const CloseupRequest& w);
+  using Key = std::tuple<int, int, int, int, int, int, float>;  // part, level, x, y, size, r, keep (size 0: context)
+  static Key key_of(int part, const CloseupRequest& w);
   struct Job {
     Key key;
     bool urgent;
@@ -69,12 +77,12 @@ class ReconstructionService {
   std::mutex mu_;
   std::condition_variable cv_, idle_cv_;
   std::deque<Job> queue_;
-  std::map<Key, std::shared_ptr<const ViewImage>> cache_;
-  std::list<Key> lru_;  // most recent first
-  std::map<Key, bool> in_flight_;
-  // Whole padded context levels, the starting point of close-ups.
-  std::map<std::pair<int, int>, std::shared_ptr<const Image>> levels_;
-  size_t bytes_ = 0, capacity_ = size_t(1) << 30;
+  std::function<void()> on_result_;
+  LruCache<Key, std::shared_ptr<const ViewImage>> cache_;  // 1 GiB of samples
+  std::set<Key> in_flight_, failed_;
+  // Whole padded context levels per (part, level), the starting point of
+  // close-ups: a few parts' worth, the least recently used dropped first.
+  LruCache<std::pair<int, int>, std::shared_ptr<const Image>> levels_{64};
   int busy_ = 0;
   bool stop_ = false;
   std::string error_;

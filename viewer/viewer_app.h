@@ -2,19 +2,33 @@
 // chosen level, movable 32x32 query windows each reconstructed at its own
 // level, slice scrubbing, comparison and display controls. Displays and
 // interacts only: every reconstruction goes through ReconstructionService.
+//
+// Shaped like a Dear ImGui application: the state is plain structs
+// (ViewerState, OpenStore, GpuImages); one draw function per panel returns
+// intents (viewer/intents.h) that ViewerApp::apply carries out in one place;
+// the view mapping (viewer/view_mapping.h), the window operations
+// (viewer/window_ops.h) and the layout (viewer/layout.h) are plain code
+// without GL, tested on their own; the platform is RAII (viewer/platform.h);
+// the scripted modes (screenshot, frame bench, layout JSON) are in
+// viewer/scripted_modes.cpp, apart from the interactive loop.
 #pragma once
 #include <glm/vec2.hpp>
 
 #include <future>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "viewer/gl_image.h"
+#include "viewer/intents.h"
+#include "viewer/layout.h"
+#include "viewer/platform.h"
 #include "viewer/reconstruction_service.h"
+#include "viewer/scale_bar.h"
 #include "viewer/session.h"
-
-struct GLFWwindow;
+#include "viewer/view_mapping.h"
+#include "viewer/window_ops.h"
 
 namespace lw::viewer {
 
@@ -22,11 +36,70 @@ struct ViewerOptions {
   std::string store;         // store or plain image to open ("" : none)
   std::string session;       // session JSON to load
   int width = 1600, height = 900;
-  int slice = -1, context_level = -1;          // -1: keep the session's / default
+  int slice = -1, context_level = -1;          // dataset slice; -1: keep the session's / default
   std::vector<QueryWindow> windows;            // --roi X,Y,R
   std::string colormap;
+  std::string unit;          // name of the store's spacing unit ("" : "units")
   bool one_to_one = false;
+  bool linear = false;       // display interpolation
   bool hidden = false;       // scripted modes still render a real window
+  std::string state_file;    // written after every frame that changed it (scripts, tests)
+};
+
+// A private folder under the temporary directory, removed with everything
+// in it when this goes (plain images are built into one).
+class TempDir {
+ public:
+  TempDir();  // throws std::runtime_error
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// The open store, its reconstruction service, and where it came from.
+struct OpenStore {
+  std::unique_ptr<TempDir> temp;  // a store built from a plain image lives here (destroyed last)
+  std::shared_ptr<const StoreReader> reader;
+  std::unique_ptr<ReconstructionService> service;
+  Units units;
+  ~OpenStore() { service.reset(); }
+};
+
+// What is shown and how the user is interacting with it.
+struct ViewerState {
+  Session session;   // store, level, windows, display (session.slice: the dataset slice, kept in step)
+  int part = 0;      // the store part on screen
+  ViewMapping view;
+  int selected = -1, dragging = -1;
+  glm::vec2 drag_offset{0, 0};  // cursor minus the dragged window's top-left, in samples
+  bool playing = false, show_help = false;
+  bool keep_display = false;    // the next open keeps the session's display settings
+  double last_step = 0;
+  std::string error, status, readout;
+  double frame_ms = 0;
+  char session_path[256] = "session.json";
+};
+
+// GL images of what is on screen, and where the frame put things.
+struct CloseupImages {
+  GlImage image, pinned, difference;
+  std::shared_ptr<const ViewImage> diff_a, diff_b;  // sources of `difference`
+  float diff_limit = 1e-6f;
+  Rect drawn;  // screen pixels
+};
+struct GpuImages {
+  GlImage context;
+  std::vector<std::unique_ptr<CloseupImages>> closeups;
+  GlImage ab_difference;  // close-up diff_a minus diff_b
+  std::shared_ptr<const ViewImage> ab_a, ab_b;
+  float ab_limit = 1e-6f;
+  std::shared_ptr<const ViewImage> contrast_source;  // context the auto contrast was taken from
+  std::vector<float> histogram;
+  float hist_lo = 0, hist_hi = 1;
 };
 
 class ViewerApp {
@@ -39,68 +112,50 @@ class ViewerApp {
   int bench(int frames);                          // scrub `frames` slices, print median and p95
 
  private:
-  struct CloseupSlot {
-    GlImage image;
-    float sx = 0, sy = 0, size = 0;  // where it was drawn (screen pixels; square)
-  };
-
+  // setup
   void open(const std::string& path);
-  void open_store(const std::string& path);
+  void open_store(const std::string& path, std::unique_ptr<TempDir> temp);
   void poll_async_build();
-  void set_context_level(int d);
-  void clamp_windows();
-  void request_images();
-  void draw_frame();
-  void draw_context_panel(float x, float y, float w, float h);
-  void draw_closeups_panel(float x, float y, float w, float h);
-  void draw_controls_panel(float x, float y, float w, float h);
-  void draw_help();
-  void handle_keys();
-  void save_screenshot(const std::string& path);  // PNG plus PNG.json (save_layout)
-  void save_layout(const std::string& path) const;
-  RoiRequest request_of(const QueryWindow& w) const;
-  CloseupRequest closeup_of(const QueryWindow& w) const { return {request_of(w), w.keep}; }
-  int context_width() const;
-  int context_height() const;
+  void wait_for_build();
+  void apply_start_options();
+  // state
+  ContextExtent extent() const;
   int slices() const;
   int levels() const;
-  void render_and_swap();
+  int dataset_slice(int part) const;
+  RoiRequest request_of(const QueryWindow& w) const;
+  CloseupRequest closeup_of(const QueryWindow& w) const { return {request_of(w), w.keep}; }
+  DisplaySettings display_of(const QueryWindow& w) const;
+  void set_level(int d);
+  void sync_closeups();
+  void request_images();
+  // panels: draw, and say what the user asked for
+  std::vector<Intent> draw_context_panel(const Rect& r);
+  std::vector<Intent> draw_closeups_panel(const Rect& r);
+  std::vector<Intent> draw_controls_panel(const Rect& r);
+  void draw_help();
+  void draw_error();
+  std::vector<Intent> key_intents(const std::vector<int>& keys);
+  void apply(const Intent& i);
+  void note_panel(const char* name);  // inside Begin/End: where ImGui put it
+  // frames
+  void draw_frame();
+  void after_frame();  // screenshot requests, state file
+  void save_screenshot(const std::string& path);
+  void save_layout(const std::string& path) const;
+  void write_state_file();
 
   ViewerOptions options_;
-  GLFWwindow* window_ = nullptr;
-  std::unique_ptr<DisplayPass> pass_;
-  std::shared_ptr<const StoreReader> store_;
-  std::unique_ptr<ReconstructionService> service_;
-  Session session_;
-  GlImage context_image_;
-  std::vector<std::unique_ptr<CloseupSlot>> closeups_;
-  GlImage difference_image_;
-  std::shared_ptr<const ViewImage> difference_;
-  const ViewImage* diff_sources_[2] = {nullptr, nullptr};
-  float diff_limit_ = 1e-6f;
-  std::shared_ptr<const ViewImage> contrast_source_;  // context the auto contrast was taken from
-  std::vector<float> histogram_;
-  float hist_lo_ = 0, hist_hi_ = 1;
-  // Context view: zoom 1 = fit; centre in context samples; a sample s is
-  // drawn at screen point origin + s * scale.
-  float zoom_ = 1;
-  glm::vec2 center_{0, 0}, origin_{0, 0};
-  float ctx_scale_ = 1;
-  int selected_ = -1, dragging_ = -1;
-  float drag_dx_ = 0, drag_dy_ = 0;
-  bool playing_ = false, show_help_ = false;
-  bool keep_display_ = false;  // the next open keeps the session's display settings
-  double last_step_ = 0;
-  std::string error_, status_;
-  std::string readout_;
-  std::string pending_drop_;
-  std::vector<int> pending_keys_;  // GLFW keys pressed since the last frame
-  std::string screenshot_request_;  // saved after the current frame is drawn
-  std::future<std::string> building_;  // plain image being built into a temporary store
-  double frame_ms_ = 0;
-  char session_path_[256] = "session.json";
-  friend void drop_callback(GLFWwindow*, int, const char**);
-  friend void key_callback(GLFWwindow*, int, int, int, int);
+  Platform platform_;
+  ViewerState state_;
+  std::unique_ptr<OpenStore> store_;
+  std::unique_ptr<GpuImages> images_ = std::make_unique<GpuImages>();
+  std::vector<std::pair<std::string, Rect>> panels_;  // drawn this frame
+  std::string screenshot_request_;                   // saved after the current frame is drawn
+  std::unique_ptr<TempDir> building_dir_;            // destroyed after building_ (declared before it)
+  std::future<std::string> building_;                // plain image being built into a temporary store
+  std::string last_state_;
+  bool start_options_applied_ = false;
 };
 
 }  // namespace lw::viewer

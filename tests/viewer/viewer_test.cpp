@@ -86,22 +86,35 @@ TEST(Viewer, CloseupsEqualRoiRgb) {
 // As a person would: clicks add windows, a drag far past the image leaves
 // the window at the image's edge, the wheel and keys move through the
 // slices, F12 saves a screenshot (xdotool drives a real window under Xvfb).
+// Each step waits for the viewer to show it in its state file (the mouse
+// where ImGui saw it, the windows, the slice), never for a fixed time.
 TEST(Viewer, MouseAndKeys) {
   const std::string store = build_store(std::string(LENSWAVE_SOURCE_DIR) + "/samples/head_phantom", "people.exr", "--levels 3");
   const std::string work = dir() + "/people";
   std::filesystem::create_directories(work);
+  // await_state PATTERN: polls the state file for an extended regex, at most 20 s.
+  const std::string until =
+      "await_state() { for i in $(seq 400); do grep -Eq \"$1\" state.json 2>/dev/null && return 0; sleep 0.05; done; "
+      "echo \"timed out waiting for $1: $(cat state.json)\"; kill $pid; exit 1; }; ";
   const std::string script =
-      "cd " + work + " && (" + LENSWAVE_VIEW_BIN + " " + store + " --size 1400x800 --context-level 2 & pid=$!; " +
-      "W=$(xdotool search --sync --name Lenswave | head -1); sleep 1; "
-      "xdotool mousemove --window $W 300 300 click 1; sleep 0.4; "
-      "xdotool mousemove --window $W 500 450 click 1; sleep 0.4; "
-      "xdotool mousemove --window $W 505 455 mousedown 1; sleep 0.3; "
-      "xdotool mousemove --window $W 700 700; sleep 0.3; xdotool mousemove --window $W 805 795; sleep 0.3; "
-      "xdotool mouseup 1; sleep 0.4; "
-      "xdotool mousemove --window $W 300 300 click 5; sleep 0.4; xdotool click 5; sleep 0.4; "
-      "xdotool key --window $W Down; sleep 0.4; xdotool key --window $W Next; sleep 0.4; "
-      "xdotool key --window $W F12; sleep 1.5; kill $pid; wait $pid)";
-  auto [rc, out] = shell(kXvfb + "bash -c '" + script + "'");
+      "cd " + work + " && " + until + "(" + LENSWAVE_VIEW_BIN + " " + store +
+      " --size 1400x800 --context-level 2 --state-file state.json & pid=$!; " +
+      "W=$(xdotool search --sync --name Lenswave | head -1); await_state '\"slice\":0'; "
+      "xdotool mousemove --window $W 300 300; await_state '\"mouse\":\\[300,300\\]'; xdotool click 1; "
+      "await_state '\"windows\":\\[\\[[0-9]+,[0-9]+\\]\\]'; await_state '\"mouse_down\":false'; "
+      "xdotool mousemove --window $W 500 450; await_state '\"mouse\":\\[500,450\\]'; xdotool click 1; "
+      "await_state '\"windows\":\\[\\[[0-9]+,[0-9]+\\],\\[[0-9]+,[0-9]+\\]\\]'; await_state '\"mouse_down\":false'; "
+      "xdotool mousemove --window $W 505 455; await_state '\"mouse\":\\[505,455\\]'; xdotool mousedown 1; await_state '\"dragging\":1'; "
+      "xdotool mousemove --window $W 700 700; await_state '\"mouse\":\\[700,700\\]'; "
+      "xdotool mousemove --window $W 805 795; await_state '\"mouse\":\\[805,795\\]'; "
+      "xdotool mouseup 1; await_state '\"dragging\":-1'; "
+      "xdotool mousemove --window $W 300 300; await_state '\"mouse\":\\[300,300\\]'; "
+      "xdotool click 5; await_state '\"slice\":1,'; xdotool click 5; await_state '\"slice\":2,'; "
+      "xdotool key --window $W Down; await_state '\"slice\":3,'; xdotool key --window $W Next; await_state '\"slice\":13,'; "
+      "xdotool key --window $W F12; "
+      "for i in $(seq 400); do [ -f lenswave-view.png.json ] && break; sleep 0.05; done; kill $pid; wait $pid)";
+  std::ofstream(work + "/drive.sh") << script << "\n";
+  auto [rc, out] = shell(kXvfb + "bash " + work + "/drive.sh");
   ASSERT_TRUE(std::filesystem::exists(work + "/lenswave-view.png.json")) << out;
   std::ifstream f(work + "/lenswave-view.png.json");
   const nlohmann::json j = nlohmann::json::parse(f);
@@ -116,6 +129,179 @@ TEST(Viewer, MouseAndKeys) {
   // The dragged window stopped at the bottom-right corner of the image.
   EXPECT_EQ(j["closeups"][1]["window"][0].get<int>(), cw - 32);
   EXPECT_EQ(j["closeups"][1]["window"][1].get<int>(), ch - 32);
+}
+
+// No panel covers a close-up, and every close-up is inside the window and
+// inside the close-up panel, at the smallest supported window and a wide one.
+void expect_closeups_uncovered(const std::string& input, const std::string& size, const std::string& args) {
+  const std::string shot = dir() + "/layout_" + size + ".png";
+  auto [rc, out] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + input + " --screenshot " + shot + " --size " + size + " " + args);
+  ASSERT_EQ(rc, 0) << out;
+  std::ifstream f(shot + ".json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  const float ww = j["window"][0], wh = j["window"][1];
+  EXPECT_EQ(std::to_string(static_cast<int>(ww)) + "x" + std::to_string(static_cast<int>(wh)), size);
+  ASSERT_GE(j["panels"].size(), 3u);
+  ASSERT_EQ(j["closeups"].size(), 3u);
+  for (const auto& c : j["closeups"]) {
+    const float x = c["x"], y = c["y"], s = c["size"];
+    EXPECT_GT(s, 40.f);
+    EXPECT_GE(x, 0.f);
+    EXPECT_GE(y, 0.f);
+    EXPECT_LE(x + s, ww);
+    EXPECT_LE(y + s, wh);
+    for (const auto& p : j["panels"]) {
+      const float px = p["x"], py = p["y"], pw = p["width"], ph = p["height"];
+      const bool overlaps = x < px + pw && px < x + s && y < py + ph && py < y + s;
+      if (p["name"] == "Close-ups") {
+        EXPECT_TRUE(x >= px && y >= py && x + s <= px + pw && y + s <= py + ph) << "close-up at " << x << "," << y << " outside its panel";
+      } else if (p["name"] != "Context") {
+        EXPECT_FALSE(overlaps) << p["name"] << " covers the close-up at " << x << "," << y << " (" << size << ")";
+      }
+    }
+  }
+  // The panels themselves do not overlap.
+  for (size_t a = 0; a < j["panels"].size(); ++a)
+    for (size_t b = a + 1; b < j["panels"].size(); ++b) {
+      const auto &p = j["panels"][a], &q = j["panels"][b];
+      const bool overlaps = p["x"].get<float>() < q["x"].get<float>() + q["width"].get<float>() &&
+                            q["x"].get<float>() < p["x"].get<float>() + p["width"].get<float>() &&
+                            p["y"].get<float>() < q["y"].get<float>() + q["height"].get<float>() &&
+                            q["y"].get<float>() < p["y"].get<float>() + p["height"].get<float>();
+      EXPECT_FALSE(overlaps) << p["name"] << " and " << q["name"] << " (" << size << ")";
+    }
+}
+
+TEST(Viewer, NoPanelCoversACloseup) {
+  const std::string astro = std::string(LENSWAVE_SOURCE_DIR) + "/samples/astronaut.png";
+  const std::string store = build_store(astro, "layout.lws");
+  const std::string rois = "--roi 10,12,1 --roi 30,3,2 --roi 22,30,3";
+  expect_closeups_uncovered(store, "1400x900", rois);
+  expect_closeups_uncovered(store, "1024x700", rois);
+  expect_closeups_uncovered(store, "1024x700", rois + " --context-level 2");
+  expect_closeups_uncovered(store, "2400x1000", rois);
+}
+
+// A store of a slice range (`build --slices 2-3`) holds parts 0 and 1 for
+// dataset slices 2 and 3: the viewer shows slice 3 as `lenswave roi --slice 3` does.
+TEST(Viewer, SliceRangeStore) {
+  const std::string store =
+      build_store(std::string(LENSWAVE_SOURCE_DIR) + "/samples/head_phantom", "range.lws", "--levels 3 --slices 2-3");
+  expect_closeups_match(store, "--slice 3 --context-level 3 --roi 1,2,2", 1);
+  // Without --slice it starts at the first slice it holds; a slice it lacks is one line.
+  const std::string shot = dir() + "/range.png";
+  auto [rc, out] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --screenshot " + shot + " --size 800x500");
+  ASSERT_EQ(rc, 0) << out;
+  std::ifstream f(shot + ".json");
+  EXPECT_EQ(nlohmann::json::parse(f)["slice"].get<int>(), 2);
+  auto [rc2, out2] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --slice 7 --screenshot " + shot);
+  EXPECT_NE(rc2, 0);
+  EXPECT_NE(out2.find("no slice 7"), std::string::npos) << out2;
+}
+
+// An image opened in the viewer is built into a private temporary folder,
+// removed when the viewer exits.
+TEST(Viewer, PlainImageStoreIsTemporary) {
+  const std::string tmp = dir() + "/tmpdir";
+  std::filesystem::create_directories(tmp);
+  const std::string shot = dir() + "/plain.png";
+  auto [rc, out] = shell(kXvfb + "env TMPDIR=" + tmp + " " + LENSWAVE_VIEW_BIN + " " + LENSWAVE_SOURCE_DIR +
+                         "/samples/astronaut.png --screenshot " + shot + " --size 800x500 --roi 5,5,1");
+  ASSERT_EQ(rc, 0) << out;
+  std::ifstream f(shot + ".json");
+  EXPECT_EQ(nlohmann::json::parse(f)["closeups"].size(), 1u);
+  EXPECT_TRUE(std::filesystem::is_empty(tmp)) << std::filesystem::directory_iterator(tmp)->path();
+  // Killed by SIGTERM while running: removed as well.
+  auto [rc2, out2] = shell(kXvfb + "bash -c 'env TMPDIR=" + tmp + " " + LENSWAVE_VIEW_BIN + " " + LENSWAVE_SOURCE_DIR +
+                           "/samples/astronaut.png --state-file " + dir() + "/plain_state.json & pid=$!; "
+                           "for i in $(seq 400); do grep -q busy.:false " + dir() + "/plain_state.json 2>/dev/null && break; sleep 0.05; done; "
+                           "ls " + tmp + "/*/astronaut.lws; kill $pid; wait $pid'");
+  EXPECT_NE(out2.find("astronaut.lws"), std::string::npos) << out2;  // it was there while running
+  EXPECT_TRUE(std::filesystem::is_empty(tmp)) << out2;
+}
+
+// --bench-frames on a store whose tiles are damaged: a clear error, not a hang.
+TEST(Viewer, BenchFramesEndsOnABadSlice) {
+  const std::string store = build_store(std::string(LENSWAVE_SOURCE_DIR) + "/samples/head_phantom", "damaged.lws", "--levels 3");
+  {
+    // Every coded tile (from byte 16 up to the index, whose offset the
+    // trailer gives) overwritten; the index and trailer stay valid.
+    std::fstream f(store, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(-32, std::ios::end);
+    uint64_t index_offset = 0;
+    f.read(reinterpret_cast<char*>(&index_offset), 8);
+    ASSERT_GT(index_offset, 16u);
+    const std::string junk(index_offset - 16, '\x5a');
+    f.seekp(16);
+    f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
+  }
+  auto [rc, out] = shell(kXvfb + "timeout 120 " + LENSWAVE_VIEW_BIN + " " + store + " --bench-frames 10");
+  EXPECT_NE(rc, 0);
+  EXPECT_NE(rc, 124) << "timed out: " << out;
+  EXPECT_NE(out.find("lenswave-view: "), std::string::npos) << out;
+  EXPECT_NE(out.find("damaged.lws"), std::string::npos) << out;
+}
+
+// Display interpolation: a close-up drawn larger than its samples shows, at
+// each screen pixel, the colour of the nearest sample, or (linear) the
+// bilinear blend of the colours of the four samples around it.
+void expect_interpolation(const std::string& store, bool linear) {
+  const std::string shot = dir() + (linear ? "/linear.png" : "/nearest.png");
+  auto [rc, out] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --screenshot " + shot + " --size 1400x900 " +
+                         "--context-level 3 --roi 30,30,1 --interpolation " + (linear ? "linear" : "nearest"));
+  ASSERT_EQ(rc, 0) << out;
+  std::ifstream f(shot + ".json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["display"]["interpolation"], linear ? "linear" : "nearest");
+  viewer::DisplaySettings d;
+  d.low = j["display"]["low"];
+  d.high = j["display"]["high"];
+  d.gamma = j["display"]["gamma"];
+  const auto& c = j["closeups"][0];
+  const float x0 = c["x"], y0 = c["y"], size = c["size"];
+  const int n = c["samples"];
+  ASSERT_GT(size, 1.5f * n);  // drawn larger than its samples
+  const std::string roi = dir() + "/interp_roi.exr";
+  auto [rc2, out2] = shell(std::string(LENSWAVE_BIN) + " roi " + store + " --context-level 3 --at 30,30 --levels 1 -o " + roi);
+  ASSERT_EQ(rc2, 0) << out2;
+  const Image w = read_image(roi);
+  const Image screen = read_image(shot);
+  const auto colour = [&](int x, int y) {
+    float v[3];
+    for (int ch = 0; ch < 3; ++ch) v[ch] = w.plane(ch)[std::clamp(y, 0, n - 1) * n + std::clamp(x, 0, n - 1)];
+    return viewer::display_rgb(v, 3, d);
+  };
+  int worst = 0, checked = 0;
+  for (int py = static_cast<int>(y0) + 1; py < static_cast<int>(y0 + size) - 1; ++py)
+    for (int px = static_cast<int>(x0) + 1; px < static_cast<int>(x0 + size) - 1; ++px) {
+      const float u = (px + 0.5f - x0) / size * n, v = (py + 0.5f - y0) / size * n;
+      float want[3];
+      if (!linear) {
+        // Skip pixels whose centre is within a hair of a sample edge.
+        if (std::fabs(u - std::round(u)) < 0.05f || std::fabs(v - std::round(v)) < 0.05f) continue;
+        const auto c0 = colour(static_cast<int>(u), static_cast<int>(v));
+        for (int ch = 0; ch < 3; ++ch) want[ch] = c0[ch];
+      } else {
+        const float qx = u - 0.5f, qy = v - 0.5f;
+        const int ix = static_cast<int>(std::floor(qx)), iy = static_cast<int>(std::floor(qy));
+        const float fx = qx - ix, fy = qy - iy;
+        const auto a = colour(ix, iy), b = colour(ix + 1, iy), cc = colour(ix, iy + 1), dd = colour(ix + 1, iy + 1);
+        for (int ch = 0; ch < 3; ++ch)
+          want[ch] = (1 - fy) * ((1 - fx) * a[ch] + fx * b[ch]) + fy * ((1 - fx) * cc[ch] + fx * dd[ch]);
+      }
+      for (int ch = 0; ch < 3; ++ch)
+        worst = std::max(worst, static_cast<int>(std::lround(std::fabs(
+                                    screen.plane(ch)[static_cast<size_t>(py) * screen.width + px] - want[ch]))));
+      ++checked;
+    }
+  EXPECT_GT(checked, n * n);
+  EXPECT_LE(worst, 2) << (linear ? "linear" : "nearest");  // the texture unit's 8-bit weights
+}
+
+TEST(Viewer, DisplayInterpolation) {
+  const std::string store = build_store(std::string(LENSWAVE_SOURCE_DIR) + "/samples/astronaut.png", "interp.lws", "--levels 4");
+  expect_interpolation(store, false);
+  expect_interpolation(store, true);
 }
 
 TEST(Viewer, LenswaveViewStartsTheViewer) {
