@@ -636,7 +636,6 @@ std::vector<Intent> ViewerApp::draw_controls_panel(const Rect& r) {
     ImGui::InputInt("B##diff", &s.diff_b);
     s.diff_a = std::clamp(s.diff_a, -1, n - 1);
     s.diff_b = std::clamp(s.diff_b, -1, n - 1);
-    ImGui::SameLine();
     ImGui::SetNextItemWidth(80);
     ImGui::InputInt("swipe A", &s.swipe_a);
     ImGui::SameLine();

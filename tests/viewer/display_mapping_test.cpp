@@ -44,3 +44,29 @@ TEST(DisplayMapping, PercentilesAndHistogram) {
 
 }  // namespace
 }  // namespace lw::viewer
+
+namespace lw::viewer {
+namespace {
+
+// The viewer's batch mapping gives the bytes of display_rgb, pixel by pixel.
+TEST(DisplayMapping, BatchMappingEqualsThePixelMapping) {
+  std::vector<float> v;
+  for (int i = 0; i < 3000; ++i) v.push_back(-20.f + i * 0.11f);
+  v.push_back(std::nanf(""));
+  v.push_back(1e30f);
+  for (const auto& [channels, gamma, map] :
+       {std::tuple{1, 1.f, "gray"}, {1, 2.2f, "viridis"}, {1, 0.5f, "magma"}, {3, 1.f, "gray"}, {3, 1.8f, "gray"}}) {
+    DisplaySettings d{10.f, 300.f, gamma, map};
+    const size_t n = v.size() / channels;
+    std::vector<unsigned char> rgba(n * 4);
+    map_to_rgba(v.data(), channels, n, d, rgba.data());
+    for (size_t i = 0; i < n; ++i) {
+      const auto want = display_rgb(v.data() + i * channels, channels, d);
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(rgba[i * 4 + c], want[c]) << map << " pixel " << i;
+      ASSERT_EQ(rgba[i * 4 + 3], 255);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace lw::viewer
