@@ -56,7 +56,8 @@ float normalized(float v, const DisplaySettings& d) {
 }
 
 std::array<unsigned char, 3> display_rgb(const float* v, int channels, const DisplaySettings& d) {
-  const auto byte = [](float x) { return static_cast<unsigned char>(std::lround(std::clamp(x, 0.f, 1.f) * 255.f)); };
+  // Rounded as x * 255 + 0.5 truncated (map_to_rgba does the same).
+  const auto byte = [](float x) { return static_cast<unsigned char>(static_cast<int>(std::clamp(x, 0.f, 1.f) * 255.f + 0.5f)); };
   if (channels >= 3) return {byte(normalized(v[0], d)), byte(normalized(v[1], d)), byte(normalized(v[2], d))};
   static thread_local std::string cached_name;
   static thread_local std::vector<std::array<float, 3>> cached;
@@ -69,25 +70,58 @@ std::array<unsigned char, 3> display_rgb(const float* v, int channels, const Dis
   return {byte(cached[i][0]), byte(cached[i][1]), byte(cached[i][2])};
 }
 
+namespace {
+
+// normalized() for `n` values `stride` apart, written so the compiler
+// vectorizes it: the same operations in the same order, so the same bits.
+void normalize_run(const float* v, size_t stride, size_t n, const DisplaySettings& d, float* t) {
+  const float span = d.high - d.low;
+  if (span == 0) {
+    std::fill_n(t, n, 0.f);
+  } else {
+    for (size_t i = 0; i < n; ++i) {
+      const float x = (v[i * stride] - d.low) / span;
+      const float finite = (x - x == 0.f) ? x : 0.f;  // NaN and +-inf: 0, as std::isfinite
+      t[i] = std::min(std::max(finite, 0.f), 1.f);
+    }
+  }
+  if (d.gamma != 1)
+    for (size_t i = 0; i < n; ++i) t[i] = std::pow(t[i], 1.f / d.gamma);
+}
+
+unsigned char to_byte(float x) { return static_cast<unsigned char>(static_cast<int>(std::clamp(x, 0.f, 1.f) * 255.f + 0.5f)); }
+
+}  // namespace
+
 void map_to_rgba(const float* v, int channels, size_t count, const DisplaySettings& d, unsigned char* rgba) {
-  const auto byte = [](float x) { return static_cast<unsigned char>(std::lround(std::clamp(x, 0.f, 1.f) * 255.f)); };
+  constexpr size_t kRun = 512;
+  float t[kRun];
   if (channels >= 3) {
-    for (size_t i = 0; i < count; ++i, v += channels, rgba += 4) {
-      for (int c = 0; c < 3; ++c) rgba[c] = byte(normalized(v[c], d));
-      rgba[3] = 255;
+    for (size_t base = 0; base < count; base += kRun) {
+      const size_t n = std::min(kRun, count - base);
+      for (int c = 0; c < 3; ++c) {
+        normalize_run(v + base * channels + c, channels, n, d, t);
+        for (size_t i = 0; i < n; ++i) rgba[(base + i) * 4 + c] = to_byte(t[i]);
+      }
+      for (size_t i = 0; i < n; ++i) rgba[(base + i) * 4 + 3] = 255;
     }
     return;
   }
   const auto table = colormap_table(d.colormap);
   unsigned char lut[256][3];
   for (int i = 0; i < 256; ++i)
-    for (int c = 0; c < 3; ++c) lut[i][c] = byte(table[i][c]);
-  for (size_t i = 0; i < count; ++i, v += channels, rgba += 4) {
-    const int k = std::clamp(static_cast<int>(normalized(v[0], d) * 255.f + 0.5f), 0, 255);
-    rgba[0] = lut[k][0];
-    rgba[1] = lut[k][1];
-    rgba[2] = lut[k][2];
-    rgba[3] = 255;
+    for (int c = 0; c < 3; ++c) lut[i][c] = to_byte(table[i][c]);
+  for (size_t base = 0; base < count; base += kRun) {
+    const size_t n = std::min(kRun, count - base);
+    normalize_run(v + base * channels, channels, n, d, t);
+    for (size_t i = 0; i < n; ++i) {
+      const int k = std::clamp(static_cast<int>(t[i] * 255.f + 0.5f), 0, 255);
+      unsigned char* o = rgba + (base + i) * 4;
+      o[0] = lut[k][0];
+      o[1] = lut[k][1];
+      o[2] = lut[k][2];
+      o[3] = 255;
+    }
   }
 }
 

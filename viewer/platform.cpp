@@ -16,6 +16,11 @@ namespace {
 std::string glfw_error;
 void on_glfw_error(int, const char* what) { glfw_error = what; }
 std::atomic<bool> glfw_up{false};
+// True while the UI sleeps in glfwWaitEvents*: only then does a wake need
+// an X event (each one is a round trip through the X server, and results
+// arrive dozens per frame while scrubbing). A result that lands between the
+// UI's last look and its sleep waits at most the sleep's timeout.
+std::atomic<bool> ui_waiting{false};
 
 }  // namespace
 
@@ -57,7 +62,7 @@ Platform::~Platform() {
 }
 
 void Platform::wake() {
-  if (glfw_up) glfwPostEmptyEvent();
+  if (glfw_up && ui_waiting.exchange(false)) glfwPostEmptyEvent();
 }
 
 void Platform::on_drop(GLFWwindow* w, int count, const char** paths) {
@@ -71,8 +76,13 @@ void Platform::on_key(GLFWwindow* w, int key, int, int action, int) {
 bool Platform::should_close() const { return glfwWindowShouldClose(window_); }
 
 void Platform::wait_events(double timeout) {
-  if (timeout <= 0) glfwPollEvents();
-  else glfwWaitEventsTimeout(timeout);
+  if (timeout <= 0) {
+    glfwPollEvents();
+    return;
+  }
+  ui_waiting = true;
+  glfwWaitEventsTimeout(timeout);
+  ui_waiting = false;
 }
 
 void Platform::new_frame() {
