@@ -3,7 +3,8 @@
 # roi and reconstruct to .exr) load no OpenImageIO (io/image_backend.h);
 # a 512x512 window from a compact store against opj_decompress -d of the
 # same region from a 512-tiled JPEG 2000 of the same image, side by side.
-# Median wall time (s) and peak RSS (MiB) of N runs each (/usr/bin/time).
+# Median wall time (s), CPU time (user + sys, s: the figure that a loaded
+# machine does not inflate) and peak RSS (MiB) of N runs each (/usr/bin/time).
 #   usage: bench/startup_vs_jpeg2000.sh [IMAGE [RUNS [WORK]]]
 # IMAGE defaults to the 4096x2048 photograph mosaic of
 # bench/store_vs_jpeg2000.sh (bench/out/store/photo_4096x2048.png) when it
@@ -21,22 +22,30 @@ if [ ! -f "$img" ]; then
   [ -f "$img" ] || oiiotool $(for i in $(seq 32); do echo samples/astronaut.png; done) --mosaic 8x4 -o "$img"
 fi
 [ -f "$work/m.lws" ] || $lw build "$img" -o "$work/m.lws" --quiet
-[ -f "$work/m.ppm" ] || oiiotool "$img" -o "$work/m.ppm"
-[ -f "$work/m_tiled.j2k" ] || opj_compress -i "$work/m.ppm" -o "$work/m_tiled.j2k" -n 6 -t 512,512 >/dev/null 2>&1
+if [ ! -f "$work/m_tiled.j2k" ]; then
+  oiiotool "$img" -o "$work/m.ppm"  # opj_compress misreads some 8-bit PNGs (bench/store_vs_jpeg2000.sh)
+  opj_compress -i "$work/m.ppm" -o "$work/m_tiled.j2k" -n 6 -t 512,512 >/dev/null 2>&1
+fi
 
 # "median_s median_MiB" of `runs` runs of the command.
 measure() {
   local out
-  out=$(for i in $(seq "$runs"); do /usr/bin/time -f '%e %M' "$@" 2>&1 >/dev/null | tail -n 1; done)
-  local s m
-  s=$(echo "$out" | awk '{print $1}' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
-  m=$(echo "$out" | awk '{print $2}' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
-  awk -v s="$s" -v m="$m" 'BEGIN {printf "%6.3f s %7.1f MiB", s, m / 1024}'
+  out=$(for i in $(seq "$runs"); do /usr/bin/time -f '%e %U %S %M' "$@" 2>&1 >/dev/null | tail -n 1; done)
+  med() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+  local s c m
+  s=$(echo "$out" | awk '{print $1}' | med)
+  c=$(echo "$out" | awk '{print $2 + $3}' | med)
+  m=$(echo "$out" | awk '{print $4}' | med)
+  awk -v s="$s" -v c="$c" -v m="$m" 'BEGIN {printf "%6.3f s %6.3f s %7.1f MiB", s, c, m / 1024}'
 }
-oiio() { LD_DEBUG=files "$@" 2>&1 >/dev/null | grep -q 'libOpenImageIO\.so' && echo yes || echo no; }
+oiio() {  # the loader's own list (dlopen included); grep reads all of it (pipefail)
+  local n
+  n=$(LD_DEBUG=files "$@" 2>&1 >/dev/null | grep -c 'libOpenImageIO\.so' || true)
+  [ "$n" -gt 0 ] && echo yes || echo no
+}
 
 echo "image: $img ($(stat -c %s "$work/m.lws") bytes as .lws), median of $runs runs"
-printf "%-58s %8s %11s   %s\n" command wall peak "loads OIIO"
+printf "%-58s %8s %8s %11s   %s\n" command wall cpu peak "loads OIIO"
 for c in "--help" "filters" "info $work/m.lws" "info --json $work/m.lws"; do
   printf "%-58s %s   %s\n" "lenswave $c" "$(measure $lw $c)" "$(oiio $lw $c)"
 done

@@ -32,6 +32,13 @@ std::vector<std::string> candidates() {
     out.push_back((self.parent_path() / kModule).string());
     out.push_back((self.parent_path().parent_path() / "lib" / "lenswave" / kModule).string());
   }
+  // The folder of the object holding this code, when that is a shared
+  // library (a Python extension module, say) rather than the executable.
+  Dl_info self_info{};
+  if (dladdr(reinterpret_cast<void*>(&candidates), &self_info) && self_info.dli_fname) {
+    const std::filesystem::path lib = std::filesystem::absolute(self_info.dli_fname, ec);
+    if (!ec) out.push_back((lib.parent_path() / kModule).string());
+  }
   if (*LENSWAVE_OIIO_MODULE_BUILD_PATH) out.push_back(LENSWAVE_OIIO_MODULE_BUILD_PATH);
   return out;
 }

@@ -64,7 +64,8 @@ class ImageBackend {
 
 // The OpenImageIO backend, loaded on first use from (in order) the file
 // named by $LENSWAVE_OIIO_MODULE, the executable's folder, ../lib/lenswave
-// beside it, and the build tree. Throws IoError naming liblenswave_oiio.so
+// beside it, the folder of the shared library holding this code (a Python
+// extension), and the build tree. Throws IoError naming liblenswave_oiio.so
 // when it cannot be loaded.
 const ImageBackend& image_backend();
 
