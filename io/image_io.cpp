@@ -49,7 +49,6 @@ std::vector<float> interleave(const Image& img, PixelType type) {
 
 void write_exr(const std::string& file, const std::string& shown, const Image& img, PixelType type) {
   const size_t n = static_cast<size_t>(img.width) * img.height;
-  const bool as_half = type != PixelType::kFloat;
   // OpenImageIO's convention for integer data in EXR, kept so files read the
   // same as before: uint8 / 255, uint16 / 65535, int16 / 32767, as half.
   const float scale = is_integer(type) ? static_cast<float>(1.0 / pixel_type_max(type)) : 1.0f;
@@ -57,27 +56,25 @@ void write_exr(const std::string& file, const std::string& shown, const Image& i
     Imf::Header header(img.width, img.height);
     header.compression() = Imf::ZIP_COMPRESSION;
     Imf::FrameBuffer fb;
-    std::vector<std::vector<float>> floats;
     std::vector<std::vector<half>> halves;
     for (int c = 0; c < img.channels(); ++c) {
+      const std::string& name = img.channel_names[c];
       const float* src = img.plane(c);
+      if (type == PixelType::kFloat) {  // the plane as it is, no copy
+        header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+        fb.insert(name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(src)), sizeof(float),
+                                   sizeof(float) * img.width));
+        continue;
+      }
       std::vector<float> v(src, src + n);
       if (is_integer(type)) {
         const double top = pixel_type_max(type), bottom = pixel_type_min(type);
         for (float& x : v) x = static_cast<float>(std::clamp(std::nearbyint(static_cast<double>(x)), bottom, top)) * scale;
       }
-      const std::string& name = img.channel_names[c];
-      if (as_half) {
-        halves.emplace_back(v.begin(), v.end());
-        header.channels().insert(name, Imf::Channel(Imf::HALF));
-        fb.insert(name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(halves.back().data()), sizeof(half),
-                                   sizeof(half) * img.width));
-      } else {
-        floats.push_back(std::move(v));
-        header.channels().insert(name, Imf::Channel(Imf::FLOAT));
-        fb.insert(name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(floats.back().data()), sizeof(float),
-                                   sizeof(float) * img.width));
-      }
+      halves.emplace_back(v.begin(), v.end());  // half and the integer types
+      header.channels().insert(name, Imf::Channel(Imf::HALF));
+      fb.insert(name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(halves.back().data()), sizeof(half),
+                                 sizeof(half) * img.width));
     }
     Imf::OutputFile out(file.c_str(), header);
     out.setFrameBuffer(fb);
