@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <utility>
 
 #include "io/io_error.h"
 
@@ -19,6 +20,55 @@ bool read_name(std::istream& in, std::string* s, size_t limit) {
     if (s->size() >= limit) return false;
     s->push_back(static_cast<char>(ch));
   }
+}
+
+// Bytes OpenEXR 3.1 reads for a value of a fixed-size type, whatever the
+// size field says (its typed attributes read their own layout); 0: none.
+int fixed_size(const std::string& type) {
+  static const std::pair<const char*, int> kSizes[] = {
+      {"box2i", 16}, {"box2f", 16}, {"compression", 1}, {"double", 8}, {"envmap", 1}, {"float", 4},
+      {"int", 4}, {"keycode", 28}, {"lineOrder", 1}, {"m33f", 36}, {"m33d", 72}, {"m44f", 64},
+      {"m44d", 128}, {"rational", 8}, {"tiledesc", 9}, {"timecode", 8}, {"v2i", 8}, {"v2f", 8},
+      {"v2d", 16}, {"v3i", 12}, {"v3f", 12}, {"v3d", 24}, {"chromaticities", 32}, {"deepImageState", 1}};
+  for (const auto& [name, bytes] : kSizes)
+    if (type == name) return bytes;
+  return 0;
+}
+
+// Moves past one attribute value the way OpenEXR reads it, so the walk stays
+// where OpenEXR will be: a channel list is read up to its empty name and a
+// preview by its own width and height, not by the size field.
+void skip_value(std::istream& in, const std::string& type, long long declared, long long file_size,
+                const std::string& path, const std::string& name) {
+  const auto left = [&] { return file_size - static_cast<long long>(in.tellg()); };
+  const auto fail = [&](const std::string& why) {
+    throw IoError(path, "damaged OpenEXR header: attribute '" + name + "' " + why);
+  };
+  if (type == "chlist") {
+    std::string channel;
+    for (;;) {
+      if (!read_name(in, &channel, 255)) fail("runs past the file");
+      if (channel.empty()) return;
+      if (left() < 16) fail("runs past the file");
+      in.seekg(16, std::ios::cur);
+    }
+  }
+  if (type == "preview") {
+    unsigned char wh[8];
+    if (!in.read(reinterpret_cast<char*>(wh), 8)) fail("is cut off");
+    const long long w = wh[0] | wh[1] << 8 | wh[2] << 16 | static_cast<long long>(wh[3]) << 24;
+    const long long h = wh[4] | wh[5] << 8 | wh[6] << 16 | static_cast<long long>(wh[7]) << 24;
+    if (w * h * 4 > left()) fail("is a preview larger than the file");
+    in.seekg(w * h * 4, std::ios::cur);
+    return;
+  }
+  const int fixed = fixed_size(type);
+  if (fixed > 0) {
+    if (fixed > left()) fail("runs past the file");
+    in.seekg(fixed, std::ios::cur);
+    return;
+  }
+  in.seekg(declared, std::ios::cur);  // strings, vectors, opaque types: as long as the size says (checked)
 }
 
 }  // namespace
@@ -53,7 +103,7 @@ void check_exr_headers(const std::string& path) {
       if (n < 0 || n > left)
         throw IoError(path, "damaged OpenEXR header: attribute '" + name + "' claims " + std::to_string(n) +
                                 " bytes, the file has " + std::to_string(left) + " left");
-      in.seekg(n, std::ios::cur);
+      skip_value(in, type, n, size, path, name);
       ++attributes;
     }
     if (!multipart) return;

@@ -558,3 +558,23 @@ TEST(Cli, OutputsNeverReplaceInputsAndMatchTheirExtension) {
 
 }  // namespace
 }  // namespace lw
+
+namespace lw {
+namespace {
+
+// Fuzz finding F2: stores whose string attribute sizes were mutated to ~2^31
+// made OpenEXR allocate gigabytes before failing. The header walk refuses
+// them from the header alone (the replay test cannot see time or memory).
+TEST(Cli, FuzzedAttributeSizesAreRefusedFromTheHeader) {
+  const std::string dir = std::string(LENSWAVE_SOURCE_DIR) + "/tests/fuzz/store/regressions";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().filename().string().rfind("exr_string_attribute_size", 0) != 0) continue;
+    ++n;
+    expect_one_line_error(run("info " + e.path().string()), "damaged OpenEXR header");
+  }
+  EXPECT_GE(n, 6);
+}
+
+}  // namespace
+}  // namespace lw
