@@ -1,4 +1,5 @@
 #include "viewer/session.h"
+#include "tests/test_util.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -25,7 +26,7 @@ TEST(Session, RoundTripsThroughJson) {
   s.swipe_b = 1;
   s.swipe_at = 0.25f;
   s.fps = 12;
-  const std::string path = std::filesystem::temp_directory_path() / ("lw_session_" + std::to_string(getpid()) + ".json");
+  const std::string path = test::temp_dir("session") + "/session.json";
   save_session(s, path);
   const Session t = load_session(path);
   EXPECT_EQ(t.store, s.store);
