@@ -73,6 +73,13 @@ void skip_value(std::istream& in, const std::string& type, long long declared, l
 
 }  // namespace
 
+bool has_openexr_magic(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char head[4];
+  return in.read(reinterpret_cast<char*>(head), 4) && head[0] == 0x76 && head[1] == 0x2f && head[2] == 0x31 &&
+         head[3] == 0x01;
+}
+
 void check_exr_headers(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));

@@ -11,4 +11,7 @@ namespace lw {
 // do not end inside the file.
 void check_exr_headers(const std::string& path);
 
+// Whether the file starts with OpenEXR's magic number (false when unreadable).
+bool has_openexr_magic(const std::string& path);
+
 }  // namespace lw

@@ -24,6 +24,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "io/container.h"
+#include "io/exr_header_check.h"
 #include "io/image_io.h"
 #include "io/io_error.h"
 #include "io/store_build.h"
@@ -126,14 +128,15 @@ ViewerApp::~ViewerApp() {
 }
 
 void ViewerApp::open(const std::string& path) {
-  try {
-    open_store(path, nullptr);
-    return;
-  } catch (const IoError& e) {
-    // Not a store: maybe a plain image (or stack) to build on the fly.
-    if (std::string(e.what()).find("not a Lenswave store") == std::string::npos &&
-        std::string(e.what()).find("cannot read OpenEXR") == std::string::npos)
-      throw;
+  // A store opens as one; anything else (a plain image, a plain EXR image,
+  // a folder of slices) is built on the fly.
+  if (is_container_file(path) || has_openexr_magic(path)) {
+    try {
+      open_store(path, nullptr);
+      return;
+    } catch (const IoError& e) {
+      if (std::string(e.what()).find("not a Lenswave store") == std::string::npos) throw;
+    }
   }
   building_ = {};
   building_dir_ = std::make_unique<TempDir>();
