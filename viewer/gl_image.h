@@ -3,12 +3,11 @@
 // sampled nearest or linear (bilinear between the samples' colours) by the
 // fragment shader. Re-mapped only when the samples or the settings change.
 //
-// Why not a GL pass per image: under llvmpipe (Xvfb, software GL) each
-// offscreen pass flushes and waits for a scene, about a millisecond and a
-// half per completed close-up, and mapping in a custom fragment shader at
-// screen resolution misses llvmpipe's fast path for plain textured quads
-// (3x slower frames at 1600x900); mapping 256x256 samples on the CPU costs
-// well under a millisecond (bench/viewer_frames.sh).
+// Why on the CPU: a GL pass per image (the previous design) costs a scene
+// flush per completed close-up under llvmpipe (Xvfb, software GL), and
+// mapping in a custom fragment shader at screen resolution made frames
+// scale with the window (32 ms at 800x450, 107 ms at 1600x900 in one loaded
+// run): llvmpipe draws plain RGBA8 quads much faster than a custom shader.
 #pragma once
 #define GLFW_INCLUDE_NONE
 #define GL_GLEXT_PROTOTYPES
