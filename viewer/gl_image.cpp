@@ -40,7 +40,13 @@ void GlImage::update(const std::shared_ptr<const ViewImage>& image, const Displa
 }
 
 void GlImage::draw(ImDrawList* dl, ImVec2 a, ImVec2 b, ImVec2 uv0, ImVec2 uv1) const {
-  if (ready()) dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture_)), a, b, uv0, uv1);
+  if (!ready()) return;
+  // Drawn without blending: the texture is opaque (alpha 255, white vertex
+  // colour), so the pixels are the same, and llvmpipe shades opaque
+  // fragments without reading the framebuffer back.
+  dl->AddCallback([](const ImDrawList*, const ImDrawCmd*) { glDisable(GL_BLEND); }, nullptr);
+  dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture_)), a, b, uv0, uv1);
+  dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
 }
 
 }  // namespace lw::viewer

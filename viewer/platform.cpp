@@ -90,12 +90,27 @@ void Platform::new_frame() {
   ImGui_ImplGlfw_NewFrame();
 }
 
-void Platform::render() {
+void Platform::render(const std::vector<Fill>& fills) {
   int w, h;
   glfwGetFramebufferSize(window_, &w, &h);
   glViewport(0, 0, w, h);
   glClearColor(0.08f, 0.08f, 0.09f, 1.f);
   glClear(GL_COLOR_BUFFER_BIT);
+  // Panel backgrounds as clears, not as ImGui quads: llvmpipe clears whole
+  // tiles for almost nothing, while a blended quad costs a shaded, blended
+  // fragment per pixel (about a third of a 1600x900 frame's raster time).
+  // The result is the same pixels: an opaque ImU32 colour either way.
+  const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+  glEnable(GL_SCISSOR_TEST);
+  for (const Fill& f : fills) {
+    const int x0 = static_cast<int>(f.x * scale.x + 0.5f), x1 = static_cast<int>((f.x + f.width) * scale.x + 0.5f);
+    const int y0 = static_cast<int>(f.y * scale.y + 0.5f), y1 = static_cast<int>((f.y + f.height) * scale.y + 0.5f);
+    glScissor(x0, h - y1, x1 - x0, y1 - y0);
+    const ImVec4 c = ImGui::ColorConvertU32ToFloat4(f.colour);
+    glClearColor(c.x, c.y, c.z, 1.f);
+    glClear(GL_COLOR_BUFFER_BIT);
+  }
+  glDisable(GL_SCISSOR_TEST);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 

@@ -23,7 +23,14 @@ class Platform {
   // Waits for an event (or `timeout` seconds; 0: returns at once).
   void wait_events(double timeout);
   void new_frame();              // ImGui's backends
-  void render();                 // clear, ImGui's draw data, into the back buffer
+  // A panel's background, filled by a scissored clear before ImGui draws
+  // (screen pixels, top-left origin; colour as ImGui's ImU32).
+  struct Fill {
+    float x, y, width, height;
+    unsigned colour;
+  };
+  // Clear, the fills, ImGui's draw data, into the back buffer.
+  void render(const std::vector<Fill>& fills = {});
   void swap();
   void framebuffer_size(int& w, int& h) const;
   void set_vsync(bool on);

@@ -9,7 +9,11 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <filesystem>
+#include <sstream>
 #include <stdexcept>
+#include <string>
+#include <unistd.h>
 
 #include "io/image_io.h"
 #include "viewer/viewer_app.h"
@@ -18,6 +22,30 @@ namespace lw::viewer {
 namespace {
 
 double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+// CPU seconds used so far by this process's threads: the UI thread alone
+// (`rasterizer` false) or Mesa llvmpipe's rasterizer threads ("llvmpipe-N").
+// Far steadier than wall time on a loaded machine, and it says which side
+// a frame's time goes to. 0 where /proc is missing or GL is not llvmpipe.
+double thread_cpu_s(bool rasterizer) {
+  double t = 0;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    std::string name;
+    std::getline(std::ifstream(e.path() / "comm"), name);
+    if (rasterizer ? name.rfind("llvmpipe", 0) != 0 : e.path().filename() != std::to_string(getpid())) continue;
+    std::string line;
+    std::getline(std::ifstream(e.path() / "stat"), line);
+    // Fields after "(comm) ": state is field 3, utime 14, stime 15.
+    std::istringstream in(line.substr(line.rfind(')') + 2));
+    std::string field;
+    long ticks = 0;
+    for (int i = 3; i <= 15 && in >> field; ++i)
+      if (i >= 14) ticks += std::stol(field);
+    t += static_cast<double>(ticks) / static_cast<double>(sysconf(_SC_CLK_TCK));
+  }
+  return t;
+}
 
 // A slice that is not on screen after this long is an error, not a hang.
 constexpr double kSliceTimeoutS = 60;
@@ -84,7 +112,7 @@ int ViewerApp::screenshot(const std::string& path) {
   for (int i = 0; i < 6; ++i) {
     platform_.wait_events(0);
     draw_frame();
-    platform_.render();
+    platform_.render(fills_);
     if (i < 5) platform_.swap();
     store_->service->wait_idle();
   }
@@ -111,7 +139,7 @@ int ViewerApp::bench(int frames) {
   const auto frame = [&] {
     platform_.wait_events(0);
     draw_frame();
-    platform_.render();
+    platform_.render(fills_);
     platform_.swap();
     if (!state_.error.empty()) throw std::runtime_error(state_.error);  // a slice that cannot be shown
   };
@@ -126,6 +154,7 @@ int ViewerApp::bench(int frames) {
     return images_->context.source() != nullptr;
   };
   std::vector<double> ms, done_ms;
+  const double ui0 = thread_cpu_s(false), gl0 = thread_cpu_s(true);
   for (int f = 0; f < frames + 2; ++f) {
     const double t0 = now_s();
     state_.part = f % slices();
@@ -133,6 +162,7 @@ int ViewerApp::bench(int frames) {
     glFinish();
     if (f >= 2) ms.push_back((now_s() - t0) * 1000.0);  // the first two warm up
   }
+  const double ui_ms = (thread_cpu_s(false) - ui0) * 1000.0 / (frames + 2), gl_ms = (thread_cpu_s(true) - gl0) * 1000.0 / (frames + 2);
   for (int f = 0; f < std::min(frames, 20); ++f) {
     const double t0 = now_s();
     state_.part = (f + frames) % slices();
@@ -153,6 +183,7 @@ int ViewerApp::bench(int frames) {
   const PartHeader& h = store_->reader->header(0);
   std::printf("median %.1f ms, p95 %.1f ms  (%d frames, %dx%d slices, context level %d, 8 windows at r=3)\n", median, p95,
               frames, h.original_width, h.original_height, s.context_level);
+  std::printf("CPU per frame: UI thread %.1f ms, llvmpipe rasterizer threads %.1f ms\n", ui_ms, gl_ms);
   std::printf("slice complete (context and 8 close-ups on screen): median %.1f ms, p95 %.1f ms\n",
               done_ms[done_ms.size() / 2], done_ms[std::min(done_ms.size() - 1, static_cast<size_t>(done_ms.size() * 0.95))]);
   return 0;

@@ -342,9 +342,20 @@ void ViewerApp::request_images() {
 
 // --- panels ---
 
-void ViewerApp::note_panel(const char* name) {
-  panels_.push_back({name, Rect{ImGui::GetWindowPos().x, ImGui::GetWindowPos().y, ImGui::GetWindowSize().x,
-                                ImGui::GetWindowSize().y}});
+void ViewerApp::note_panel(const char* name, bool fill) {
+  const ImVec2 p = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+  panels_.push_back({name, Rect{p.x, p.y, size.x, size.y}});
+  // Its background, drawn by Platform::render as a clear (see there).
+  // ImGui leaves out a window's border with its background: drawn here as
+  // ImGui draws it (outside the content's clip rectangle).
+  if (!fill) return;
+  fills_.push_back({p.x, p.y, size.x, size.y, ImGui::GetColorU32(ImGuiCol_WindowBg)});
+  const ImGuiStyle& style = ImGui::GetStyle();
+  if (style.WindowBorderSize <= 0) return;
+  const ImVec2 q(p.x + size.x, p.y + size.y);
+  ImGui::PushClipRect(p, q, false);
+  ImGui::GetWindowDrawList()->AddRect(p, q, ImGui::GetColorU32(ImGuiCol_Border), style.WindowRounding, 0, style.WindowBorderSize);
+  ImGui::PopClipRect();
 }
 
 std::vector<Intent> ViewerApp::draw_context_panel(const Rect& r) {
@@ -444,8 +455,8 @@ std::vector<Intent> ViewerApp::draw_closeups_panel(const Rect& r) {
   const Session& s = state_.session;
   ImGui::SetNextWindowPos(ImVec2(r.x, r.y));
   ImGui::SetNextWindowSize(ImVec2(r.width, r.height));
-  ImGui::Begin("Close-ups", nullptr, ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse);
-  note_panel("Close-ups");
+  ImGui::Begin("Close-ups", nullptr, ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse);
+  note_panel("Close-ups", true);
   const int n = static_cast<int>(s.windows.size());
   // Cells in order: each window, then its pinned slice and the difference,
   // then the swipe of two close-ups. One on-screen size for all (every
@@ -582,8 +593,8 @@ std::vector<Intent> ViewerApp::draw_controls_panel(const Rect& r) {
   Session& s = state_.session;
   ImGui::SetNextWindowPos(ImVec2(r.x, r.y));
   ImGui::SetNextWindowSize(ImVec2(r.width, r.height));
-  ImGui::Begin("Controls", nullptr, ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse);
-  note_panel("Controls");
+  ImGui::Begin("Controls", nullptr, ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse);
+  note_panel("Controls", true);
   if (store_) {
     const PartHeader& h = store_->reader->header(0);
     ImGui::TextWrapped("%s: %dx%d, %d slice(s), %s, %s, L=%d", s.store.c_str(), h.original_width, h.original_height,
@@ -853,6 +864,7 @@ void ViewerApp::draw_frame() {
   platform_.new_frame();
   ImGui::NewFrame();
   panels_.clear();
+  fills_.clear();
   std::vector<Intent> intents = key_intents(platform_.take_keys());
   if (state_.playing && slices() > 1 && now_s() - state_.last_step >= 1.0 / state_.session.fps) {
     intents.push_back(intent::StepPart{1, true});
@@ -918,7 +930,7 @@ int ViewerApp::run() {
     const bool busy = state_.playing || platform_.keys_pending() || state_.dragging >= 0;
     platform_.wait_events(busy ? 0 : 0.25);
     draw_frame();
-    platform_.render();
+    platform_.render(fills_);
     after_frame();
     platform_.swap();
     state_.frame_ms = 0.9 * state_.frame_ms + 0.1 * (now_s() - t0) * 1000.0;

@@ -137,7 +137,9 @@ class ViewerApp {
   void draw_error();
   std::vector<Intent> key_intents(const std::vector<int>& keys);
   void apply(const Intent& i);
-  void note_panel(const char* name);  // inside Begin/End: where ImGui put it
+  // Inside Begin/End: where ImGui put it; `fill`: its background is drawn
+  // as a clear (a panel begun with ImGuiWindowFlags_NoBackground).
+  void note_panel(const char* name, bool fill = false);
   // frames
   void draw_frame();
   void after_frame();  // screenshot requests, state file
@@ -151,6 +153,7 @@ class ViewerApp {
   std::unique_ptr<OpenStore> store_;
   std::unique_ptr<GpuImages> images_ = std::make_unique<GpuImages>();
   std::vector<std::pair<std::string, Rect>> panels_;  // drawn this frame
+  std::vector<Platform::Fill> fills_;                 // panel backgrounds this frame
   std::string screenshot_request_;                   // saved after the current frame is drawn
   std::unique_ptr<TempDir> building_dir_;            // destroyed after building_ (declared before it)
   std::future<std::string> building_;                // plain image being built into a temporary store
