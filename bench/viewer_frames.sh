@@ -6,6 +6,8 @@
 #   small: 300x370 16-bit slices, 300 of them (an MRI-sized volume),
 #          synthetic: results complete within a frame, so what the UI does
 #          per completed result shows up here.
+# Each run also prints CPU per frame of the UI thread and of llvmpipe's
+# rasterizer threads (steadier than wall time on a loaded machine).
 #   usage: bench/viewer_frames.sh [FRAMES (default 120)] [WORK folder]
 #   ext=exr bench/viewer_frames.sh   the same on float32 OpenEXR stores (default .lws)
 #   VIEW="old/lenswave-view build/viewer/lenswave-view"   several viewers, each on both stacks (before/after in one run)

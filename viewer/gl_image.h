@@ -7,7 +7,8 @@
 // flush per completed close-up under llvmpipe (Xvfb, software GL), and
 // mapping in a custom fragment shader at screen resolution made frames
 // scale with the window (32 ms at 800x450, 107 ms at 1600x900 in one loaded
-// run): llvmpipe draws plain RGBA8 quads much faster than a custom shader.
+// run): llvmpipe draws plain RGBA8 quads much faster than a custom shader,
+// and faster still without blending (draw() turns it off for the image).
 #pragma once
 #define GLFW_INCLUDE_NONE
 #define GL_GLEXT_PROTOTYPES
