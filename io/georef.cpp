@@ -126,7 +126,8 @@ GeoReference parse_georef(const std::string& text) {
       if (c == std::string::npos || c != b + 2) throw std::invalid_argument("georeferencing key '" + body + "' is malformed");
       GeoKey k;
       char* end = nullptr;
-      k.id = static_cast<int>(std::strtol(body.substr(0, a).c_str(), &end, 10));
+      const std::string id = body.substr(0, a);  // named: `end` points into it
+      k.id = static_cast<int>(std::strtol(id.c_str(), &end, 10));
       if (a == 0 || *end || k.id <= 0 || k.id > 65535) throw std::invalid_argument("georeferencing key id is malformed");
       k.name = split(body.substr(a + 1, b - a - 1), '\0')[0];
       const char kind = body[b + 1];

@@ -130,10 +130,19 @@ TEST(CliImages, BadInputsGiveTheReason) {
       c.replace(c.find("%s"), 2, f);
       return run(c);
     };
+    const auto with_env = [&](const std::string& env, const std::string& f) {
+      std::string c = cmd;
+      c.replace(c.find("%s"), 2, f);
+      return test::run_command(env + " " + std::string(LENSWAVE_BIN) + " " + c);
+    };
     expect_one_line(with(dir() + "/missing.png"), "missing.png: no such file");
     expect_one_line(with(zero), "zero.png: empty file (0 bytes)");
     expect_one_line(with(junk), "junk.png: not an image OpenImageIO can read: ");
-    const auto r = with(cut);  // libpng's own lines stay out of it
+    // libpng's own lines stay out of it. Leak checks off for this one run:
+    // libpng's error longjmp skips a std::string inside OpenImageIO's PNG
+    // reader (31 bytes, in the library, not ours), which LeakSanitizer
+    // would report in the sanitizer build.
+    const auto r = with_env("ASAN_OPTIONS=detect_leaks=0", cut);
     expect_one_line(r, "cut.png: ");
     EXPECT_NE(r.second.find("truncated or corrupt"), std::string::npos) << r.second;
     EXPECT_EQ(r.second.find("libpng error"), std::string::npos) << r.second;
