@@ -125,16 +125,12 @@ TEST(CliImages, BadInputsGiveTheReason) {
   const std::string out = dir() + "/bad_out.lws";
   for (const std::string& cmd : {std::string("build %s -o ") + out, std::string("contours %s --iso 100 -o ") + dir() + "/c.txt",
                                  std::string("verify %s ") + s}) {
-    const auto with = [&](const std::string& f) {
-      std::string c = cmd;
-      c.replace(c.find("%s"), 2, f);
-      return run(c);
-    };
     const auto with_env = [&](const std::string& env, const std::string& f) {
       std::string c = cmd;
       c.replace(c.find("%s"), 2, f);
       return test::run_command(env + " " + std::string(LENSWAVE_BIN) + " " + c);
     };
+    const auto with = [&](const std::string& f) { return with_env("", f); };
     expect_one_line(with(dir() + "/missing.png"), "missing.png: no such file");
     expect_one_line(with(zero), "zero.png: empty file (0 bytes)");
     expect_one_line(with(junk), "junk.png: not an image OpenImageIO can read: ");
