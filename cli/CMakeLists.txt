@@ -1,6 +1,7 @@
 # The lenswave command-line program: thin glue over io/ and wavelet/.
 add_executable(lenswave
   main.cpp
+  huge_page_heap.cpp
   arguments.cpp
   cmd_bench.cpp
   cmd_build.cpp

@@ -4,8 +4,12 @@
 #include <exception>
 
 #include "cli/commands.h"
+#include "cli/huge_page_heap.h"
 
 int main(int argc, char** argv) {
+  // Every command but info, filters and help, which touch too little memory
+  // to gain from it.
+  if (argc > 1 && argv[1][0] != '-' && !lw::cli::is_light_command(argv[1])) lw::cli::use_huge_page_heap(argv);
   CLI::App app{"Lenswave: balanced wavelet transforms of large images for focus+context viewing."};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Help for every command");

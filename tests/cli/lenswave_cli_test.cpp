@@ -576,5 +576,34 @@ TEST(Cli, FuzzedAttributeSizesAreRefusedFromTheHeader) {
   EXPECT_GE(n, 6);
 }
 
+
+// The command runs itself again with huge-page malloc tunables
+// (cli/huge_page_heap.h); what it starts must still see the caller's
+// environment, whether GLIBC_TUNABLES was set or not.
+TEST(Cli, ProgramsItStartsSeeTheCallersEnvironment) {
+  const std::filesystem::path bin = dir() + "/env_check";
+  std::filesystem::create_directories(bin);
+  std::filesystem::copy_file(LENSWAVE_BIN, bin / "lenswave", std::filesystem::copy_options::overwrite_existing);
+  {  // `lenswave view X` starts the lenswave-view next to it with X.
+    std::ofstream viewer(bin / "lenswave-view");
+    viewer << "#!/bin/sh\n{ echo \"T=${GLIBC_TUNABLES-unset}\"; echo \"M=${LENSWAVE_HUGE_PAGE_HEAP-unset}\"; } > \"$1\"\n";
+  }
+  std::filesystem::permissions(bin / "lenswave-view", std::filesystem::perms::owner_all);
+  const auto seen = [&](const std::string& env) {
+    const std::string report = (bin / "seen.txt").string();
+    std::filesystem::remove(report);
+    const auto [code, out] = test::run_command(env + " " + (bin / "lenswave").string() + " view " + report);
+    EXPECT_EQ(code, 0) << out;
+    std::ifstream f(report);
+    std::stringstream text;
+    text << f.rdbuf();
+    return text.str();
+  };
+  EXPECT_EQ(seen("env -u GLIBC_TUNABLES"), "T=unset\nM=unset\n");
+  EXPECT_EQ(seen("env GLIBC_TUNABLES=glibc.malloc.perturb=0"), "T=glibc.malloc.perturb=0\nM=unset\n");
+  // A caller that chose glibc.malloc.hugetlb itself is left as it is.
+  EXPECT_EQ(seen("env GLIBC_TUNABLES=glibc.malloc.hugetlb=0"), "T=glibc.malloc.hugetlb=0\nM=unset\n");
+}
+
 }  // namespace
 }  // namespace lw
