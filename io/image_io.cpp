@@ -163,8 +163,14 @@ Image read_image(const std::string& path, GeoReference* geo) {
 void write_image(const std::string& path, const Image& img, PixelType type, const GeoReference* geo) {
   if (!is_integer(type) && !format_holds_float(path))
     throw IoError(path, "float output needs a format that holds it: use .exr or .tif");
+  const std::string ext = lower_extension(path);
+  // Debian's OpenImageIO 2.4 writes 16-bit PNM samples wrongly (8-bit maxval,
+  // or scrambled values with oiio:BitsPerSample 16; oiiotool alike).
+  if (is_integer(type) && pixel_type_bits(type) > 8 && (ext == "pgm" || ext == "ppm" || ext == "pnm"))
+    throw IoError(path, std::string(pixel_type_name(type)) +
+                            " samples would not survive OpenImageIO's PNM writer: use .png or .tif (or .exr)");
   AtomicFile file(path);
-  if (lower_extension(path) == "exr") {
+  if (ext == "exr") {
     write_exr(file.temp_path(), path, img, type);
     file.commit();
     return;

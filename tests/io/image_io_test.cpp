@@ -41,6 +41,7 @@ TEST(ImageIo, RoundTripsKeepValuesAndTypes) {
                         {"rgb8.png", PixelType::kUInt8, {"R", "G", "B"}},
                         {"rgba16.tif", PixelType::kUInt16, {"R", "G", "B", "A"}},
                         {"g16.png", PixelType::kUInt16, {"Y"}},
+                        {"g8.pgm", PixelType::kUInt8, {"Y"}},
                         {"f.exr", PixelType::kFloat, {"R", "G", "B"}},
                         {"f.tif", PixelType::kFloat, {"Y"}}};
   for (const Case& c : cases) {
@@ -68,6 +69,17 @@ TEST(ImageIo, ErrorsNameTheFile) {
   std::ofstream(junk) << "this is not a PNG";
   EXPECT_THROW(read_image(junk), IoError);
   EXPECT_THROW(write_image(temp_dir() + "/float.png", make(4, 4, {"Y"}, PixelType::kFloat), PixelType::kFloat), IoError);
+  // 16-bit PNM is refused (OpenImageIO 2.4 scrambles it), and nothing is written.
+  for (const char* name : {"/g16.pgm", "/rgb16.ppm"}) {
+    const std::string pnm = temp_dir() + name;
+    try {
+      write_image(pnm, make(4, 4, {"Y"}, PixelType::kUInt16), PixelType::kUInt16);
+      FAIL() << pnm;
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("use .png or .tif"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(pnm));
+  }
 }
 
 TEST(ImageIo, FailedWriteLeavesNothing) {
