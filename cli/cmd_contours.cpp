@@ -7,6 +7,7 @@
 #include "cli/commands.h"
 #include "io/atomic_file.h"
 #include "io/contour_io.h"
+#include "io/exr_header_check.h"
 #include "io/io_error.h"
 #include "io/slice_source.h"
 #include "io/store_build.h"
@@ -28,11 +29,11 @@ struct SliceField {
 std::unique_ptr<StoreReader> try_store(const std::vector<std::string>& inputs) {
   if (inputs.size() != 1) return nullptr;
   if (lower_extension(inputs[0]) == "lws") return std::make_unique<StoreReader>(inputs[0]);
-  if (lower_extension(inputs[0]) != "exr") return nullptr;
+  if (!has_openexr_magic(inputs[0])) return nullptr;
   try {
     return std::make_unique<StoreReader>(inputs[0]);
-  } catch (const IoError&) {
-    return nullptr;  // a plain EXR image: read it as one
+  } catch (const NotAStoreError&) {
+    return nullptr;  // a plain EXR image: read it as one (a damaged store says why)
   }
 }
 

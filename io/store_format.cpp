@@ -160,7 +160,7 @@ Imf::Header to_exr_header(const PartHeader& h) {
 
 PartHeader from_exr_header(const Imf::Header& hdr, const std::string& path) {
   if (!hdr.findTypedAttribute<Imf::IntAttribute>(kVersion))
-    throw IoError(path, "not a Lenswave store (no lenswave.formatVersion attribute); build one with 'lenswave build'");
+    throw NotAStoreError(path, "not a Lenswave store (no lenswave.formatVersion attribute); build one with 'lenswave build'");
   PartHeader h;
   h.format_version = need<Imf::IntAttribute>(hdr, path, kVersion).value();
   if (h.format_version > kStoreFormatVersion)

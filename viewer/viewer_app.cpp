@@ -134,8 +134,8 @@ void ViewerApp::open(const std::string& path) {
     try {
       open_store(path, nullptr);
       return;
-    } catch (const IoError& e) {
-      if (std::string(e.what()).find("not a Lenswave store") == std::string::npos) throw;
+    } catch (const NotAStoreError&) {
+      // a plain EXR image: built below
     }
   }
   building_ = {};

@@ -105,6 +105,9 @@ TEST(Cli, ErrorsAreOneLineAndLeaveNoOutput) {
   Image plain = read_image(in);
   write_image(dir() + "/plain.exr", plain, PixelType::kFloat);
   expect_one_line_error(run("reconstruct " + dir() + "/plain.exr -o " + dir() + "/x.png"), "not a Lenswave store");
+  // ...which contours reads as the image it is.
+  const CommandResult c = run("contours " + dir() + "/plain.exr --iso 100 -o " + dir() + "/plain.txt");
+  EXPECT_EQ(c.code, 0) << c.out;
   ASSERT_EQ(run("build " + in + " -o " + out + " --levels 2").code, 0);
   expect_one_line_error(run("roi " + out + " --context-level 2 --at 0,0 --levels 3 -o " + dir() + "/r.exr"),
                         "levels up");
@@ -479,6 +482,8 @@ TEST(Cli, DamagedTileDescriptionIsRefused) {
     expect_one_line_error(run("reconstruct " + path + " -o " + dir() + "/t.png"), why);
     expect_one_line_error(run("roi " + path + " --context-level 3 --at 0,0 --levels 1 -o " + dir() + "/t.exr"), why);
     expect_one_line_error(run("verify " + std::string(LENSWAVE_SOURCE_DIR) + "/samples/astronaut.png " + path), why);
+    // A damaged store is not taken for a plain EXR image.
+    expect_one_line_error(run("contours " + path + " --iso 100 -o " + dir() + "/t.txt"), why);
   }
   EXPECT_FALSE(std::filesystem::exists(dir() + "/t.png"));
 }
