@@ -4,7 +4,7 @@
 # a 512x512 window from a compact store against opj_decompress -d of the
 # same region from a 512-tiled JPEG 2000 of the same image, side by side.
 # Median wall time (s), CPU time (user + sys, s: the figure that a loaded
-# machine does not inflate) and peak RSS (MiB) of N runs each (/usr/bin/time).
+# machine does not inflate) and peak RSS (MiB) of N runs each.
 #   usage: bench/startup_vs_jpeg2000.sh [IMAGE [RUNS [WORK]]]
 # IMAGE defaults to the 4096x2048 photograph mosaic of
 # bench/store_vs_jpeg2000.sh (bench/out/store/photo_4096x2048.png) when it
@@ -27,16 +27,28 @@ if [ ! -f "$work/m_tiled.j2k" ]; then
   opj_compress -i "$work/m.ppm" -o "$work/m_tiled.j2k" -n 6 -t 512,512 >/dev/null 2>&1
 fi
 
-# "median_s median_MiB" of `runs` runs of the command.
+# "wall cpu peak" medians of `runs` runs of the command: wall from a
+# monotonic clock around it, CPU (user + sys) from its rusage (microseconds;
+# /usr/bin/time prints 10 ms steps), peak RSS from /usr/bin/time (a forked
+# Python's own pages would count in the rusage's).
 measure() {
-  local out
-  out=$(for i in $(seq "$runs"); do /usr/bin/time -f '%e %U %S %M' "$@" 2>&1 >/dev/null | tail -n 1; done)
-  med() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
-  local s c m
-  s=$(echo "$out" | awk '{print $1}' | med)
-  c=$(echo "$out" | awk '{print $2 + $3}' | med)
-  m=$(echo "$out" | awk '{print $4}' | med)
-  awk -v s="$s" -v c="$c" -v m="$m" 'BEGIN {printf "%6.3f s %6.3f s %7.1f MiB", s, c, m / 1024}'
+  /usr/bin/python3 - "$runs" "$@" <<'PY'
+import os, statistics, subprocess, sys, tempfile, time
+runs, cmd = int(sys.argv[1]), sys.argv[2:]
+wall, cpu, peak = [], [], []
+with tempfile.NamedTemporaryFile() as rss:
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        p = subprocess.Popen(["/usr/bin/time", "-f", "%M", "-o", rss.name] + cmd,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        _, status, ru = os.wait4(p.pid, 0)
+        wall.append(time.perf_counter() - t0)
+        cpu.append(ru.ru_utime + ru.ru_stime)
+        peak.append(int(open(rss.name).read().split()[-1]) / 1024)
+        if status != 0:
+            sys.exit("failed: " + " ".join(cmd))
+print("%6.3f s %6.3f s %7.1f MiB" % (statistics.median(wall), statistics.median(cpu), statistics.median(peak)), end="")
+PY
 }
 oiio() {  # the loader's own list (dlopen included); grep reads all of it (pipefail)
   local n
