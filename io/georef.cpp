@@ -144,4 +144,28 @@ GeoReference parse_georef(const std::string& text) {
   return g;
 }
 
+std::string crs_name(const GeoReference& g) {
+  const auto value = [&](int id) -> std::string {
+    for (const GeoKey& k : g.keys)
+      if (k.id == id) return k.value;
+    return "";
+  };
+  std::string code;
+  for (int id : {3072, 2048}) {  // ProjectedCSTypeGeoKey, GeographicTypeGeoKey
+    const std::string v = value(id);
+    if (!v.empty() && v != "32767") {
+      code = "EPSG:" + v;
+      break;
+    }
+  }
+  std::string name;
+  for (int id : {3073, 2049, 1026}) {  // PCSCitationGeoKey, GeogCitationGeoKey, GTCitationGeoKey
+    name = value(id);
+    while (!name.empty() && (name.back() == '|' || name.back() == ' ')) name.pop_back();  // GeoTIFF ends ASCII values with '|'
+    if (!name.empty()) break;
+  }
+  if (code.empty()) return name;
+  return name.empty() ? code : code + " (" + name + ")";
+}
+
 }  // namespace lw

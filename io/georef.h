@@ -53,6 +53,12 @@ std::array<double, 2> map_coordinates(const GeoReference& g, const LevelSampling
 // top-left sample of that level is (x0, y0).
 GeoReference level_window_georef(const GeoReference& g, const LevelSampling& s, long long x0 = 0, long long y0 = 0);
 
+// The CRS as a person reads it: "EPSG:32633 (WGS 84 / UTM zone 33N)" from
+// the projected or geographic CRS code key (3072, 2048; 32767 is "user
+// defined", not a code) and the citation keys (3073, 2049, 1026); "" when
+// the keys say neither.
+std::string crs_name(const GeoReference& g);
+
 // Text form kept in a store's header and shown by `info`:
 // "transform=t0,t1,t2,t3,t4,t5;key=ID:NAME:KIND:VALUE;..." (KIND s/d/a;
 // ';' and '\' in values escaped with '\'). parse_georef throws

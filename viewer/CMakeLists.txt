@@ -13,9 +13,21 @@ add_library(lenswave_viewer_core STATIC display_mapping.cpp layout.cpp reconstru
   session.cpp view_mapping.cpp window_ops.cpp)
 target_link_libraries(lenswave_viewer_core PUBLIC lenswave_io nlohmann_json::nlohmann_json)
 
+# The display pass's GLSL (shaders/), embedded into a header at build time.
+set(LENSWAVE_SHADERS ${PROJECT_SOURCE_DIR}/shaders/display.vert.glsl ${PROJECT_SOURCE_DIR}/shaders/display.frag.glsl)
+set(LENSWAVE_SHADER_HEADER ${CMAKE_CURRENT_BINARY_DIR}/viewer/shaders_embedded.h)
+string(REPLACE ";" "|" LENSWAVE_SHADER_LIST "${LENSWAVE_SHADERS}")  # one shell word
+add_custom_command(OUTPUT ${LENSWAVE_SHADER_HEADER}
+  COMMAND ${CMAKE_COMMAND} "-DSHADERS=${LENSWAVE_SHADER_LIST}" -DOUT=${LENSWAVE_SHADER_HEADER}
+          -P ${PROJECT_SOURCE_DIR}/shaders/embed_shaders.cmake
+  DEPENDS ${LENSWAVE_SHADERS} ${PROJECT_SOURCE_DIR}/shaders/embed_shaders.cmake
+  COMMENT "Embedding shaders/*.glsl" VERBATIM)
+
 add_executable(lenswave-view
   main.cpp
+  display_pass.cpp
   gl_image.cpp
+  ${LENSWAVE_SHADER_HEADER}
   platform.cpp
   scripted_modes.cpp
   viewer_app.cpp

@@ -48,81 +48,87 @@ std::vector<std::array<float, 3>> colormap_table(const std::string& name) {
   throw std::invalid_argument("unknown colormap '" + name + "' (gray, viridis, magma, inferno)");
 }
 
-float normalized(float v, const DisplaySettings& d) {
+float level_scale(const DisplaySettings& d) {
   const float span = d.high - d.low;
-  float t = span != 0 ? (v - d.low) / span : 0.f;
-  t = std::clamp(std::isfinite(t) ? t : 0.f, 0.f, 1.f);
-  return d.gamma == 1 ? t : std::pow(t, 1.f / d.gamma);
+  return span != 0 ? 255.f / span : 0.f;
 }
 
-std::array<unsigned char, 3> display_rgb(const float* v, int channels, const DisplaySettings& d) {
-  // Rounded as x * 255 + 0.5 truncated (map_to_rgba does the same).
-  const auto byte = [](float x) { return static_cast<unsigned char>(static_cast<int>(std::clamp(x, 0.f, 1.f) * 255.f + 0.5f)); };
-  if (channels >= 3) return {byte(normalized(v[0], d)), byte(normalized(v[1], d)), byte(normalized(v[2], d))};
-  static thread_local std::string cached_name;
-  static thread_local std::vector<std::array<float, 3>> cached;
-  if (cached_name != d.colormap || cached.empty()) {
-    cached = colormap_table(d.colormap);
-    cached_name = d.colormap;
-  }
-  // Same lookup as the shader: nearest of 256 entries.
-  const int i = std::clamp(static_cast<int>(normalized(v[0], d) * 255.f + 0.5f), 0, 255);
-  return {byte(cached[i][0]), byte(cached[i][1]), byte(cached[i][2])};
+float display_level(float v, const DisplaySettings& d) {
+  // Times a scale made once, not divided per value: the shader gets the
+  // same scale as a uniform, and with integer data and limits (0..255 of
+  // 8-bit data: a scale of 1) the product is exact, so a fused or unfused
+  // multiply-add rounds a value such as 1.5 the same way on both.
+  float x = (v - d.low) * level_scale(d);
+  x = std::clamp(std::isfinite(x) ? x : 0.f, 0.f, 255.f);
+  return d.gamma == 1 ? x : std::pow(x * (1.f / 255.f), 1.f / d.gamma) * 255.f;
 }
+
+float normalized(float v, const DisplaySettings& d) { return display_level(v, d) / 255.f; }
 
 namespace {
 
-// normalized() for `n` values `stride` apart, written so the compiler
-// vectorizes it: the same operations in the same order, so the same bits.
-void normalize_run(const float* v, size_t stride, size_t n, const DisplaySettings& d, float* t) {
-  const float span = d.high - d.low;
-  if (span == 0) {
-    std::fill_n(t, n, 0.f);
-  } else {
-    for (size_t i = 0; i < n; ++i) {
-      const float x = (v[i * stride] - d.low) / span;
-      const float finite = (x - x == 0.f) ? x : 0.f;  // NaN and +-inf: 0, as std::isfinite
-      t[i] = std::min(std::max(finite, 0.f), 1.f);
-    }
-  }
-  if (d.gamma != 1)
-    for (size_t i = 0; i < n; ++i) t[i] = std::pow(t[i], 1.f / d.gamma);
-}
-
+// 0..1 to a byte, x * 255 + 0.5 truncated (colormap entries).
 unsigned char to_byte(float x) { return static_cast<unsigned char>(static_cast<int>(std::clamp(x, 0.f, 1.f) * 255.f + 0.5f)); }
+// A display level (0..255) to its byte, + 0.5 truncated, as the shader rounds.
+unsigned char level_byte(float level) { return static_cast<unsigned char>(std::clamp(static_cast<int>(level + 0.5f), 0, 255)); }
 
 }  // namespace
 
-void map_to_rgba(const float* v, int channels, size_t count, const DisplaySettings& d, unsigned char* rgba) {
-  constexpr size_t kRun = 512;
-  float t[kRun];
-  if (channels >= 3) {
-    for (size_t base = 0; base < count; base += kRun) {
-      const size_t n = std::min(kRun, count - base);
-      for (int c = 0; c < 3; ++c) {
-        normalize_run(v + base * channels + c, channels, n, d, t);
-        for (size_t i = 0; i < n; ++i) rgba[(base + i) * 4 + c] = to_byte(t[i]);
-      }
-      for (size_t i = 0; i < n; ++i) rgba[(base + i) * 4 + 3] = 255;
+std::vector<std::array<unsigned char, 3>> colormap_bytes(const std::string& name) {
+  const auto table = colormap_table(name);
+  std::vector<std::array<unsigned char, 3>> b(table.size());
+  for (size_t i = 0; i < table.size(); ++i) b[i] = {to_byte(table[i][0]), to_byte(table[i][1]), to_byte(table[i][2])};
+  return b;
+}
+
+std::vector<int> shown_channels(const DisplaySettings& d, int available) {
+  const bool valid = (d.channels.size() == 1 || d.channels.size() == 3) &&
+                     std::all_of(d.channels.begin(), d.channels.end(), [&](int c) { return c >= 0 && c < available; });
+  if (valid) return d.channels;
+  return available >= 3 ? std::vector<int>{0, 1, 2} : std::vector<int>{0};
+}
+
+std::vector<int> parse_channels(const std::string& text) {
+  std::vector<int> out;
+  size_t at = 0;
+  while (at <= text.size()) {
+    const size_t end = std::min(text.find(',', at), text.size());
+    const std::string item = text.substr(at, end - at);
+    size_t used = 0;
+    int c = -1;
+    try {
+      c = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
     }
-    return;
+    if (item.empty() || used != item.size() || c < 0)
+      throw std::invalid_argument("channels wants one index or three, 0-based (3 or 4,2,1), got '" + text + "'");
+    out.push_back(c);
+    at = end + 1;
   }
-  const auto table = colormap_table(d.colormap);
-  unsigned char lut[256][3];
-  for (int i = 0; i < 256; ++i)
-    for (int c = 0; c < 3; ++c) lut[i][c] = to_byte(table[i][c]);
-  for (size_t base = 0; base < count; base += kRun) {
-    const size_t n = std::min(kRun, count - base);
-    normalize_run(v + base * channels, channels, n, d, t);
-    for (size_t i = 0; i < n; ++i) {
-      const int k = std::clamp(static_cast<int>(t[i] * 255.f + 0.5f), 0, 255);
-      unsigned char* o = rgba + (base + i) * 4;
-      o[0] = lut[k][0];
-      o[1] = lut[k][1];
-      o[2] = lut[k][2];
-      o[3] = 255;
-    }
+  if (out.size() != 1 && out.size() != 3)
+    throw std::invalid_argument("channels wants one index or three, 0-based (3 or 4,2,1), got '" + text + "'");
+  return out;
+}
+
+std::string format_channels(const std::vector<int>& channels) {
+  std::string s;
+  for (size_t i = 0; i < channels.size(); ++i) s += (i ? "," : "") + std::to_string(channels[i]);
+  return s;
+}
+
+std::array<unsigned char, 3> display_rgb(const float* v, int channels, const DisplaySettings& d) {
+  const std::vector<int> shown = shown_channels(d, channels);
+  if (shown.size() == 3)
+    return {level_byte(display_level(v[shown[0]], d)), level_byte(display_level(v[shown[1]], d)), level_byte(display_level(v[shown[2]], d))};
+  static thread_local std::string cached_name;
+  static thread_local std::vector<std::array<unsigned char, 3>> cached;
+  if (cached_name != d.colormap || cached.empty()) {
+    cached = colormap_bytes(d.colormap);
+    cached_name = d.colormap;
   }
+  // Same lookup as the shader: nearest of 256 entries.
+  return cached[level_byte(display_level(v[shown[0]], d))];
 }
 
 std::vector<float> histogram(const std::vector<float>& values, float lo, float hi, int bins) {

@@ -1,19 +1,12 @@
-// GPU side of a displayed image: its samples mapped for display
-// (display_mapping.h, on the CPU) into an RGBA8 texture that ImGui draws,
-// sampled nearest or linear (bilinear between the samples' colours) by the
-// fragment shader. Re-mapped only when the samples or the settings change.
-//
-// Why on the CPU: a GL pass per image (the previous design) costs a scene
-// flush per completed close-up under llvmpipe (Xvfb, software GL), and
-// mapping in a custom fragment shader at screen resolution made frames
-// scale with the window (32 ms at 800x450, 107 ms at 1600x900 in one loaded
-// run): llvmpipe draws plain RGBA8 quads much faster than a custom shader,
-// and faster still without blending (draw() turns it off for the image).
+// GPU side of a displayed image: the raw sample values of the channels it
+// shows, as a float texture (R32F for one channel, RGB32F for three), mapped
+// for display per screen pixel by the display pass (viewer/display_pass.h,
+// shaders/display.frag.glsl). Uploaded only when the samples or the shown
+// channels change: new contrast limits, gamma or colormap cost no upload.
 #pragma once
 #define GLFW_INCLUDE_NONE
 #define GL_GLEXT_PROTOTYPES
 #include <GL/glcorearb.h>
-#include <imgui.h>
 
 #include <memory>
 #include <vector>
@@ -35,15 +28,17 @@ class GlImage {
   bool ready() const { return source_ != nullptr; }
   GLuint texture() const { return texture_; }
   const std::shared_ptr<const ViewImage>& source() const { return source_; }
-  // Adds it to `dl` over the screen rectangle a..b, showing its part uv0..uv1.
-  void draw(ImDrawList* dl, ImVec2 a, ImVec2 b, ImVec2 uv0 = {0, 0}, ImVec2 uv1 = {1, 1}) const;
+  const DisplaySettings& settings() const { return shown_; }
+  int shown_channel_count() const { return static_cast<int>(channels_.size()); }
 
  private:
   std::shared_ptr<const ViewImage> source_;
   DisplaySettings shown_;
-  std::vector<unsigned char> rgba_;
+  std::vector<int> channels_;  // of source_, in the texture
+  std::vector<float> gathered_;
   GLuint texture_ = 0;
-  int w_ = 0, h_ = 0;
+  int w_ = 0, h_ = 0, texture_channels_ = 0;
+  bool linear_ = false;
 };
 
 }  // namespace lw::viewer

@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
                  "Query window X,Y,R[,KEEP]: top-left at context level d, reconstructed R levels up, from the fraction "
                  "KEEP of its coefficients (default 1: all; repeatable)");
   app.add_option("--colormap", o.colormap, "gray, viridis, magma or inferno (single-channel data)");
+  std::string channels;
+  app.add_option("--channels", channels,
+                 "Channels shown, 0-based: one (through the colormap) or three as R,G,B, e.g. 3 or 4,2,1 (default: 0, or 0,1,2)");
   app.add_flag("--one-to-one", o.one_to_one, "Show close-ups at one screen pixel per sample");
   std::string interpolation;
   app.add_option("--interpolation", interpolation, "Display interpolation: nearest (default) or linear")
@@ -30,6 +33,14 @@ int main(int argc, char** argv) {
   app.add_option("--bench-frames", bench, "Scrub N slices with 8 windows at r=3; print median and p95 frame time");
   CLI11_PARSE(app, argc, argv);
   o.linear = interpolation == "linear";
+  if (!channels.empty()) {
+    try {
+      o.channels = lw::viewer::parse_channels(channels);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "lenswave-view: --channels: %s\n", e.what());
+      return 2;
+    }
+  }
   if (!size.empty() && std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2) {
     std::fprintf(stderr, "lenswave-view: --size wants WxH, got '%s'\n", size.c_str());
     return 2;

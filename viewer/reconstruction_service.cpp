@@ -127,7 +127,7 @@ std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key, const 
   auto v = std::make_shared<ViewImage>();
   v->width = img.width;
   v->height = img.height;
-  v->channels = std::min(img.channels(), 3);
+  v->channels = img.channels();  // every channel: the display picks which it shows
   v->data.resize(static_cast<size_t>(v->width) * v->height * v->channels);
   const size_t n = static_cast<size_t>(img.width) * img.height;
   for (int c = 0; c < v->channels; ++c)

@@ -80,6 +80,8 @@ void ViewerApp::save_layout(const std::string& path) const {
   nlohmann::json j;
   j["display"] = {{"low", s.display.low}, {"high", s.display.high}, {"gamma", s.display.gamma},
                   {"colormap", s.display.colormap}, {"interpolation", s.display.linear ? "linear" : "nearest"}};
+  if (images_->context.ready()) j["display"]["channels"] = shown_channels(s.display, images_->context.source()->channels);
+  j["readout"] = state_.readout;
   j["slice"] = s.slice;
   j["part"] = state_.part;
   j["context_level"] = s.context_level;

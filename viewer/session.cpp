@@ -20,7 +20,7 @@ void save_session(const Session& s, const std::string& path) {
   if (s.windows.empty()) j["windows"] = nlohmann::json::array();
   j["display"] = {{"low", s.display.low}, {"high", s.display.high}, {"gamma", s.display.gamma},
                   {"colormap", s.display.colormap}, {"auto_contrast", s.auto_contrast},
-                  {"interpolation", s.display.linear ? "linear" : "nearest"}};
+                  {"interpolation", s.display.linear ? "linear" : "nearest"}, {"channels", s.display.channels}};
   j["linked"] = s.linked;
   j["one_to_one"] = s.one_to_one;
   j["difference"] = {s.diff_a, s.diff_b};
@@ -64,6 +64,12 @@ Session load_session(const std::string& path) {
     if (interpolation != "nearest" && interpolation != "linear")
       throw std::runtime_error(path + ": interpolation must be nearest or linear, got '" + interpolation + "'");
     s.display.linear = interpolation == "linear";
+    s.display.channels = d.value("channels", std::vector<int>{});
+    if (!s.display.channels.empty()) try {
+        s.display.channels = parse_channels(format_channels(s.display.channels));  // one or three, none negative
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(path + ": " + e.what());
+      }
     s.linked = j.value("linked", false);
     s.one_to_one = j.value("one_to_one", false);
     const auto diff = j.value("difference", nlohmann::json::array({-1, -1}));

@@ -26,6 +26,7 @@
 
 #include "io/container.h"
 #include "io/exr_header_check.h"
+#include "io/georef.h"
 #include "io/image_io.h"
 #include "io/io_error.h"
 #include "io/store_build.h"
@@ -106,6 +107,7 @@ ViewerApp::ViewerApp(const ViewerOptions& o)
   }
   if (o.one_to_one) s.one_to_one = true;
   if (o.linear) s.display.linear = true;
+  if (!o.channels.empty()) s.display.channels = o.channels;
   if (store_) apply_start_options();
 }
 
@@ -389,8 +391,8 @@ std::vector<Intent> ViewerApp::draw_context_panel(const Rect& r) {
   dl->PushClipRect(p0, ImVec2(p0.x + avail.x, p0.y + avail.y), true);
   if (images_->context.ready()) {
     const auto& src = images_->context.source();
-    images_->context.draw(dl, im(view.to_screen({0, 0})),
-                          im(view.to_screen({static_cast<float>(src->width), static_cast<float>(src->height)})));
+    images_->pass.draw(dl, images_->context, im(view.to_screen({0, 0})),
+                                    im(view.to_screen({static_cast<float>(src->width), static_cast<float>(src->height)})));
   }
   // Query windows, numbered in close-up order.
   for (size_t i = 0; i < s.windows.size(); ++i) {
@@ -426,14 +428,23 @@ std::vector<Intent> ViewerApp::draw_context_panel(const Rect& r) {
       const float* v = src->at(ix, iy);
       const int k = 1 << s.context_level;
       const Units& u = store_->units;
-      char buf[200];
-      if (src->channels >= 3)
-        std::snprintf(buf, sizeof buf, "%s, %s: %g %g %g", format_length(ix * k * u.x, u).c_str(),
-                      format_length(iy * k * u.y, u).c_str(), v[0], v[1], v[2]);
-      else
-        std::snprintf(buf, sizeof buf, "%s, %s: %g", format_length(ix * k * u.x, u).c_str(),
-                      format_length(iy * k * u.y, u).c_str(), v[0]);
-      state_.readout = buf;
+      std::string text = format_length(ix * k * u.x, u) + ", " + format_length(iy * k * u.y, u) + ":";
+      char num[32];
+      for (int ch = 0; ch < src->channels; ++ch) {
+        std::snprintf(num, sizeof num, " %g", v[ch]);
+        text += num;
+      }
+      // Map coordinates of the sample's centre, when the store is georeferenced.
+      const PartHeader& h = store_->reader->header(state_.part);
+      if (h.geo.valid) {
+        const auto m = map_coordinates(h.geo, level_sampling(h, s.context_level), ix + 0.5, iy + 0.5);
+        char map[96];
+        std::snprintf(map, sizeof map, "\nmap %.3f, %.3f", m[0], m[1]);
+        text += map;
+        const std::string crs = crs_name(h.geo);
+        if (!crs.empty()) text += "  " + crs;
+      }
+      state_.readout = text;
     }
   }
   if (state_.dragging >= 0) {
@@ -513,22 +524,22 @@ std::vector<Intent> ViewerApp::draw_closeups_panel(const Rect& r) {
     const ImVec2 q(p.x + size, p.y + size);
     const GlImage* shown = &c.image;
     if (cell.kind == 0) {
-      c.image.draw(dl, p, q);
+      images_->pass.draw(dl, c.image, p, q);
       c.drawn = {p.x, p.y, size, size};
     } else if (cell.kind == 1) {
-      c.pinned.draw(dl, p, q);
+      images_->pass.draw(dl, c.pinned, p, q);
       shown = &c.pinned;
     } else if (cell.kind == 2) {
-      c.difference.draw(dl, p, q);
+      images_->pass.draw(dl, c.difference, p, q);
       shown = &c.difference;
     } else if (cell.kind == 4) {
-      images_->ab_difference.draw(dl, p, q);
+      images_->pass.draw(dl, images_->ab_difference, p, q);
       shown = &images_->ab_difference;
     } else {
       // Swipe: A left of the divider, B right of it.
       const float t = std::clamp(s.swipe_at, 0.f, 1.f), xs = p.x + size * t;
-      c.image.draw(dl, p, ImVec2(xs, q.y), ImVec2(0, 0), ImVec2(t, 1));
-      images_->closeups[s.swipe_b]->image.draw(dl, ImVec2(xs, p.y), q, ImVec2(t, 0), ImVec2(1, 1));
+      images_->pass.draw(dl, c.image, p, ImVec2(xs, q.y), ImVec2(0, 0), ImVec2(t, 1));
+      images_->pass.draw(dl, images_->closeups[s.swipe_b]->image, ImVec2(xs, p.y), q, ImVec2(t, 0), ImVec2(1, 1));
       dl->AddLine(ImVec2(xs, p.y), ImVec2(xs, q.y), IM_COL32(255, 255, 255, 220), 2);
       if (hovered && ImGui::IsMouseDown(ImGuiMouseButton_Left))
         state_.session.swipe_at = std::clamp((ImGui::GetIO().MousePos.x - p.x) / size, 0.f, 1.f);
@@ -669,6 +680,7 @@ std::vector<Intent> ViewerApp::draw_controls_panel(const Rect& r) {
         if (ImGui::Selectable(c.c_str(), c == ds.colormap)) ds.colormap = c;
       ImGui::EndCombo();
     }
+    draw_channel_pick(ds);
     if (!images_->histogram.empty())
       ImGui::PlotHistogram("##hist", images_->histogram.data(), static_cast<int>(images_->histogram.size()), 0, nullptr, 0.f,
                            FLT_MAX, ImVec2(r.width - 20, 50));
@@ -692,6 +704,34 @@ std::vector<Intent> ViewerApp::draw_controls_panel(const Rect& r) {
   if (!state_.status.empty()) ImGui::TextWrapped("%s", state_.status.c_str());
   ImGui::End();
   return out;
+}
+
+void ViewerApp::draw_channel_pick(DisplaySettings& ds) {
+  // One channel (through the colormap) or three as R, G, B, of any number.
+  if (!store_) return;
+  const std::vector<std::string>& names = store_->reader->header(state_.part).channels;
+  const int n = static_cast<int>(names.size());
+  if (n < 2) return;
+  std::vector<int> shown = shown_channels(ds, n);
+  bool rgb = shown.size() == 3;
+  if (n >= 3 && ImGui::Checkbox("RGB of channels", &rgb)) {
+    shown = rgb ? std::vector<int>{0, 1, 2} : std::vector<int>{shown[0]};
+    ds.channels = shown;
+  }
+  static const char* kLabels[3] = {"R", "G", "B"};
+  for (size_t i = 0; i < shown.size(); ++i) {
+    if (i > 0) ImGui::SameLine();
+    ImGui::SetNextItemWidth(rgb ? 70.f : 150.f);
+    const std::string label = std::string(rgb ? kLabels[i] : "channel") + "##pick" + std::to_string(i);
+    if (ImGui::BeginCombo(label.c_str(), names[shown[i]].c_str())) {
+      for (int c = 0; c < n; ++c)
+        if (ImGui::Selectable((names[c] + "##" + std::to_string(c)).c_str(), c == shown[i])) {
+          shown[i] = c;
+          ds.channels = shown;
+        }
+      ImGui::EndCombo();
+    }
+  }
 }
 
 void ViewerApp::draw_help() {
@@ -838,7 +878,9 @@ void ViewerApp::apply(const Intent& any) {
           Image img;
           img.width = src->width;
           img.height = src->height;
-          img.channel_names = src->channels >= 3 ? std::vector<std::string>{"R", "G", "B"} : std::vector<std::string>{"Y"};
+          img.channel_names = store_->reader->header(state_.part).channels;  // every channel, as the store names them
+          if (static_cast<int>(img.channel_names.size()) != src->channels)
+            img.channel_names = src->channels >= 3 ? std::vector<std::string>{"R", "G", "B"} : std::vector<std::string>{"Y"};
           img.planes.resize(src->data.size());
           const size_t px = static_cast<size_t>(src->width) * src->height;
           for (int ch = 0; ch < src->channels; ++ch)
@@ -868,6 +910,7 @@ void ViewerApp::draw_frame() {
   ImGui::NewFrame();
   panels_.clear();
   fills_.clear();
+  images_->pass.begin_frame();
   std::vector<Intent> intents = key_intents(platform_.take_keys());
   if (state_.playing && slices() > 1 && now_s() - state_.last_step >= 1.0 / state_.session.fps) {
     intents.push_back(intent::StepPart{1, true});
@@ -916,6 +959,7 @@ void ViewerApp::write_state_file() {
   j["windows"] = nlohmann::json::array();
   for (const QueryWindow& w : s.windows) j["windows"].push_back({w.x, w.y});
   j["busy"] = building_.valid() || (store_ && !store_->service->idle());
+  j["readout"] = state_.readout;  // the sample (and map coordinates) under the mouse
   const std::string text = j.dump();
   if (text == last_state_) return;
   last_state_ = text;

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "viewer/display_pass.h"
 #include "viewer/gl_image.h"
 #include "viewer/intents.h"
 #include "viewer/layout.h"
@@ -39,6 +40,7 @@ struct ViewerOptions {
   int slice = -1, context_level = -1;          // dataset slice; -1: keep the session's / default
   std::vector<QueryWindow> windows;            // --roi X,Y,R
   std::string colormap;
+  std::vector<int> channels;  // --channels (empty: the session's / default)
   std::string unit;          // name of the store's spacing unit ("" : "units")
   bool one_to_one = false;
   bool linear = false;       // display interpolation
@@ -92,6 +94,7 @@ struct CloseupImages {
   Rect drawn;  // screen pixels
 };
 struct GpuImages {
+  DisplayPass pass;  // draws every image below (its programs outlive them: declared first)
   GlImage context;
   std::vector<std::unique_ptr<CloseupImages>> closeups;
   GlImage ab_difference;  // close-up diff_a minus diff_b
@@ -133,6 +136,7 @@ class ViewerApp {
   std::vector<Intent> draw_context_panel(const Rect& r);
   std::vector<Intent> draw_closeups_panel(const Rect& r);
   std::vector<Intent> draw_controls_panel(const Rect& r);
+  void draw_channel_pick(DisplaySettings& ds);  // in the controls panel
   void draw_help();
   void draw_error();
   std::vector<Intent> key_intents(const std::vector<int>& keys);

@@ -86,5 +86,16 @@ TEST(Georef, TextFormRoundTripsAndRefusesJunk) {
     EXPECT_THROW(parse_georef(bad), std::invalid_argument) << bad;
 }
 
+TEST(Georef, CrsNameFromTheKeys) {
+  GeoReference g;
+  EXPECT_EQ(crs_name(g), "");
+  g.keys = {{3072, "ProjectedCSTypeGeoKey", GeoKey::kShort, "32633"}};
+  EXPECT_EQ(crs_name(g), "EPSG:32633");
+  g.keys.push_back({1026, "GTCitationGeoKey", GeoKey::kAscii, "WGS 84 / UTM zone 33N|"});
+  EXPECT_EQ(crs_name(g), "EPSG:32633 (WGS 84 / UTM zone 33N)");
+  g.keys[0].value = "32767";  // user defined: no code
+  EXPECT_EQ(crs_name(g), "WGS 84 / UTM zone 33N");
+}
+
 }  // namespace
 }  // namespace lw

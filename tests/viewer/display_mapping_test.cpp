@@ -48,24 +48,23 @@ TEST(DisplayMapping, PercentilesAndHistogram) {
 namespace lw::viewer {
 namespace {
 
-// The viewer's batch mapping gives the bytes of display_rgb, pixel by pixel.
-TEST(DisplayMapping, BatchMappingEqualsThePixelMapping) {
-  std::vector<float> v;
-  for (int i = 0; i < 3000; ++i) v.push_back(-20.f + i * 0.11f);
-  v.push_back(std::nanf(""));
-  v.push_back(1e30f);
-  for (const auto& [channels, gamma, map] :
-       {std::tuple{1, 1.f, "gray"}, {1, 2.2f, "viridis"}, {1, 0.5f, "magma"}, {3, 1.f, "gray"}, {3, 1.8f, "gray"}}) {
-    DisplaySettings d{10.f, 300.f, gamma, map};
-    const size_t n = v.size() / channels;
-    std::vector<unsigned char> rgba(n * 4);
-    map_to_rgba(v.data(), channels, n, d, rgba.data());
-    for (size_t i = 0; i < n; ++i) {
-      const auto want = display_rgb(v.data() + i * channels, channels, d);
-      for (int c = 0; c < 3; ++c) ASSERT_EQ(rgba[i * 4 + c], want[c]) << map << " pixel " << i;
-      ASSERT_EQ(rgba[i * 4 + 3], 255);
-    }
-  }
+// Any channel, or any three as RGB, of a six-channel pixel.
+TEST(DisplayMapping, PickedChannels) {
+  const float v[6] = {0.f, 51.f, 102.f, 153.f, 204.f, 255.f};
+  DisplaySettings d{0.f, 255.f, 1.f, "gray"};
+  EXPECT_EQ(display_rgb(v, 6, d), (std::array<unsigned char, 3>{0, 51, 102}));  // default: the first three
+  d.channels = {4, 2, 1};
+  EXPECT_EQ(display_rgb(v, 6, d), (std::array<unsigned char, 3>{204, 102, 51}));
+  d.channels = {3};
+  EXPECT_EQ(display_rgb(v, 6, d), (std::array<unsigned char, 3>{153, 153, 153}));
+  EXPECT_EQ(shown_channels(d, 6), std::vector<int>{3});
+  EXPECT_EQ(shown_channels(d, 2), std::vector<int>{0});  // out of range: the default
+  d.channels = {};
+  EXPECT_EQ(shown_channels(d, 2), std::vector<int>{0});
+  EXPECT_EQ(parse_channels("4,2,1"), (std::vector<int>{4, 2, 1}));
+  EXPECT_EQ(parse_channels("3"), std::vector<int>{3});
+  EXPECT_EQ(format_channels({4, 2, 1}), "4,2,1");
+  for (const char* bad : {"", "1,2", "a", "1,,2", "-1", "1,2,3,4", "2x"}) EXPECT_THROW(parse_channels(bad), std::invalid_argument) << bad;
 }
 
 }  // namespace

@@ -17,7 +17,7 @@ TEST(Session, RoundTripsThroughJson) {
   s.context_level = 3;
   s.windows = {{1, 2, 3}, {40, 50, 0, 0.25f, 12, true, 5.f, 60.f}};
   s.display.linear = true;
-  s.display = {10.f, 900.f, 2.2f, "magma", true};
+  s.display = {10.f, 900.f, 2.2f, "magma", true, {4, 2, 1}};
   s.auto_contrast = false;
   s.linked = true;
   s.diff_a = 0;
@@ -41,6 +41,7 @@ TEST(Session, RoundTripsThroughJson) {
   EXPECT_FLOAT_EQ(t.display.gamma, 2.2f);
   EXPECT_TRUE(t.linked);
   EXPECT_TRUE(t.display.linear);
+  EXPECT_EQ(t.display.channels, (std::vector<int>{4, 2, 1}));
   EXPECT_EQ(t.windows[0].pinned, -1);
   EXPECT_FALSE(t.windows[0].own_limits);
   EXPECT_EQ(t.windows[1].pinned, 12);
@@ -50,6 +51,8 @@ TEST(Session, RoundTripsThroughJson) {
   EXPECT_EQ(t.swipe_b, 1);
   EXPECT_FLOAT_EQ(t.swipe_at, 0.25f);
   std::ofstream(path) << R"({"display": {"interpolation": "cubic"}})";
+  EXPECT_THROW(load_session(path), std::runtime_error);
+  std::ofstream(path) << R"({"display": {"channels": [1, 2]}})";
   EXPECT_THROW(load_session(path), std::runtime_error);
   std::ofstream(path) << "{ not json";
   EXPECT_THROW(load_session(path), std::runtime_error);

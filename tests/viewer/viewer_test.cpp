@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -25,6 +26,12 @@ std::pair<int, std::string> shell(const std::string& cmd) { return test::run_com
 
 const std::string kXvfb = "xvfb-run -a -s '-screen 0 1600x1000x24' ";
 
+// The channel that shows as screen channel `ch` (0, 1, 2).
+int shown_channel(const viewer::DisplaySettings& d, int available, int ch) {
+  const std::vector<int> c = viewer::shown_channels(d, available);
+  return c[c.size() == 3 ? ch : 0];
+}
+
 void expect_closeups_match(const std::string& store, const std::string& args, int expected_closeups) {
   const std::string shot = dir() + "/shot.png";
   auto [rc, out] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --screenshot " + shot +
@@ -37,6 +44,7 @@ void expect_closeups_match(const std::string& store, const std::string& args, in
   d.high = j["display"]["high"];
   d.gamma = j["display"]["gamma"];
   d.colormap = j["display"]["colormap"];
+  d.channels = j["display"]["channels"].get<std::vector<int>>();
   const Image screen = read_image(shot);
   ASSERT_EQ(static_cast<int>(j["closeups"].size()), expected_closeups);
   for (const auto& c : j["closeups"]) {
@@ -51,18 +59,33 @@ void expect_closeups_match(const std::string& store, const std::string& args, in
     ASSERT_EQ(rc2, 0) << out2;
     const Image w = read_image(roi);
     ASSERT_EQ(w.width, n);
-    int worst = 0;
+    int worst = 0, edges = 0;
+    std::string where;
     for (int y = 0; y < n; ++y)
       for (int x = 0; x < n; ++x) {
-        float v[3];
-        for (int ch = 0; ch < w.channels() && ch < 3; ++ch) v[ch] = w.plane(ch)[y * n + x];
-        const auto want = viewer::display_rgb(v, w.channels(), d);
+        std::vector<float> v(w.channels());
+        for (int ch = 0; ch < w.channels(); ++ch) v[ch] = w.plane(ch)[y * n + x];
+        const auto want = viewer::display_rgb(v.data(), w.channels(), d);
         for (int ch = 0; ch < 3; ++ch) {
+          // A value on a rounding edge (1.5 of 8-bit data) rounds either
+          // way after the viewer's and roi's reconstructions differ in the
+          // last bit; every other sample must give its byte exactly.
+          const float level = viewer::display_level(v[shown_channel(d, w.channels(), ch)], d);
+          if (std::fabs(level - std::floor(level) - 0.5f) < 1e-3f) {
+            ++edges;
+            continue;
+          }
           const float got = screen.plane(ch)[static_cast<size_t>(y0 + y) * screen.width + x0 + x];
-          worst = std::max(worst, std::abs(static_cast<int>(got) - static_cast<int>(want[ch])));
+          const int off = std::abs(static_cast<int>(got) - static_cast<int>(want[ch]));
+          if (off > worst)
+            where = "sample " + std::to_string(x) + "," + std::to_string(y) + " channel " + std::to_string(ch) + " value " +
+                    std::to_string(v[shown_channel(d, w.channels(), ch)]) + ": screen " + std::to_string(static_cast<int>(got)) +
+                    ", expected " + std::to_string(want[ch]);
+          worst = std::max(worst, off);
         }
       }
-    EXPECT_LE(worst, 1) << "close-up at " << x0 << "," << y0;  // GPU vs CPU rounding only
+    EXPECT_EQ(worst, 0) << "close-up at " << x0 << "," << y0 << ", " << where;
+    EXPECT_LT(edges, n * n * 3 / 10);  // about 4% (bior2.2 gives many halves); the rest is checked  // the shader's arithmetic is display_rgb's
   }
 }
 
@@ -81,6 +104,27 @@ TEST(Viewer, CloseupsEqualRoiGrayWithColormap) {
 TEST(Viewer, CloseupsEqualRoiRgb) {
   const std::string store = build_store(std::string(LENSWAVE_SOURCE_DIR) + "/samples/astronaut.png", "astro.exr", "--levels 4");
   expect_closeups_match(store, "--context-level 3 --roi 30,30,2 --roi 5,12,3", 2);
+}
+
+// Six channels (the photograph and its negative): any three shown as RGB,
+// or one through a colormap, pixel for pixel the picked channels of `roi`.
+std::string six_channel_store() {
+  const std::string tif = dir() + "/six.tif";
+  auto [rc, out] = shell("oiiotool " + std::string(LENSWAVE_SOURCE_DIR) +
+                         "/samples/astronaut.png --dup --invert --chappend --chnames c0,c1,c2,c3,c4,c5 -d uint8 -o " + tif);
+  EXPECT_EQ(rc, 0) << out;
+  return build_store(tif, "six.lws", "--levels 4");
+}
+
+TEST(Viewer, PickedChannelsOfSix) {
+  const std::string store = six_channel_store();
+  expect_closeups_match(store, "--context-level 3 --roi 30,30,2 --channels 4,2,1", 1);
+  expect_closeups_match(store, "--context-level 3 --roi 30,30,1 --channels 5 --colormap viridis", 1);
+  std::ifstream f(dir() + "/shot.png.json");
+  EXPECT_EQ(nlohmann::json::parse(f)["display"]["channels"], nlohmann::json::array({5}));
+  auto [rc, out] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --screenshot " + dir() + "/bad.png --channels 4,2");
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(out.find("--channels"), std::string::npos) << out;
 }
 
 // As a person would: clicks add windows, a drag far past the image leaves
@@ -129,6 +173,42 @@ TEST(Viewer, MouseAndKeys) {
   // The dragged window stopped at the bottom-right corner of the image.
   EXPECT_EQ(j["closeups"][1]["window"][0].get<int>(), cw - 32);
   EXPECT_EQ(j["closeups"][1]["window"][1].get<int>(), ch - 32);
+}
+
+// A georeferenced store: the readout under the mouse gives the map
+// coordinates of the sample's centre and the CRS, beside the sample position
+// (read from the state file, which carries the readout text).
+TEST(Viewer, ReadoutShowsMapCoordinates) {
+  if (shell("command -v gdal_translate").first != 0) GTEST_SKIP() << "needs gdal-bin";
+  const std::string work = dir() + "/geo";
+  std::filesystem::create_directories(work);
+  // 10 m pixels in UTM 33N, upper-left corner (500000, 4650000).
+  auto [rc, out] = shell("gdal_translate -q -of GTiff -a_srs EPSG:32633 -a_ullr 500000 4650000 505120 4644880 " +
+                         std::string(LENSWAVE_SOURCE_DIR) + "/samples/astronaut.png " + work + "/map.tif");
+  ASSERT_EQ(rc, 0) << out;
+  const std::string store = build_store(work + "/map.tif", "geo/map.lws", "--levels 3");
+  const std::string until =
+      "await_state() { for i in $(seq 400); do grep -Eq \"$1\" state.json 2>/dev/null && return 0; sleep 0.05; done; "
+      "echo \"timed out waiting for $1: $(cat state.json)\"; kill $pid; exit 1; }; ";
+  const std::string script = "cd " + work + " && " + until + "(" + LENSWAVE_VIEW_BIN + " " + store +
+                             " --size 1400x800 --context-level 0 --state-file state.json & pid=$!; " +
+                             "W=$(xdotool search --sync --name Lenswave | head -1); await_state '\"slice\":0'; "
+                             "xdotool mousemove --window $W 300 300; await_state '\"readout\":\"[^\"]*map'; kill $pid; wait $pid)";
+  std::ofstream(work + "/drive.sh") << script << "\n";
+  auto [rc2, out2] = shell(kXvfb + "bash " + work + "/drive.sh");
+  std::ifstream f(work + "/state.json");
+  const std::string readout = nlohmann::json::parse(f)["readout"];
+  ASSERT_NE(readout.find("map "), std::string::npos) << readout << out2;
+  int x = -1, y = -1;
+  double mx = 0, my = 0;
+  ASSERT_EQ(std::sscanf(readout.c_str(), "%d px, %d px:", &x, &y), 2) << readout;
+  ASSERT_EQ(std::sscanf(readout.c_str() + readout.find("map "), "map %lf, %lf", &mx, &my), 2) << readout;
+  EXPECT_GT(x, 0);
+  EXPECT_GT(y, 0);
+  // Level 0: sample (x, y) has its centre at (x + 0.5, y + 0.5) pixels.
+  EXPECT_DOUBLE_EQ(mx, 500000 + (x + 0.5) * 10);
+  EXPECT_DOUBLE_EQ(my, 4650000 - (y + 0.5) * 10);
+  EXPECT_NE(readout.find("EPSG:32633"), std::string::npos) << readout;
 }
 
 // No panel covers a close-up, and every close-up is inside the window and
@@ -243,8 +323,8 @@ TEST(Viewer, BenchFramesEndsOnABadSlice) {
 }
 
 // Display interpolation: a close-up drawn larger than its samples shows, at
-// each screen pixel, the colour of the nearest sample, or (linear) the
-// bilinear blend of the colours of the four samples around it.
+// each screen pixel, the mapped value of the nearest sample, or (linear)
+// the mapped bilinear blend of the values of the four samples around it.
 void expect_interpolation(const std::string& store, bool linear) {
   const std::string shot = dir() + (linear ? "/linear.png" : "/nearest.png");
   auto [rc, out] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --screenshot " + shot + " --size 1400x900 " +
@@ -266,42 +346,53 @@ void expect_interpolation(const std::string& store, bool linear) {
   ASSERT_EQ(rc2, 0) << out2;
   const Image w = read_image(roi);
   const Image screen = read_image(shot);
-  const auto colour = [&](int x, int y) {
-    float v[3];
-    for (int ch = 0; ch < 3; ++ch) v[ch] = w.plane(ch)[std::clamp(y, 0, n - 1) * n + std::clamp(x, 0, n - 1)];
-    return viewer::display_rgb(v, 3, d);
-  };
+  const auto value = [&](int x, int y, int ch) { return w.plane(ch)[std::clamp(y, 0, n - 1) * n + std::clamp(x, 0, n - 1)]; };
   int worst = 0, checked = 0;
   for (int py = static_cast<int>(y0) + 1; py < static_cast<int>(y0 + size) - 1; ++py)
     for (int px = static_cast<int>(x0) + 1; px < static_cast<int>(x0 + size) - 1; ++px) {
       const float u = (px + 0.5f - x0) / size * n, v = (py + 0.5f - y0) / size * n;
-      float want[3];
+      float v3[3];
       if (!linear) {
         // Skip pixels whose centre is within a hair of a sample edge.
         if (std::fabs(u - std::round(u)) < 0.05f || std::fabs(v - std::round(v)) < 0.05f) continue;
-        const auto c0 = colour(static_cast<int>(u), static_cast<int>(v));
-        for (int ch = 0; ch < 3; ++ch) want[ch] = c0[ch];
+        for (int ch = 0; ch < 3; ++ch) v3[ch] = value(static_cast<int>(u), static_cast<int>(v), ch);
       } else {
+        // The shader blends the raw values, then maps the blend.
         const float qx = u - 0.5f, qy = v - 0.5f;
         const int ix = static_cast<int>(std::floor(qx)), iy = static_cast<int>(std::floor(qy));
         const float fx = qx - ix, fy = qy - iy;
-        const auto a = colour(ix, iy), b = colour(ix + 1, iy), cc = colour(ix, iy + 1), dd = colour(ix + 1, iy + 1);
         for (int ch = 0; ch < 3; ++ch)
-          want[ch] = (1 - fy) * ((1 - fx) * a[ch] + fx * b[ch]) + fy * ((1 - fx) * cc[ch] + fx * dd[ch]);
+          v3[ch] = (1 - fy) * ((1 - fx) * value(ix, iy, ch) + fx * value(ix + 1, iy, ch)) +
+                   fy * ((1 - fx) * value(ix, iy + 1, ch) + fx * value(ix + 1, iy + 1, ch));
       }
+      const auto rgb = viewer::display_rgb(v3, 3, d);
+      const float want[3] = {static_cast<float>(rgb[0]), static_cast<float>(rgb[1]), static_cast<float>(rgb[2])};
       for (int ch = 0; ch < 3; ++ch)
         worst = std::max(worst, static_cast<int>(std::lround(std::fabs(
                                     screen.plane(ch)[static_cast<size_t>(py) * screen.width + px] - want[ch]))));
       ++checked;
     }
   EXPECT_GT(checked, n * n);
-  EXPECT_LE(worst, 2) << (linear ? "linear" : "nearest");  // the texture unit's 8-bit weights
+  // Nearest: the mapped sample exactly. Linear: the blend's float weights
+  // (llvmpipe's) against ours, at a value's rounding edge.
+  EXPECT_LE(worst, linear ? 1 : 0) << (linear ? "linear" : "nearest");
 }
 
 TEST(Viewer, DisplayInterpolation) {
   const std::string store = build_store(std::string(LENSWAVE_SOURCE_DIR) + "/samples/astronaut.png", "interp.lws", "--levels 4");
   expect_interpolation(store, false);
   expect_interpolation(store, true);
+  // Between samples, linear is not nearest.
+  const Image a = read_image(dir() + "/nearest.png"), b = read_image(dir() + "/linear.png");
+  std::ifstream f(dir() + "/linear.png.json");
+  const auto c = nlohmann::json::parse(f)["closeups"][0];
+  const int x0 = static_cast<int>(c["x"].get<float>()), y0 = static_cast<int>(c["y"].get<float>());
+  const int size = static_cast<int>(c["size"].get<float>());
+  int differ = 0;
+  for (int y = y0; y < y0 + size; ++y)
+    for (int x = x0; x < x0 + size; ++x)
+      differ += a.plane(0)[static_cast<size_t>(y) * a.width + x] != b.plane(0)[static_cast<size_t>(y) * b.width + x];
+  EXPECT_GT(differ, size * size / 4);
 }
 
 TEST(Viewer, LenswaveViewStartsTheViewer) {
