@@ -1,11 +1,19 @@
 // lenswave-view: the focus+context viewer. Interactive by default; with
 // --screenshot or --bench-frames it renders in a real window and exits.
 #include <CLI/CLI.hpp>
+#include <malloc.h>
+
 #include <cstdio>
 
 #include "viewer/viewer_app.h"
 
 int main(int argc, char** argv) {
+  // Results (a close-up is 256 KiB and up) are allocated and freed all the
+  // time while scrubbing; glibc maps each from the kernel and returns it on
+  // free, so every new one page-faults in fresh zeroed pages (in a measured
+  // scrub, more worker time than the reconstructions). Keep them in the heap.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   CLI::App app{"lenswave-view: focus+context viewer of Lenswave stores (drop a store or an image on the window)"};
   lw::viewer::ViewerOptions o;
   std::string screenshot, size;

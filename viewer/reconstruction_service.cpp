@@ -128,10 +128,17 @@ std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key, const 
   v->width = img.width;
   v->height = img.height;
   v->channels = img.channels();  // every channel: the display picks which it shows
-  v->data.resize(static_cast<size_t>(v->width) * v->height * v->channels);
   const size_t n = static_cast<size_t>(img.width) * img.height;
-  for (int c = 0; c < v->channels; ++c)
-    for (size_t i = 0; i < n; ++i) v->data[i * v->channels + c] = img.plane(c)[i];
+  if (v->channels == 1) {
+    // One plane is already interleaved: moved, not zero-filled and copied
+    // (a fresh zeroed buffer per result cost more than its reconstruction).
+    img.planes.resize(n);
+    v->data = std::move(img.planes);
+  } else {
+    v->data.resize(n * v->channels);
+    for (int c = 0; c < v->channels; ++c)
+      for (size_t i = 0; i < n; ++i) v->data[i * v->channels + c] = img.plane(c)[i];
+  }
   return v;
 }
 
