@@ -158,8 +158,12 @@ std::string crs_name(const GeoReference& g) {
       break;
     }
   }
+  // A projected CRS is named by its own citation or the file's (GDAL writes
+  // "WGS 84 / UTM zone 33N" there), not by its datum's ("WGS 84").
+  const bool projected = !value(3072).empty();
   std::string name;
-  for (int id : {3073, 2049, 1026}) {  // PCSCitationGeoKey, GeogCitationGeoKey, GTCitationGeoKey
+  const std::vector<int> citations = projected ? std::vector<int>{3073, 1026, 2049} : std::vector<int>{2049, 1026};
+  for (int id : citations) {
     name = value(id);
     while (!name.empty() && (name.back() == '|' || name.back() == ' ')) name.pop_back();  // GeoTIFF ends ASCII values with '|'
     if (!name.empty()) break;

@@ -55,8 +55,8 @@ GeoReference level_window_georef(const GeoReference& g, const LevelSampling& s, 
 
 // The CRS as a person reads it: "EPSG:32633 (WGS 84 / UTM zone 33N)" from
 // the projected or geographic CRS code key (3072, 2048; 32767 is "user
-// defined", not a code) and the citation keys (3073, 2049, 1026); "" when
-// the keys say neither.
+// defined", not a code) and the citation keys (projected: 3073, 1026,
+// 2049; geographic: 2049, 1026); "" when the keys say neither.
 std::string crs_name(const GeoReference& g);
 
 // Text form kept in a store's header and shown by `info`:

@@ -721,7 +721,7 @@ void ViewerApp::draw_channel_pick(DisplaySettings& ds) {
   static const char* kLabels[3] = {"R", "G", "B"};
   for (size_t i = 0; i < shown.size(); ++i) {
     if (i > 0) ImGui::SameLine();
-    ImGui::SetNextItemWidth(rgb ? 70.f : 150.f);
+    ImGui::SetNextItemWidth(rgb ? 100.f : 150.f);
     const std::string label = std::string(rgb ? kLabels[i] : "channel") + "##pick" + std::to_string(i);
     if (ImGui::BeginCombo(label.c_str(), names[shown[i]].c_str())) {
       for (int c = 0; c < n; ++c)

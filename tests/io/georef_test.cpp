@@ -91,10 +91,13 @@ TEST(Georef, CrsNameFromTheKeys) {
   EXPECT_EQ(crs_name(g), "");
   g.keys = {{3072, "ProjectedCSTypeGeoKey", GeoKey::kShort, "32633"}};
   EXPECT_EQ(crs_name(g), "EPSG:32633");
+  g.keys.push_back({2049, "GeogCitationGeoKey", GeoKey::kAscii, "WGS 84"});  // the datum: not the name
   g.keys.push_back({1026, "GTCitationGeoKey", GeoKey::kAscii, "WGS 84 / UTM zone 33N|"});
   EXPECT_EQ(crs_name(g), "EPSG:32633 (WGS 84 / UTM zone 33N)");
   g.keys[0].value = "32767";  // user defined: no code
   EXPECT_EQ(crs_name(g), "WGS 84 / UTM zone 33N");
+  g.keys = {{2048, "GeographicTypeGeoKey", GeoKey::kShort, "4326"}, {2049, "GeogCitationGeoKey", GeoKey::kAscii, "WGS 84"}};
+  EXPECT_EQ(crs_name(g), "EPSG:4326 (WGS 84)");
 }
 
 }  // namespace

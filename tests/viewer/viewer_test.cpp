@@ -208,7 +208,7 @@ TEST(Viewer, ReadoutShowsMapCoordinates) {
   // Level 0: sample (x, y) has its centre at (x + 0.5, y + 0.5) pixels.
   EXPECT_DOUBLE_EQ(mx, 500000 + (x + 0.5) * 10);
   EXPECT_DOUBLE_EQ(my, 4650000 - (y + 0.5) * 10);
-  EXPECT_NE(readout.find("EPSG:32633"), std::string::npos) << readout;
+  EXPECT_NE(readout.find("EPSG:32633 (WGS 84 / UTM zone 33N)"), std::string::npos) << readout;
 }
 
 // No panel covers a close-up, and every close-up is inside the window and
