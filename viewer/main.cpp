@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   app.add_option("--roi", rois,
                  "Query window X,Y,R[,KEEP]: top-left at context level d, reconstructed R levels up, from the fraction "
                  "KEEP of its coefficients (default 1: all; repeatable)");
-  app.add_option("--colormap", o.colormap, "gray, viridis, magma or inferno (single-channel data)");
+  app.add_option("--colormap", o.colormap, "gray, viridis, magma or inferno (one shown channel)");
   std::string channels;
   app.add_option("--channels", channels,
                  "Channels shown, 0-based: one (through the colormap) or three as R,G,B, e.g. 3 or 4,2,1 (default: 0, or 0,1,2)");

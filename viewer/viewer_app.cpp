@@ -425,26 +425,7 @@ std::vector<Intent> ViewerApp::draw_context_panel(const Rect& r) {
     const int ix = static_cast<int>(std::floor(mouse.x)), iy = static_cast<int>(std::floor(mouse.y));
     const auto& src = images_->context.source();
     if (src && ix >= 0 && iy >= 0 && ix < src->width && iy < src->height) {
-      const float* v = src->at(ix, iy);
-      const int k = 1 << s.context_level;
-      const Units& u = store_->units;
-      std::string text = format_length(ix * k * u.x, u) + ", " + format_length(iy * k * u.y, u) + ":";
-      char num[32];
-      for (int ch = 0; ch < src->channels; ++ch) {
-        std::snprintf(num, sizeof num, " %g", v[ch]);
-        text += num;
-      }
-      // Map coordinates of the sample's centre, when the store is georeferenced.
-      const PartHeader& h = store_->reader->header(state_.part);
-      if (h.geo.valid) {
-        const auto m = map_coordinates(h.geo, level_sampling(h, s.context_level), ix + 0.5, iy + 0.5);
-        char map[96];
-        std::snprintf(map, sizeof map, "\nmap %.3f, %.3f", m[0], m[1]);
-        text += map;
-        const std::string crs = crs_name(h.geo);
-        if (!crs.empty()) text += "  " + crs;
-      }
-      state_.readout = text;
+      state_.readout = readout_of(*src, ix, iy, s.context_level, ix, iy);
     }
   }
   if (state_.dragging >= 0) {
@@ -564,12 +545,7 @@ std::vector<Intent> ViewerApp::draw_closeups_panel(const Rect& r) {
       const ImVec2 m = ImGui::GetIO().MousePos;
       const int sx = std::clamp(static_cast<int>((m.x - p.x) / size * src->width), 0, src->width - 1);
       const int sy = std::clamp(static_cast<int>((m.y - p.y) / size * src->height), 0, src->height - 1);
-      const int step = 1 << (req.level - req.levels_up);
-      const Units& u = store_->units;
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "%s, %s: %g", format_length(((w.x << req.levels_up) + sx) * step * u.x, u).c_str(),
-                    format_length(((w.y << req.levels_up) + sy) * step * u.y, u).c_str(), src->at(sx, sy)[0]);
-      state_.readout = buf;
+      state_.readout = readout_of(*src, sx, sy, req.level - req.levels_up, (w.x << req.levels_up) + sx, (w.y << req.levels_up) + sy);
     }
     if (cell.kind == 0) {
       // Short labels in small cells, so a cell's group is never wider than its image.
@@ -704,6 +680,30 @@ std::vector<Intent> ViewerApp::draw_controls_panel(const Rect& r) {
   if (!state_.status.empty()) ImGui::TextWrapped("%s", state_.status.c_str());
   ImGui::End();
   return out;
+}
+
+std::string ViewerApp::readout_of(const ViewImage& src, int sx, int sy, int level, int lx, int ly) const {
+  // Where (level-0 coordinates, in the store's units), every channel's
+  // value, and the map coordinates of the sample's centre when the store is
+  // georeferenced.
+  const int k = 1 << level;
+  const Units& u = store_->units;
+  std::string text = format_length(static_cast<float>(lx) * k * u.x, u) + ", " + format_length(static_cast<float>(ly) * k * u.y, u) + ":";
+  char num[96];
+  const float* v = src.at(sx, sy);
+  for (int ch = 0; ch < src.channels; ++ch) {
+    std::snprintf(num, sizeof num, " %g", v[ch]);
+    text += num;
+  }
+  const PartHeader& h = store_->reader->header(state_.part);
+  if (h.geo.valid) {
+    const auto m = map_coordinates(h.geo, level_sampling(h, level), lx + 0.5, ly + 0.5);
+    std::snprintf(num, sizeof num, "\nmap %.3f, %.3f", m[0], m[1]);
+    text += num;
+    const std::string crs = crs_name(h.geo);
+    if (!crs.empty()) text += "  " + crs;
+  }
+  return text;
 }
 
 void ViewerApp::draw_channel_pick(DisplaySettings& ds) {

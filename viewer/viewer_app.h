@@ -137,6 +137,8 @@ class ViewerApp {
   std::vector<Intent> draw_closeups_panel(const Rect& r);
   std::vector<Intent> draw_controls_panel(const Rect& r);
   void draw_channel_pick(DisplaySettings& ds);  // in the controls panel
+  // The readout of sample (sx, sy) of `src`, which is sample (lx, ly) of `level`.
+  std::string readout_of(const ViewImage& src, int sx, int sy, int level, int lx, int ly) const;
   void draw_help();
   void draw_error();
   std::vector<Intent> key_intents(const std::vector<int>& keys);
