@@ -119,6 +119,13 @@ void ViewerApp::apply_start_options() {
   if (options_.context_level >= 0) set_level(options_.context_level);
   if (!options_.windows.empty()) s.windows = options_.windows;  // in samples of that level, not rescaled
   if (options_.slice >= 0) state_.part = part_of_slice(*store_->reader, options_.slice);  // "no slice S" names the store
+  const int channels = static_cast<int>(store_->reader->header(0).channels.size());
+  for (int c : options_.channels)
+    if (c >= channels) {
+      state_.error = s.store + ": --channels " + format_channels(options_.channels) + ": it has " + std::to_string(channels) +
+                     " channel(s), 0-" + std::to_string(channels - 1);
+      s.display.channels.clear();
+    }
   clamp_windows(s.windows, extent());
   sync_closeups();
 }

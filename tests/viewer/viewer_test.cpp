@@ -125,6 +125,10 @@ TEST(Viewer, PickedChannelsOfSix) {
   auto [rc, out] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --screenshot " + dir() + "/bad.png --channels 4,2");
   EXPECT_EQ(rc, 2);
   EXPECT_NE(out.find("--channels"), std::string::npos) << out;
+  // A channel the store does not have: one line naming the store, non-zero.
+  auto [rc2, out2] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --screenshot " + dir() + "/bad.png --channels 6");
+  EXPECT_NE(rc2, 0);
+  EXPECT_NE(out2.find("six.lws: --channels 6: it has 6 channel(s), 0-5"), std::string::npos) << out2;
 }
 
 // As a person would: clicks add windows, a drag far past the image leaves
