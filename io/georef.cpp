@@ -144,4 +144,32 @@ GeoReference parse_georef(const std::string& text) {
   return g;
 }
 
+std::string crs_name(const GeoReference& g) {
+  const auto value = [&](int id) -> std::string {
+    for (const GeoKey& k : g.keys)
+      if (k.id == id) return k.value;
+    return "";
+  };
+  std::string code;
+  for (int id : {3072, 2048}) {  // ProjectedCSTypeGeoKey, GeographicTypeGeoKey
+    const std::string v = value(id);
+    if (!v.empty() && v != "32767") {
+      code = "EPSG:" + v;
+      break;
+    }
+  }
+  // A projected CRS is named by its own citation or the file's (GDAL writes
+  // "WGS 84 / UTM zone 33N" there), not by its datum's ("WGS 84").
+  const bool projected = !value(3072).empty();
+  std::string name;
+  const std::vector<int> citations = projected ? std::vector<int>{3073, 1026, 2049} : std::vector<int>{2049, 1026};
+  for (int id : citations) {
+    name = value(id);
+    while (!name.empty() && (name.back() == '|' || name.back() == ' ')) name.pop_back();  // GeoTIFF ends ASCII values with '|'
+    if (!name.empty()) break;
+  }
+  if (code.empty()) return name;
+  return name.empty() ? code : code + " (" + name + ")";
+}
+
 }  // namespace lw
