@@ -7,8 +7,14 @@
 namespace lw::viewer {
 namespace {
 
+DisplaySettings settings(float low, float high, float gamma, const std::string& colormap) {
+  DisplaySettings d;
+  d.low = low, d.high = high, d.gamma = gamma, d.colormap = colormap;
+  return d;
+}
+
 TEST(DisplayMapping, WindowLevelGammaAndColormaps) {
-  DisplaySettings d{100.f, 300.f, 1.f, "gray"};
+  DisplaySettings d = settings(100.f, 300.f, 1.f, "gray");
   EXPECT_FLOAT_EQ(normalized(100.f, d), 0.f);
   EXPECT_FLOAT_EQ(normalized(200.f, d), 0.5f);
   EXPECT_FLOAT_EQ(normalized(1e9f, d), 1.f);
@@ -17,7 +23,7 @@ TEST(DisplayMapping, WindowLevelGammaAndColormaps) {
   const float v = 300.f;
   EXPECT_EQ(display_rgb(&v, 1, d), (std::array<unsigned char, 3>{255, 255, 255}));
   // matplotlib's endpoints.
-  d = {0.f, 1.f, 1.f, "viridis"};
+  d = settings(0.f, 1.f, 1.f, "viridis");
   const float lo = 0.f, hi = 1.f;
   EXPECT_EQ(display_rgb(&lo, 1, d), (std::array<unsigned char, 3>{0x44, 0x01, 0x54}));
   EXPECT_EQ(display_rgb(&hi, 1, d), (std::array<unsigned char, 3>{0xFD, 0xE7, 0x25}));
@@ -25,7 +31,7 @@ TEST(DisplayMapping, WindowLevelGammaAndColormaps) {
   EXPECT_EQ(display_rgb(&lo, 1, d), (std::array<unsigned char, 3>{0, 0, 4}));
   EXPECT_THROW(colormap_table("rainbow"), std::invalid_argument);
   const float rgb[3] = {0.f, 0.5f, 1.f};
-  d = {0.f, 1.f, 1.f, "gray"};
+  d = settings(0.f, 1.f, 1.f, "gray");
   EXPECT_EQ(display_rgb(rgb, 3, d), (std::array<unsigned char, 3>{0, 128, 255}));
 }
 
@@ -42,16 +48,11 @@ TEST(DisplayMapping, PercentilesAndHistogram) {
   EXPECT_EQ(total, 1001.f);
 }
 
-}  // namespace
-}  // namespace lw::viewer
-
-namespace lw::viewer {
-namespace {
 
 // Any channel, or any three as RGB, of a six-channel pixel.
 TEST(DisplayMapping, PickedChannels) {
   const float v[6] = {0.f, 51.f, 102.f, 153.f, 204.f, 255.f};
-  DisplaySettings d{0.f, 255.f, 1.f, "gray"};
+  DisplaySettings d = settings(0.f, 255.f, 1.f, "gray");
   EXPECT_EQ(display_rgb(v, 6, d), (std::array<unsigned char, 3>{0, 51, 102}));  // default: the first three
   d.channels = {4, 2, 1};
   EXPECT_EQ(display_rgb(v, 6, d), (std::array<unsigned char, 3>{204, 102, 51}));
