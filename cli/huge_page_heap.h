@@ -1,8 +1,9 @@
 // Fresh memory is what a short command waits for on these machines: each
-// first touch of a 4 KiB page costs about 10 us in the VM, against about
-// 0.2 ms for a whole 2 MiB transparent huge page. A 512x512 window touches
-// some 20 MiB (tiles, levels, output): ~5000 faults, half the command's
-// time; a whole 4096x2048 reconstruction ~180000 faults, 1.3 s.
+// first touch of a 4 KiB page costs about 10 us in the VM, and a 2 MiB
+// transparent huge page takes one fault instead of 512. A 512x512 window
+// touches some 20 MiB (tiles, levels, output): ~5500 faults, about half the
+// command's time; a whole 4096x2048 reconstruction ~180000 faults, 1.3 s of
+// system time (with huge pages: ~500-1200 and ~11000).
 #pragma once
 
 namespace lw::cli {

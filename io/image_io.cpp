@@ -11,9 +11,9 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <thread>
 #include <cstdint>
 #include <cstring>
+#include <thread>
 
 #include "io/atomic_file.h"
 #include "io/io_error.h"

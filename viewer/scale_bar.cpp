@@ -16,7 +16,9 @@ Units Units::of(const std::array<float, 3>& s, const std::string& unit_name) {
 
 std::string format_length(float v, const Units& u) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3g %s", v, u.name.c_str());
+  // Six significant digits: positions of large images read "1234 px", not
+  // "1.23e+03 px", and float noise (0.3 * 123 = 36.899998) still rounds away.
+  std::snprintf(buf, sizeof buf, "%.6g %s", v, u.name.c_str());
   return buf;
 }
 

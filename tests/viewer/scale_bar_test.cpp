@@ -15,6 +15,8 @@ TEST(ScaleBar, PhysicalUnitsFromTheSpacing) {
   EXPECT_FLOAT_EQ(b.pixels, 100.f);
   EXPECT_EQ(b.label, "200 mm");
   EXPECT_EQ(format_length(12.5f, mm), "12.5 mm");
+  EXPECT_EQ(format_length(1234.f, mm), "1234 mm");  // not 1.23e+03
+  EXPECT_EQ(format_length(0.3f * 123, mm), "36.9 mm");
 }
 
 TEST(ScaleBar, UnitlessStoresMeasureInSamples) {
