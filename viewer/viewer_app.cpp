@@ -279,6 +279,18 @@ DisplaySettings difference_display(DisplaySettings d, float limit) {
 
 }  // namespace
 
+void DifferenceImage::update(const std::shared_ptr<const ViewImage>& a, const std::shared_ptr<const ViewImage>& b,
+                             const DisplaySettings& shown) {
+  if (a && b && a->data.size() == b->data.size() && (a != a_ || b != b_)) {
+    auto diff = std::make_shared<ViewImage>();
+    limit_ = difference_of(*a, *b, *diff);
+    image.update(diff, difference_display(shown, limit_));
+    a_ = a;
+    b_ = b;
+  }
+  image.update(nullptr, difference_display(shown, limit_));
+}
+
 void ViewerApp::request_images() {
   if (!store_) return;
   ReconstructionService& service = *store_->service;
@@ -318,31 +330,12 @@ void ViewerApp::request_images() {
       // The same window on the pinned slice, and current minus pinned.
       for (int q = 0; q < slices(); ++q)
         if (dataset_slice(q) == w.pinned) c.pinned.update(service.closeup(q, reqs.back()), shown);
-      const auto& A = c.image.source();
-      const auto& B = c.pinned.source();
-      if (A && B && A->data.size() == B->data.size() && (A != c.diff_a || B != c.diff_b)) {
-        auto diff = std::make_shared<ViewImage>();
-        c.diff_limit = difference_of(*A, *B, *diff);
-        c.difference.update(diff, difference_display(shown, c.diff_limit));
-        c.diff_a = A;
-        c.diff_b = B;
-      }
-      c.difference.update(nullptr, difference_display(shown, c.diff_limit));
+      c.difference.update(c.image.source(), c.pinned.source(), shown);
     }
   // Difference of two close-ups of the same size.
   const int a = s.diff_a, b = s.diff_b, n = static_cast<int>(images_->closeups.size());
-  if (a >= 0 && b >= 0 && a < n && b < n && a != b) {
-    const auto& A = images_->closeups[a]->image.source();
-    const auto& B = images_->closeups[b]->image.source();
-    if (A && B && A->data.size() == B->data.size() && (A != images_->ab_a || B != images_->ab_b)) {
-      auto diff = std::make_shared<ViewImage>();
-      images_->ab_limit = difference_of(*A, *B, *diff);
-      images_->ab_difference.update(diff, difference_display(s.display, images_->ab_limit));
-      images_->ab_a = A;
-      images_->ab_b = B;
-    }
-    images_->ab_difference.update(nullptr, difference_display(s.display, images_->ab_limit));
-  }
+  if (a >= 0 && b >= 0 && a < n && b < n && a != b)
+    images_->ab_difference.update(images_->closeups[a]->image.source(), images_->closeups[b]->image.source(), s.display);
   // Neighbouring slices next, so scrubbing finds them ready.
   for (int ds : {1, -1, 2}) {
     const int next = p + ds;
@@ -481,7 +474,8 @@ std::vector<Intent> ViewerApp::draw_closeups_panel(const Rect& r) {
                      request_of(s.windows[s.swipe_a]).levels_up == request_of(s.windows[s.swipe_b]).levels_up;
   if (swipe) cells.push_back({s.swipe_a, 3});
   const bool ab = s.diff_a >= 0 && s.diff_b >= 0 && s.diff_a < n && s.diff_b < n && s.diff_a != s.diff_b &&
-                  images_->ab_difference.ready() && images_->ab_a == images_->closeups[s.diff_a]->image.source();
+                  images_->ab_difference.image.ready() &&
+                  images_->ab_difference.first() == images_->closeups[s.diff_a]->image.source();
   if (ab) cells.push_back({s.diff_a, 4});
   const ImGuiStyle& style = ImGui::GetStyle();
   const float label_h = 2 * ImGui::GetFrameHeightWithSpacing();  // a label line, a scale-bar line
@@ -518,11 +512,11 @@ std::vector<Intent> ViewerApp::draw_closeups_panel(const Rect& r) {
       images_->pass.draw(dl, c.pinned, p, q);
       shown = &c.pinned;
     } else if (cell.kind == 2) {
-      images_->pass.draw(dl, c.difference, p, q);
-      shown = &c.difference;
+      images_->pass.draw(dl, c.difference.image, p, q);
+      shown = &c.difference.image;
     } else if (cell.kind == 4) {
-      images_->pass.draw(dl, images_->ab_difference, p, q);
-      shown = &images_->ab_difference;
+      images_->pass.draw(dl, images_->ab_difference.image, p, q);
+      shown = &images_->ab_difference.image;
     } else {
       // Swipe: A left of the divider, B right of it.
       const float t = std::clamp(s.swipe_at, 0.f, 1.f), xs = p.x + size * t;
@@ -637,20 +631,18 @@ std::vector<Intent> ViewerApp::draw_controls_panel(const Rect& r) {
     ImGui::Checkbox("1:1 close-ups", &s.one_to_one);
     ImGui::SameLine();
     ImGui::Checkbox("linear", &s.display.linear);
-    ImGui::SetNextItemWidth(80);
-    ImGui::InputInt("diff A", &s.diff_a);
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(80);
-    ImGui::InputInt("B##diff", &s.diff_b);
-    s.diff_a = std::clamp(s.diff_a, -1, n - 1);
-    s.diff_b = std::clamp(s.diff_b, -1, n - 1);
-    ImGui::SetNextItemWidth(80);
-    ImGui::InputInt("swipe A", &s.swipe_a);
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(80);
-    ImGui::InputInt("B##swipe", &s.swipe_b);
-    s.swipe_a = std::clamp(s.swipe_a, -1, n - 1);
-    s.swipe_b = std::clamp(s.swipe_b, -1, n - 1);
+    // Two close-up numbers (-1: none) on one row.
+    const auto pair_row = [n](const char* a_label, const char* b_label, int* a, int* b) {
+      ImGui::SetNextItemWidth(80);
+      ImGui::InputInt(a_label, a);
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth(80);
+      ImGui::InputInt(b_label, b);
+      *a = std::clamp(*a, -1, n - 1);
+      *b = std::clamp(*b, -1, n - 1);
+    };
+    pair_row("diff A", "B##diff", &s.diff_a, &s.diff_b);
+    pair_row("swipe A", "B##swipe", &s.swipe_a, &s.swipe_b);
     ImGui::Separator();
     DisplaySettings& ds = s.display;
     ImGui::DragFloatRange2("limits", &ds.low, &ds.high, std::max(0.01f, (images_->hist_hi - images_->hist_lo) / 500.f));

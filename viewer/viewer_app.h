@@ -86,20 +86,32 @@ struct ViewerState {
   char session_path[256] = "session.json";
 };
 
+// a - b of two shown images, with symmetric limits +-max |a - b| and no
+// gamma; computed again only when a or b changes.
+class DifferenceImage {
+ public:
+  // Keeps the last difference while a or b is missing or their sizes differ.
+  void update(const std::shared_ptr<const ViewImage>& a, const std::shared_ptr<const ViewImage>& b,
+              const DisplaySettings& shown);
+  const std::shared_ptr<const ViewImage>& first() const { return a_; }  // the a of `image`
+  GlImage image;
+
+ private:
+  std::shared_ptr<const ViewImage> a_, b_;  // the sources of `image`
+  float limit_ = 1e-6f;
+};
+
 // GL images of what is on screen, and where the frame put things.
 struct CloseupImages {
-  GlImage image, pinned, difference;
-  std::shared_ptr<const ViewImage> diff_a, diff_b;  // sources of `difference`
-  float diff_limit = 1e-6f;
+  GlImage image, pinned;
+  DifferenceImage difference;  // image - pinned
   Rect drawn;  // screen pixels
 };
 struct GpuImages {
   DisplayPass pass;  // draws every image below (its programs outlive them: declared first)
   GlImage context;
   std::vector<std::unique_ptr<CloseupImages>> closeups;
-  GlImage ab_difference;  // close-up diff_a minus diff_b
-  std::shared_ptr<const ViewImage> ab_a, ab_b;
-  float ab_limit = 1e-6f;
+  DifferenceImage ab_difference;  // close-up diff_a minus close-up diff_b
   std::shared_ptr<const ViewImage> contrast_source;  // context the auto contrast was taken from
   std::vector<float> histogram;
   float hist_lo = 0, hist_hi = 1;
