@@ -16,6 +16,7 @@ add_library(lenswave_io STATIC
   store_build.cpp
   store_compress.cpp
   exr_header_check.cpp
+  exr_threads.cpp
   store_format.cpp
   store_merge.cpp
   store_reader.cpp

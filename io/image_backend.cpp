@@ -3,7 +3,6 @@
 
 #include <dlfcn.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -18,7 +17,6 @@ namespace lw {
 namespace {
 
 constexpr const char* kModule = "liblenswave_oiio.so";
-std::atomic<bool> g_loaded{false};
 
 std::vector<std::string> candidates() {
   std::vector<std::string> out;
@@ -59,7 +57,6 @@ const ImageBackend* load() {
     using Entry = const ImageBackend* (*)();
     auto entry = reinterpret_cast<Entry>(dlsym(handle, "lenswave_oiio_backend"));
     if (!entry) throw IoError(path, "not a Lenswave OpenImageIO module (no lenswave_oiio_backend)");
-    g_loaded = true;
     return entry();
   }
   throw IoError(kModule, "reading or writing images other than stores needs this module (OpenImageIO); not found in " +
@@ -76,7 +73,5 @@ const ImageBackend& image_backend() {
   if (!backend) backend = load();
   return *backend;
 }
-
-bool image_backend_loaded() { return g_loaded; }
 
 }  // namespace lw

@@ -23,7 +23,6 @@ struct ImageFileInfo {
   // Bytes the pixels of one subimage take decoded at the file's own sample
   // size (width x height x channels x bytes per sample).
   double declared_bytes = 0;
-  GeoReference geo;  // valid when the file is a GeoTIFF
 };
 
 // One open image file: its first subimage, or the one seek() chose.
@@ -33,6 +32,9 @@ class ImageFileReader {
   virtual const ImageFileInfo& info() const = 0;
   virtual int subimages() = 0;            // pages of a multi-page file (1 for most)
   virtual void seek(int subimage) = 0;    // throws IoError
+  // The file's georeferencing (valid for a GeoTIFF), read when asked: a
+  // stack's slices after the first never need it.
+  virtual GeoReference georef() const = 0;
   // Rows [y0, y1) of the current subimage, every channel, interleaved
   // (pixel after pixel), as `type` without normalisation: uint8, uint16,
   // int16, or float for half and float. Throws IoError.
@@ -45,7 +47,7 @@ struct ImageFileWrite {
   std::vector<std::string> channel_names;
   PixelType type = PixelType::kUInt8;  // the file's sample type
   const void* pixels = nullptr;  // width x height x channels samples: of `type` for integers, float otherwise
-  const GeoReference* geo = nullptr;  // written as GeoTIFF tags where the format has them (TIFF)
+  const GeoReference* geo = nullptr;  // written as GeoTIFF tags (set for TIFF files only)
 };
 
 class ImageBackend {
@@ -68,9 +70,6 @@ class ImageBackend {
 // extension), and the build tree. Throws IoError naming liblenswave_oiio.so
 // when it cannot be loaded.
 const ImageBackend& image_backend();
-
-// True once image_backend() has loaded the module in this process.
-bool image_backend_loaded();
 
 }  // namespace lw
 

@@ -13,9 +13,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <thread>
 
 #include "io/atomic_file.h"
+#include "io/exr_threads.h"
 #include "io/io_error.h"
 
 namespace lw {
@@ -80,11 +80,7 @@ void write_exr(const std::string& file, const std::string& shown, const Image& i
       fb.insert(name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(halves.back().data()), sizeof(half),
                                  sizeof(half) * img.width));
     }
-    static const bool pool = [] {  // blocks are compressed in parallel
-      Imf::setGlobalThreadCount(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-      return true;
-    }();
-    (void)pool;
+    use_all_cores_for_openexr();
     Imf::OutputFile out(file.c_str(), header);
     out.setFrameBuffer(fb);
     out.writePixels(img.height);
@@ -131,7 +127,7 @@ std::unique_ptr<ImageFileReader> open_image_file(const std::string& path) {
   return in;
 }
 
-Image read_image(const std::string& path, GeoReference* geo) {
+Image read_image(const std::string& path) {
   auto in = open_image_file(path);
   const ImageFileInfo& spec = in->info();
   if (spec.depth > 1) throw IoError(path, "volume (depth > 1) images are not read by this command");
@@ -143,7 +139,6 @@ Image read_image(const std::string& path, GeoReference* geo) {
   img.height = spec.height;
   img.channel_names = spec.channel_names;
   img.pixel_type = spec.pixel_type;
-  if (geo) *geo = spec.geo;
   const size_t count = static_cast<size_t>(spec.width) * spec.height * nch;
   img.planes.resize(count);
   const auto read = [&](auto sample) {
@@ -182,7 +177,7 @@ void write_image(const std::string& path, const Image& img, PixelType type, cons
   w.height = img.height;
   w.channel_names = img.channel_names;
   w.type = type;
-  w.geo = geo;
+  w.geo = ext == "tif" || ext == "tiff" ? geo : nullptr;  // the one format here with georeferencing
   // Exact integers: converted here, OIIO would treat floats as 0..1.
   const auto put = [&](auto sample) {
     std::vector<decltype(sample)> b(inter.size());
@@ -195,7 +190,10 @@ void write_image(const std::string& path, const Image& img, PixelType type, cons
     case PixelType::kUInt16: put(uint16_t{}); break;
     case PixelType::kInt16: put(int16_t{}); break;
     case PixelType::kHalf:
-    case PixelType::kFloat: put(float{}); break;
+    case PixelType::kFloat:  // already float
+      w.pixels = inter.data();
+      backend.write(file.temp_path(), path, w);
+      break;
   }
   file.commit();
 }

@@ -26,8 +26,7 @@ void check_plausible_size(const std::string& path, double declared_bytes, double
 
 // Reads the first subimage of any format OIIO reads; 8/16-bit integer and
 // half/float data keep their values (no normalisation). Throws IoError.
-// `geo`, when given, receives the file's georeferencing (GeoTIFF).
-Image read_image(const std::string& path, GeoReference* geo = nullptr);
+Image read_image(const std::string& path);
 
 // Writes `img` converted to `type` (integers rounded and clamped to their
 // range), atomically: a temporary file in the same folder renamed at the end.

@@ -4,7 +4,6 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
-#include <OpenImageIO/filesystem.h>
 
 #include <algorithm>
 #include <cctype>
@@ -76,7 +75,6 @@ class OiioReader : public ImageFileReader {
  public:
   OiioReader(std::unique_ptr<OIIO::ImageInput> in, std::string path) : in_(std::move(in)), path_(std::move(path)) {
     info_ = info_of(in_->spec());
-    if (is_tiff(in_->format_name())) info_.geo = read_geotiff_tags(path_);
   }
   const ImageFileInfo& info() const override { return info_; }
   int subimages() override {
@@ -89,10 +87,9 @@ class OiioReader : public ImageFileReader {
     if (!in_->seek_subimage(subimage, 0))
       throw IoError(path_, "cannot read page " + std::to_string(subimage) + ": " + reason(in_->geterror(), "no such page"));
     subimage_ = subimage;
-    GeoReference geo = info_.geo;
     info_ = info_of(in_->spec());
-    info_.geo = geo;
   }
+  GeoReference georef() const override { return is_tiff(in_->format_name()) ? read_geotiff_tags(path_) : GeoReference{}; }
   void read_rows(int y0, int y1, PixelType type, void* out) override {
     const OIIO::ImageSpec& s = in_->spec();
     const OIIO::TypeDesc t = is_integer(type) ? to_oiio(type) : OIIO::TypeDesc::FLOAT;
@@ -130,10 +127,7 @@ class OiioBackend : public ImageBackend {
     const bool ok = out->write_image(is_integer(im.type) ? to_oiio(im.type) : OIIO::TypeDesc::FLOAT, im.pixels);
     if (!ok || !out->close()) throw IoError(shown, "cannot write: " + (reason(out->geterror(), "write failed")));
     out.reset();
-    std::string ext = OIIO::Filesystem::extension(file, false);
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (im.geo && im.geo->valid && (ext == "tif" || ext == "tiff"))
-      write_geotiff_tags(file, shown, *im.geo);
+    if (im.geo && im.geo->valid) write_geotiff_tags(file, shown, *im.geo);
   }
 
   std::vector<float> resize(const float* src, int w, int h, int nw, int nh) const override {

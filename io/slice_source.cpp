@@ -83,7 +83,7 @@ void check_matches(const SliceInfo& got, const SliceInfo& want, const std::strin
     throw IoError(path, "is " + describe(got) + ", but the first slice " + first + " is " + describe(want));
 }
 
-size_t sample_bytes(PixelType t) { return t == PixelType::kUInt8 ? 1 : is_integer(t) ? 2 : sizeof(float); }
+size_t sample_bytes(PixelType t) { return is_integer(t) ? pixel_type_bits(t) / 8 : sizeof(float); }
 
 class ImageRows : public RowReader {
  public:
@@ -131,7 +131,7 @@ SliceInfo probe(const std::string& path, int* subimages, GeoReference* geo) {
   auto in = open_image_file(path);
   const SliceInfo s = info_of(in->info(), path);
   *subimages = in->subimages();
-  if (geo) *geo = in->info().geo;
+  if (geo) *geo = in->georef();
   // Fail fast on data that is not there: the first band of rows must decode
   // (a header that promises more than the file holds shows here, not after
   // the whole image has been streamed).
@@ -147,6 +147,11 @@ class FileListSource : public SliceSource {
   explicit FileListSource(std::vector<std::string> files) : files_(std::move(files)) {
     int pages;
     info_ = probe(files_[0], &pages, &geo);
+  }
+  // The first file already probed (open_slices of a single image).
+  FileListSource(std::vector<std::string> files, const SliceInfo& info, const GeoReference& first_geo)
+      : files_(std::move(files)), info_(info) {
+    geo = first_geo;
   }
   int count() const override { return static_cast<int>(files_.size()); }
   const SliceInfo& info() const override { return info_; }
@@ -383,7 +388,7 @@ std::unique_ptr<SliceSource> open_slices(const std::vector<std::string>& inputs,
     s->geo = geo;
     return s;
   }
-  return std::make_unique<FileListSource>(std::vector<std::string>{in});
+  return std::make_unique<FileListSource>(std::vector<std::string>{in}, info, geo);
 }
 
 std::vector<float> read_slice_channel(const SliceSource& source, int slice, int channel) {

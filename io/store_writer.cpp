@@ -4,17 +4,16 @@
 #include <ImfMultiPartInputFile.h>
 #include <ImfMultiPartOutputFile.h>
 #include <ImfTiledInputPart.h>
-#include <ImfThreading.h>
 #include <ImfTiledOutputPart.h>
 
 #include <algorithm>
 #include <csignal>
 #include <exception>
 #include <mutex>
-#include <thread>
 #include <unordered_map>
 
 #include "io/atomic_file.h"
+#include "io/exr_threads.h"
 #include "io/io_error.h"
 #include "io/store_exr.h"
 
@@ -79,11 +78,7 @@ StoreWriter::StoreWriter(const std::string& path, const std::vector<PartHeader>&
   impl_ = std::make_unique<Impl>(path);
   // A full disk or file-size limit must be an error, not a signal.
   std::signal(SIGXFSZ, SIG_IGN);
-  static const bool pool = [] {
-    Imf::setGlobalThreadCount(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-    return true;
-  }();
-  (void)pool;
+  use_all_cores_for_openexr();
   impl_->parts = parts;
   impl_->pending.resize(parts.size());
   impl_->written.assign(parts.size(), 0);

@@ -59,9 +59,9 @@ PixelType pixel_type_of(const pb::dtype& dt, const std::string& what) {
 
 pb::array image_to_array(const Image& img, PixelType type) {
   switch (type) {
-    case PixelType::kUInt8: return typed_array<uint8_t>(img, 0, 255, true);
-    case PixelType::kUInt16: return typed_array<uint16_t>(img, 0, 65535, true);
-    case PixelType::kInt16: return typed_array<int16_t>(img, -32768, 32767, true);
+    case PixelType::kUInt8: return typed_array<uint8_t>(img, pixel_type_min(type), pixel_type_max(type), true);
+    case PixelType::kUInt16: return typed_array<uint16_t>(img, pixel_type_min(type), pixel_type_max(type), true);
+    case PixelType::kInt16: return typed_array<int16_t>(img, pixel_type_min(type), pixel_type_max(type), true);
     case PixelType::kHalf: return typed_array<float>(img, 0, 0, false).attr("astype")("float16");
     case PixelType::kFloat: break;
   }

@@ -1,0 +1,10 @@
+// Internal to io/: OpenEXR compresses and decompresses its blocks on a
+// global thread pool, which is empty unless sized.
+#pragma once
+
+namespace lw {
+
+// Sizes OpenEXR's pool to every core, once per process (later calls do nothing).
+void use_all_cores_for_openexr();
+
+}  // namespace lw
