@@ -4,9 +4,11 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <memory>
 #include <optional>
 
+#include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "io/store_build.h"
 #include "io/store_reader.h"
@@ -133,7 +135,8 @@ Store build(const pb::object& source, const pb::object& path, const std::optiona
   // The command line's option checks (CLI11's ranges in cli/cmd_build.cpp).
   if (tile_size < 8 || tile_size > 4096) throw pb::value_error("build: tile_size must be within 8..4096");
   if (spacing) {
-    if (!((*spacing)[0] > 0 && (*spacing)[1] > 0 && (*spacing)[2] > 0))
+    const auto positive = [](float v) { return v > 0 && std::isfinite(v); };  // as the command line's --spacing
+    if (!(positive((*spacing)[0]) && positive((*spacing)[1]) && positive((*spacing)[2])))
       throw pb::value_error("build: spacing wants three positive numbers (x, y, z)");
     o.spacing = *spacing;
   }
@@ -161,6 +164,9 @@ Store build(const pb::object& source, const pb::object& path, const std::optiona
     }
     pb::gil_scoped_release nogil;
     src = open_slices(inputs);
+    // As `lenswave build`: the output may be none of the inputs, nor a file they name.
+    for (int i = 0; i < src->count(); ++i) inputs.push_back(src->name(i));
+    refuse_output_over_input(out, inputs);
   }
   {
     pb::gil_scoped_release nogil;

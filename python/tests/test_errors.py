@@ -103,6 +103,20 @@ def test_build_refusals_match_the_command_line(lenswave, tmp_path):
         assert not (tmp_path / name).exists()
 
 
+def test_output_over_input_and_spacing_are_refused(lenswave, tmp_path):
+    a = smooth_image(64, 80, 0, np.uint8)
+    write_tiff(tmp_path / "in.tif", a)
+    before = (tmp_path / "in.tif").read_bytes()
+    with pytest.raises(lenswave.Error) as e:
+        lenswave.build([str(tmp_path / "in.tif")], tmp_path / "in.tif")
+    same_message(e, "build", tmp_path / "in.tif", "-o", tmp_path / "in.tif")
+    assert (tmp_path / "in.tif").read_bytes() == before
+    for bad in [(float("inf"), 1, 1), (1, float("nan"), 1), (1, 1, 0)]:
+        with pytest.raises(ValueError):
+            lenswave.build(a, tmp_path / "s.lws", spacing=bad)
+    assert not (tmp_path / "s.lws").exists()
+
+
 def test_missing_input_file(lenswave, tmp_path):
     with pytest.raises(lenswave.Error) as e:
         lenswave.build([str(tmp_path / "absent.png")], tmp_path / "s.lws")
