@@ -17,5 +17,5 @@ add_executable(lenswave
   cmd_tile.cpp
   cmd_view.cpp
   progress.cpp)
-target_link_libraries(lenswave PRIVATE lenswave_io CLI11::CLI11)
+target_link_libraries(lenswave PRIVATE lenswave_pipeline lenswave_tiling_files lenswave_curve_files CLI11::CLI11)
 install(TARGETS lenswave RUNTIME DESTINATION bin)

@@ -8,9 +8,10 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "io/io_error.h"
-#include "io/store_reader.h"
-#include "io/transform_jobs.h"
+#include "common/io_error.h"
+#include "store/store.h"
+#include "pipeline/reconstruct.h"
+#include "pipeline/transform_build.h"
 #include "wavelet/balanced_transform.h"
 #include "wavelet/parallel.h"
 #include "wavelet/roi.h"
@@ -96,9 +97,9 @@ struct StoreBenchArgs {
 // Window and context reads from a store as the viewer makes them, each with
 // an empty tile cache (the OS file cache stays warm: the file was just read).
 void run_store_bench(const StoreBenchArgs& a) {
-  StoreReader store(a.store);
-  const int part = part_of_slice(store, a.slice);
-  const PartHeader& h = store.header(part);
+  const auto store = open_store(a.store);
+  const int part = part_of_slice(*store, a.slice);
+  const PartHeader& h = store->header(part);
   const int d = a.context_level, r = a.levels_up;
   if (d < 0 || d > h.levels) throw IoError(a.store, "--context-level must be within 0.." + std::to_string(h.levels));
   if (r < 0 || r > d) throw IoError(a.store, "--levels must be within 0.." + std::to_string(d) + " (the context level)");
@@ -108,17 +109,17 @@ void run_store_bench(const StoreBenchArgs& a) {
   if (a.windows < 1) throw IoError(a.store, "--windows must be at least 1");
   const int C = static_cast<int>(h.channels.size());
   // Decode speed: every tile of the slice, all channels, from cold.
-  store.clear_cache();
+  store->clear_cache();
   std::vector<float> plane(static_cast<size_t>(h.padded_width) * h.padded_height);
   auto t0 = std::chrono::steady_clock::now();
-  for (int c = 0; c < C; ++c) store.read(part, c, {0, 0, h.padded_width, h.padded_height}, plane.data(), h.padded_width);
+  for (int c = 0; c < C; ++c) store->read(part, c, {0, 0, h.padded_width, h.padded_height}, plane.data(), h.padded_width);
   const double decode_s = seconds_since(t0);
   std::vector<double> ctx_ms, roi_ms, roi_ctx_ms;
   Image context;
   for (int i = 0; i < 5; ++i) {
-    store.clear_cache();
+    store->clear_cache();
     t0 = std::chrono::steady_clock::now();
-    context = reconstruct_level(store, part, d, false);
+    context = reconstruct_level(*store, part, d, false);
     ctx_ms.push_back(seconds_since(t0) * 1e3);
   }
   std::mt19937 rng(11);
@@ -126,15 +127,15 @@ void run_store_bench(const StoreBenchArgs& a) {
   long long tiles = 0;
   for (int i = 0; i < a.windows; ++i) {
     const RoiRequest q{d, wx(rng), wy(rng), a.size, a.size, r};
-    store.clear_cache();
-    store.reset_tiles_read();
+    store->clear_cache();
+    store->reset_tiles_read();
     t0 = std::chrono::steady_clock::now();
-    reconstruct_roi(store, part, q);
+    reconstruct_roi(*store, part, q);
     roi_ms.push_back(seconds_since(t0) * 1e3);
-    tiles += store.tiles_read();
-    store.clear_cache();
+    tiles += store->tiles_read();
+    store->clear_cache();
     t0 = std::chrono::steady_clock::now();
-    reconstruct_roi(store, part, q, context);
+    reconstruct_roi(*store, part, q, context);
     roi_ctx_ms.push_back(seconds_since(t0) * 1e3);
   }
   std::printf(

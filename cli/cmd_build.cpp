@@ -3,9 +3,9 @@
 
 #include "cli/commands.h"
 #include "cli/progress.h"
-#include "io/atomic_file.h"
-#include "io/io_error.h"
-#include "io/store_build.h"
+#include "common/atomic_file.h"
+#include "common/io_error.h"
+#include "pipeline/store_build.h"
 
 namespace lw::cli {
 

@@ -4,10 +4,10 @@
 #include <stdexcept>
 
 #include "cli/commands.h"
-#include "io/atomic_file.h"
-#include "io/io_error.h"
-#include "io/store_compress.h"
-#include "io/store_format.h"
+#include "common/atomic_file.h"
+#include "common/io_error.h"
+#include "pipeline/store_compress.h"
+#include "store/part_header.h"
 
 namespace lw::cli {
 

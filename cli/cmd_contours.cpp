@@ -5,14 +5,14 @@
 #include <stdexcept>
 
 #include "cli/commands.h"
-#include "io/atomic_file.h"
-#include "io/contour_io.h"
-#include "io/exr_header_check.h"
-#include "io/io_error.h"
+#include "common/atomic_file.h"
+#include "tiling/contour_io.h"
+#include "common/io_error.h"
 #include "io/slice_source.h"
-#include "io/store_build.h"
-#include "io/store_reader.h"
-#include "io/transform_jobs.h"
+#include "pipeline/store_build.h"
+#include "store/store.h"
+#include "pipeline/reconstruct.h"
+#include "pipeline/transform_build.h"
 #include "tiling/iso_contour.h"
 
 namespace lw::cli {
@@ -24,18 +24,6 @@ struct SliceField {
   std::vector<float> values;
   double scale_x = 1, scale_y = 1, z = 0;
 };
-
-// A Lenswave store, or nullptr when the input is something else.
-std::unique_ptr<StoreReader> try_store(const std::vector<std::string>& inputs) {
-  if (inputs.size() != 1) return nullptr;
-  if (lower_extension(inputs[0]) == "lws") return std::make_unique<StoreReader>(inputs[0]);
-  if (!has_openexr_magic(inputs[0])) return nullptr;
-  try {
-    return std::make_unique<StoreReader>(inputs[0]);
-  } catch (const NotAStoreError&) {
-    return nullptr;  // a plain EXR image: read it as one (a damaged store says why)
-  }
-}
 
 }  // namespace
 
@@ -65,7 +53,7 @@ void add_contours(CLI::App& app) {
     if (ext != "txt" && ext != "json")
       throw IoError(*out, "a contour stack is written as text (.txt) or JSON (.json), not '." + ext + "'");
     refuse_output_over_input(*out, *inputs);
-    const std::unique_ptr<StoreReader> store = try_store(*inputs);
+    const std::unique_ptr<StoreReader> store = inputs->size() == 1 ? open_store_if_store((*inputs)[0]) : nullptr;
     std::unique_ptr<SliceSource> source;
     int count = 0;
     if (store) {
@@ -85,12 +73,12 @@ void add_contours(CLI::App& app) {
       SliceField f;
       if (store) {
         int part = -1;
-        for (int i = 0; i < store->slices(); ++i)
+        for (int i = 0; i < store->parts(); ++i)
           if (store->header(i).slice == s) part = i;
         if (part < 0) continue;  // a partial store (built with --slices) lacks this slice
         const PartHeader& h = store->header(part);
         const Image img = reconstruct_level(*store, part, *level);
-        if (*channel >= img.channels()) throw IoError(store->path(), "no channel " + std::to_string(*channel));
+        if (*channel >= img.channels()) throw IoError(store->name(), "no channel " + std::to_string(*channel));
         f.width = img.width;
         f.height = img.height;
         f.values.assign(img.plane(*channel), img.plane(*channel) + static_cast<size_t>(img.width) * img.height);

@@ -6,8 +6,8 @@
 #include "cli/commands.h"
 #include "curves/closed_curve.h"
 #include "curves/multires_curve.h"
-#include "io/curve_io.h"
-#include "io/io_error.h"
+#include "curves/curve_io.h"
+#include "common/io_error.h"
 
 namespace lw::cli {
 namespace {

@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "cli/commands.h"
-#include "io/store_reader.h"
+#include "store/store.h"
 
 namespace lw::cli {
 namespace {
@@ -59,18 +59,18 @@ void add_info(CLI::App& app) {
   cmd->add_option("STORE", *in, "Store (.lws or .exr)")->required();
   cmd->add_flag("--json", *json, "One JSON object instead of text");
   cmd->callback([=] {
-    const StoreReader s(*in);
-    const PartHeader& h = s.header(0);
+    const auto s = open_store(*in);
+    const PartHeader& h = s->header(0);
     float lo = h.value_min, hi = h.value_max;
-    for (int p = 0; p < s.slices(); ++p) {
-      lo = std::min(lo, s.header(p).value_min);
-      hi = std::max(hi, s.header(p).value_max);
+    for (int p = 0; p < s->parts(); ++p) {
+      lo = std::min(lo, s->header(p).value_min);
+      hi = std::max(hi, s->header(p).value_max);
     }
     struct stat st {};
     stat(in->c_str(), &st);
     std::string channels;
     for (const std::string& c : h.channels) channels += (channels.empty() ? "" : ",") + c;
-    const int first = s.header(0).slice, last = s.header(s.slices() - 1).slice;
+    const int first = s->header(0).slice, last = s->header(s->parts() - 1).slice;
     if (*json) {
       std::string ch;
       for (const std::string& c : h.channels) ch += (ch.empty() ? "\"" : ", \"") + json_escape(c) + "\"";
@@ -81,7 +81,7 @@ void add_info(CLI::App& app) {
           "\"filter\": \"%s\", \"levels\": %d, \"layout\": \"%s\", \"fit\": \"%s\", \"tile_size\": %d, "
           "\"compression\": \"%s\", \"spacing\": [%g, %g, %g], \"codec\": \"%s\", \"transform\": \"%s\", "
           "\"color\": \"%s\", \"georef\": %s}\n",
-          json_escape(*in).c_str(), static_cast<long long>(st.st_size), h.format_version, s.slices(), first, last,
+          json_escape(*in).c_str(), static_cast<long long>(st.st_size), h.format_version, s->parts(), first, last,
           h.slice_count, h.original_width, h.original_height, h.padded_width, h.padded_height, ch.c_str(),
           pixel_type_name(h.pixel_type), lo, hi, h.filter.c_str(), h.levels, layout_name(h.layout), fit_name(h.fit),
           h.tile_size, h.codec == StoreCodec::kCompact ? "lw" : exr_compression_name(h.compression), h.spacing[0],
@@ -90,7 +90,7 @@ void add_info(CLI::App& app) {
       return;
     }
     std::printf("%s: Lenswave store, format %d, %.2f MiB\n", in->c_str(), h.format_version, st.st_size / 1048576.0);
-    std::printf("  slices       %d (%d-%d of %d)\n", s.slices(), first, last, h.slice_count);
+    std::printf("  slices       %d (%d-%d of %d)\n", s->parts(), first, last, h.slice_count);
     std::printf("  size         %dx%d (transform %dx%d, fit %s)\n", h.original_width, h.original_height, h.padded_width,
                 h.padded_height, fit_name(h.fit));
     std::printf("  channels     %s, %s, values %g..%g\n", channels.c_str(), pixel_type_name(h.pixel_type), lo, hi);
@@ -105,7 +105,7 @@ void add_info(CLI::App& app) {
                   exr_compression_name(h.compression));
     std::printf("  spacing      %g x %g x %g\n", h.spacing[0], h.spacing[1], h.spacing[2]);
     if (h.geo.valid) std::printf("  georef       %s\n", georef_text(h.geo).c_str());
-    std::printf("  source       %s%s\n", h.source.c_str(), s.slices() > 1 ? " ..." : "");
+    std::printf("  source       %s%s\n", h.source.c_str(), s->parts() > 1 ? " ..." : "");
   });
 }
 

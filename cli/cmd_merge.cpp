@@ -1,8 +1,8 @@
 #include <cstdio>
 
 #include "cli/commands.h"
-#include "io/atomic_file.h"
-#include "io/store_merge.h"
+#include "common/atomic_file.h"
+#include "pipeline/store_merge.h"
 
 namespace lw::cli {
 

@@ -1,9 +1,10 @@
 #include "cli/commands.h"
-#include "io/atomic_file.h"
-#include "io/georef.h"
+#include "common/atomic_file.h"
+#include "common/georef.h"
 #include "io/image_io.h"
-#include "io/store_reader.h"
-#include "io/transform_jobs.h"
+#include "store/store.h"
+#include "pipeline/reconstruct.h"
+#include "pipeline/transform_build.h"
 
 namespace lw::cli {
 
@@ -21,10 +22,10 @@ void add_reconstruct(CLI::App& app) {
   cmd->add_option("--slice", *slice, "Slice (or time step) index, 0-based (default 0)");
   cmd->callback([=] {
     refuse_output_over_input(*out, {*in});
-    const StoreReader store(*in);
-    const int part = part_of_slice(store, *slice);
-    const Image img = reconstruct_level(store, part, *level);
-    const PartHeader& h = store.header(part);
+    const auto store = open_store(*in);
+    const int part = part_of_slice(*store, *slice);
+    const Image img = reconstruct_level(*store, part, *level);
+    const PartHeader& h = store->header(part);
     const GeoReference geo = level_window_georef(h.geo, level_sampling(h, *level));
     write_image(*out, img, *level == 0 ? img.pixel_type : PixelType::kFloat, h.geo.valid ? &geo : nullptr);
   });

@@ -1,12 +1,13 @@
 #include <cstdio>
 
 #include "cli/commands.h"
-#include "io/atomic_file.h"
-#include "io/georef.h"
+#include "common/atomic_file.h"
+#include "common/georef.h"
 #include "io/image_io.h"
-#include "io/io_error.h"
-#include "io/store_reader.h"
-#include "io/transform_jobs.h"
+#include "common/io_error.h"
+#include "store/store.h"
+#include "pipeline/reconstruct.h"
+#include "pipeline/transform_build.h"
 
 namespace lw::cli {
 
@@ -35,10 +36,10 @@ void add_roi(CLI::App& app) {
     RoiRequest r = *req;
     r.height = r.width;
     if (!parse_pair(*at, &r.x, &r.y)) throw IoError(*in, "--at wants X,Y (two integers), got '" + *at + "'");
-    const StoreReader store(*in);
-    const int part = part_of_slice(store, *slice);
-    Image img = reconstruct_roi(store, part, r, *keep);
-    const PartHeader& h = store.header(part);
+    const auto store = open_store(*in);
+    const int part = part_of_slice(*store, *slice);
+    Image img = reconstruct_roi(*store, part, r, *keep);
+    const PartHeader& h = store->header(part);
     // The window's top-left sample of level D - R is (x, y) * 2^R.
     const GeoReference geo = level_window_georef(h.geo, level_sampling(h, r.level - r.levels_up),
                                                  static_cast<long long>(r.x) << r.levels_up,

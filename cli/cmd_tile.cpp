@@ -5,8 +5,8 @@
 #include <cstdio>
 
 #include "cli/commands.h"
-#include "io/contour_io.h"
-#include "io/io_error.h"
+#include "tiling/contour_io.h"
+#include "common/io_error.h"
 #include "tiling/greedy_tiling.h"
 #include "tiling/multires_tiling.h"
 #include "tiling/optimal_tiling.h"

@@ -5,10 +5,11 @@
 #include <cstdio>
 
 #include "cli/commands.h"
-#include "io/io_error.h"
+#include "common/io_error.h"
 #include "io/slice_source.h"
-#include "io/store_reader.h"
-#include "io/transform_jobs.h"
+#include "store/store.h"
+#include "pipeline/reconstruct.h"
+#include "pipeline/transform_build.h"
 
 namespace lw::cli {
 
@@ -31,18 +32,18 @@ void add_verify(CLI::App& app) {
       }
     }
     const auto source = open_slices(inputs, raw->empty() ? nullptr : &spec);
-    const StoreReader store(store_path);
+    const auto store = open_store(store_path);
     const SliceInfo& info = source->info();
     const PixelType type = info.pixel_type;
     bool mismatch = false;
-    for (int p = 0; p < store.slices(); ++p) {
-      const PartHeader& h = store.header(p);
+    for (int p = 0; p < store->parts(); ++p) {
+      const PartHeader& h = store->header(p);
       if (h.slice >= source->count())
         throw IoError(store_path, "slice " + std::to_string(h.slice) + " is beyond the input's " +
                                       std::to_string(source->count()) + " slices");
       if (h.original_width != info.width || h.original_height != info.height)
         throw IoError(store_path, "was built from images of another size than " + source->name(h.slice));
-      const Image back = reconstruct_level(store, p, 0);
+      const Image back = reconstruct_level(*store, p, 0);
       auto rows = source->open(h.slice);
       const int W = info.width, C = static_cast<int>(info.channels.size());
       std::vector<float> row(static_cast<size_t>(W) * C);

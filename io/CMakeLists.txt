@@ -1,40 +1,20 @@
-# Files to arrays and back: OpenEXR for transforms and stores, OpenImageIO
-# for other images through the module liblenswave_oiio.so, loaded on first
-# use (io/image_backend.h), so that store commands never load OIIO.
+# Plain image files to arrays and back: OpenEXR directly for .exr outputs,
+# every other format through OpenImageIO in the module liblenswave_oiio.so,
+# loaded on first use (io/image_backend.h), so that store commands never load
+# OIIO; slice sources over images, stacks, NIfTI and raw volumes. io/ never
+# includes store/: what a store is, is store/'s business.
 add_library(lenswave_io STATIC
-  atomic_file.cpp
-  compact_store.cpp
-  container.cpp
-  contour_io.cpp
-  curve_io.cpp
-  georef.cpp
-  image.cpp
   image_backend.cpp
   image_io.cpp
-  point_text.cpp
-  slice_source.cpp
-  store_build.cpp
-  store_compress.cpp
-  exr_header_check.cpp
-  exr_threads.cpp
-  store_format.cpp
-  store_merge.cpp
-  store_reader.cpp
-  store_writer.cpp
-  tile_cache.cpp
-  transform_file.cpp
-  transform_jobs.cpp)
+  slice_source.cpp)
 target_include_directories(lenswave_io PUBLIC ${PROJECT_SOURCE_DIR})
-find_package(nlohmann_json CONFIG REQUIRED)
-target_link_libraries(lenswave_io PUBLIC lenswave_wavelet lenswave_codec lenswave_tiling lenswave_curves PkgConfig::OPENEXR ${NIFTI_LIBRARIES}
-                      PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
-target_link_libraries(lenswave_io PRIVATE ZLIB::ZLIB)
+target_link_libraries(lenswave_io PUBLIC lenswave_common PkgConfig::OPENEXR ${NIFTI_LIBRARIES} PRIVATE ${CMAKE_DL_LIBS})
 
 # The OpenImageIO backend (and libtiff for GeoTIFF tags). Built beside the
 # lenswave program (cli/) so that it is found next to the executable; the
 # build-tree path is the fallback for tests and the viewer.
 find_package(TIFF REQUIRED)
-add_library(lenswave_oiio MODULE oiio_backend.cpp geotiff_tags.cpp quiet_png.cpp image.cpp)
+add_library(lenswave_oiio MODULE oiio_backend.cpp geotiff_tags.cpp quiet_png.cpp ${PROJECT_SOURCE_DIR}/common/image.cpp)
 target_include_directories(lenswave_oiio PRIVATE ${PROJECT_SOURCE_DIR})
 find_package(PNG REQUIRED)
 target_link_libraries(lenswave_oiio PRIVATE PkgConfig::OIIO TIFF::TIFF PNG::PNG ${CMAKE_DL_LIBS})

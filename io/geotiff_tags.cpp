@@ -11,7 +11,7 @@
 #include <mutex>
 #include <vector>
 
-#include "io/io_error.h"
+#include "common/io_error.h"
 
 namespace lw {
 namespace {

@@ -6,7 +6,7 @@
 #pragma once
 #include <string>
 
-#include "io/georef.h"
+#include "common/georef.h"
 
 namespace lw {
 

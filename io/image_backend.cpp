@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <mutex>
 
-#include "io/io_error.h"
+#include "common/io_error.h"
 
 #ifndef LENSWAVE_OIIO_MODULE_BUILD_PATH
 #define LENSWAVE_OIIO_MODULE_BUILD_PATH ""

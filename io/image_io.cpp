@@ -14,9 +14,9 @@
 #include <cstdint>
 #include <cstring>
 
-#include "io/atomic_file.h"
-#include "io/exr_threads.h"
-#include "io/io_error.h"
+#include "common/atomic_file.h"
+#include "common/exr_threads.h"
+#include "common/io_error.h"
 
 namespace lw {
 namespace {

@@ -4,8 +4,8 @@
 #include <memory>
 #include <string>
 
-#include "io/georef.h"
-#include "io/image.h"
+#include "common/georef.h"
+#include "common/image.h"
 #include "io/image_backend.h"
 
 namespace lw {

@@ -10,7 +10,7 @@
 
 #include "io/geotiff_tags.h"
 #include "io/image_backend.h"
-#include "io/io_error.h"
+#include "common/io_error.h"
 #include "io/quiet_png.h"
 
 namespace lw {

@@ -14,7 +14,7 @@
 #include <stdexcept>
 
 #include "io/image_io.h"
-#include "io/io_error.h"
+#include "common/io_error.h"
 
 namespace lw {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "io/georef.h"
-#include "io/image.h"
+#include "common/georef.h"
+#include "common/image.h"
 
 namespace lw {
 

@@ -5,7 +5,7 @@
 // is the command line's one-line message without "lenswave: <command>: ".
 #include <pybind11/pybind11.h>
 
-#include "io/io_error.h"
+#include "common/io_error.h"
 #include "python/bindings.h"
 #include "wavelet/error.h"
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "io/image.h"
+#include "common/image.h"
 
 namespace lw::py {
 

@@ -8,11 +8,12 @@
 #include <memory>
 #include <optional>
 
-#include "io/atomic_file.h"
+#include "common/atomic_file.h"
 #include "io/image_io.h"
-#include "io/store_build.h"
-#include "io/store_reader.h"
-#include "io/transform_jobs.h"
+#include "pipeline/store_build.h"
+#include "store/store.h"
+#include "pipeline/reconstruct.h"
+#include "pipeline/transform_build.h"
 #include "python/array_slice_source.h"
 #include "python/bindings.h"
 #include "python/numpy_image.h"
@@ -28,7 +29,7 @@ class Store {
  public:
   explicit Store(const std::string& path) {
     pb::gil_scoped_release nogil;
-    reader_ = std::make_shared<StoreReader>(path);
+    reader_ = open_store(path);
   }
   const StoreReader& reader() const { return *reader_; }
   const PartHeader& header() const { return reader_->header(0); }
@@ -188,7 +189,7 @@ void bind_store(pb::module_& m) {
   pb::class_<Store>(m, "Store",
                     "An open Lenswave store (.lws or .exr). Arrays come back C-contiguous, (H, W) for one channel or "
                     "(H, W, C), in the input's units.")
-      .def_property_readonly("path", [](const Store& s) { return s.reader().path(); })
+      .def_property_readonly("path", [](const Store& s) { return s.reader().name(); })
       .def_property_readonly(
           "shape", [](const Store& s) { return pb::make_tuple(s.header().original_height, s.header().original_width); },
           "(height, width) of the original image")
@@ -196,7 +197,7 @@ void bind_store(pb::module_& m) {
           "padded_shape", [](const Store& s) { return pb::make_tuple(s.header().padded_height, s.header().padded_width); },
           "(height, width) of the transform")
       .def_property_readonly("levels", [](const Store& s) { return s.header().levels; })
-      .def_property_readonly("slices", [](const Store& s) { return s.reader().slices(); },
+      .def_property_readonly("slices", [](const Store& s) { return s.reader().parts(); },
                              "slices (or time steps) held in this file")
       .def_property_readonly("first_slice", [](const Store& s) { return s.header().slice; })
       .def_property_readonly("channels", [](const Store& s) { return static_cast<int>(s.header().channels.size()); })
@@ -221,9 +222,9 @@ void bind_store(pb::module_& m) {
            "(as `lenswave reconstruct`)")
       .def("__repr__", [](const Store& s) {
         const PartHeader& h = s.header();
-        return "<lenswave.Store '" + s.reader().path() + "' " + std::to_string(h.original_height) + "x" +
+        return "<lenswave.Store '" + s.reader().name() + "' " + std::to_string(h.original_height) + "x" +
                std::to_string(h.original_width) + "x" + std::to_string(h.channels.size()) + " " +
-               numpy_dtype_name(h.pixel_type) + ", " + std::to_string(s.reader().slices()) + " slice(s), " + h.filter +
+               numpy_dtype_name(h.pixel_type) + ", " + std::to_string(s.reader().parts()) + " slice(s), " + h.filter +
                ", " + std::to_string(h.levels) + " levels>";
       });
 

@@ -21,31 +21,32 @@ add_executable(wavelet_tests
 target_link_libraries(wavelet_tests PRIVATE lenswave_wavelet GTest::gtest_main)
 gtest_discover_tests(wavelet_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(tiling_tests tiling/contour_wavelets_test.cpp tiling/iso_contour_test.cpp tiling/polygon_cap_test.cpp
-  tiling/tiling_test.cpp)
-target_link_libraries(tiling_tests PRIVATE lenswave_tiling GTest::gtest_main)
+add_executable(tiling_tests tiling/contour_io_test.cpp tiling/contour_wavelets_test.cpp tiling/iso_contour_test.cpp
+  tiling/polygon_cap_test.cpp tiling/tiling_test.cpp)
+target_link_libraries(tiling_tests PRIVATE lenswave_tiling_files GTest::gtest_main)
 gtest_discover_tests(tiling_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(io_tests
-  io/atomic_file_test.cpp
-  io/compact_store_test.cpp
-  io/container_test.cpp
-  io/contour_io_test.cpp
-  io/georef_test.cpp
-  io/curve_io_test.cpp
-  io/image_io_test.cpp
-  io/slice_source_test.cpp
-  io/store_build_test.cpp
-  io/store_test.cpp
-  io/transform_file_test.cpp
-  io/tile_cache_test.cpp
-  io/transform_jobs_test.cpp)
+add_executable(common_tests common/atomic_file_test.cpp common/georef_test.cpp)
+target_link_libraries(common_tests PRIVATE lenswave_store GTest::gtest_main)
+gtest_discover_tests(common_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(io_tests io/image_io_test.cpp io/slice_source_test.cpp)
 target_link_libraries(io_tests PRIVATE lenswave_io GTest::gtest_main)
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(store_tests store/store_test.cpp store/tile_cache_test.cpp store/lws/compact_store_test.cpp
+  store/lws/container_test.cpp)
+target_link_libraries(store_tests PRIVATE lenswave_pipeline GTest::gtest_main)
+gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(pipeline_tests pipeline/store_build_test.cpp pipeline/transform_file_test.cpp
+  pipeline/reconstruct_test.cpp)
+target_link_libraries(pipeline_tests PRIVATE lenswave_pipeline GTest::gtest_main)
+gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
+
 # The real command, run as a user would.
 add_executable(cli_tests cli/lenswave_cli_test.cpp cli/lenswave_images_test.cpp cli/cmd_tile_test.cpp)
-target_link_libraries(cli_tests PRIVATE lenswave_io GTest::gtest_main)
+target_link_libraries(cli_tests PRIVATE lenswave_pipeline GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE LENSWAVE_BIN="$<TARGET_FILE:lenswave>" LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests lenswave)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
@@ -62,8 +63,9 @@ if(LENSWAVE_VIEWER)
   gtest_discover_tests(viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 endif()
 
-add_executable(curves_tests curves/bspline_wavelets_test.cpp curves/closed_curve_test.cpp curves/multires_curve_test.cpp)
-target_link_libraries(curves_tests PRIVATE lenswave_curves GTest::gtest_main)
+add_executable(curves_tests curves/bspline_wavelets_test.cpp curves/closed_curve_test.cpp curves/curve_io_test.cpp
+  curves/multires_curve_test.cpp)
+target_link_libraries(curves_tests PRIVATE lenswave_curve_files GTest::gtest_main)
 gtest_discover_tests(curves_tests DISCOVERY_TIMEOUT 60)
 
 # Fuzz targets: their corpora and found crashes replayed (tests/fuzz/).

@@ -11,7 +11,7 @@ set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
 # Everything without GL: tested on its own (tests/viewer).
 add_library(lenswave_viewer_core STATIC display_mapping.cpp layout.cpp reconstruction_service.cpp scale_bar.cpp
   session.cpp view_mapping.cpp window_ops.cpp)
-target_link_libraries(lenswave_viewer_core PUBLIC lenswave_io nlohmann_json::nlohmann_json)
+target_link_libraries(lenswave_viewer_core PUBLIC lenswave_pipeline nlohmann_json::nlohmann_json)
 
 # The display pass's GLSL (shaders/), embedded into a header at build time.
 set(LENSWAVE_SHADERS ${PROJECT_SOURCE_DIR}/shaders/display.vert.glsl ${PROJECT_SOURCE_DIR}/shaders/display.frag.glsl)

@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cstdlib>
 
-#include "io/transform_jobs.h"
+#include "pipeline/reconstruct.h"
+#include "pipeline/transform_build.h"
 
 namespace lw::viewer {
 
@@ -12,11 +13,9 @@ ReconstructionService::ReconstructionService(std::shared_ptr<const StoreReader> 
     : store_(std::move(store)),
       on_result_(std::move(on_result)),
       cache_(size_t(1) << 30, [](const std::shared_ptr<const ViewImage>& v) { return v->data.size() * sizeof(float); }) {
-  // A compact store's reader needs no lock and shares one tile cache: every
-  // worker uses it. OpenEXR stores get a reader per worker (one lock each).
-  if (!store_->compact())
-    for (int i = 0; i < std::max(1, workers); ++i) readers_.push_back(std::make_unique<StoreReader>(store_->path()));
-  for (int i = 0; i < std::max(1, workers); ++i) threads_.emplace_back([this, i] { work(i); });
+  // Every worker reads through the one reader: reads are thread-safe and
+  // share its tile cache, whatever the store's format.
+  for (int i = 0; i < std::max(1, workers); ++i) threads_.emplace_back([this] { work(); });
 }
 
 ReconstructionService::~ReconstructionService() {
@@ -95,7 +94,8 @@ std::string ReconstructionService::take_error() {
   return e;
 }
 
-std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key, const StoreReader& reader) {
+std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key) {
+  const StoreReader& reader = *store_;
   const auto [part, level, x, y, size, r, keep] = key;
   std::shared_ptr<const Image> whole;
   {
@@ -142,7 +142,7 @@ std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key, const 
   return v;
 }
 
-void ReconstructionService::work(int index) {
+void ReconstructionService::work() {
   std::unique_lock<std::mutex> lock(mu_);
   for (;;) {
     cv_.wait(lock, [&] { return stop_ || !queue_.empty(); });
@@ -154,7 +154,7 @@ void ReconstructionService::work(int index) {
     std::shared_ptr<ViewImage> result;
     std::string err;
     try {
-      result = compute(job.key, readers_.empty() ? *store_ : *readers_[index]);
+      result = compute(job.key);
     } catch (const std::exception& e) {
       err = e.what();
     }

@@ -5,7 +5,7 @@
 // shows what is ready; `on_result` wakes it when something arrives (the
 // viewer passes glfwPostEmptyEvent). Nothing here touches GL.
 //
-// "part" is the store's part index (0 .. slices()-1), not the dataset slice
+// "part" is the store's part index (0 .. parts()-1), not the dataset slice
 // a part holds (a `--slices 2-3` store has parts 0 and 1 = slices 2 and 3).
 #pragma once
 #include <condition_variable>
@@ -19,8 +19,8 @@
 #include <tuple>
 #include <vector>
 
-#include "io/image.h"
-#include "io/store_reader.h"
+#include "common/image.h"
+#include "store/store.h"
 #include "viewer/lru_cache.h"
 #include "wavelet/roi.h"
 
@@ -70,8 +70,8 @@ class ReconstructionService {
     bool urgent;
   };
   std::shared_ptr<const ViewImage> get(const Key& key, bool urgent);
-  void work(int index);
-  std::shared_ptr<ViewImage> compute(const Key& key, const StoreReader& reader);
+  void work();
+  std::shared_ptr<ViewImage> compute(const Key& key);
 
   std::shared_ptr<const StoreReader> store_;
   std::mutex mu_;
@@ -86,7 +86,6 @@ class ReconstructionService {
   int busy_ = 0;
   bool stop_ = false;
   std::string error_;
-  std::vector<std::unique_ptr<StoreReader>> readers_;  // one per worker: tiles decode in parallel
   std::vector<std::thread> threads_;
 };
 

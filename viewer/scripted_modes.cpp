@@ -159,7 +159,7 @@ int ViewerApp::bench(int frames) {
   const double ui0 = thread_cpu_s(false), gl0 = thread_cpu_s(true);
   for (int f = 0; f < frames + 2; ++f) {
     const double t0 = now_s();
-    state_.part = f % slices();
+    state_.part = f % parts();
     frame();
     glFinish();
     if (f >= 2) ms.push_back((now_s() - t0) * 1000.0);  // the first two warm up
@@ -167,7 +167,7 @@ int ViewerApp::bench(int frames) {
   const double ui_ms = (thread_cpu_s(false) - ui0) * 1000.0 / (frames + 2), gl_ms = (thread_cpu_s(true) - gl0) * 1000.0 / (frames + 2);
   for (int f = 0; f < std::min(frames, 20); ++f) {
     const double t0 = now_s();
-    state_.part = (f + frames) % slices();
+    state_.part = (f + frames) % parts();
     do {
       frame();
       if (now_s() - t0 > kSliceTimeoutS) {

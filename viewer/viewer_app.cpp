@@ -1,5 +1,5 @@
 // [SECTION] index
-//   setup ..................... ViewerApp(), TempDir, open, open_store, builds
+//   setup ..................... ViewerApp(), TempDir, open, show_store, builds
 //   state ..................... extent, requests, set_level, request_images
 //   panels .................... context, close-ups, controls, help, error
 //   intents ................... key_intents, apply (the one place state changes)
@@ -24,13 +24,13 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "io/container.h"
-#include "io/exr_header_check.h"
-#include "io/georef.h"
+#include "store/store.h"
+#include "common/georef.h"
 #include "io/image_io.h"
-#include "io/io_error.h"
-#include "io/store_build.h"
-#include "io/transform_jobs.h"
+#include "common/io_error.h"
+#include "pipeline/store_build.h"
+#include "pipeline/reconstruct.h"
+#include "pipeline/transform_build.h"
 #include "wavelet/parallel.h"
 
 namespace lw::viewer {
@@ -139,13 +139,9 @@ ViewerApp::~ViewerApp() {
 void ViewerApp::open(const std::string& path) {
   // A store opens as one; anything else (a plain image, a plain EXR image,
   // a folder of slices) is built on the fly.
-  if (is_container_file(path) || has_openexr_magic(path)) {
-    try {
-      open_store(path, nullptr);
-      return;
-    } catch (const NotAStoreError&) {
-      // a plain EXR image: built below
-    }
+  if (std::unique_ptr<StoreReader> store = lw::open_store_if_store(path)) {
+    show_store(std::move(store), path, nullptr);
+    return;
   }
   building_ = {};
   building_dir_ = std::make_unique<TempDir>();
@@ -163,7 +159,8 @@ void ViewerApp::poll_async_build() {
   if (!building_.valid() || building_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
   std::unique_ptr<TempDir> dir = std::move(building_dir_);
   try {
-    open_store(building_.get(), std::move(dir));
+    const std::string built = building_.get();
+    show_store(lw::open_store(built), built, std::move(dir));
     state_.status.clear();
   } catch (const std::exception& e) {
     state_.error = e.what();
@@ -178,9 +175,9 @@ void ViewerApp::wait_for_build() {
   }
 }
 
-void ViewerApp::open_store(const std::string& path, std::unique_ptr<TempDir> temp) {
+void ViewerApp::show_store(std::unique_ptr<StoreReader> reader, const std::string& path, std::unique_ptr<TempDir> temp) {
   auto next = std::make_unique<OpenStore>();
-  next->reader = std::make_shared<const StoreReader>(path);
+  next->reader = std::move(reader);
   next->temp = std::move(temp);
   next->units = Units::of(next->reader->header(0).spacing, options_.unit);
   images_ = std::make_unique<GpuImages>();
@@ -196,7 +193,7 @@ void ViewerApp::open_store(const std::string& path, std::unique_ptr<TempDir> tem
   if (s.context_level < 0 || s.context_level > h.levels) s.context_level = std::min(h.levels, 2);
   // The session names a dataset slice; a range store may not start at 0.
   state_.part = 0;
-  for (int p = 0; p < slices(); ++p)
+  for (int p = 0; p < parts(); ++p)
     if (store_->reader->header(p).slice == s.slice) state_.part = p;
   // A loaded session keeps its display; otherwise start from the data range.
   if (h.value_max > h.value_min && !s.auto_contrast && !state_.keep_display) {
@@ -214,7 +211,7 @@ void ViewerApp::open_store(const std::string& path, std::unique_ptr<TempDir> tem
 // --- state ---
 
 int ViewerApp::levels() const { return store_ ? store_->reader->header(0).levels : 0; }
-int ViewerApp::slices() const { return store_ ? store_->reader->slices() : 0; }
+int ViewerApp::parts() const { return store_ ? store_->reader->parts() : 0; }
 int ViewerApp::dataset_slice(int part) const { return store_ ? store_->reader->header(part).slice : part; }
 
 ContextExtent ViewerApp::extent() const {
@@ -328,7 +325,7 @@ void ViewerApp::request_images() {
       c.image.update(service.closeup(p, reqs.back()), shown);
       if (w.pinned < 0) continue;
       // The same window on the pinned slice, and current minus pinned.
-      for (int q = 0; q < slices(); ++q)
+      for (int q = 0; q < parts(); ++q)
         if (dataset_slice(q) == w.pinned) c.pinned.update(service.closeup(q, reqs.back()), shown);
       c.difference.update(c.image.source(), c.pinned.source(), shown);
     }
@@ -339,7 +336,7 @@ void ViewerApp::request_images() {
   // Neighbouring slices next, so scrubbing finds them ready.
   for (int ds : {1, -1, 2}) {
     const int next = p + ds;
-    if (next >= 0 && next < slices()) service.prefetch(next, d, reqs);
+    if (next >= 0 && next < parts()) service.prefetch(next, d, reqs);
   }
   const std::string err = service.take_error();
   if (!err.empty()) state_.error = err;
@@ -436,7 +433,7 @@ std::vector<Intent> ViewerApp::draw_context_panel(const Rect& r) {
     out.push_back(intent::Pan{gv(io.MouseDelta)});
   draw_scale_bar(dl, scale_bar(store_->units, s.context_level, view.scale(), 150), ImVec2(p0.x + 14, p0.y + avail.y - 34));
   char info[160];
-  std::snprintf(info, sizeof info, "slice %d/%d   context level %d (%dx%d)   %.1f ms/frame", state_.part + 1, slices(),
+  std::snprintf(info, sizeof info, "slice %d/%d   context level %d (%dx%d)   %.1f ms/frame", state_.part + 1, parts(),
                 s.context_level, c.width, c.height, state_.frame_ms);
   const ImVec2 at(p0.x + 6, p0.y + avail.y - 18), ts = ImGui::CalcTextSize(info);
   dl->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + ts.x + 4, at.y + ts.y + 2), IM_COL32(0, 0, 0, 170));
@@ -589,12 +586,12 @@ std::vector<Intent> ViewerApp::draw_controls_panel(const Rect& r) {
   if (store_) {
     const PartHeader& h = store_->reader->header(0);
     ImGui::TextWrapped("%s: %dx%d, %d slice(s), %s, %s, L=%d", s.store.c_str(), h.original_width, h.original_height,
-                       slices(), pixel_type_name(h.pixel_type), h.filter.c_str(), h.levels);
+                       parts(), pixel_type_name(h.pixel_type), h.filter.c_str(), h.levels);
     int d = s.context_level;
     if (ImGui::SliderInt("context level", &d, 0, levels())) out.push_back(intent::SetLevel{d});
-    if (slices() > 1) {
+    if (parts() > 1) {
       int p = state_.part + 1;
-      if (ImGui::SliderInt("slice", &p, 1, slices(), dataset_slice(state_.part) != state_.part ? "part %d" : "%d"))
+      if (ImGui::SliderInt("slice", &p, 1, parts(), dataset_slice(state_.part) != state_.part ? "part %d" : "%d"))
         out.push_back(intent::SetPart{p - 1});
       if (ImGui::Button(state_.playing ? "Pause" : "Play")) out.push_back(intent::TogglePlay{});
       ImGui::SameLine();
@@ -610,7 +607,7 @@ std::vector<Intent> ViewerApp::draw_controls_panel(const Rect& r) {
       if (ImGui::SliderInt("window r", &rr, 0, s.context_level)) out.push_back(intent::SetR{i, rr});
       ImGui::SliderFloat("coefficients used", &w.keep, 0.001f, 1.f, "%.3f", ImGuiSliderFlags_Logarithmic);
       if (ImGui::Button("remove")) out.push_back(intent::RemoveWindow{i});
-      if (slices() > 1) {
+      if (parts() > 1) {
         ImGui::SameLine();
         if (w.pinned < 0) {
           if (ImGui::Button("pin this slice")) out.push_back(intent::Pin{i, dataset_slice(state_.part)});
@@ -796,7 +793,7 @@ std::vector<Intent> ViewerApp::key_intents(const std::vector<int>& keys) {
 
 void ViewerApp::apply(const Intent& any) {
   Session& s = state_.session;
-  const int n = slices();
+  const int n = parts();
   std::visit(
       [&](const auto& i) {
         using T = std::decay_t<decltype(i)>;
@@ -911,7 +908,7 @@ void ViewerApp::draw_frame() {
   fills_.clear();
   images_->pass.begin_frame();
   std::vector<Intent> intents = key_intents(platform_.take_keys());
-  if (state_.playing && slices() > 1 && now_s() - state_.last_step >= 1.0 / state_.session.fps) {
+  if (state_.playing && parts() > 1 && now_s() - state_.last_step >= 1.0 / state_.session.fps) {
     intents.push_back(intent::StepPart{1, true});
     state_.last_step = now_s();
   }

@@ -129,13 +129,13 @@ class ViewerApp {
  private:
   // setup
   void open(const std::string& path);
-  void open_store(const std::string& path, std::unique_ptr<TempDir> temp);
+  void show_store(std::unique_ptr<StoreReader> reader, const std::string& path, std::unique_ptr<TempDir> temp);
   void poll_async_build();
   void wait_for_build();
   void apply_start_options();
   // state
   ContextExtent extent() const;
-  int slices() const;
+  int parts() const;
   int levels() const;
   int dataset_slice(int part) const;
   RoiRequest request_of(const QueryWindow& w) const;

@@ -10,9 +10,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/georef.h"
+#include "common/georef.h"
 #include "io/image_io.h"
-#include "io/store_format.h"
+#include "store/part_header.h"
 #include "tests/test_util.h"
 
 namespace lw {

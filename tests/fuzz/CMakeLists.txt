@@ -3,7 +3,7 @@
 # into the corpus/regression replay test of the ordinary builds.
 add_library(lenswave_fuzz_targets STATIC fuzz_contours.cpp fuzz_curve.cpp fuzz_image.cpp fuzz_input.cpp fuzz_store.cpp)
 target_include_directories(lenswave_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lenswave_fuzz_targets PUBLIC lenswave_io)
+target_link_libraries(lenswave_fuzz_targets PUBLIC lenswave_pipeline lenswave_tiling_files lenswave_curve_files)
 
 if(LENSWAVE_FUZZ)
   foreach(target store image contours curve)

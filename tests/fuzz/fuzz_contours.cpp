@@ -1,5 +1,5 @@
 // fuzz_contours: contour text or JSON through read_contours (tile's input).
-#include "io/contour_io.h"
+#include "tiling/contour_io.h"
 #include "tests/fuzz/fuzz_input.h"
 #include "tests/fuzz/fuzz_targets.h"
 

@@ -1,7 +1,7 @@
 // fuzz_curve: an SVG or "x y" text curve through read_curve (curve's input).
 #include <cstring>
 
-#include "io/curve_io.h"
+#include "curves/curve_io.h"
 #include "tests/fuzz/fuzz_input.h"
 #include "tests/fuzz/fuzz_targets.h"
 

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "codec/coefficient_codec.h"
-#include "io/io_error.h"
+#include "common/io_error.h"
 #include "wavelet/error.h"
 
 namespace lw::fuzz {

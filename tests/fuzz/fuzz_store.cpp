@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cstring>
 
-#include "io/store_reader.h"
-#include "io/transform_jobs.h"
+#include "store/store.h"
+#include "pipeline/reconstruct.h"
+#include "pipeline/transform_build.h"
 #include "tests/fuzz/fuzz_input.h"
 #include "tests/fuzz/fuzz_targets.h"
 
@@ -29,22 +30,22 @@ int fuzz_store(const uint8_t* data, size_t size) {
   const bool exr = size >= 4 && std::memcmp(data, kExrMagic, 4) == 0;
   const std::string path = write_input(data, size, exr ? "exr" : "lws");
   expect_refusal_or_success([&] {
-    const StoreReader store(path, 4u << 20);
-    for (int p = 0; p < std::min(store.slices(), 4); ++p) {
-      const PartHeader& h = store.header(p);
-      if (part_of_slice(store, h.slice) < 0) continue;
+    const auto store = open_store(path, 4u << 20);
+    for (int p = 0; p < std::min(store->parts(), 4); ++p) {
+      const PartHeader& h = store->header(p);
+      if (part_of_slice(*store, h.slice) < 0) continue;
       if (!affordable(h)) continue;
       // info's text; then the coarse image, the full image and one window.
       (void)pixel_type_name(h.pixel_type), (void)layout_name(h.layout), (void)fit_name(h.fit);
       (void)transform_kind_name(h.transform), (void)color_transform_name(h.color), (void)store_codec_name(h.codec);
-      reconstruct_level(store, p, h.levels);
-      reconstruct_level(store, p, 0);
+      reconstruct_level(*store, p, h.levels);
+      reconstruct_level(*store, p, 0);
       if (h.levels >= 1 && h.layout == Layout::kBalanced) {
         RoiRequest r;
         r.level = h.levels;
         r.levels_up = 1;
         r.width = r.height = std::max(1, std::min(8, std::min(h.padded_width, h.padded_height) >> h.levels));
-        reconstruct_roi(store, p, r, 0.5);
+        reconstruct_roi(*store, p, r, 0.5);
       }
     }
   });

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "io/io_error.h"
+#include "common/io_error.h"
 #include "tests/test_util.h"
 
 namespace lw {

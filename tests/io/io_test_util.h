@@ -6,7 +6,7 @@
 #include <random>
 #include <string>
 
-#include "io/image.h"
+#include "common/image.h"
 #include "io/image_io.h"
 #include "tests/test_util.h"
 

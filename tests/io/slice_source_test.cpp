@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <fstream>
 
-#include "io/io_error.h"
+#include "common/io_error.h"
 #include "tests/io/io_test_util.h"
 
 namespace lw {

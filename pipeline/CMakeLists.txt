@@ -1,0 +1,11 @@
+# Pipelines: slice sources (io/) through the transform (wavelet/) into stores
+# (store/) and back: build, reconstruct, compress, merge.
+add_library(lenswave_pipeline STATIC
+  store_build.cpp
+  store_compress.cpp
+  store_merge.cpp
+  transform_file.cpp
+  reconstruct.cpp
+  transform_build.cpp)
+target_include_directories(lenswave_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lenswave_pipeline PUBLIC lenswave_store lenswave_io lenswave_wavelet)

@@ -1,0 +1,60 @@
+// Builds a store from a slice source: the preprocessor behind `lenswave
+// build`. Balanced, padded builds stream (rows in from the reader, tiles out
+// to the writer), so memory stays a few rows per level plus the unfinished
+// tiles, whatever the image size; slices are built in parallel.
+#pragma once
+#include <array>
+#include <functional>
+#include <string>
+
+#include "io/slice_source.h"
+#include "pipeline/reconstruct.h"
+#include "pipeline/transform_build.h"
+
+namespace lw {
+
+struct StoreBuildOptions {
+  BuildOptions build;                // filter, levels, fit, layout, threads, tile size
+  std::string compression = "zip";   // zip | zips | piz | none (OpenEXR stores)
+  // Empty: chosen (see resolve_store_kind). codec: "lw" (compact store,
+  // .lws) | "exr" (float32 OpenEXR, .exr); transform: "integer" | "float";
+  // color: "rct" | "ycocg-r" | "none".
+  std::string codec, transform, color;
+  bool allow_nonfinite = false;      // store NaN/Inf instead of refusing them
+  int first_slice = 0, last_slice = -1;  // inclusive range of slices to build (-1: the last)
+  // Called now and then with the phase (0: checking the input, 1: building),
+  // the samples done in that phase and its total.
+  std::function<void(int phase, long long done, long long total)> progress;
+  std::array<float, 3> spacing = {0, 0, 0};  // voxel size override (0: the input's)
+};
+
+struct StoreBuildStats {
+  int slices = 0;
+  int levels = 0;
+  double seconds = 0;
+  double megapixels = 0;  // input samples per channel, all slices
+};
+
+// What a build writes: the codec from the option or the output's extension
+// (.exr: OpenEXR, .lws: compact), the integer transform by default for
+// 8/16-bit input in a compact store with the lossless balanced layout, the
+// colour transform by default for its RGB(A). Throws IoError for
+// combinations that cannot be (an integer transform in an OpenEXR store,
+// float input, a colour transform of gray).
+struct StoreKind {
+  StoreCodec codec = StoreCodec::kCompact;
+  TransformKind transform = TransformKind::kInteger;
+  ColorTransform color = ColorTransform::kNone;
+};
+StoreKind resolve_store_kind(const StoreBuildOptions& o, const SliceInfo& info, const std::string& out);
+
+// The colour transform a compact integer RGB build uses unless told.
+constexpr ColorTransform kDefaultColor = ColorTransform::kRct;
+
+// Throws IoError naming the offending file; the output then does not exist.
+StoreBuildStats build_store(const SliceSource& source, const std::string& out, const StoreBuildOptions& options);
+
+// "A-B" or "A" (inclusive, 0-based). Throws std::invalid_argument.
+void parse_slice_range(const std::string& s, int* first, int* last);
+
+}  // namespace lw

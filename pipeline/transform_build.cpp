@@ -1,0 +1,128 @@
+#include "pipeline/transform_build.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/io_error.h"
+#include "io/image_backend.h"
+#include "wavelet/error.h"
+#include "wavelet/integer_exactness.h"
+#include "wavelet/layouts.h"
+#include "wavelet/padding.h"
+#include "wavelet/sizing.h"
+
+namespace lw {
+namespace {
+
+const FilterSet& filter_or_default(const std::string& name) {
+  return find_filter_set(name.empty() ? default_filter_name() : name);
+}
+
+
+}  // namespace
+
+int default_levels(int width, int height, const std::string& filter, PixelType type, bool integer_transform) {
+  const FilterSet& f = filter_or_default(filter);
+  const BalancedScheme& s = BalancedScheme::of(f);
+  int levels = max_levels(width, height, s);
+  while (levels > 1 && (std::min(width, height) >> levels) < 16) --levels;
+  if (is_integer(type) && !integer_transform) {
+    const int limit = exact_levels_limit(f, pixel_type_bits(type));
+    if (limit >= 0) levels = std::min(levels, limit);
+  }
+  return levels;
+}
+
+void transform_size(int width, int height, int levels, const std::string& fit, const FilterSet& filters,
+                    int* padded_width, int* padded_height) {
+  if (fit == "pad") {
+    *padded_width = padded_length(width, levels);
+    *padded_height = padded_length(height, levels);
+    return;
+  }
+  const int min_coarse = BalancedScheme::of(filters).level(levels).min_coarse;
+  const auto nearest = [&](int n) {
+    return std::max(min_coarse, static_cast<int>(std::lround(n / std::ldexp(1.0, levels)))) << levels;
+  };
+  *padded_width = nearest(width);
+  *padded_height = nearest(height);
+}
+
+int resolve_levels(int width, int height, const FilterSet& f, PixelType type, int requested, bool integer_transform) {
+  if (requested == 0 || requested < -1)
+    throw WaveletError("build", "--levels must be at least 1 (got " + std::to_string(requested) + "); leave it out for the default");
+  const int levels = requested < 0 ? default_levels(width, height, f.name, type, integer_transform) : requested;
+  const int most = max_levels(width, height, BalancedScheme::of(f));
+  if (levels > most)
+    throw WaveletError("build", std::to_string(levels) + " levels are more than a " + std::to_string(width) + "x" +
+                                    std::to_string(height) + " image allows with filter " + f.name + " (at most " +
+                                    std::to_string(most) + ")");
+  if (levels < 1) throw WaveletError("build", "the image is too small for even one level");
+  if (is_integer(type) && !integer_transform) check_integer_exactness(f, pixel_type_bits(type), levels);
+  return levels;
+}
+
+TransformData build_transform(const Image& img, const BuildOptions& o, const std::string& source) {
+  try {
+    const FilterSet& f = filter_or_default(o.filter);
+    const BalancedScheme& s = BalancedScheme::of(f);
+    const Layout layout = parse_layout(o.layout);
+    const int levels = resolve_levels(img.width, img.height, f, img.pixel_type, o.levels);
+    if (o.fit != "pad" && o.fit != "resample")
+      throw WaveletError("build", "unknown fit '" + o.fit + "' (known: pad, resample)");
+    const double largest = largest_float_input(f, levels);
+    for (int c = 0; c < img.channels(); ++c) {
+      const float* p = img.plane(c);
+      const size_t n = static_cast<size_t>(img.width) * img.height;
+      for (size_t i = 0; i < n; ++i) {
+        const auto where = [&] {
+          return "pixel " + std::to_string(i % img.width) + "," + std::to_string(i / img.width) + " of channel " +
+                 img.channel_names[c];
+        };
+        if (!std::isfinite(p[i])) {
+          if (o.allow_nonfinite) continue;
+          throw WaveletError("build", where() + " is NaN or infinite");
+        }
+        if (std::fabs(p[i]) > largest)
+          throw WaveletError("build", where() + " is " + std::to_string(p[i]) + "; the float transform with " + f.name +
+                                          " at " + std::to_string(levels) + " levels takes magnitudes up to " +
+                                          std::to_string(largest) + " (scale the data, or use fewer levels)");
+      }
+    }
+
+    TransformData t;
+    TransformHeader& h = t.header;
+    h.filter = f.name;
+    h.levels = levels;
+    h.layout = layout;
+    h.original_width = img.width;
+    h.original_height = img.height;
+    h.fit = parse_fit(o.fit);
+    h.pixel_type = img.pixel_type;
+    h.channels = img.channel_names;
+    h.tile_size = o.tile_size;
+    h.value_min = img.planes.empty() ? 0.f : *std::min_element(img.planes.begin(), img.planes.end());
+    h.value_max = img.planes.empty() ? 0.f : *std::max_element(img.planes.begin(), img.planes.end());
+    transform_size(img.width, img.height, levels, o.fit, f, &h.padded_width, &h.padded_height);
+    const int W = h.padded_width, H = h.padded_height;
+    t.planes.resize(static_cast<size_t>(W) * H * img.channels());
+    BalancedTransform2D<float> engine(s, {o.threads});
+    for (int c = 0; c < img.channels(); ++c) {
+      PlaneView<float> dst{t.plane(c), W, W, H};
+      if (o.fit == "pad") {
+        pad_replicate(PlaneView<const float>{img.plane(c), img.width, img.width, img.height}, dst);
+      } else {
+        const std::vector<float> r = image_backend().resize(img.plane(c), img.width, img.height, W, H);
+        std::copy(r.begin(), r.end(), dst.data);
+      }
+      if (layout == Layout::kBalanced) engine.decompose(dst, levels);
+      else decompose(dst, s, levels, layout, {o.threads});
+    }
+    return t;
+  } catch (const WaveletError& e) {
+    throw IoError(source, e.reason());
+  }
+}
+
+
+}  // namespace lw

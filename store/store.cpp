@@ -1,0 +1,66 @@
+// Which format a store is: decided here, from its first bytes (to read) or
+// its header's codec (to write). The only file that includes the formats.
+#include "store/store.h"
+
+#include "common/atomic_file.h"
+#include "common/io_error.h"
+#include "store/exr/exr_header_check.h"
+#include "store/exr/exr_store.h"
+#include "store/lws/container.h"
+#include "store/lws/lws_store.h"
+
+namespace lw {
+
+namespace {
+
+enum class Magic { kNone, kLws, kExr };
+
+Magic magic_of(const ByteSource& source) {
+  uint8_t head[8];
+  const size_t n = source.read_at(0, sizeof head, head);
+  if (has_container_magic(head, n)) return Magic::kLws;
+  if (has_openexr_magic(head, n)) return Magic::kExr;
+  return Magic::kNone;
+}
+
+}  // namespace
+
+std::unique_ptr<StoreReader> open_store(std::shared_ptr<const ByteSource> source, size_t cache_bytes) {
+  switch (magic_of(*source)) {
+    case Magic::kLws: return std::make_unique<LwsStoreReader>(std::move(source), cache_bytes);
+    case Magic::kExr: return std::make_unique<ExrStoreReader>(std::move(source), cache_bytes);
+    case Magic::kNone: break;
+  }
+  throw IoError(source->name(), "not an OpenEXR file or a Lenswave store");
+}
+
+std::unique_ptr<StoreReader> open_store(const std::string& location, size_t cache_bytes) {
+  return open_store(open_byte_source(location), cache_bytes);
+}
+
+std::unique_ptr<StoreReader> open_store_if_store(const std::string& location, size_t cache_bytes) {
+  std::shared_ptr<const ByteSource> source;
+  try {
+    source = open_byte_source(location);
+  } catch (const IoError&) {
+    if (lower_extension(location) == "lws") throw;
+    return nullptr;  // a folder of slices, a glob, a missing image: not ours to explain
+  }
+  const Magic m = magic_of(*source);
+  if (m == Magic::kNone && lower_extension(location) != "lws") return nullptr;
+  try {
+    return open_store(std::move(source), cache_bytes);
+  } catch (const NotAStoreError&) {
+    return nullptr;  // a plain OpenEXR image (a damaged store says why)
+  }
+}
+
+std::unique_ptr<StoreWriter> create_store(const std::string& path, const std::vector<PartHeader>& parts) {
+  if (parts.empty()) throw IoError(path, "internal: a store needs at least one part");
+  if (parts[0].codec == StoreCodec::kCompact) return std::make_unique<LwsStoreWriter>(path, parts);
+  return std::make_unique<ExrStoreWriter>(path, parts);
+}
+
+const char* store_extension(StoreCodec codec) { return codec == StoreCodec::kCompact ? "lws" : "exr"; }
+
+}  // namespace lw

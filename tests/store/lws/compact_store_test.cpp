@@ -1,0 +1,312 @@
+// The compact store (format 2): exact round trips through the integer
+// transform and the coefficient codec, windows equal to the crop of the
+// full reconstruction, float input, merge, damaged files.
+#include "store/lws/lws_store.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <thread>
+
+#include "store/lws/container.h"
+#include "common/io_error.h"
+#include "pipeline/store_build.h"
+#include "pipeline/store_merge.h"
+#include "store/store.h"
+#include "tests/io/io_test_util.h"
+#include "wavelet/balanced_transform.h"
+#include "wavelet/color_transform.h"
+#include "wavelet/sizing.h"
+
+namespace lw {
+namespace {
+
+// Slices held in memory, as a SliceSource.
+class MemorySource : public SliceSource {
+ public:
+  explicit MemorySource(std::vector<Image> slices) : slices_(std::move(slices)) {
+    info_.width = slices_[0].width;
+    info_.height = slices_[0].height;
+    info_.channels = slices_[0].channel_names;
+    info_.pixel_type = slices_[0].pixel_type;
+  }
+  int count() const override { return static_cast<int>(slices_.size()); }
+  const SliceInfo& info() const override { return info_; }
+  std::string name(int slice) const override { return "memory slice " + std::to_string(slice); }
+  std::unique_ptr<RowReader> open(int slice) const override {
+    struct Rows : RowReader {
+      const Image& img;
+      int y = 0;
+      explicit Rows(const Image& i) : img(i) {}
+      void next(float* planes) override {
+        for (int c = 0; c < img.channels(); ++c)
+          std::copy_n(img.plane(c) + static_cast<size_t>(y) * img.width, img.width, planes + static_cast<size_t>(c) * img.width);
+        ++y;
+      }
+    };
+    return std::make_unique<Rows>(slices_[slice]);
+  }
+
+ private:
+  std::vector<Image> slices_;
+  SliceInfo info_;
+};
+
+std::vector<std::string> channel_names(int n) {
+  if (n == 1) return {"Y"};
+  if (n == 3) return {"R", "G", "B"};
+  return {"R", "G", "B", "A"};
+}
+
+// Noise over smooth structure: realistic enough to exercise every coder
+// mode, full range so the extremes round-trip too.
+Image test_image(int w, int h, int channels, PixelType t, unsigned seed) {
+  Image img = test::noise_image(w, h, channel_names(channels), t, seed);
+  const double top = pixel_type_max(t);
+  for (int c = 0; c < channels; ++c)
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        float& v = img.plane(c)[static_cast<size_t>(y) * w + x];
+        if ((x / 7 + y / 5 + static_cast<int>(seed)) % 3 != 0)
+          v = static_cast<float>(std::floor(top * (0.5 + 0.45 * std::sin(0.1 * x + c) * std::cos(0.07 * y))));
+      }
+  return img;
+}
+
+// Every filter set x 8/16-bit x gray/RGB/RGBA x random sizes x every depth
+// the size allows: the compact store gives back every sample bit for bit.
+TEST(CompactStore, ExactForEveryFilterBitDepthChannelCountAndDepth) {
+  const std::string dir = test::temp_dir("compact_exact");
+  std::mt19937 rng(21);
+  int n = 0;
+  for (const FilterSet& f : filter_sets())
+    for (PixelType t : {PixelType::kUInt8, PixelType::kUInt16})
+      for (int channels : {1, 3, 4}) {
+        const int w = 9 + static_cast<int>(rng() % 90), h = 9 + static_cast<int>(rng() % 70);
+        const Image img = test_image(w, h, channels, t, static_cast<unsigned>(n));
+        MemorySource src({img});
+        const BalancedScheme& s = BalancedScheme::of(f);
+        const int most = std::min(max_levels(w, s), max_levels(h, s));
+        for (int levels = 1; levels <= most; ++levels, ++n) {
+          StoreBuildOptions o;
+          o.build.filter = f.name;
+          o.build.levels = levels;
+          o.build.tile_size = 16 << (rng() % 3);
+          const bool ycocg = channels > 1 && n % 2;
+          if (ycocg) o.color = "ycocg-r";
+          const std::string path = dir + "/s.lws";
+          SCOPED_TRACE(f.name + " " + pixel_type_name(t) + " " + std::to_string(channels) + " channels " +
+                       std::to_string(w) + "x" + std::to_string(h) + " L=" + std::to_string(levels));
+          build_store(src, path, o);
+          const auto store = open_store(path);
+          ASSERT_EQ(store->header(0).codec, StoreCodec::kCompact);
+          EXPECT_EQ(store->header(0).transform, TransformKind::kInteger);
+          EXPECT_EQ(store->header(0).color,
+                    channels >= 3 ? (ycocg ? ColorTransform::kYCoCgR : kDefaultColor) : ColorTransform::kNone);
+          EXPECT_EQ(store->header(0).value_min, *std::min_element(img.planes.begin(), img.planes.end()));
+          EXPECT_EQ(store->header(0).value_max, *std::max_element(img.planes.begin(), img.planes.end()));
+          const Image back = reconstruct_level(*store, 0, 0);
+          ASSERT_EQ(back.width, w);
+          ASSERT_EQ(back.height, h);
+          ASSERT_EQ(back.planes, img.planes);
+        }
+      }
+}
+
+// The stored coefficients are the in-memory integer transform of the padded,
+// colour-transformed slice.
+TEST(CompactStore, StoredCoefficientsAreTheIntegerTransform) {
+  const std::string dir = test::temp_dir("compact_coeffs");
+  const int w = 75, h = 50, L = 3;
+  const Image img = test_image(w, h, 3, PixelType::kUInt8, 4);
+  MemorySource src({img});
+  StoreBuildOptions o;
+  o.build.levels = L;
+  build_store(src, dir + "/s.lws", o);
+  const auto store = open_store(dir + "/s.lws");
+  const PartHeader& hd = store->header(0);
+  const int PW = hd.padded_width, PH = hd.padded_height;
+  const size_t plane = static_cast<size_t>(PW) * PH;
+  std::vector<int32_t> want(plane * 3);
+  for (int c = 0; c < 3; ++c)
+    for (int y = 0; y < PH; ++y)
+      for (int x = 0; x < PW; ++x)
+        want[c * plane + static_cast<size_t>(y) * PW + x] =
+            static_cast<int32_t>(img.plane(c)[static_cast<size_t>(std::min(y, h - 1)) * w + std::min(x, w - 1)]);
+  forward_color(hd.color, want.data(), want.data() + plane, want.data() + 2 * plane, plane);
+  BalancedTransform2D<int32_t> engine(BalancedScheme::of(hd.filter));
+  for (int c = 0; c < 3; ++c) {
+    engine.decompose(PlaneView<int32_t>{want.data() + c * plane, PW, PW, PH}, L);
+    std::vector<int32_t> got(plane);
+    store->read(0, c, {0, 0, PW, PH}, got.data(), PW);
+    EXPECT_TRUE(std::equal(got.begin(), got.end(), want.begin() + static_cast<std::ptrdiff_t>(c * plane))) << c;
+  }
+}
+
+// Windows of a compact store equal the crop of the full reconstruction at
+// their level exactly, from the coarsest level and from a context (as the
+// viewer asks), also when several threads share one reader and its cache.
+TEST(CompactStore, WindowsEqualTheCropExactly) {
+  const std::string dir = test::temp_dir("compact_roi");
+  const int w = 200, h = 150, L = 4;
+  const Image img = test_image(w, h, 3, PixelType::kUInt16, 5);
+  MemorySource src({img});
+  StoreBuildOptions o;
+  o.build.levels = L;
+  o.build.tile_size = 32;
+  build_store(src, dir + "/s.lws", o);
+  const auto store = open_store(dir + "/s.lws");
+  const PartHeader& hd = store->header(0);
+  std::mt19937 rng(6);
+  struct Case {
+    RoiRequest req;
+    std::vector<float> want;
+  };
+  std::vector<Case> cases;
+  for (int q = 0; q < 12; ++q) {
+    const int d = 1 + static_cast<int>(rng() % L), r = static_cast<int>(rng() % (d + 1));
+    const int wd = hd.padded_width >> d, ht = hd.padded_height >> d;
+    const int ww = 1 + static_cast<int>(rng() % std::min(wd, 12)), wh = 1 + static_cast<int>(rng() % std::min(ht, 12));
+    const RoiRequest req{d, static_cast<int>(rng() % (wd - ww + 1)), q % 3 == 0 ? ht - wh : static_cast<int>(rng() % (ht - wh + 1)),
+                         ww, wh, r};
+    const Image full = reconstruct_level(*store, 0, d - r, false);
+    const Image ctx = reconstruct_level(*store, 0, d, false);
+    const Image a = reconstruct_roi(*store, 0, req);
+    const Image b = reconstruct_roi(*store, 0, req, ctx);
+    std::vector<float> want;
+    for (int c = 0; c < 3; ++c)
+      for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x)
+          want.push_back(full.plane(c)[static_cast<size_t>((req.y << r) + y) * full.width + (req.x << r) + x]);
+    ASSERT_EQ(a.planes, want) << "window " << q;
+    ASSERT_EQ(b.planes, want) << "window " << q << " from its context";
+    cases.push_back({req, want});
+  }
+  store->clear_cache();
+  std::vector<std::thread> threads;
+  std::atomic<int> wrong{0};
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (size_t i = t; i < cases.size() * 3; i += 4)
+        if (reconstruct_roi(*store, 0, cases[i % cases.size()].req).planes != cases[i % cases.size()].want) ++wrong;
+    });
+  for (std::thread& th : threads) th.join();
+  EXPECT_EQ(wrong.load(), 0);
+}
+
+// Float input keeps the float transform, bit-exact in the compact store.
+TEST(CompactStore, FloatInputKeepsTheFloatTransform) {
+  const std::string dir = test::temp_dir("compact_float");
+  const Image img = test::noise_image(70, 45, {"Y"}, PixelType::kFloat, 7);
+  MemorySource src({img});
+  StoreBuildOptions o;
+  o.build.levels = 2;
+  build_store(src, dir + "/f.lws", o);
+  const auto store = open_store(dir + "/f.lws");
+  EXPECT_EQ(store->header(0).transform, TransformKind::kFloat);
+  const TransformData want = build_transform(img, o.build, "mem");
+  const int PW = store->header(0).padded_width, PH = store->header(0).padded_height;
+  std::vector<float> got(static_cast<size_t>(PW) * PH);
+  store->read(0, 0, {0, 0, PW, PH}, got.data(), PW);
+  EXPECT_TRUE(std::equal(got.begin(), got.end(), want.plane(0)));
+}
+
+// Slice ranges built apart merge (coded tiles copied) into the whole store.
+TEST(CompactStore, RangesMergeIntoTheWholeStore) {
+  const std::string dir = test::temp_dir("compact_merge");
+  std::vector<Image> slices;
+  for (int z = 0; z < 5; ++z) slices.push_back(test_image(40, 24, 1, PixelType::kUInt16, 30 + z));
+  MemorySource src(slices);
+  StoreBuildOptions o;
+  o.build.levels = 2;
+  build_store(src, dir + "/all.lws", o);
+  o.first_slice = 0, o.last_slice = 1;
+  build_store(src, dir + "/a.lws", o);
+  o.first_slice = 2, o.last_slice = 4;
+  build_store(src, dir + "/b.lws", o);
+  merge_stores({dir + "/b.lws", dir + "/a.lws"}, dir + "/m.lws");
+  const auto all = open_store(dir + "/all.lws");
+  const auto merged = open_store(dir + "/m.lws");
+  ASSERT_EQ(merged->parts(), 5);
+  for (int z = 0; z < 5; ++z) {
+    EXPECT_EQ(merged->header(z).slice, z);
+    EXPECT_EQ(reconstruct_level(*merged, z, 0).planes, slices[z].planes);
+    EXPECT_EQ(reconstruct_level(*merged, z, 1).planes, reconstruct_level(*all, z, 1).planes);
+  }
+  EXPECT_THROW(merge_stores({dir + "/a.lws"}, dir + "/m.exr"), IoError);
+}
+
+// What a build cannot be is refused with a reason, and leaves no file.
+TEST(CompactStore, RefusesImpossibleKinds) {
+  const std::string dir = test::temp_dir("compact_kinds");
+  MemorySource gray({test_image(32, 32, 1, PixelType::kUInt8, 1)});
+  MemorySource flt({test::noise_image(32, 32, {"Y"}, PixelType::kFloat, 1)});
+  const auto fails = [&](const SliceSource& s, const std::string& out, const std::string& transform,
+                         const std::string& color, const std::string& needle) {
+    StoreBuildOptions o;
+    o.transform = transform;
+    o.color = color;
+    try {
+      build_store(s, dir + "/" + out, o);
+      ADD_FAILURE() << out << " was built";
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir + "/" + out));
+  };
+  fails(gray, "x.exr", "integer", "", "needs a .lws store");
+  fails(flt, "x.lws", "integer", "", "needs 8- or 16-bit integer input");
+  fails(gray, "x.lws", "", "rct", "needs RGB(A) input");
+  fails(gray, "x.png", "", "", "stores are named .lws");
+  EXPECT_FALSE(test::has_temporaries(dir));
+}
+
+// A damaged coded tile, or an index that points outside the file, is a
+// one-line error naming the file, never a crash.
+TEST(CompactStore, DamagedFilesAreOneLineErrors) {
+  const std::string dir = test::temp_dir("compact_damage");
+  MemorySource src({test_image(64, 64, 1, PixelType::kUInt8, 9)});
+  StoreBuildOptions o;
+  o.build.levels = 2;
+  build_store(src, dir + "/s.lws", o);
+  std::string bytes;
+  {
+    std::ifstream in(dir + "/s.lws", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto write = [&](const std::string& name, const std::string& b) {
+    std::ofstream(dir + "/" + name, std::ios::binary) << b;
+    return dir + "/" + name;
+  };
+  const auto one_line_error = [&](const std::string& path) {
+    try {
+      const auto store = open_store(path);
+      reconstruct_level(*store, 0, 0);
+      return std::string("no error");
+    } catch (const IoError& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+      EXPECT_EQ(m.rfind(path, 0), 0u) << m;
+      return m;
+    }
+  };
+  std::string flipped = bytes;
+  flipped[40] ^= 0x5a;  // inside the first coded tile
+  EXPECT_NE(one_line_error(write("flip.lws", flipped)).find("corrupt"), std::string::npos);
+  EXPECT_NE(one_line_error(write("cut.lws", bytes.substr(0, bytes.size() / 2))), "no error");
+  EXPECT_NE(one_line_error(write("cut2.lws", bytes.substr(0, bytes.size() - 3))), "no error");
+  // Coded bytes that pass the checksum but are not a tile: the codec says so.
+  ContainerReader good(open_byte_source(dir + "/s.lws"));
+  {
+    ContainerWriter w(dir + "/junk.lws", {{good.attributes(0), good.tiles_x(0), good.tiles_y(0), good.channels(0)}});
+    const uint8_t junk[] = {1, 0xff, 0xff, 0xff, 0xff, 0x0f, 7, 7};
+    for (int ty = 0; ty < good.tiles_y(0); ++ty)
+      for (int tx = 0; tx < good.tiles_x(0); ++tx) w.put(0, tx, ty, 0, junk, sizeof junk);
+    w.commit();
+  }
+  EXPECT_NE(one_line_error(dir + "/junk.lws").find("corrupt"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lw

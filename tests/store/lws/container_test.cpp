@@ -1,0 +1,587 @@
+#include "store/lws/container.h"
+
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <random>
+#include <thread>
+
+#include "common/io_error.h"
+#include "tests/test_util.h"
+
+namespace lw {
+namespace {
+
+namespace fs = std::filesystem;
+using Bytes = std::vector<uint8_t>;
+
+// Whether the file starts with the container's magic (false when unreadable).
+bool is_container_file(const std::string& path) {
+  try {
+    const auto source = open_byte_source(path);
+    uint8_t head[8];
+    return has_container_magic(head, source->read_at(0, sizeof head, head));
+  } catch (const IoError&) {
+    return false;
+  }
+}
+
+// What a test container holds: layouts and, per part, blobs in index order.
+struct Contents {
+  std::vector<ContainerPartLayout> parts;
+  std::vector<std::vector<Bytes>> blobs;
+};
+
+size_t blob_index(const ContainerPartLayout& l, int tx, int ty, int c) {
+  return (static_cast<size_t>(ty) * l.tiles_x + tx) * l.channels + c;
+}
+
+std::string random_bytes(std::mt19937& rng, size_t n) {
+  std::string s(n, '\0');
+  for (char& ch : s) ch = static_cast<char>(rng() & 0xff);
+  return s;
+}
+
+Contents random_contents(std::mt19937& rng, int max_parts = 4) {
+  Contents c;
+  const int parts = std::uniform_int_distribution<int>(1, max_parts)(rng);
+  for (int p = 0; p < parts; ++p) {
+    ContainerPartLayout l;
+    l.tiles_x = std::uniform_int_distribution<int>(1, 5)(rng);
+    l.tiles_y = std::uniform_int_distribution<int>(1, 5)(rng);
+    l.channels = std::uniform_int_distribution<int>(1, 4)(rng);
+    const int attributes = std::uniform_int_distribution<int>(0, 5)(rng);
+    for (int a = 0; a < attributes; ++a)
+      l.attributes[random_bytes(rng, rng() % 12)] = random_bytes(rng, rng() % 40);
+    std::vector<Bytes> blobs(static_cast<size_t>(l.tiles_x) * l.tiles_y * l.channels);
+    for (Bytes& b : blobs) {
+      b.resize(rng() % 4 == 0 ? 0 : rng() % 2000);  // empty blobs are common: flat tiles
+      for (uint8_t& v : b) v = static_cast<uint8_t>(rng());
+    }
+    c.parts.push_back(l);
+    c.blobs.push_back(std::move(blobs));
+  }
+  return c;
+}
+
+// Puts every blob in a shuffled order from `threads` threads, then commits;
+// rethrows the first error a thread met.
+void write_contents(const std::string& path, const Contents& c, std::mt19937& rng, int threads = 4) {
+  std::vector<std::array<int, 4>> order;  // part, tx, ty, channel
+  for (size_t p = 0; p < c.parts.size(); ++p)
+    for (int ty = 0; ty < c.parts[p].tiles_y; ++ty)
+      for (int tx = 0; tx < c.parts[p].tiles_x; ++tx)
+        for (int ch = 0; ch < c.parts[p].channels; ++ch) order.push_back({static_cast<int>(p), tx, ty, ch});
+  std::shuffle(order.begin(), order.end(), rng);
+  ContainerWriter w(path, c.parts);
+  std::atomic<size_t> next{0};
+  std::mutex mu;
+  std::exception_ptr error;
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&] {
+      try {
+        for (size_t i; (i = next++) < order.size();) {
+          const auto [p, tx, ty, ch] = order[i];
+          const Bytes& b = c.blobs[p][blob_index(c.parts[p], tx, ty, ch)];
+          w.put(p, tx, ty, ch, b.data(), b.size());
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+      }
+    });
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  w.commit();
+}
+
+// Reads everything back (from several threads) and compares.
+void expect_contents(const std::string& path, const Contents& c) {
+  ContainerReader r(open_byte_source(path));
+  ASSERT_EQ(r.parts(), static_cast<int>(c.parts.size()));
+  for (int p = 0; p < r.parts(); ++p) {
+    EXPECT_EQ(r.attributes(p), c.parts[p].attributes);
+    ASSERT_EQ(r.tiles_x(p), c.parts[p].tiles_x);
+    ASSERT_EQ(r.tiles_y(p), c.parts[p].tiles_y);
+    ASSERT_EQ(r.channels(p), c.parts[p].channels);
+  }
+  std::atomic<int> mismatches{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < 4; ++t)
+    pool.emplace_back([&, t] {
+      Bytes got;
+      for (int p = 0; p < r.parts(); ++p) {
+        const ContainerPartLayout& l = c.parts[p];
+        for (int ty = 0; ty < l.tiles_y; ++ty)
+          for (int tx = (ty + t) % 4; tx < l.tiles_x; tx += 4)  // each thread a quarter of the tiles
+            for (int ch = 0; ch < l.channels; ++ch) {
+              const Bytes& want = c.blobs[p][blob_index(l, tx, ty, ch)];
+              r.read_blob(p, tx, ty, ch, &got);
+              if (got != want || r.blob_size(p, tx, ty, ch) != want.size()) ++mismatches;
+            }
+      }
+    });
+  for (std::thread& t : pool) t.join();
+  EXPECT_EQ(mismatches, 0);
+}
+
+bool has_temporaries(const std::string& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().string().find(".tmp-") != std::string::npos) return true;
+  return false;
+}
+
+Bytes read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return Bytes(std::istreambuf_iterator<char>(in), {});
+}
+
+void write_file(const std::string& path, const Bytes& b) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+}
+
+// Runs f, which must throw an IoError of one line naming `path`; returns what().
+std::string io_error_of(const std::string& path, const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const IoError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    EXPECT_EQ(what.rfind(path + ": ", 0), 0u) << what;
+    return what;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not an IoError: " << e.what();
+    return "";
+  }
+  ADD_FAILURE() << "no error";
+  return "";
+}
+
+// Opens and reads every blob; the first error's message, or "" when all is well.
+std::string open_and_read_all(const std::string& path) {
+  try {
+    ContainerReader r(open_byte_source(path));
+    Bytes b;
+    for (int p = 0; p < r.parts(); ++p)
+      for (int ty = 0; ty < r.tiles_y(p); ++ty)
+        for (int tx = 0; tx < r.tiles_x(p); ++tx)
+          for (int c = 0; c < r.channels(p); ++c) r.read_blob(p, tx, ty, c, &b);
+  } catch (const IoError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+uint32_t load_u32(const Bytes& b, size_t at) {
+  uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(b[at + i]) << (8 * i);
+  return v;
+}
+uint64_t load_u64(const Bytes& b, size_t at) {
+  uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(b[at + i]) << (8 * i);
+  return v;
+}
+void store_u32(Bytes& b, size_t at, uint32_t v) {
+  for (int i = 0; i < 4; ++i) b[at + i] = static_cast<uint8_t>(v >> (8 * i));
+}
+void store_u64(Bytes& b, size_t at, uint64_t v) {
+  for (int i = 0; i < 8; ++i) b[at + i] = static_cast<uint8_t>(v >> (8 * i));
+}
+
+// The file with its index replaced by edit(index), and the trailer (offset,
+// size, checksum) made to match, so that only the index's own checks remain.
+Bytes with_edited_index(const Bytes& file, const std::function<void(Bytes&)>& edit) {
+  const size_t trailer = file.size() - 32;
+  const uint64_t offset = load_u64(file, trailer), size = load_u64(file, trailer + 8);
+  Bytes index(file.begin() + static_cast<std::ptrdiff_t>(offset),
+              file.begin() + static_cast<std::ptrdiff_t>(offset + size));
+  edit(index);
+  Bytes out(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(offset));
+  out.insert(out.end(), index.begin(), index.end());
+  out.insert(out.end(), file.begin() + static_cast<std::ptrdiff_t>(trailer), file.end());
+  const size_t t = out.size() - 32;
+  store_u64(out, t + 8, index.size());
+  store_u32(out, t + 16, static_cast<uint32_t>(crc32(0, index.data(), static_cast<uInt>(index.size()))));
+  return out;
+}
+
+// Where part 0's grid (u32 tiles_x) starts in an index.
+size_t part0_grid(const Bytes& index) {
+  size_t at = 8;  // part count, attribute count
+  for (uint32_t a = load_u32(index, 4); a > 0; --a) {
+    at += 4 + load_u32(index, at);
+    at += 4 + load_u32(index, at);
+  }
+  return at;
+}
+
+class ContainerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = test::temp_dir("container");
+    // A small fixed container for the damage tests.
+    fixed_.parts = {ContainerPartLayout{{{"a", "1"}, {"b", std::string("x\0y", 3)}}, 2, 1, 3},
+                    ContainerPartLayout{{}, 1, 2, 1}};
+    fixed_.blobs = {{Bytes{1, 2, 3}, Bytes{}, Bytes(40, 7), Bytes{9}, Bytes(17, 1), Bytes{5, 5}},
+                    {Bytes(10, 3), Bytes(3, 4)}};
+    std::mt19937 rng(1);
+    write_contents(fixed_path(), fixed_, rng);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string file(const std::string& name) const { return dir_ + "/" + name; }
+  std::string fixed_path() const { return file("fixed.lws"); }
+
+  std::string dir_;
+  Contents fixed_;
+};
+
+TEST_F(ContainerTest, RoundTripsRandomLayoutsPutInAnyOrderFromSeveralThreads) {
+  for (unsigned seed = 0; seed < 25; ++seed) {
+    SCOPED_TRACE(seed);
+    std::mt19937 rng(seed);
+    const Contents c = random_contents(rng);
+    const std::string path = file("random.lws");
+    write_contents(path, c, rng);
+    expect_contents(path, c);
+    EXPECT_TRUE(is_container_file(path));
+  }
+  EXPECT_FALSE(has_temporaries(dir_));
+}
+
+TEST_F(ContainerTest, AttributesKeepArbitraryBytes) {
+  Contents c;
+  ContainerPartLayout l;
+  l.attributes[std::string("\0", 1)] = std::string("\0\0\xff\n", 4);
+  l.attributes[""] = "";
+  l.attributes["lenswave.filter"] = "short-quadratic";
+  l.attributes[std::string(300, '\xfe')] = std::string(100000, '\0');
+  c.parts = {l};
+  c.blobs = {{Bytes(3000000, 0x5a)}};  // and one large blob
+  std::mt19937 rng(2);
+  write_contents(file("attrs.lws"), c, rng, 1);
+  expect_contents(file("attrs.lws"), c);
+}
+
+TEST_F(ContainerTest, ContainerWithoutPartsRoundTrips) {
+  { ContainerWriter(file("empty.lws"), {}).commit(); }
+  ContainerReader r(open_byte_source(file("empty.lws")));
+  EXPECT_EQ(r.parts(), 0);
+}
+
+TEST_F(ContainerTest, CopiesBlobsBetweenContainersWithoutDecoding) {
+  std::mt19937 rng(3);
+  Contents a = random_contents(rng, 3);
+  write_contents(file("a.lws"), a, rng);
+  ContainerReader source(open_byte_source(file("a.lws")));
+
+  // b: a's parts reversed (whole-part copies), then part 0 transposed blob by blob.
+  Contents b;
+  for (size_t p = a.parts.size(); p-- > 0;) {
+    b.parts.push_back(a.parts[p]);
+    b.parts.back().attributes["copied"] = "yes";
+    b.blobs.push_back(a.blobs[p]);
+  }
+  const ContainerPartLayout& l0 = a.parts[0];
+  ContainerPartLayout transposed{{}, l0.tiles_y, l0.tiles_x, l0.channels};
+  b.parts.push_back(transposed);
+  b.blobs.emplace_back(a.blobs[0].size());
+  {
+    ContainerWriter w(file("b.lws"), b.parts);
+    const int n = static_cast<int>(a.parts.size());
+    for (int p = 0; p < n; ++p) w.put_part_copy(n - 1 - p, source, p);
+    for (int ty = 0; ty < l0.tiles_y; ++ty)
+      for (int tx = 0; tx < l0.tiles_x; ++tx)
+        for (int c = 0; c < l0.channels; ++c) {
+          w.put_copy(n, ty, tx, c, source, 0, tx, ty, c);
+          b.blobs[n][blob_index(transposed, ty, tx, c)] = a.blobs[0][blob_index(l0, tx, ty, c)];
+        }
+    w.commit();
+  }
+  expect_contents(file("b.lws"), b);
+}
+
+TEST_F(ContainerTest, CopyOfAMismatchedPartIsRefused) {
+  ContainerReader source(open_byte_source(fixed_path()));
+  ContainerWriter w(file("bad_copy.lws"), {ContainerPartLayout{{}, 3, 1, 3}});
+  io_error_of(file("bad_copy.lws"), [&] { w.put_part_copy(0, source, 0); });
+}
+
+TEST_F(ContainerTest, EveryTruncationIsAnErrorNotACrash) {
+  const Bytes whole = read_file(fixed_path());
+  const std::string path = file("truncated.lws");
+  for (size_t n = 0; n < whole.size(); ++n) {
+    SCOPED_TRACE(n);
+    write_file(path, Bytes(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(n)));
+    io_error_of(path, [&] { ContainerReader r(open_byte_source(path)); });
+  }
+}
+
+TEST_F(ContainerTest, EveryFlippedByteIsCaughtOnOpenOrOnRead) {
+  const Bytes whole = read_file(fixed_path());
+  const uint64_t index_offset = load_u64(whole, whole.size() - 32);
+  const std::string path = file("flipped.lws");
+  for (size_t at = 0; at < whole.size(); ++at)
+    for (uint8_t mask : {0x01, 0x80, 0xff}) {
+      SCOPED_TRACE(std::to_string(at) + " ^ " + std::to_string(mask));
+      Bytes b = whole;
+      b[at] ^= mask;
+      write_file(path, b);
+      const bool reserved = (at >= 12 && at < 16) || (at >= whole.size() - 12 && at < whole.size() - 8);
+      if (reserved) {
+        EXPECT_EQ(open_and_read_all(path), "");  // written 0, ignored on read
+      } else if (at >= 16 && at < index_offset) {
+        // Blob bytes: the index is fine, the blob's checksum is not.
+        const std::string what = open_and_read_all(path);
+        EXPECT_NE(what.find("is corrupt (checksum)"), std::string::npos) << what;
+      } else {
+        io_error_of(path, [&] { ContainerReader r(open_byte_source(path)); });
+      }
+    }
+}
+
+TEST_F(ContainerTest, CorruptBlobNamesTheTile) {
+  Bytes b = read_file(fixed_path());
+  ContainerReader good(open_byte_source(fixed_path()));
+  // Find the blob of tile 1,0 channel 1 of part 0 (17 bytes of 1) and damage it.
+  Bytes want;
+  good.read_blob(0, 1, 0, 1, &want);
+  const auto it = std::search(b.begin(), b.end(), want.begin(), want.end());
+  ASSERT_NE(it, b.end());
+  *(it + 5) ^= 0x10;
+  write_file(file("bad_blob.lws"), b);
+  ContainerReader r(open_byte_source(file("bad_blob.lws")));
+  Bytes got;
+  r.read_blob(0, 0, 0, 0, &got);  // the others still read
+  EXPECT_EQ(got, (Bytes{1, 2, 3}));
+  const std::string what = io_error_of(file("bad_blob.lws"), [&] { r.read_blob(0, 1, 0, 1, &got); });
+  EXPECT_NE(what.find("tile 1,0 channel 1 of part 0 is corrupt (checksum)"), std::string::npos) << what;
+}
+
+TEST_F(ContainerTest, DamagedIndexWithAValidChecksumIsStillRefused) {
+  const Bytes whole = read_file(fixed_path());
+  const std::string path = file("crafted.lws");
+  const uint64_t index_offset = load_u64(whole, whole.size() - 32);
+  struct Case {
+    const char* name;
+    std::function<void(Bytes&)> edit;
+    const char* expect;
+  };
+  const std::vector<Case> cases = {
+      {"huge part count", [](Bytes& i) { store_u32(i, 0, 0xffffffff); }, "part count"},
+      {"extra part", [](Bytes& i) { store_u32(i, 0, 3); }, "runs past the end"},
+      {"no parts", [](Bytes& i) { store_u32(i, 0, 0); }, "bytes after the last part"},
+      {"huge attribute count", [](Bytes& i) { store_u32(i, 4, 0xffffffff); }, "attribute count"},
+      {"huge key length", [](Bytes& i) { store_u32(i, 8, 0xffffffff); }, "attribute key"},
+      {"duplicate key", [](Bytes& i) { i[4 + 4 + 4 + 1 + 4 + 1 + 4] = 'a'; }, "duplicate attribute"},
+      {"huge grid",
+       [](Bytes& i) {
+         const size_t g = part0_grid(i);
+         for (int k = 0; k < 3; ++k) store_u32(i, g + 4 * k, 0x7fffffff);
+       },
+       "more tiles than the index holds"},
+      {"grid over INT_MAX", [](Bytes& i) { store_u32(i, part0_grid(i), 0x80000000u); }, "grid"},
+      {"empty grid", [](Bytes& i) { store_u32(i, part0_grid(i) + 4, 0); }, "grid"},
+      {"no channels", [](Bytes& i) { store_u32(i, part0_grid(i) + 8, 0); }, "grid"},
+      {"offset past the end", [](Bytes& i) { store_u64(i, part0_grid(i) + 12, 1ull << 40); }, "outside the file"},
+      {"offset in the header", [](Bytes& i) { store_u64(i, part0_grid(i) + 12, 3); }, "outside the file"},
+      {"offset at the index",
+       [&](Bytes& i) { store_u64(i, part0_grid(i) + 12, index_offset); },
+       "outside the file"},
+      {"size into the index", [](Bytes& i) { store_u64(i, part0_grid(i) + 20, 1ull << 20); }, "outside the file"},
+      {"size wraps around",
+       [](Bytes& i) {
+         store_u64(i, part0_grid(i) + 12, 16);
+         store_u64(i, part0_grid(i) + 20, ~0ull);
+       },
+       "outside the file"},
+      {"trailing bytes", [](Bytes& i) { i.push_back(0); }, "bytes after the last part"},
+      {"short by one", [](Bytes& i) { i.pop_back(); }, "part 1 has more tiles than the index holds"},
+      {"empty index", [](Bytes& i) { i.clear(); }, "runs past the end"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    write_file(path, with_edited_index(whole, c.edit));
+    const std::string what = io_error_of(path, [&] { ContainerReader r(open_byte_source(path)); });
+    EXPECT_NE(what.find(c.expect), std::string::npos) << what;
+  }
+}
+
+TEST_F(ContainerTest, DamagedTrailerAndHeaderAreRefused) {
+  const Bytes whole = read_file(fixed_path());
+  const size_t t = whole.size() - 32;
+  const std::string path = file("trailer.lws");
+  struct Case {
+    const char* name;
+    std::function<void(Bytes&)> edit;
+    const char* expect;
+  };
+  const std::vector<Case> cases = {
+      {"index offset 0", [&](Bytes& b) { store_u64(b, t, 0); }, "damaged trailer"},
+      {"index in the header", [&](Bytes& b) { store_u64(b, t, 15); }, "damaged trailer"},
+      {"index offset huge", [&](Bytes& b) { store_u64(b, t, ~0ull); }, "damaged trailer"},
+      {"index size huge", [&](Bytes& b) { store_u64(b, t + 8, ~0ull); }, "damaged trailer"},
+      {"index size off by one", [&](Bytes& b) { store_u64(b, t + 8, load_u64(b, t + 8) + 1); }, "damaged trailer"},
+      {"index checksum", [&](Bytes& b) { b[t + 16] ^= 1; }, "damaged index (checksum)"},
+      {"end marker", [&](Bytes& b) { b[t + 24] = 'X'; }, "no end marker"},
+      {"magic", [](Bytes& b) { b[0] = 'X'; }, "not a Lenswave store"},
+      {"newer version", [](Bytes& b) { store_u32(b, 8, 3); },
+       "made by a newer Lenswave (store format 3; this one reads up to 2)"},
+      {"much newer version", [](Bytes& b) { store_u32(b, 8, 0xffffffff); }, "store format 4294967295;"},
+      {"older version", [](Bytes& b) { store_u32(b, 8, 1); }, "unknown store format 1"},
+      {"appended bytes", [](Bytes& b) { b.push_back(0); }, "no end marker"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    Bytes b = whole;
+    c.edit(b);
+    write_file(path, b);
+    const std::string what = io_error_of(path, [&] { ContainerReader r(open_byte_source(path)); });
+    EXPECT_NE(what.find(c.expect), std::string::npos) << what;
+  }
+}
+
+TEST_F(ContainerTest, NotAContainer) {
+  write_file(file("text.lws"), Bytes{'h', 'e', 'l', 'l', 'o', ' ', 'w', 'o', 'r', 'l', 'd'});
+  write_file(file("exr.exr"), Bytes{0x76, 0x2f, 0x31, 0x01, 2, 0, 0, 0, 0, 0});
+  write_file(file("short.lws"), Bytes{'L', 'W'});
+  for (const char* name : {"text.lws", "exr.exr", "short.lws"}) {
+    EXPECT_FALSE(is_container_file(file(name))) << name;
+    io_error_of(file(name), [&] { ContainerReader r(open_byte_source(file(name))); });
+  }
+  EXPECT_FALSE(is_container_file(file("missing.lws")));
+  EXPECT_FALSE(is_container_file(dir_));
+  io_error_of(file("missing.lws"), [&] { ContainerReader r(open_byte_source(file("missing.lws"))); });
+  io_error_of(dir_, [&] { ContainerReader r(open_byte_source(dir_)); });
+  EXPECT_TRUE(is_container_file(fixed_path()));
+}
+
+TEST_F(ContainerTest, QueriesOutsideTheFileAreErrors) {
+  ContainerReader r(open_byte_source(fixed_path()));
+  Bytes b;
+  const std::string p = fixed_path();
+  io_error_of(p, [&] { r.attributes(2); });
+  io_error_of(p, [&] { r.tiles_x(-1); });
+  io_error_of(p, [&] { r.blob_size(0, 2, 0, 0); });
+  io_error_of(p, [&] { r.read_blob(0, 0, 1, 0, &b); });
+  io_error_of(p, [&] { r.read_blob(0, 0, 0, 3, &b); });
+  io_error_of(p, [&] { r.read_blob(1, 0, 0, -1, &b); });
+}
+
+TEST_F(ContainerTest, MissingBlobsAtCommitLeaveNoFile) {
+  const std::string path = file("missing_blobs.lws");
+  {
+    ContainerWriter w(path, {ContainerPartLayout{{}, 2, 2, 1}});
+    const uint8_t byte = 1;
+    w.put(0, 0, 0, 0, &byte, 1);
+    w.put(0, 1, 1, 0, &byte, 1);
+    const std::string what = io_error_of(path, [&] { w.commit(); });
+    EXPECT_NE(what.find("2 of 4 tiles were never written (first: tile 1,0 channel 0 of part 0)"), std::string::npos)
+        << what;
+  }
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_FALSE(has_temporaries(dir_));
+}
+
+TEST_F(ContainerTest, WriterWithoutCommitLeavesNoFile) {
+  {
+    ContainerWriter w(file("abandoned.lws"), {ContainerPartLayout{}});
+    const uint8_t byte = 1;
+    w.put(0, 0, 0, 0, &byte, 1);
+  }
+  EXPECT_FALSE(fs::exists(file("abandoned.lws")));
+  EXPECT_FALSE(has_temporaries(dir_));
+}
+
+TEST_F(ContainerTest, MisuseOfTheWriterIsAnError) {
+  const std::string path = file("misuse.lws");
+  io_error_of(path, [&] { ContainerWriter w(path, {ContainerPartLayout{{}, 0, 1, 1}}); });
+  io_error_of(path, [&] { ContainerWriter w(path, {ContainerPartLayout{{}, 1, 1, 0}}); });
+  io_error_of(path, [&] { ContainerWriter w(path, {ContainerPartLayout{{}, 1 << 16, 1 << 16, 1}}); });
+  ContainerWriter w(path, {ContainerPartLayout{{}, 2, 1, 1}});
+  const uint8_t byte = 1;
+  io_error_of(path, [&] { w.put(1, 0, 0, 0, &byte, 1); });
+  io_error_of(path, [&] { w.put(0, 2, 0, 0, &byte, 1); });
+  io_error_of(path, [&] { w.put(0, 0, -1, 0, &byte, 1); });
+  w.put(0, 0, 0, 0, &byte, 1);
+  EXPECT_NE(io_error_of(path, [&] { w.put(0, 0, 0, 0, &byte, 1); }).find("put twice"), std::string::npos);
+  w.put(0, 1, 0, 0, nullptr, 0);
+  w.commit();
+  io_error_of(path, [&] { w.put(0, 1, 0, 0, &byte, 1); });
+  io_error_of(path, [&] { w.commit(); });
+  EXPECT_EQ(ContainerReader(open_byte_source(path)).blob_size(0, 0, 0, 0), 1u);
+}
+
+TEST_F(ContainerTest, UnwritablePathIsAnError) {
+  write_file(file("plain_file"), Bytes{1});
+  for (const std::string& path : {std::string("/nonexistent_lenswave_dir/x.lws"), file("plain_file/x.lws")})
+    io_error_of(path, [&] { ContainerWriter w(path, {ContainerPartLayout{}}); });
+  // The final name is a folder: the rename fails, and the temporary goes.
+  fs::create_directory(file("folder.lws"));
+  {
+    ContainerWriter w(file("folder.lws"), {ContainerPartLayout{}});
+    w.put(0, 0, 0, 0, nullptr, 0);
+    io_error_of(file("folder.lws"), [&] { w.commit(); });
+    const std::string again = io_error_of(file("folder.lws"), [&] { w.commit(); });
+    EXPECT_NE(again.find("an earlier write or commit failed"), std::string::npos) << again;
+  }
+  EXPECT_FALSE(has_temporaries(dir_));
+}
+
+// A full disk, as a file-size limit in a child process: every limit short
+// of the whole file fails with an IoError and leaves nothing behind.
+TEST_F(ContainerTest, FullDiskIsAnErrorAndLeavesNoFile) {
+  std::mt19937 rng(4);
+  const Contents c = random_contents(rng, 2);
+  write_contents(file("reference.lws"), c, rng);
+  const uint64_t size = fs::file_size(file("reference.lws"));
+  const uint64_t index_offset = load_u64(read_file(file("reference.lws")), size - 32);
+  enum : int { kIoError = 10, kCommitted = 11, kOtherError = 12 };
+  const auto write_limited = [&](rlim_t limit) {
+    const std::string path = file("full.lws");
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const rlimit r{limit, limit};
+      setrlimit(RLIMIT_FSIZE, &r);
+      int code = kCommitted;
+      try {
+        std::mt19937 child_rng(5);
+        write_contents(path, c, child_rng, 2);
+      } catch (const IoError&) {
+        code = kIoError;
+      } catch (...) {
+        code = kOtherError;
+      }
+      _exit(code);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const bool exists = fs::exists(path);
+    fs::remove(path);
+    return std::make_pair(code, exists);
+  };
+  for (uint64_t limit : {uint64_t{0}, uint64_t{7}, uint64_t{16}, uint64_t{17}, uint64_t{1000}, index_offset - 1,
+                         index_offset, index_offset + 3, size - 32, size - 1}) {
+    SCOPED_TRACE(limit);
+    const auto [code, exists] = write_limited(limit);
+    EXPECT_EQ(code, kIoError);
+    EXPECT_FALSE(exists);
+  }
+  EXPECT_EQ(write_limited(size), std::make_pair(static_cast<int>(kCommitted), true));
+  EXPECT_FALSE(has_temporaries(dir_));
+}
+
+}  // namespace
+}  // namespace lw
