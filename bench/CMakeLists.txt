@@ -12,3 +12,22 @@ target_link_libraries(tiling_figures PRIVATE lenswave_io lenswave_tiling)
 # Multiresolution curves: linear-time decomposition.
 add_executable(curve_bench curve_bench.cpp)
 target_link_libraries(curve_bench PRIVATE lenswave_curves benchmark::benchmark)
+
+# The codec: decode and encode MPix/s on 5/3 coefficients of a photograph.
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+add_executable(codec_bench codec_bench.cpp)
+target_link_libraries(codec_bench PRIVATE lenswave_codec benchmark::benchmark PkgConfig::OIIO)
+target_compile_definitions(codec_bench PRIVATE LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# codec_candidates IMAGE...: bytes and speed of this coder against zstd and JPEG-LS.
+add_executable(codec_candidates codec_candidates.cpp)
+target_link_libraries(codec_candidates PRIVATE lenswave_codec PkgConfig::OIIO PkgConfig::ZSTD)
+pkg_check_modules(CHARLS IMPORTED_TARGET charls)  # optional: Debian libcharls-dev
+if(CHARLS_FOUND)
+  target_link_libraries(codec_candidates PRIVATE PkgConfig::CHARLS)
+  target_compile_definitions(codec_candidates PRIVATE LENSWAVE_HAVE_CHARLS)
+endif()
+
+# codec_train_priors IMAGE... > counts.txt; then codec/tools/make_token_priors.py counts.txt.
+add_executable(codec_train_priors ${PROJECT_SOURCE_DIR}/codec/tools/train_priors.cpp)
+target_link_libraries(codec_train_priors PRIVATE lenswave_codec PkgConfig::OIIO)

@@ -21,6 +21,10 @@ add_executable(wavelet_tests
 target_link_libraries(wavelet_tests PRIVATE lenswave_wavelet GTest::gtest_main)
 gtest_discover_tests(wavelet_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(codec_tests codec/coefficient_codec_test.cpp)
+target_link_libraries(codec_tests PRIVATE lenswave_codec GTest::gtest_main)
+gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(tiling_tests tiling/contour_io_test.cpp tiling/contour_wavelets_test.cpp tiling/iso_contour_test.cpp
   tiling/polygon_cap_test.cpp tiling/tiling_test.cpp)
 target_link_libraries(tiling_tests PRIVATE lenswave_tiling_files GTest::gtest_main)
@@ -34,7 +38,7 @@ add_executable(io_tests io/image_io_test.cpp io/slice_source_test.cpp)
 target_link_libraries(io_tests PRIVATE lenswave_io GTest::gtest_main)
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(store_tests store/store_test.cpp store/tile_cache_test.cpp store/lws/compact_store_test.cpp
+add_executable(store_tests store/byte_source_test.cpp store/store_test.cpp store/tile_cache_test.cpp store/lws/compact_store_test.cpp
   store/lws/container_test.cpp)
 target_link_libraries(store_tests PRIVATE lenswave_pipeline GTest::gtest_main)
 gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)

@@ -1,5 +1,6 @@
 # lenswave-view: GLFW window, OpenGL 3.3 core, Dear ImGui panels. Displays
-# and interacts only; reconstruction goes through io/ and wavelet/.
+# and interacts only; stores are read through store/ and reconstructed
+# through pipeline/.
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 find_package(OpenGL REQUIRED)
@@ -31,6 +32,11 @@ add_executable(lenswave-view
   platform.cpp
   scripted_modes.cpp
   viewer_app.cpp
+  closeups_panel.cpp
+  context_panel.cpp
+  controls_panel.cpp
+  help_panel.cpp
+  readout.cpp
   ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp
   ${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
 target_include_directories(lenswave-view PRIVATE ${CMAKE_CURRENT_BINARY_DIR} /usr/include/imgui /usr/include/imgui/backends)

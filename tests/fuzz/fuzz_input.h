@@ -1,4 +1,5 @@
-// The readers under test take paths: a fuzz input becomes a file in a
+// The image, contour and curve readers take paths (stores take a memory
+// byte source: fuzz_store.cpp): a fuzz input becomes a file in a
 // memory-backed folder (/dev/shm where there is one), one per process,
 // overwritten by each input and removed at exit.
 #pragma once

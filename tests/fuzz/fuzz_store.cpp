@@ -1,7 +1,6 @@
-// fuzz_store: a store of either format through StoreReader, as info,
-// reconstruct and roi read it.
+// fuzz_store: a store of either format, from a memory byte source through
+// open_store, as info, reconstruct and roi read it.
 #include <algorithm>
-#include <cstring>
 
 #include "store/store.h"
 #include "pipeline/reconstruct.h"
@@ -26,11 +25,10 @@ bool affordable(const PartHeader& h) {
 }  // namespace
 
 int fuzz_store(const uint8_t* data, size_t size) {
-  static const uint8_t kExrMagic[4] = {0x76, 0x2f, 0x31, 0x01};
-  const bool exr = size >= 4 && std::memcmp(data, kExrMagic, 4) == 0;
-  const std::string path = write_input(data, size, exr ? "exr" : "lws");
+  // From memory: the reader takes any byte source, as a remote store would be.
+  const auto source = std::make_shared<MemoryByteSource>(data, size, "fuzz-input");
   expect_refusal_or_success([&] {
-    const auto store = open_store(path, 4u << 20);
+    const auto store = open_store(source, 4u << 20);
     for (int p = 0; p < std::min(store->parts(), 4); ++p) {
       const PartHeader& h = store->header(p);
       if (part_of_slice(*store, h.slice) < 0) continue;

@@ -118,6 +118,34 @@ TEST(Store, WindowsKeepAFractionOfCoefficients) {
   EXPECT_THROW(reconstruct_roi(*store, 0, req, 0.0), IoError);
 }
 
+std::vector<uint8_t> file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+// A store read from memory (through OpenEXR's stream over the byte source)
+// gives the very samples the file gives, and is named as its source is.
+TEST(Store, ReadsFromMemoryAsFromItsFile) {
+  const std::string dir = test::temp_dir("store_memory");
+  BuildOptions o;
+  o.levels = 3;
+  const TransformData t = build_transform(test::noise_image(300, 200, {"R", "G", "B"}, PixelType::kUInt8, 4), o, "mem");
+  write_transform(dir + "/t.exr", t);
+  const auto file = open_store(dir + "/t.exr");
+  const auto memory = open_store(std::make_shared<MemoryByteSource>(file_bytes(dir + "/t.exr"), "in-memory.exr"));
+  EXPECT_EQ(memory->name(), "in-memory.exr");
+  for (int level : {0, 2, 3}) EXPECT_EQ(reconstruct_level(*memory, 0, level).planes, reconstruct_level(*file, 0, level).planes);
+  const RoiRequest req{3, 5, 4, 16, 16, 3};
+  EXPECT_EQ(reconstruct_roi(*memory, 0, req).planes, reconstruct_roi(*file, 0, req).planes);
+  // Not a store at all, from memory: the same refusal as a file gets, naming the source.
+  try {
+    open_store(std::make_shared<MemoryByteSource>(std::vector<uint8_t>{'h', 'i'}, "two-bytes"));
+    ADD_FAILURE() << "opened";
+  } catch (const IoError& e) {
+    EXPECT_STREQ(e.what(), "two-bytes: not an OpenEXR file or a Lenswave store");
+  }
+}
+
 TEST(Store, RejectsBadFiles) {
   const std::string dir = test::temp_dir("store_bad");
   const auto fails_with = [](const std::string& path, const std::string& what) {

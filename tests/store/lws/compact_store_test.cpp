@@ -1,6 +1,7 @@
 // The compact store (format 2): exact round trips through the integer
 // transform and the coefficient codec, windows equal to the crop of the
 // full reconstruction, float input, merge, damaged files.
+#include "store/lws/lws_header.h"
 #include "store/lws/lws_store.h"
 
 #include <gtest/gtest.h>
@@ -112,6 +113,30 @@ TEST(CompactStore, ExactForEveryFilterBitDepthChannelCountAndDepth) {
           ASSERT_EQ(back.planes, img.planes);
         }
       }
+}
+
+// A compact store from memory reads as from its file: the same headers,
+// the same exact coefficients.
+TEST(CompactStore, ReadsFromMemoryAsFromItsFile) {
+  const std::string dir = test::temp_dir("compact_memory");
+  MemorySource src({test_image(90, 70, 3, PixelType::kUInt16, 6), test_image(90, 70, 3, PixelType::kUInt16, 7)});
+  StoreBuildOptions o;
+  o.build.levels = 3;
+  build_store(src, dir + "/s.lws", o);
+  std::ifstream in(dir + "/s.lws", std::ios::binary);
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
+  const auto file = open_store(dir + "/s.lws");
+  const auto memory = open_store(std::make_shared<MemoryByteSource>(std::move(bytes), "mem.lws"));
+  ASSERT_EQ(memory->parts(), 2);
+  for (int p = 0; p < 2; ++p) {
+    EXPECT_EQ(to_attributes(memory->header(p)), to_attributes(file->header(p)));
+    EXPECT_EQ(reconstruct_level(*memory, p, 0).planes, reconstruct_level(*file, p, 0).planes);
+    const int W = file->header(p).padded_width, H = file->header(p).padded_height;
+    std::vector<int32_t> a(static_cast<size_t>(W) * H), b(a.size());
+    file->read(p, 1, {0, 0, W, H}, a.data(), W);
+    memory->read(p, 1, {0, 0, W, H}, b.data(), W);
+    EXPECT_EQ(a, b);
+  }
 }
 
 // The stored coefficients are the in-memory integer transform of the padded,
