@@ -1,4 +1,4 @@
-// Internal to io/: OpenEXR compresses and decompresses its blocks on a
+// OpenEXR compresses and decompresses its blocks on a
 // global thread pool, which is empty unless sized.
 #pragma once
 

@@ -1,4 +1,5 @@
-// io/'s errors: the core's message with the file in front.
+// The errors of every layer that reads files: the core's message with the
+// file in front.
 #pragma once
 #include <stdexcept>
 #include <string>

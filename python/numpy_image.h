@@ -1,6 +1,6 @@
 // numpy arrays <-> the core's images. Shapes follow numpy's image habit:
 // (H, W) for one channel, (H, W, C) with channels last; io/ and wavelet/
-// keep channel-after-channel planes (io/image.h).
+// keep channel-after-channel planes (common/image.h).
 #pragma once
 #include <pybind11/numpy.h>
 

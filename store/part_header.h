@@ -1,7 +1,7 @@
-// The Lenswave store: one OpenEXR file per dataset, one tiled part per slice
-// (or time step), each part the balanced transform of that slice in the
-// Figure-1 layout (see wavelet/plane.h), float32, ZIP by default. Every
-// part's header says how to read it back:
+// The header model of every Lenswave store: one part per slice (or time
+// step), each part the balanced transform of that slice in the Figure-1
+// layout (see wavelet/plane.h), tiled. Format 1 is float32 OpenEXR (ZIP by
+// default; store/exr/), and every part's header says how to read it back:
 //
 //   lenswave.formatVersion  int     1
 //   lenswave.filter         string  filter set ("short-quadratic", ...)
@@ -25,7 +25,7 @@
 // alphabetically, lenswave.channels keeps their order.
 //
 // Format 2, the compact store (store/lws/, container in
-// io/container.h): the same attributes as text, plus
+// store/lws/container.h): the same attributes as text, plus
 //
 //   lenswave.transform      "integer" (reversible lifting, int32 coefficients)
 //                           | "float" (the float transform, float32 coefficients)
@@ -93,7 +93,7 @@ struct PartHeader {
   TransformKind transform = TransformKind::kFloat;
   ColorTransform color = ColorTransform::kNone;
   std::array<double, 2> detail_gain = {1, 1};  // integer transform: odd, even levels
-  GeoReference geo;  // lenswave.georef (io/georef.h's text form); GeoTIFF inputs only
+  GeoReference geo;  // lenswave.georef (common/georef.h's text form); GeoTIFF inputs only
 };
 
 // Checks sizes and levels that every store must satisfy (both formats).

@@ -2,7 +2,7 @@
 // section 3.3). Magnitudes must be comparable across levels: in an
 // orthonormal basis (normalized Haar) the coefficients themselves; for other
 // bases each coefficient times the L2 norm of its synthesis function (see
-// io/store_compress for the balanced filters).
+// pipeline/store_compress for the balanced filters).
 #pragma once
 #include <cstddef>
 #include <vector>

@@ -1,4 +1,4 @@
-// Internal to io/: PartHeader <-> OpenEXR header attributes.
+// Internal to store/exr/: PartHeader <-> OpenEXR header attributes.
 #pragma once
 #include <ImfHeader.h>
 

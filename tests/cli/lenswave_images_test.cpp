@@ -289,7 +289,7 @@ TEST(CliImages, GeoTiffKeepsItsPlaceThroughTheStore) {
     EXPECT_NE(json.find("\"size\":[\n    200,\n    120\n  ]"), std::string::npos) << json;
 
     // Level 2: 40 m pixels, shifted by the filter's phase (level_sampling,
-    // which tests/io/georef_test.cpp checks against the transform itself).
+    // which tests/common/georef_test.cpp checks against the transform itself).
     PartHeader h;
     h.filter = "bior2.2";
     const LevelSampling s2 = level_sampling(h, 2), s1 = level_sampling(h, 1);
