@@ -84,7 +84,7 @@ void add_info(CLI::App& app) {
           json_escape(*in).c_str(), static_cast<long long>(st.st_size), h.format_version, s->parts(), first, last,
           h.slice_count, h.original_width, h.original_height, h.padded_width, h.padded_height, ch.c_str(),
           pixel_type_name(h.pixel_type), lo, hi, h.filter.c_str(), h.levels, layout_name(h.layout), fit_name(h.fit),
-          h.tile_size, h.codec == StoreCodec::kCompact ? "lw" : exr_compression_name(h.compression), h.spacing[0],
+          h.tile_size, compression_label(h), h.spacing[0],
           h.spacing[1], h.spacing[2], store_codec_name(h.codec),
           transform_kind_name(h.transform), color_transform_name(h.color), georef_json(h.geo).c_str());
       return;
@@ -96,13 +96,7 @@ void add_info(CLI::App& app) {
     std::printf("  channels     %s, %s, values %g..%g\n", channels.c_str(), pixel_type_name(h.pixel_type), lo, hi);
     std::printf("  transform    %s, %d levels, %s layout (coarse image %dx%d)\n", h.filter.c_str(), h.levels,
                 layout_name(h.layout), h.padded_width >> h.levels, h.padded_height >> h.levels);
-    if (h.codec == StoreCodec::kCompact)
-      std::printf("  storage      %dx%d tiles, coefficient codec, %s coefficients, colour %s\n", h.tile_size, h.tile_size,
-                  h.transform == TransformKind::kInteger ? "int32 (reversible integer transform)" : "float32",
-                  color_transform_name(h.color));
-    else
-      std::printf("  storage      %dx%d tiles, OpenEXR %s compression, float32\n", h.tile_size, h.tile_size,
-                  exr_compression_name(h.compression));
+    std::printf("  storage      %s\n", storage_description(h).c_str());
     std::printf("  spacing      %g x %g x %g\n", h.spacing[0], h.spacing[1], h.spacing[2]);
     if (h.geo.valid) std::printf("  georef       %s\n", georef_text(h.geo).c_str());
     std::printf("  source       %s%s\n", h.source.c_str(), s->parts() > 1 ? " ..." : "");

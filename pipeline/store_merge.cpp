@@ -43,8 +43,7 @@ MergeResult merge_stores(const std::vector<std::string>& inputs, const std::stri
                                         transform_kind_name(p.header.transform) + " transform, unlike " + inputs[0]);
   const std::string ext = store_extension(a.codec);
   if (lower_extension(out) != ext)
-    throw IoError(out, std::string("a merged ") + (a.codec == StoreCodec::kCompact ? "compact" : "OpenEXR") +
-                           " store is named ." + ext);
+    throw IoError(out, std::string("a merged ") + store_format_name(a.codec) + " store is named ." + ext);
   std::vector<PartHeader> headers;
   for (const Part& p : parts) headers.push_back(p.header);
   const std::unique_ptr<StoreWriter> writer = create_store(out, headers);

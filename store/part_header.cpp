@@ -91,6 +91,24 @@ ExrCompression parse_exr_compression(const std::string& s) {
   throw std::invalid_argument("unknown compression '" + s + "' (zip, zips, piz, none)");
 }
 
+std::string storage_description(const PartHeader& h) {
+  char buf[200];
+  if (h.codec == StoreCodec::kCompact)
+    std::snprintf(buf, sizeof buf, "%dx%d tiles, coefficient codec, %s coefficients, colour %s", h.tile_size,
+                  h.tile_size, h.transform == TransformKind::kInteger ? "int32 (reversible integer transform)" : "float32",
+                  color_transform_name(h.color));
+  else
+    std::snprintf(buf, sizeof buf, "%dx%d tiles, OpenEXR %s compression, float32", h.tile_size, h.tile_size,
+                  exr_compression_name(h.compression));
+  return buf;
+}
+
+const char* compression_label(const PartHeader& h) {
+  return h.codec == StoreCodec::kCompact ? "lw" : exr_compression_name(h.compression);
+}
+
+const char* store_format_name(StoreCodec c) { return c == StoreCodec::kCompact ? "compact" : "OpenEXR"; }
+
 bool known_compression(const std::string& name) {
   for (const CompressionName& c : kCompressions)
     if (name == c.name) return true;

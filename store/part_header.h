@@ -96,6 +96,16 @@ struct PartHeader {
   GeoReference geo;  // lenswave.georef (common/georef.h's text form); GeoTIFF inputs only
 };
 
+// How a part's tiles are stored, as `info` says it: "64x64 tiles, coefficient
+// codec, float32 coefficients, colour none" or "64x64 tiles, OpenEXR zip
+// compression, float32".
+std::string storage_description(const PartHeader& h);
+// The compression `info --json` names: "lw" (the coefficient codec) or
+// OpenEXR's ("zip", "piz", ...).
+const char* compression_label(const PartHeader& h);
+// "compact" or "OpenEXR", for messages.
+const char* store_format_name(StoreCodec c);
+
 // Checks sizes and levels that every store must satisfy (both formats).
 void validate_part_header(const PartHeader& h, const std::string& path);
 
