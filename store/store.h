@@ -67,6 +67,7 @@ class StoreReader {
 
  protected:
   StoreReader(std::shared_ptr<const ByteSource> source, size_t cache_bytes);
+  const std::shared_ptr<const ByteSource>& shared_source() const { return source_; }
   // The formats' constructors call this once with every part's header;
   // it checks that the parts make one dataset. Throws IoError.
   void set_headers(std::vector<PartHeader> headers);

@@ -44,7 +44,6 @@ class ExrStoreReader : public StoreReader {
 
  private:
   std::unique_ptr<Handle> open_handle() const;
-  std::shared_ptr<const ByteSource> source_;
   mutable std::mutex mu_;
   mutable std::vector<std::unique_ptr<Handle>> idle_;  // handles no caller holds
 };

@@ -34,10 +34,10 @@ Imf::MultiPartInputFile& ExrStoreReader::Lease::file() { return *h_->file; }
 std::unique_ptr<ExrStoreReader::Handle> ExrStoreReader::open_handle() const {
   auto h = std::make_unique<Handle>();
   try {
-    h->stream = std::make_unique<ExrInputStream>(source_);
+    h->stream = std::make_unique<ExrInputStream>(shared_source());
     h->file = std::make_unique<Imf::MultiPartInputFile>(*h->stream);
   } catch (const std::exception& e) {
-    throw IoError(source_->name(), std::string("cannot read OpenEXR: ") + e.what());
+    throw IoError(name(), std::string("cannot read OpenEXR: ") + e.what());
   }
   h->parts.resize(static_cast<size_t>(std::max(0, h->file->parts())));
   return h;
@@ -56,8 +56,8 @@ ExrStoreReader::Lease ExrStoreReader::lease() const {
 }
 
 ExrStoreReader::ExrStoreReader(std::shared_ptr<const ByteSource> source, size_t cache_bytes)
-    : StoreReader(source, cache_bytes), source_(source) {
-  check_exr_headers(*source_);
+    : StoreReader(std::move(source), cache_bytes) {
+  check_exr_headers(this->source());
   std::unique_ptr<Handle> first = open_handle();
   const int parts = first->file->parts();
   if (parts <= 0) throw IoError(name(), "no parts");

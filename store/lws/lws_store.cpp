@@ -201,7 +201,7 @@ void LwsStoreWriter::commit() {
 // --- reading ---
 
 LwsStoreReader::LwsStoreReader(std::shared_ptr<const ByteSource> source, size_t cache_bytes)
-    : StoreReader(source, cache_bytes), container_(std::make_unique<ContainerReader>(source)) {
+    : StoreReader(source, cache_bytes), container_(std::make_unique<ContainerReader>(std::move(source))) {
   const std::string& path = name();
   if (container_->parts() <= 0) throw IoError(path, "no parts");
   std::vector<PartHeader> headers;
