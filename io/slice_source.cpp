@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "io/image_io.h"
+#include "common/atomic_file.h"
 #include "common/io_error.h"
 
 namespace lw {
@@ -334,13 +335,6 @@ std::set<std::string> image_extensions() {
   return std::set<std::string>(e.begin(), e.end());
 }
 
-std::string lower_ext(const std::string& path) {
-  const std::string e = std::filesystem::path(path).extension().string();
-  std::string l = e.empty() ? e : e.substr(1);
-  std::transform(l.begin(), l.end(), l.begin(), [](unsigned char c) { return std::tolower(c); });
-  return l;
-}
-
 bool is_nifti(const std::string& p) {
   const auto ends = [&](const char* s) { return p.size() >= std::strlen(s) && p.compare(p.size() - std::strlen(s), std::strlen(s), s) == 0; };
   return ends(".nii") || ends(".nii.gz");
@@ -366,7 +360,9 @@ std::unique_ptr<SliceSource> open_slices(const std::vector<std::string>& inputs,
     const std::set<std::string> exts = image_extensions();
     std::vector<std::string> files;
     for (const auto& e : std::filesystem::directory_iterator(in, ec))
-      if (e.is_regular_file() && exts.count(lower_ext(e.path().string()))) files.push_back(e.path().string());
+      // Of std::filesystem's extension: a dotfile such as ".png" has none, and is no image.
+      if (e.is_regular_file() && exts.count(lower_extension(e.path().extension().string())))
+        files.push_back(e.path().string());
     if (files.empty()) throw IoError(in, "no image files in this folder");
     return from_files(files);
   }
