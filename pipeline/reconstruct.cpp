@@ -27,13 +27,12 @@ Image reconstruct_level(const TransformData& t, int level, int threads, const st
     Image img;
     img.channel_names = h.channels;
     img.pixel_type = h.pixel_type;
-    // Crop to the samples that cover the original image at this level.
-    const bool pad = h.fit == Fit::kPad;
-    const int cw = pad ? (h.original_width + (1 << level) - 1) >> level : W >> level;
-    const int ch = pad ? (h.original_height + (1 << level) - 1) >> level : H >> level;
-    const bool back_to_original = !pad && level == 0;
-    img.width = back_to_original ? h.original_width : cw;
-    img.height = back_to_original ? h.original_height : ch;
+    // Crop to the samples that cover the original image at this level; a
+    // resampled build's level 0 is resized back to the original size.
+    const LevelExtent crop_to = original_extent(h, level);
+    const bool back_to_original = h.fit == Fit::kResample && level == 0;
+    img.width = back_to_original ? h.original_width : crop_to.width;
+    img.height = back_to_original ? h.original_height : crop_to.height;
     img.planes.resize(static_cast<size_t>(img.width) * img.height * h.channels.size());
     std::vector<float> work(static_cast<size_t>(W) * H);
     BalancedTransform2D<float> engine(s, {threads});
@@ -233,8 +232,9 @@ Image reconstruct_level(const StoreReader& store, int part, int level, bool crop
   if (!crop_to_original) return full;
   // Crop to the samples covering the original image.
   Image img = full;
-  img.width = (h.original_width + (1 << level) - 1) >> level;
-  img.height = (h.original_height + (1 << level) - 1) >> level;
+  const LevelExtent crop_to = original_extent(h, level);
+  img.width = crop_to.width;
+  img.height = crop_to.height;
   img.planes.resize(static_cast<size_t>(img.width) * img.height * h.channels.size());
   for (int c = 0; c < img.channels(); ++c)
     crop(PlaneView<const float>{full.plane(c), full.width, full.width, full.height},

@@ -97,6 +97,12 @@ bool known_compression(const std::string& name) {
   return false;
 }
 
+LevelExtent original_extent(const PartHeader& h, int level) {
+  if (h.fit == Fit::kPad)
+    return {(h.original_width + (1 << level) - 1) >> level, (h.original_height + (1 << level) - 1) >> level};
+  return {h.padded_width >> level, h.padded_height >> level};
+}
+
 LevelSampling level_sampling(const PartHeader& h, int level) {
   LevelSampling s;
   if (level <= 0) return s;  // level 0 is the input's own grid (also after --fit resample)

@@ -121,4 +121,15 @@ GeoReference parse_header_georef(const std::string& text, const std::string& pat
 // identity.
 LevelSampling level_sampling(const PartHeader& h, int level);
 
+// The samples of level `level` that cover the original image, which is what
+// the level is cropped to when shown or written: of a padded build the
+// top-left ceil(original / 2^level) (the rest repeats the edge), of a
+// resampled one the whole padded level (padded >> level). Here, with the
+// header, since it is a fact of the part's geometry, like level_sampling;
+// the pipeline and the viewer both crop by it.
+struct LevelExtent {
+  int width = 0, height = 0;
+};
+LevelExtent original_extent(const PartHeader& h, int level);
+
 }  // namespace lw

@@ -109,12 +109,13 @@ std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key) {
   }
   Image img;
   if (size == 0) {
-    // The context as shown: cropped to the original image's footprint.
-    const PartHeader& h = store_->header(part);
+    // The context as shown: cropped to the original image's footprint (a
+    // level that is not balanced-padded comes back cropped already).
+    const LevelExtent e = original_extent(store_->header(part), level);
     img = *whole;
-    if (h.fit == Fit::kPad) {
-      img.width = std::min(whole->width, (h.original_width + (1 << level) - 1) >> level);
-      img.height = std::min(whole->height, (h.original_height + (1 << level) - 1) >> level);
+    if (e.width < whole->width || e.height < whole->height) {
+      img.width = std::min(whole->width, e.width);
+      img.height = std::min(whole->height, e.height);
       img.planes.resize(static_cast<size_t>(img.width) * img.height * img.channels());
       for (int c = 0; c < img.channels(); ++c)
         for (int yy = 0; yy < img.height; ++yy)

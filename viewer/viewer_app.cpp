@@ -218,8 +218,8 @@ ContextExtent ViewerApp::extent() const {
   if (!store_) return {};
   const PartHeader& h = store_->reader->header(0);
   const int d = state_.session.context_level;
-  if (h.fit == Fit::kPad) return {(h.original_width + (1 << d) - 1) >> d, (h.original_height + (1 << d) - 1) >> d, d};
-  return {h.padded_width >> d, h.padded_height >> d, d};
+  const LevelExtent e = original_extent(h, d);
+  return {e.width, e.height, d};
 }
 
 RoiRequest ViewerApp::request_of(const QueryWindow& w) const {
