@@ -8,6 +8,7 @@
 
 #include "common/io_error.h"
 #include "io/image_backend.h"
+#include "pipeline/source_errors.h"
 #include "wavelet/color_transform.h"
 #include "wavelet/compression.h"
 #include "wavelet/error.h"
@@ -17,7 +18,7 @@
 namespace lw {
 
 Image reconstruct_level(const TransformData& t, int level, int threads, const std::string& source) {
-  try {
+  return with_source(source, [&] {
     const TransformHeader& h = t.header;
     const BalancedScheme& s = BalancedScheme::of(h.filter);
     const Layout layout = h.layout;
@@ -49,11 +50,7 @@ Image reconstruct_level(const TransformData& t, int level, int threads, const st
       }
     }
     return img;
-  } catch (const WaveletError& e) {
-    throw IoError(source, e.reason());
-  } catch (const std::invalid_argument& e) {
-    throw IoError(source, e.what());
-  }
+  });
 }
 
 namespace {
@@ -78,7 +75,7 @@ RoiReconstructor<T>& reconstructor(const BalancedScheme& scheme, int width, int 
 Image reconstruct_window(const PartHeader& h, const RoiRequest& req, const std::string& path,
                          const std::function<std::unique_ptr<CoefficientSource<float>>(int)>& source_of,
                          const std::function<const float*(int)>& context_of = nullptr, double keep = 1) {
-  try {
+  return with_source(path, [&] {
     if (!(keep > 0 && keep <= 1)) throw std::invalid_argument("the fraction of coefficients to keep must be in (0, 1]");
     const BalancedScheme& scheme = BalancedScheme::of(h.filter);
     RoiReconstructor<float>& roi = reconstructor<float>(scheme, h.padded_width, h.padded_height, h.levels);
@@ -102,11 +99,7 @@ Image reconstruct_window(const PartHeader& h, const RoiRequest& req, const std::
       else roi.reconstruct(src, req, out);
     }
     return img;
-  } catch (const WaveletError& e) {
-    throw IoError(path, e.reason());
-  } catch (const std::invalid_argument& e) {
-    throw IoError(path, e.what());
-  }
+  });
 }
 
 std::function<std::unique_ptr<CoefficientSource<float>>(int)> store_channels(const StoreReader& store, int part) {
@@ -121,7 +114,7 @@ std::function<std::unique_ptr<CoefficientSource<float>>(int)> store_channels(con
 Image reconstruct_window_integer(const StoreReader& store, int part, const RoiRequest& req, const Image* context,
                                  double keep) {
   const PartHeader& h = store.header(part);
-  try {
+  return with_source(store.name(), [&] {
     if (!(keep > 0 && keep <= 1)) throw std::invalid_argument("the fraction of coefficients to keep must be in (0, 1]");
     const BalancedScheme& scheme = BalancedScheme::of(h.filter);
     RoiReconstructor<int32_t>& roi = reconstructor<int32_t>(scheme, h.padded_width, h.padded_height, h.levels);
@@ -184,11 +177,7 @@ Image reconstruct_window_integer(const StoreReader& store, int part, const RoiRe
     if (out.capacity() > kKeep) std::vector<int32_t>().swap(out);
     if (ctx.capacity() > kKeep) std::vector<int32_t>().swap(ctx);
     return img;
-  } catch (const WaveletError& e) {
-    throw IoError(store.name(), e.reason());
-  } catch (const std::invalid_argument& e) {
-    throw IoError(store.name(), e.what());
-  }
+  });
 }
 
 bool integer_part(const StoreReader& store, int part) {

@@ -12,6 +12,7 @@
 
 #include "common/atomic_file.h"
 #include "common/io_error.h"
+#include "pipeline/source_errors.h"
 #include "store/store.h"
 #include "wavelet/error.h"
 #include "wavelet/parallel.h"
@@ -190,7 +191,7 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
   const FilterSet* filters;
   int levels;
   std::array<double, 2> gains = {1, 1};
-  try {
+  with_source_wavelet_errors(first_name, [&] {
     filters = &find_filter_set(!b.filter.empty() ? b.filter : integer ? default_integer_filter_name() : default_filter_name());
     levels = resolve_levels(info.width, info.height, *filters, info.pixel_type, b.levels, integer);
     if (integer) {
@@ -199,9 +200,7 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
       gains = {IntegerLineKernel(*filters, s.level(1)).lifting().detail_gain,
                IntegerLineKernel(*filters, s.level(2)).lifting().detail_gain};
     }
-  } catch (const WaveletError& e) {
-    throw IoError(first_name, e.reason());
-  }
+  });
   const bool streaming = b.fit == "pad" && b.layout == "balanced";
   const int W = info.width, H = info.height, C = static_cast<int>(info.channels.size());
   const long long per_slice = static_cast<long long>(W) * H;

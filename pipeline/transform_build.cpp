@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/io_error.h"
 #include "io/image_backend.h"
+#include "pipeline/source_errors.h"
 #include "wavelet/error.h"
 #include "wavelet/integer_exactness.h"
 #include "wavelet/layouts.h"
@@ -63,7 +63,7 @@ int resolve_levels(int width, int height, const FilterSet& f, PixelType type, in
 }
 
 TransformData build_transform(const Image& img, const BuildOptions& o, const std::string& source) {
-  try {
+  return with_source_wavelet_errors(source, [&] {
     const FilterSet& f = filter_or_default(o.filter);
     const BalancedScheme& s = BalancedScheme::of(f);
     const Layout layout = parse_layout(o.layout);
@@ -119,9 +119,7 @@ TransformData build_transform(const Image& img, const BuildOptions& o, const std
       else decompose(dst, s, levels, layout, {o.threads});
     }
     return t;
-  } catch (const WaveletError& e) {
-    throw IoError(source, e.reason());
-  }
+  });
 }
 
 
