@@ -20,6 +20,11 @@ void add_build(CLI::App& app) {
   auto raw = std::make_shared<std::string>();
   auto slices = std::make_shared<std::string>();
   auto o = std::make_shared<StoreBuildOptions>();
+  // The words for what is written, parsed in the callback (CLI11 has checked them).
+  auto codec = std::make_shared<std::string>(), transform = std::make_shared<std::string>(),
+       color = std::make_shared<std::string>();
+  auto fit = std::make_shared<std::string>("pad"), layout = std::make_shared<std::string>("balanced"),
+       compression = std::make_shared<std::string>("zip");
   auto stats = std::make_shared<bool>(false);
   auto quiet = std::make_shared<bool>(false);
   auto spacing = std::make_shared<std::string>();
@@ -28,13 +33,13 @@ void add_build(CLI::App& app) {
                   "Output store: .lws (compact: reversible integer transform for 8/16-bit input, coded tiles) or .exr "
                   "(float32 OpenEXR, readable by exrinfo/oiiotool); one tiled part per slice")
       ->required();
-  cmd->add_option("--codec", o->codec, "lw (the compact store) or exr (float32 OpenEXR); default: from the extension")
+  cmd->add_option("--codec", *codec, "lw (the compact store) or exr (float32 OpenEXR); default: from the extension")
       ->check(CLI::IsMember({"lw", "exr"}));
-  cmd->add_option("--transform", o->transform,
+  cmd->add_option("--transform", *transform,
                   "integer (reversible lifting, exact at any depth; default for 8/16-bit input in a .lws store) or "
                   "float (the filter bank in float32)")
       ->check(CLI::IsMember({"integer", "float"}));
-  cmd->add_option("--color", o->color,
+  cmd->add_option("--color", *color,
                   "Reversible colour transform of RGB(A) before the integer transform: rct (JPEG 2000's, default), "
                   "ycocg-r, or none")
       ->check(CLI::IsMember({"rct", "ycocg-r", "none"}));
@@ -45,13 +50,13 @@ void add_build(CLI::App& app) {
                   "Decomposition levels; default: deepest that keeps the coarse image >= 16 px (and, in the float "
                   "transform, integer data exact)")
       ->check(CLI::Range(1, 30));
-  cmd->add_option("--fit", o->build.fit,
+  cmd->add_option("--fit", *fit,
                   "pad: pad losslessly to m*2^L and crop back (default, streams); resample: resize to m*2^L as the seed")
       ->check(CLI::IsMember({"pad", "resample"}));
-  cmd->add_option("--layout", o->build.layout, "balanced (the seed's Figure 1, default), standard or nonstandard")
+  cmd->add_option("--layout", *layout, "balanced (the seed's Figure 1, default), standard or nonstandard")
       ->check(CLI::IsMember({"balanced", "standard", "nonstandard"}));
   cmd->add_option("--tile-size", o->build.tile_size, "Tile size in samples (default 64)")->check(CLI::Range(8, 4096));
-  cmd->add_option("--compression", o->compression, "OpenEXR stores: zip (default), zips, piz or none")
+  cmd->add_option("--compression", *compression, "OpenEXR stores: zip (default), zips, piz or none")
       ->check(CLI::IsMember({"zip", "zips", "piz", "none"}));
   cmd->add_option("--raw", *raw, "Read INPUT as a raw volume: WxHxD:uint8|uint16|float32[:le|be]");
   cmd->add_option("--slices", *slices, "Build only slices A-B (0-based, inclusive) into their own file; join with 'merge'");
@@ -82,6 +87,9 @@ void add_build(CLI::App& app) {
     refuse_output_over_input(*out, files);
     ProgressBar check("check", *quiet), build("build", *quiet);
     StoreBuildOptions opts = *o;
+    opts.build.fit = parse_fit(*fit);
+    opts.build.layout = parse_layout(*layout);
+    parse_store_choices(*compression, *codec, *transform, *color, *out, &opts);
     if (!spacing->empty()) {
       char tail = 0;
       if (std::sscanf(spacing->c_str(), "%f,%f,%f%c", &opts.spacing[0], &opts.spacing[1], &opts.spacing[2], &tail) != 3 ||

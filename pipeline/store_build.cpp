@@ -129,20 +129,33 @@ void build_integer_slice(RowReader& rows, const BalancedScheme& scheme, int leve
 
 }  // namespace
 
+void parse_store_choices(const std::string& compression, const std::string& codec, const std::string& transform,
+                         const std::string& color, const std::string& out, StoreBuildOptions* o) {
+  try {
+    o->compression = parse_exr_compression(compression);
+    o->codec = codec.empty() ? std::nullopt : std::optional<StoreCodec>(parse_store_codec(codec));
+    o->transform = transform.empty() ? std::nullopt : std::optional<TransformKind>(parse_transform_kind(transform));
+    o->color = color.empty() ? std::nullopt : std::optional<ColorTransform>(parse_color_transform(color));
+  } catch (const std::invalid_argument& e) {
+    throw IoError(out, e.what());
+  }
+}
+
 StoreKind resolve_store_kind(const StoreBuildOptions& o, const SliceInfo& info, const std::string& out) {
   StoreKind k;
   const std::string ext = lower_extension(out);
-  if (o.codec == "exr") k.codec = StoreCodec::kExr;
-  else if (o.codec == "lw") k.codec = StoreCodec::kCompact;
-  else if (o.codec.empty()) k.codec = ext == "exr" ? StoreCodec::kExr : StoreCodec::kCompact;
-  else throw IoError(out, "unknown codec '" + o.codec + "' (lw: the compact store, exr: float32 OpenEXR)");
+  k.codec = o.codec ? *o.codec : ext == "exr" ? StoreCodec::kExr : StoreCodec::kCompact;
   if (k.codec == StoreCodec::kExr && ext != "exr")
     throw IoError(out, "an OpenEXR store (--codec exr) is named .exr");
   if (k.codec == StoreCodec::kCompact && ext != "lws")
     throw IoError(out, ext == "exr" ? "a compact store is not an OpenEXR file: name it .lws, or use --codec exr"
                                     : "stores are named .lws (compact) or .exr (float32 OpenEXR)");
-  const bool lossless_layout = o.build.fit == "pad" && o.build.layout == "balanced";
-  if (o.transform == "integer") {
+  const bool lossless_layout = o.build.fit == Fit::kPad && o.build.layout == Layout::kBalanced;
+  if (!o.transform) {
+    k.transform = k.codec == StoreCodec::kCompact && is_integer(info.pixel_type) && lossless_layout
+                      ? TransformKind::kInteger
+                      : TransformKind::kFloat;
+  } else if (*o.transform == TransformKind::kInteger) {
     if (k.codec == StoreCodec::kExr)
       throw IoError(out, "the OpenEXR store holds the float transform: --transform integer needs a .lws store");
     if (!is_integer(info.pixel_type))
@@ -150,26 +163,17 @@ StoreKind resolve_store_kind(const StoreBuildOptions& o, const SliceInfo& info, 
                              pixel_type_name(info.pixel_type) + ")");
     if (!lossless_layout) throw IoError(out, "--transform integer needs --fit pad and --layout balanced");
     k.transform = TransformKind::kInteger;
-  } else if (o.transform == "float") {
-    k.transform = TransformKind::kFloat;
-  } else if (o.transform.empty()) {
-    k.transform = k.codec == StoreCodec::kCompact && is_integer(info.pixel_type) && lossless_layout
-                      ? TransformKind::kInteger
-                      : TransformKind::kFloat;
   } else {
-    throw IoError(out, "unknown transform '" + o.transform + "' (integer, float)");
+    k.transform = TransformKind::kFloat;
   }
   const bool rgb = info.channels.size() >= 3;
-  if (o.color.empty()) {
+  if (!o.color) {
     k.color = (k.transform == TransformKind::kInteger && rgb) ? kDefaultColor : ColorTransform::kNone;
   } else {
-    try {
-      k.color = parse_color_transform(o.color);
-    } catch (const std::invalid_argument& e) {
-      throw IoError(out, e.what());
-    }
+    k.color = *o.color;
     if (k.color != ColorTransform::kNone && (k.transform != TransformKind::kInteger || !rgb))
-      throw IoError(out, "--color " + o.color + " needs RGB(A) input and the integer transform");
+      throw IoError(out, std::string("--color ") + color_transform_name(k.color) +
+                             " needs RGB(A) input and the integer transform");
   }
   return k;
 }
@@ -184,8 +188,6 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
   if (first < 0 || last >= count || first > last)
     throw IoError(first_name, "--slices " + std::to_string(first) + "-" + std::to_string(last) + " is outside the " +
                                   std::to_string(count) + " slices 0-" + std::to_string(count - 1));
-  if (!known_compression(o.compression))
-    throw IoError(out, "unknown compression '" + o.compression + "' (zip, zips, piz, none)");
   const StoreKind kind = resolve_store_kind(o, info, out);
   const bool integer = kind.transform == TransformKind::kInteger;
   const FilterSet* filters;
@@ -201,7 +203,7 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
                IntegerLineKernel(*filters, s.level(2)).lifting().detail_gain};
     }
   });
-  const bool streaming = b.fit == "pad" && b.layout == "balanced";
+  const bool streaming = b.fit == Fit::kPad && b.layout == Layout::kBalanced;
   const int W = info.width, H = info.height, C = static_cast<int>(info.channels.size());
   const long long per_slice = static_cast<long long>(W) * H;
   Progress checking(o, 0, per_slice * (last - first + 1)), progress(o, 1, per_slice * (last - first + 1));
@@ -249,10 +251,10 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
     PartHeader h;
     h.filter = filters->name;
     h.levels = levels;
-    h.layout = parse_layout(b.layout);
+    h.layout = b.layout;
     h.original_width = W;
     h.original_height = H;
-    h.fit = parse_fit(b.fit);
+    h.fit = b.fit;
     h.pixel_type = info.pixel_type;
     h.value_min = vmin[z];
     h.value_max = vmax[z];
@@ -263,7 +265,7 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
     h.source = src.name(z);
     h.geo = src.geo;
     h.tile_size = b.tile_size;
-    h.compression = parse_exr_compression(o.compression);
+    h.compression = o.compression;
     h.codec = kind.codec;
     h.transform = kind.transform;
     h.color = kind.color;

@@ -5,6 +5,7 @@
 #pragma once
 #include <array>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "io/slice_source.h"
@@ -15,11 +16,12 @@ namespace lw {
 
 struct StoreBuildOptions {
   BuildOptions build;                // filter, levels, fit, layout, threads, tile size
-  std::string compression = "zip";   // zip | zips | piz | none (OpenEXR stores)
-  // Empty: chosen (see resolve_store_kind). codec: "lw" (compact store,
-  // .lws) | "exr" (float32 OpenEXR, .exr); transform: "integer" | "float";
-  // color: "rct" | "ycocg-r" | "none".
-  std::string codec, transform, color;
+  ExrCompression compression = ExrCompression::kZip;  // OpenEXR stores
+  // Unset: chosen (see resolve_store_kind). codec: kCompact (.lws) | kExr
+  // (float32 OpenEXR, .exr); color: kNone is asked for, not chosen.
+  std::optional<StoreCodec> codec;
+  std::optional<TransformKind> transform;
+  std::optional<ColorTransform> color;
   bool allow_nonfinite = false;      // store NaN/Inf instead of refusing them
   int first_slice = 0, last_slice = -1;  // inclusive range of slices to build (-1: the last)
   // Called now and then with the phase (0: checking the input, 1: building),
@@ -50,6 +52,14 @@ StoreKind resolve_store_kind(const StoreBuildOptions& o, const SliceInfo& info, 
 
 // The colour transform a compact integer RGB build uses unless told.
 constexpr ColorTransform kDefaultColor = ColorTransform::kRct;
+
+// The command line's and Python's words for what a build writes, into `o`:
+// compression "zip" | "zips" | "piz" | "none"; codec "lw" | "exr", transform
+// "integer" | "float", color "rct" | "ycocg-r" | "none", each empty for
+// "choose". A word that is none of these throws IoError naming the output
+// (the message build_store gave when these were strings).
+void parse_store_choices(const std::string& compression, const std::string& codec, const std::string& transform,
+                         const std::string& color, const std::string& out, StoreBuildOptions* o);
 
 // Throws IoError naming the offending file; the output then does not exist.
 StoreBuildStats build_store(const SliceSource& source, const std::string& out, const StoreBuildOptions& options);

@@ -33,9 +33,9 @@ int default_levels(int width, int height, const std::string& filter, PixelType t
   return levels;
 }
 
-void transform_size(int width, int height, int levels, const std::string& fit, const FilterSet& filters,
+void transform_size(int width, int height, int levels, Fit fit, const FilterSet& filters,
                     int* padded_width, int* padded_height) {
-  if (fit == "pad") {
+  if (fit == Fit::kPad) {
     *padded_width = padded_length(width, levels);
     *padded_height = padded_length(height, levels);
     return;
@@ -66,10 +66,8 @@ TransformData build_transform(const Image& img, const BuildOptions& o, const std
   return with_source_wavelet_errors(source, [&] {
     const FilterSet& f = filter_or_default(o.filter);
     const BalancedScheme& s = BalancedScheme::of(f);
-    const Layout layout = parse_layout(o.layout);
+    const Layout layout = o.layout;
     const int levels = resolve_levels(img.width, img.height, f, img.pixel_type, o.levels);
-    if (o.fit != "pad" && o.fit != "resample")
-      throw WaveletError("build", "unknown fit '" + o.fit + "' (known: pad, resample)");
     const double largest = largest_float_input(f, levels);
     for (int c = 0; c < img.channels(); ++c) {
       const float* p = img.plane(c);
@@ -97,7 +95,7 @@ TransformData build_transform(const Image& img, const BuildOptions& o, const std
     h.layout = layout;
     h.original_width = img.width;
     h.original_height = img.height;
-    h.fit = parse_fit(o.fit);
+    h.fit = o.fit;
     h.pixel_type = img.pixel_type;
     h.channels = img.channel_names;
     h.tile_size = o.tile_size;
@@ -109,7 +107,7 @@ TransformData build_transform(const Image& img, const BuildOptions& o, const std
     BalancedTransform2D<float> engine(s, {o.threads});
     for (int c = 0; c < img.channels(); ++c) {
       PlaneView<float> dst{t.plane(c), W, W, H};
-      if (o.fit == "pad") {
+      if (o.fit == Fit::kPad) {
         pad_replicate(PlaneView<const float>{img.plane(c), img.width, img.width, img.height}, dst);
       } else {
         const std::vector<float> r = image_backend().resize(img.plane(c), img.width, img.height, W, H);

@@ -12,8 +12,8 @@ namespace lw {
 struct BuildOptions {
   std::string filter;          // empty: the default (short-quadratic)
   int levels = -1;             // -1: default_levels()
-  std::string fit = "pad";     // "pad" (lossless) or "resample" (to m * 2^L, as the seed)
-  std::string layout = "balanced";
+  Fit fit = Fit::kPad;         // kPad (lossless) or kResample (to m * 2^L, as the seed)
+  Layout layout = Layout::kBalanced;
   int threads = 0;             // 0: all cores
   int tile_size = 64;
   bool allow_nonfinite = false;  // keep NaN/Inf pixels instead of refusing them
@@ -25,9 +25,9 @@ struct BuildOptions {
 int default_levels(int width, int height, const std::string& filter, PixelType type, bool integer_transform = false);
 
 // The transform's (padded) size for an image of width x height: lossless
-// padding to multiples of 2^levels (fit "pad") or the nearest m * 2^levels
-// (fit "resample", m at least the scheme's minimum coarse length).
-void transform_size(int width, int height, int levels, const std::string& fit, const FilterSet& filters,
+// padding to multiples of 2^levels (Fit::kPad) or the nearest m * 2^levels
+// (Fit::kResample, m at least the scheme's minimum coarse length).
+void transform_size(int width, int height, int levels, Fit fit, const FilterSet& filters,
                     int* padded_width, int* padded_height);
 
 // The depth a build uses: `requested` (or the default when < 0), checked

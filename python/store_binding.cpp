@@ -124,14 +124,8 @@ Store build(const pb::object& source, const pb::object& path, const std::optiona
   StoreBuildOptions o;
   o.build.filter = filter.value_or("");
   o.build.levels = levels.value_or(-1);
-  o.build.fit = fit;
-  o.build.layout = layout;
   o.build.threads = threads;
   o.build.tile_size = tile_size;
-  o.compression = compression;
-  o.transform = transform.value_or("");
-  o.color = color.value_or("");
-  o.codec = codec.value_or("");
   o.allow_nonfinite = allow_nonfinite;
   // The command line's option checks (CLI11's ranges in cli/cmd_build.cpp).
   if (tile_size < 8 || tile_size > 4096) throw pb::value_error("build: tile_size must be within 8..4096");
@@ -171,6 +165,12 @@ Store build(const pb::object& source, const pb::object& path, const std::optiona
   }
   {
     pb::gil_scoped_release nogil;
+    // The words parsed after the input is opened, where build_store parsed
+    // them when they were strings, fit and layout last as there: a bad layout
+    // is lenswave.Error ("layout: ..."), a bad fit ValueError, as they were.
+    parse_store_choices(compression, codec.value_or(""), transform.value_or(""), color.value_or(""), out, &o);
+    o.build.layout = parse_layout(layout);
+    o.build.fit = parse_fit(fit);
     build_store(*src, out, o);
   }
   src.reset();  // drops the array with the GIL held

@@ -69,7 +69,20 @@ void validate_part_header(const PartHeader& h, const std::string& path) {
 }
 
 const char* transform_kind_name(TransformKind t) { return t == TransformKind::kInteger ? "integer" : "float"; }
+
+TransformKind parse_transform_kind(const std::string& s) {
+  if (s == "integer") return TransformKind::kInteger;
+  if (s == "float") return TransformKind::kFloat;
+  throw std::invalid_argument("unknown transform '" + s + "' (integer, float)");
+}
+
 const char* store_codec_name(StoreCodec c) { return c == StoreCodec::kCompact ? "lw" : "exr"; }
+
+StoreCodec parse_store_codec(const std::string& s) {
+  if (s == "lw") return StoreCodec::kCompact;
+  if (s == "exr") return StoreCodec::kExr;
+  throw std::invalid_argument("unknown codec '" + s + "' (lw: the compact store, exr: float32 OpenEXR)");
+}
 
 const char* fit_name(Fit f) { return f == Fit::kResample ? "resample" : "pad"; }
 

@@ -56,7 +56,8 @@ constexpr int kCompactStoreFormatVersion = 2;  // the compact store
 // What the coefficients are: float32 of the filter bank, or int32 of its
 // reversible lifting form.
 enum class TransformKind { kFloat, kInteger };
-const char* transform_kind_name(TransformKind t);  // "float", "integer"
+const char* transform_kind_name(TransformKind t);        // "float", "integer"
+TransformKind parse_transform_kind(const std::string& s);  // throws std::invalid_argument
 
 // How the input was brought to m * 2^L: lossless edge padding, or resizing.
 enum class Fit { kPad, kResample };
@@ -70,7 +71,8 @@ ExrCompression parse_exr_compression(const std::string& s);  // throws std::inva
 
 // Which file a store is: OpenEXR (format 1) or the compact container (format 2).
 enum class StoreCodec { kExr, kCompact };
-const char* store_codec_name(StoreCodec c);  // "exr", "lw"
+const char* store_codec_name(StoreCodec c);        // "exr", "lw"
+StoreCodec parse_store_codec(const std::string& s);  // throws std::invalid_argument
 
 struct PartHeader {
   int format_version = kStoreFormatVersion;

@@ -98,7 +98,7 @@ TEST(TransformJobs, ResampleFitUsesPowerOfTwoMultiples) {
   const Image img = random_image(99, 70, 1, PixelType::kUInt8, 3);
   BuildOptions o;
   o.levels = 3;
-  o.fit = "resample";
+  o.fit = Fit::kResample;
   const TransformData tr = build_transform(img, o, "mem");
   EXPECT_EQ(tr.header.padded_width % 8, 0);
   EXPECT_EQ(tr.header.padded_width, 96);  // round(99/8) = 12

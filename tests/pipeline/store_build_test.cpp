@@ -107,8 +107,8 @@ TEST(StoreBuild, RefusesNonFiniteUnlessAllowed) {
   for (const char* fit : {"pad", "resample"})
     for (const char* layout : {"balanced", "standard"}) {
       StoreBuildOptions p = o;
-      p.build.fit = fit;
-      p.build.layout = layout;
+      p.build.fit = parse_fit(fit);
+      p.build.layout = parse_layout(layout);
       EXPECT_NO_THROW(build_store(*src, dir + "/out_" + fit + layout + ".exr", p)) << fit << " " << layout;
       p.allow_nonfinite = false;
       EXPECT_THROW(build_store(*src, dir + "/no_" + fit + layout + ".exr", p), IoError) << fit << " " << layout;
@@ -125,7 +125,7 @@ TEST(StoreBuild, RefusesMagnitudesTheFloatTransformWouldOverflow) {
   const auto src = open_slices({dir + "/huge.exr"});
   for (const char* fit : {"pad", "resample"}) {
     StoreBuildOptions o;
-    o.build.fit = fit;
+    o.build.fit = parse_fit(fit);
     try {
       build_store(*src, dir + "/out.exr", o);
       FAIL() << fit;
@@ -174,6 +174,32 @@ TEST(StoreBuild, SliceRanges) {
   parse_slice_range("4", &a, &b);
   EXPECT_EQ(b, 4);
   EXPECT_THROW(parse_slice_range("7-3", &a, &b), std::invalid_argument);
+}
+
+// The command line's and Python's words become the options' enums; a word
+// that is none of them is refused naming the output, with the message the
+// build gave when the options were strings.
+TEST(StoreBuild, ChoicesParsedFromWords) {
+  StoreBuildOptions o;
+  parse_store_choices("piz", "exr", "float", "none", "s.exr", &o);
+  EXPECT_EQ(o.compression, ExrCompression::kPiz);
+  EXPECT_EQ(o.codec, StoreCodec::kExr);
+  EXPECT_EQ(o.transform, TransformKind::kFloat);
+  EXPECT_EQ(o.color, ColorTransform::kNone);  // asked for, not chosen
+  parse_store_choices("zip", "", "", "", "s.lws", &o);
+  EXPECT_FALSE(o.codec || o.transform || o.color);
+  const auto message = [&](const char* compression, const char* codec, const char* transform, const char* color) {
+    try {
+      parse_store_choices(compression, codec, transform, color, "s.lws", &o);
+    } catch (const IoError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(message("x", "", "", ""), "s.lws: unknown compression 'x' (zip, zips, piz, none)");
+  EXPECT_EQ(message("zip", "x", "", ""), "s.lws: unknown codec 'x' (lw: the compact store, exr: float32 OpenEXR)");
+  EXPECT_EQ(message("zip", "", "x", ""), "s.lws: unknown transform 'x' (integer, float)");
+  EXPECT_EQ(message("zip", "", "", "x"), "s.lws: unknown colour transform 'x' (known: rct, ycocg-r, none)");
 }
 
 }  // namespace

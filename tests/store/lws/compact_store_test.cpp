@@ -94,7 +94,7 @@ TEST(CompactStore, ExactForEveryFilterBitDepthChannelCountAndDepth) {
           o.build.levels = levels;
           o.build.tile_size = 16 << (rng() % 3);
           const bool ycocg = channels > 1 && n % 2;
-          if (ycocg) o.color = "ycocg-r";
+          if (ycocg) o.color = ColorTransform::kYCoCgR;
           const std::string path = dir + "/s.lws";
           SCOPED_TRACE(f.name + " " + pixel_type_name(t) + " " + std::to_string(channels) + " channels " +
                        std::to_string(w) + "x" + std::to_string(h) + " L=" + std::to_string(levels));
@@ -242,8 +242,8 @@ TEST(CompactStore, RefusesImpossibleKinds) {
   const std::string dir = test::temp_dir("compact_kinds");
   MemorySource gray({test_image(32, 32, 1, PixelType::kUInt8, 1)});
   MemorySource flt({test::noise_image(32, 32, {"Y"}, PixelType::kFloat, 1)});
-  const auto fails = [&](const SliceSource& s, const std::string& out, const std::string& transform,
-                         const std::string& color, const std::string& needle) {
+  const auto fails = [&](const SliceSource& s, const std::string& out, std::optional<TransformKind> transform,
+                         std::optional<ColorTransform> color, const std::string& needle) {
     StoreBuildOptions o;
     o.transform = transform;
     o.color = color;
@@ -255,10 +255,10 @@ TEST(CompactStore, RefusesImpossibleKinds) {
     }
     EXPECT_FALSE(std::filesystem::exists(dir + "/" + out));
   };
-  fails(gray, "x.exr", "integer", "", "needs a .lws store");
-  fails(flt, "x.lws", "integer", "", "needs 8- or 16-bit integer input");
-  fails(gray, "x.lws", "", "rct", "needs RGB(A) input");
-  fails(gray, "x.png", "", "", "stores are named .lws");
+  fails(gray, "x.exr", TransformKind::kInteger, std::nullopt, "needs a .lws store");
+  fails(flt, "x.lws", TransformKind::kInteger, std::nullopt, "needs 8- or 16-bit integer input");
+  fails(gray, "x.lws", std::nullopt, ColorTransform::kRct, "needs RGB(A) input");
+  fails(gray, "x.png", std::nullopt, std::nullopt, "stores are named .lws");
   EXPECT_FALSE(test::has_temporaries(dir));
 }
 
