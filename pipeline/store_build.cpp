@@ -219,22 +219,20 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
     auto rows = src.open(z);
     std::vector<float> row(static_cast<size_t>(W) * C);
     float lo = INFINITY, hi = -INFINITY;
+    bool too_large = false;  // refused once the whole slice is read: a NaN anywhere is named first
     for (int y = 0; y < H; ++y) {
       rows->next(row.data());
-      for (size_t i = 0; i < row.size(); ++i) {
-        const float v = row[i];
-        if (!std::isfinite(v)) {
-          if (!o.allow_nonfinite)
-            throw IoError(src.name(z), "pixel " + std::to_string(i % W) + "," + std::to_string(y) + " of channel " +
-                                           info.channels[i / W] + " is NaN or infinite (--allow-nonfinite stores it anyway)");
-          continue;
-        }
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-      }
+      const SampleCheck k = check_finite_and_range(row.data(), row.size(), largest);
+      if (k.nonfinite != SampleCheck::kNone && !o.allow_nonfinite)
+        throw IoError(src.name(z), "pixel " + std::to_string(k.nonfinite % W) + "," + std::to_string(y) +
+                                       " of channel " + info.channels[k.nonfinite / W] +
+                                       " is NaN or infinite (--allow-nonfinite stores it anyway)");
+      too_large = too_large || k.too_large != SampleCheck::kNone;
+      lo = std::min(lo, k.lo);
+      hi = std::max(hi, k.hi);
       if (y % 64 == 63 || y == H - 1) checking.add(static_cast<long long>(W) * (y % 64 + 1));
     }
-    if (std::max(-static_cast<double>(lo), static_cast<double>(hi)) > largest) {
+    if (too_large) {
       char buf[200];
       std::snprintf(buf, sizeof buf,
                     "values reach %g; the float transform with %s at %d levels takes magnitudes up to %.3g "
@@ -248,30 +246,20 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
 
   std::vector<PartHeader> parts;
   for (int z = first; z <= last; ++z) {
-    PartHeader h;
-    h.filter = filters->name;
-    h.levels = levels;
-    h.layout = b.layout;
-    h.original_width = W;
-    h.original_height = H;
-    h.fit = b.fit;
-    h.pixel_type = info.pixel_type;
+    PartHeader h = transform_header(W, H, info.channels, info.pixel_type, *filters, levels, b);
     h.value_min = vmin[z];
     h.value_max = vmax[z];
-    h.channels = info.channels;
     h.slice = z;
     h.slice_count = count;
     h.spacing = o.spacing[0] > 0 ? o.spacing : src.spacing;
     h.source = src.name(z);
     h.geo = src.geo;
-    h.tile_size = b.tile_size;
     h.compression = o.compression;
     h.codec = kind.codec;
     h.transform = kind.transform;
     h.color = kind.color;
     h.detail_gain = gains;
     if (kind.codec == StoreCodec::kCompact) h.format_version = kCompactStoreFormatVersion;
-    transform_size(W, H, levels, b.fit, *filters, &h.padded_width, &h.padded_height);
     parts.push_back(h);
   }
   // Pass 2: transform and write.

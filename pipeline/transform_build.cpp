@@ -62,46 +62,62 @@ int resolve_levels(int width, int height, const FilterSet& f, PixelType type, in
   return levels;
 }
 
+SampleCheck check_finite_and_range(const float* v, size_t n, double largest) {
+  SampleCheck k;
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(v[i])) {
+      if (k.nonfinite == SampleCheck::kNone) k.nonfinite = i;
+      continue;
+    }
+    if (k.too_large == SampleCheck::kNone && std::fabs(v[i]) > largest) k.too_large = i;
+    k.lo = std::min(k.lo, v[i]);
+    k.hi = std::max(k.hi, v[i]);
+  }
+  return k;
+}
+
+TransformHeader transform_header(int width, int height, const std::vector<std::string>& channels, PixelType type,
+                                 const FilterSet& filters, int levels, const BuildOptions& o) {
+  TransformHeader h;
+  h.filter = filters.name;
+  h.levels = levels;
+  h.layout = o.layout;
+  h.original_width = width;
+  h.original_height = height;
+  h.fit = o.fit;
+  h.pixel_type = type;
+  h.channels = channels;
+  h.tile_size = o.tile_size;
+  transform_size(width, height, levels, o.fit, filters, &h.padded_width, &h.padded_height);
+  return h;
+}
+
 TransformData build_transform(const Image& img, const BuildOptions& o, const std::string& source) {
   return with_source_wavelet_errors(source, [&] {
     const FilterSet& f = filter_or_default(o.filter);
     const BalancedScheme& s = BalancedScheme::of(f);
-    const Layout layout = o.layout;
     const int levels = resolve_levels(img.width, img.height, f, img.pixel_type, o.levels);
     const double largest = largest_float_input(f, levels);
     for (int c = 0; c < img.channels(); ++c) {
       const float* p = img.plane(c);
-      const size_t n = static_cast<size_t>(img.width) * img.height;
-      for (size_t i = 0; i < n; ++i) {
-        const auto where = [&] {
-          return "pixel " + std::to_string(i % img.width) + "," + std::to_string(i / img.width) + " of channel " +
-                 img.channel_names[c];
-        };
-        if (!std::isfinite(p[i])) {
-          if (o.allow_nonfinite) continue;
-          throw WaveletError("build", where() + " is NaN or infinite");
-        }
-        if (std::fabs(p[i]) > largest)
-          throw WaveletError("build", where() + " is " + std::to_string(p[i]) + "; the float transform with " + f.name +
-                                          " at " + std::to_string(levels) + " levels takes magnitudes up to " +
-                                          std::to_string(largest) + " (scale the data, or use fewer levels)");
-      }
+      const SampleCheck k = check_finite_and_range(p, static_cast<size_t>(img.width) * img.height, largest);
+      // The first offending pixel of the plane; NaN and infinities pass when allowed.
+      const size_t i = o.allow_nonfinite ? k.too_large : std::min(k.nonfinite, k.too_large);
+      if (i == SampleCheck::kNone) continue;
+      const std::string where = "pixel " + std::to_string(i % img.width) + "," + std::to_string(i / img.width) +
+                                " of channel " + img.channel_names[c];
+      if (i == k.nonfinite) throw WaveletError("build", where + " is NaN or infinite");
+      throw WaveletError("build", where + " is " + std::to_string(p[i]) + "; the float transform with " + f.name +
+                                      " at " + std::to_string(levels) + " levels takes magnitudes up to " +
+                                      std::to_string(largest) + " (scale the data, or use fewer levels)");
     }
 
     TransformData t;
+    t.header = transform_header(img.width, img.height, img.channel_names, img.pixel_type, f, levels, o);
     TransformHeader& h = t.header;
-    h.filter = f.name;
-    h.levels = levels;
-    h.layout = layout;
-    h.original_width = img.width;
-    h.original_height = img.height;
-    h.fit = o.fit;
-    h.pixel_type = img.pixel_type;
-    h.channels = img.channel_names;
-    h.tile_size = o.tile_size;
+    const Layout layout = h.layout;
     h.value_min = img.planes.empty() ? 0.f : *std::min_element(img.planes.begin(), img.planes.end());
     h.value_max = img.planes.empty() ? 0.f : *std::max_element(img.planes.begin(), img.planes.end());
-    transform_size(img.width, img.height, levels, o.fit, f, &h.padded_width, &h.padded_height);
     const int W = h.padded_width, H = h.padded_height;
     t.planes.resize(static_cast<size_t>(W) * H * img.channels());
     BalancedTransform2D<float> engine(s, {o.threads});

@@ -1,7 +1,10 @@
 // An Image to its transform held in memory: the depth and size a build
 // uses, and the checks that the input can be transformed.
 #pragma once
+#include <cstddef>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "common/image.h"
 #include "pipeline/transform_file.h"
@@ -34,6 +37,24 @@ void transform_size(int width, int height, int levels, Fit fit, const FilterSet&
 // against the size and float32 exactness. Throws WaveletError saying why not.
 int resolve_levels(int width, int height, const FilterSet& filters, PixelType type, int requested,
                    bool integer_transform = false);
+
+// The checks that samples can go through the float transform, over a run
+// of n of them: the first NaN or infinite one, the first finite one whose
+// magnitude exceeds `largest` (largest_float_input), and the range of the
+// finite ones. The callers word the refusal (build_transform, build_store).
+struct SampleCheck {
+  static constexpr size_t kNone = std::numeric_limits<size_t>::max();
+  size_t nonfinite = kNone, too_large = kNone;  // index of the first such sample
+  float lo = std::numeric_limits<float>::infinity(), hi = -std::numeric_limits<float>::infinity();
+};
+SampleCheck check_finite_and_range(const float* v, size_t n, double largest);
+
+// The header of a transform of `width` x `height` samples of `channels`
+// (type `type`) through `filters` at `levels` levels, as `o` asks: the
+// filter, depth, layout, fit, both sizes, the pixel type, the channels and
+// the tile size. The value range and a store's own fields are the caller's.
+TransformHeader transform_header(int width, int height, const std::vector<std::string>& channels, PixelType type,
+                                 const FilterSet& filters, int levels, const BuildOptions& o);
 
 // Pads (or resamples), checks and transforms every channel. `source` names
 // the input in error messages. Throws IoError.
