@@ -1,6 +1,7 @@
 # Pipelines: slice sources (io/) through the transform (wavelet/) into stores
 # (store/) and back: build, reconstruct, compress, merge.
 add_library(lenswave_pipeline STATIC
+  slice_build.cpp
   store_build.cpp
   store_compress.cpp
   store_merge.cpp

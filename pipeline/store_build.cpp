@@ -12,14 +12,13 @@
 
 #include "common/atomic_file.h"
 #include "common/io_error.h"
+#include "pipeline/slice_build.h"
 #include "pipeline/source_errors.h"
 #include "store/store.h"
 #include "wavelet/error.h"
 #include "wavelet/parallel.h"
 #include "wavelet/sizing.h"
 #include "wavelet/lifting_kernels.h"
-#include "wavelet/streaming_decompose.h"
-#include "wavelet/streaming_lifting.h"
 
 namespace lw {
 
@@ -84,47 +83,6 @@ void for_each_slice(int first, int last, int threads, const std::function<void(i
       }
     }
   });
-}
-
-// One slice through the reversible integer transform, streamed: rows are
-// rounded to int32 (exact for 8/16-bit input), colour-transformed, padded
-// by repeating the last column and row, and pushed through one streaming
-// lifting decomposer per channel.
-void build_integer_slice(RowReader& rows, const BalancedScheme& scheme, int levels, int W, int H, int PW, int PH, int C,
-                         ColorTransform color,
-                         const std::function<void(int, int, int, int, const int32_t*)>& put,
-                         const std::function<void(long long)>& progress, float* lo, float* hi) {
-  int32_t vlo = INT32_MAX, vhi = INT32_MIN;
-  std::vector<std::unique_ptr<IntegerStreamingDecomposer>> dec;
-  for (int c = 0; c < C; ++c)
-    dec.push_back(std::make_unique<IntegerStreamingDecomposer>(
-        scheme, PW, PH, levels, [&put, c](int y, int x, int w, const int32_t* v) { put(c, y, x, w, v); }));
-  std::vector<float> row(static_cast<size_t>(W) * C);
-  std::vector<int32_t> padded(static_cast<size_t>(PW) * C);
-  for (int y = 0; y < PH; ++y) {
-    if (y < H) {
-      rows.next(row.data());
-      for (int c = 0; c < C; ++c) {
-        int32_t* p = padded.data() + static_cast<size_t>(c) * PW;
-        const float* r = row.data() + static_cast<size_t>(c) * W;
-        for (int x = 0; x < W; ++x) {
-          p[x] = static_cast<int32_t>(std::lrint(r[x]));
-          vlo = std::min(vlo, p[x]);
-          vhi = std::max(vhi, p[x]);
-        }
-      }
-      if (color != ColorTransform::kNone)
-        forward_color(color, padded.data(), padded.data() + PW, padded.data() + 2 * static_cast<size_t>(PW), W);
-      for (int c = 0; c < C; ++c) {
-        int32_t* p = padded.data() + static_cast<size_t>(c) * PW;
-        std::fill(p + W, p + PW, p[W - 1]);  // lossless padding: repeat the last column
-      }
-    }  // below the image: the last row again
-    for (int c = 0; c < C; ++c) dec[c]->push_row(padded.data() + static_cast<size_t>(c) * PW);
-    if (y % 64 == 63 || y == PH - 1) progress(static_cast<long long>(W) * std::min(64, y % 64 + 1) * H / PH);
-  }
-  *lo = static_cast<float>(vlo);
-  *hi = static_cast<float>(vhi);
 }
 
 }  // namespace
@@ -265,61 +223,38 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
   // Pass 2: transform and write.
   const std::unique_ptr<StoreWriter> writer = create_store(out, parts);
   const BalancedScheme& scheme = BalancedScheme::of(*filters);
-  for_each_slice(first, last, b.threads, [&](int z) {
-    const int part = z - first;
-    const int PW = parts[part].padded_width, PH = parts[part].padded_height;
-    auto rows = src.open(z);
-    if (integer) {
+  const SliceShape shape{W, H, parts.front().padded_width, parts.front().padded_height, C, levels};  // every part's
+  const ProgressSink done = [&](long long n) { progress.add(n); };
+  // One way of building for the whole build (slice_build.h), chosen here.
+  std::function<void(int part, RowReader& rows, const std::string& name)> build_slice;
+  if (integer) {
+    build_slice = [&](int part, RowReader& rows, const std::string&) {
       float lo = 0, hi = 0;
-      build_integer_slice(*rows, scheme, levels, W, H, PW, PH, C, kind.color, [&](int c, int y, int x, int w, const int32_t* v) {
+      build_integer_slice(rows, scheme, shape, kind.color, [&](int c, int y, int x, int w, const int32_t* v) {
         writer->put(part, c, y, x, w, v);
-      }, [&](long long n) { progress.add(n); }, &lo, &hi);
+      }, done, &lo, &hi);
       writer->set_value_range(part, lo, hi);
-      return;
-    }
-    if (streaming) {
-      std::vector<std::unique_ptr<StreamingDecomposer>> dec;
-      for (int c = 0; c < C; ++c)
-        dec.push_back(std::make_unique<StreamingDecomposer>(scheme, PW, PH, levels,
-                                                            [&, c](int y, int x, int w, const float* v) {
-                                                              writer->put(part, c, y, x, w, v);
-                                                            }));
-      std::vector<float> row(static_cast<size_t>(W) * C), padded(static_cast<size_t>(PW) * C);
-      for (int y = 0; y < PH; ++y) {
-        if (y < H) {
-          rows->next(row.data());
-          for (int c = 0; c < C; ++c) {
-            float* p = padded.data() + static_cast<size_t>(c) * PW;
-            std::copy(row.begin() + static_cast<std::ptrdiff_t>(c) * W, row.begin() + static_cast<std::ptrdiff_t>(c + 1) * W, p);
-            std::fill(p + W, p + PW, p[W - 1]);  // lossless padding: repeat the last column
-          }
-        }  // below the image: the last row again
-        for (int c = 0; c < C; ++c) dec[c]->push_row(padded.data() + static_cast<size_t>(c) * PW);
-        if (y % 64 == 63 || y == PH - 1) progress.add(static_cast<long long>(W) * std::min(64, y % 64 + 1) * H / PH);
-      }
-      return;
-    }
-    Image img;
-    img.width = W;
-    img.height = H;
-    img.channel_names = info.channels;
-    img.pixel_type = info.pixel_type;
-    img.planes.resize(static_cast<size_t>(W) * H * C);
-    std::vector<float> row(static_cast<size_t>(W) * C);
-    for (int y = 0; y < H; ++y) {
-      rows->next(row.data());
-      for (int c = 0; c < C; ++c)
-        std::copy(row.begin() + static_cast<std::ptrdiff_t>(c) * W, row.begin() + static_cast<std::ptrdiff_t>(c + 1) * W,
-                  img.plane(c) + static_cast<size_t>(y) * W);
-    }
-    BuildOptions bo = b;
-    bo.levels = levels;
-    bo.threads = 1;
-    bo.allow_nonfinite = o.allow_nonfinite;
-    const TransformData t = build_transform(img, bo, src.name(z));
-    for (int c = 0; c < C; ++c)
-      for (int y = 0; y < PH; ++y) writer->put(part, c, y, 0, PW, t.plane(c) + static_cast<size_t>(y) * PW);
-    progress.add(per_slice);
+    };
+  } else if (streaming) {
+    build_slice = [&](int part, RowReader& rows, const std::string&) {
+      build_float_streaming_slice(rows, scheme, shape, [&](int c, int y, int x, int w, const float* v) {
+        writer->put(part, c, y, x, w, v);
+      }, done);
+    };
+  } else {
+    BuildOptions whole = b;
+    whole.levels = levels;
+    whole.threads = 1;  // slices are built in parallel instead
+    whole.allow_nonfinite = o.allow_nonfinite;
+    build_slice = [&, whole](int part, RowReader& rows, const std::string& name) {
+      build_whole_slice(rows, info, whole, name, shape, [&](int c, int y, int x, int w, const float* v) {
+        writer->put(part, c, y, x, w, v);
+      }, done);
+    };
+  }
+  for_each_slice(first, last, b.threads, [&](int z) {
+    auto rows = src.open(z);
+    build_slice(z - first, *rows, src.name(z));
   });
   writer->commit();
 

@@ -1,0 +1,47 @@
+// One slice of a store build, made one of three ways: through the reversible
+// integer transform, streamed; through the float transform, streamed
+// (balanced layout, padded fit); or whole in memory (other layouts, --fit
+// resample). build_store picks one for the whole build and runs it on every
+// slice; the coefficients go to `put`, rows of a channel as they are done.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "io/slice_source.h"
+#include "pipeline/transform_build.h"
+#include "wavelet/balanced_scheme.h"
+#include "wavelet/color_transform.h"
+
+namespace lw {
+
+// A slice's sizes: width x height samples in, padded_width x padded_height
+// coefficients out, per channel.
+struct SliceShape {
+  int width = 0, height = 0, padded_width = 0, padded_height = 0, channels = 0, levels = 0;
+};
+
+// Coefficients w samples long of channel c, row y, from column x.
+template <class T>
+using CoefficientSink = std::function<void(int c, int y, int x, int w, const T* v)>;
+// Input samples done since the last call, now and then.
+using ProgressSink = std::function<void(long long samples)>;
+
+// Rows rounded to int32 (exact for 8/16-bit input), colour-transformed,
+// padded by repeating the last column and row, and pushed through one
+// streaming lifting decomposer per channel. *lo, *hi: the input's range.
+void build_integer_slice(RowReader& rows, const BalancedScheme& scheme, const SliceShape& s, ColorTransform color,
+                         const CoefficientSink<int32_t>& put, const ProgressSink& progress, float* lo, float* hi);
+
+// Rows padded by repeating the last column and row, pushed through one
+// streaming float decomposer per channel.
+void build_float_streaming_slice(RowReader& rows, const BalancedScheme& scheme, const SliceShape& s,
+                                 const CoefficientSink<float>& put, const ProgressSink& progress);
+
+// The slice read whole and transformed by build_transform with `o` (its
+// levels resolved), every padded row then handed on. `source` names the
+// slice in build_transform's refusals.
+void build_whole_slice(RowReader& rows, const SliceInfo& info, const BuildOptions& o, const std::string& source,
+                       const SliceShape& s, const CoefficientSink<float>& put, const ProgressSink& progress);
+
+}  // namespace lw
