@@ -69,7 +69,20 @@ void validate_part_header(const PartHeader& h, const std::string& path) {
 }
 
 const char* transform_kind_name(TransformKind t) { return t == TransformKind::kInteger ? "integer" : "float"; }
+
+TransformKind parse_transform_kind(const std::string& s) {
+  if (s == "integer") return TransformKind::kInteger;
+  if (s == "float") return TransformKind::kFloat;
+  throw std::invalid_argument("unknown transform '" + s + "' (integer, float)");
+}
+
 const char* store_codec_name(StoreCodec c) { return c == StoreCodec::kCompact ? "lw" : "exr"; }
+
+StoreCodec parse_store_codec(const std::string& s) {
+  if (s == "lw") return StoreCodec::kCompact;
+  if (s == "exr") return StoreCodec::kExr;
+  throw std::invalid_argument("unknown codec '" + s + "' (lw: the compact store, exr: float32 OpenEXR)");
+}
 
 const char* fit_name(Fit f) { return f == Fit::kResample ? "resample" : "pad"; }
 
@@ -113,6 +126,12 @@ bool known_compression(const std::string& name) {
   for (const CompressionName& c : kCompressions)
     if (name == c.name) return true;
   return false;
+}
+
+LevelExtent original_extent(const PartHeader& h, int level) {
+  if (h.fit == Fit::kPad)
+    return {(h.original_width + (1 << level) - 1) >> level, (h.original_height + (1 << level) - 1) >> level};
+  return {h.padded_width >> level, h.padded_height >> level};
 }
 
 LevelSampling level_sampling(const PartHeader& h, int level) {
