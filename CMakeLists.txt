@@ -36,6 +36,8 @@ if(LENSWAVE_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(LENSWAVE_SANITIZE)
+  # Tests that bound a child with RLIMIT_AS skip under ASan (tests/test_util.h).
+  add_compile_definitions(LENSWAVE_SANITIZED)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

@@ -1,13 +1,21 @@
 // Shared helpers for the tests: random planes and comparisons.
 #pragma once
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
 #include <random>
 #include <string>
 #include <utility>
@@ -73,6 +81,114 @@ inline std::pair<int, std::string> run_command(const std::string& cmd) {
   while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+
+// AddressSanitizer reserves terabytes of address space for its shadow, so
+// RLIMIT_AS cannot bound a sanitized process: tests that rely on it skip.
+#if defined(__SANITIZE_ADDRESS__) || defined(LENSWAVE_SANITIZED)
+#define LENSWAVE_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define LENSWAVE_TEST_SANITIZED 1
+#endif
+#endif
+#ifndef LENSWAVE_TEST_SANITIZED
+#define LENSWAVE_TEST_SANITIZED 0
+#endif
+inline constexpr bool kSanitized = LENSWAVE_TEST_SANITIZED;
+
+// Limits for a child process; 0 = none.
+struct ChildLimits {
+  long long address_space_bytes = 0;  // RLIMIT_AS, set in the child before it runs
+  int seconds = 0;                    // wall clock: SIGKILL after this long
+};
+
+struct ChildResult {
+  bool exited = false;   // exited normally (else killed by `signal`)
+  int code = -1;         // exit status when exited
+  int signal = 0;        // the signal that ended it
+  bool timed_out = false;
+  long long max_rss_kib = 0;  // peak resident set size (getrusage of the child)
+  double seconds = 0;
+  std::string out;  // stdout and stderr together
+  bool ok() const { return exited && code == 0 && !timed_out; }
+  std::string describe() const {
+    std::string s = timed_out ? "timed out" : exited ? "exit " + std::to_string(code) : "killed by signal " + std::to_string(signal);
+    return s + ", peak RSS " + std::to_string(max_rss_kib / 1024) + " MiB, " + std::to_string(seconds) + " s\n" + out;
+  }
+};
+
+// Runs `body` in a forked child under `limits` (its return value is the
+// exit status; an exception escaping it is exit 3, its what() printed) and
+// waits for it. The child's stdout and stderr are captured.
+inline ChildResult run_in_child(const std::function<int()>& body, const ChildLimits& limits = {}) {
+  char log[] = "/tmp/lenswave_child_XXXXXX";
+  const int fd = mkstemp(log);
+  if (fd < 0) return {};
+  std::fflush(nullptr);
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(fd, 1);
+    dup2(fd, 2);
+    if (limits.address_space_bytes > 0) {
+      const rlimit r{static_cast<rlim_t>(limits.address_space_bytes), static_cast<rlim_t>(limits.address_space_bytes)};
+      setrlimit(RLIMIT_AS, &r);
+    }
+    int code = 3;
+    try {
+      code = body();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "uncaught exception: %s\n", e.what());
+    } catch (...) {
+      std::fprintf(stderr, "uncaught exception\n");
+    }
+    std::fflush(nullptr);
+    _exit(code);
+  }
+  ChildResult res;
+  int status = 0;
+  rusage ru{};
+  for (;;) {
+    const pid_t w = wait4(pid, &status, limits.seconds > 0 ? WNOHANG : 0, &ru);
+    if (w == pid) break;
+    if (w < 0 && errno != EINTR) break;
+    if (limits.seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::seconds(limits.seconds)) {
+      res.timed_out = true;
+      kill(pid, SIGKILL);
+      wait4(pid, &status, 0, &ru);
+      break;
+    }
+    if (w == 0) usleep(2000);
+  }
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  res.exited = WIFEXITED(status);
+  res.code = res.exited ? WEXITSTATUS(status) : -1;
+  res.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  res.max_rss_kib = ru.ru_maxrss;
+  close(fd);
+  std::ifstream in(log, std::ios::binary);
+  res.out.assign(std::istreambuf_iterator<char>(in), {});
+  std::remove(log);
+  return res;
+}
+
+// Runs a program (argv[0] is its path) in a child under `limits`, with
+// `env` ("NAME=value") added to this process's environment.
+inline ChildResult run_program(const std::vector<std::string>& argv, const ChildLimits& limits,
+                               const std::vector<std::string>& env = {}) {
+  return run_in_child(
+      [&] {
+        for (const std::string& e : env) putenv(const_cast<char*>(e.c_str()));
+        std::vector<char*> args;
+        for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+        args.push_back(nullptr);
+        execv(args[0], args.data());
+        std::perror(args[0]);
+        return 127;
+      },
+      limits);
 }
 
 }  // namespace lw::test
