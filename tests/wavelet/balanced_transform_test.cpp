@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "tests/test_util.h"
+#include "wavelet/balanced_scheme.h"
+#include "wavelet/dense_matrix.h"
 #include "wavelet/error.h"
 #include "wavelet/sizing.h"
 
@@ -56,19 +58,44 @@ TEST(BalancedTransform, PerfectReconstructionAtMaximumDepth) {
   }
 }
 
-// Balanced: one level of a W x H image leaves a (W/2) x (H/2) coarse image
-// that is exactly the level-1 approximation, and the sizes add up to W x H.
+// Balanced: L levels of a W x H image leave a (W>>L) x (H>>L) coarse image
+// that is exactly the level-L approximation: the seed's analysis matrix of
+// each level (balanced_scheme.h, rows 0..n-1 give C) applied to the rows and
+// then the columns of the previous level's coarse image, on random data
+// (a constant image would pass for any filter with unit sum).
+std::vector<double> coarse_by_matrices(std::vector<double> img, int w, int h, const BalancedScheme& s, int levels) {
+  for (int k = 1; k <= levels; ++k) {
+    bool ok_w = false, ok_h = false;
+    const DenseMatrix aw = analysis_matrix(s.filters(), s.level(k), w / 2, &ok_w);
+    const DenseMatrix ah = analysis_matrix(s.filters(), s.level(k), h / 2, &ok_h);
+    EXPECT_TRUE(ok_w && ok_h);
+    std::vector<double> rows(static_cast<size_t>(w / 2) * h, 0.0), out(static_cast<size_t>(w / 2) * (h / 2), 0.0);
+    for (int y = 0; y < h; ++y)
+      for (int i = 0; i < w / 2; ++i)
+        for (int x = 0; x < w; ++x) rows[y * (w / 2) + i] += aw(i, x) * img[y * w + x];
+    for (int j = 0; j < h / 2; ++j)
+      for (int y = 0; y < h; ++y)
+        for (int i = 0; i < w / 2; ++i) out[j * (w / 2) + i] += ah(j, y) * rows[y * (w / 2) + i];
+    img = out;
+    w /= 2;
+    h /= 2;
+  }
+  return img;
+}
+
 TEST(BalancedTransform, CoarseQuadrantIsTheLevelApproximation) {
   std::mt19937 rng(3);
-  const BalancedScheme& s = BalancedScheme::of("short-quadratic");
-  const int w = 64, h = 48;
-  std::vector<double> img(static_cast<size_t>(w) * h, 7.25);  // constant image
-  balanced_decompose(test::view(img, w, h), s, 3);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const bool coarse = x < (w >> 3) && y < (h >> 3);
-      EXPECT_NEAR(img[y * w + x], coarse ? 7.25 : 0.0, 1e-12) << x << "," << y;
-    }
+  for (const char* name : {"short-quadratic", "cubic-inverse-powers", "bior2.2"}) {
+    const BalancedScheme& s = BalancedScheme::of(name);
+    const int w = 64, h = 48, levels = 3;
+    const std::vector<double> orig = test::random_plane<double>(w, h, rng);
+    const std::vector<double> want = coarse_by_matrices(orig, w, h, s, levels);
+    std::vector<double> img = orig;
+    balanced_decompose(test::view(img, w, h), s, levels);
+    for (int y = 0; y < (h >> levels); ++y)
+      for (int x = 0; x < (w >> levels); ++x)
+        ASSERT_NEAR(img[y * w + x], want[y * (w >> levels) + x], 1e-12) << name << " " << x << "," << y;
+  }
 }
 
 // Threads are an option, never part of the maths: bit-identical results.

@@ -38,8 +38,28 @@ TEST(ColorTransform, RoundTripsExactly) {
   EXPECT_EQ(b, 200 - 100);
 }
 
-// Damaged data (anything in int32) must not overflow: no UB under UBSan.
+// Damaged data (anything in int32) must not overflow: no UB under UBSan
+// (the sanitizer build is what checks this loop; any value out is fine).
+// Within the range real data and its coefficients take (well past 16 bits),
+// both transforms are exact round trips either way round.
 TEST(ColorTransform, ExtremeValuesDoNotOverflow) {
+  const std::vector<int32_t> in_range = {-(1 << 24), -65535, -257, -1, 0, 1, 2, 3, 255, 256, 65535, (1 << 24) - 1};
+  for (ColorTransform c : {ColorTransform::kRct, ColorTransform::kYCoCgR})
+    for (int32_t r0 : in_range)
+      for (int32_t g0 : in_range)
+        for (int32_t b0 : in_range) {
+          int32_t r = r0, g = g0, b = b0;
+          forward_color(c, &r, &g, &b, 1);
+          inverse_color(c, &r, &g, &b, 1);
+          ASSERT_EQ(r, r0) << static_cast<int>(c) << " " << r0 << "," << g0 << "," << b0;
+          ASSERT_EQ(g, g0) << static_cast<int>(c) << " " << r0 << "," << g0 << "," << b0;
+          ASSERT_EQ(b, b0) << static_cast<int>(c) << " " << r0 << "," << g0 << "," << b0;
+          inverse_color(c, &r, &g, &b, 1);
+          forward_color(c, &r, &g, &b, 1);
+          ASSERT_EQ(r, r0);
+          ASSERT_EQ(g, g0);
+          ASSERT_EQ(b, b0);
+        }
   std::vector<int32_t> v = {INT32_MIN, INT32_MAX, -1, 0};
   for (ColorTransform c : {ColorTransform::kRct, ColorTransform::kYCoCgR})
     for (int32_t a : v)

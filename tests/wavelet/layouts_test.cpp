@@ -59,15 +59,22 @@ TEST(Layouts, PerfectReconstructionAllLayouts) {
 }
 
 // Stopping at level K leaves the level-K approximation, which for every
-// layout is the 2D low-pass of the image: a constant stays that constant.
+// layout is the 2D low-pass of the image: the same top-left samples for all
+// three layouts, and the balanced layout's own coarse image, on random data
+// (a constant would pass for any filter with unit sum).
 TEST(Layouts, PartialReconstructionGivesApproximation) {
+  std::mt19937 rng(11);
   const BalancedScheme& s = BalancedScheme::of("bior2.2");
+  const std::vector<double> orig = test::random_plane<double>(32, 32, rng);
+  std::vector<double> coarse = orig;
+  decompose(test::view(coarse, 32, 32), s, 1, Layout::kBalanced);
   for (Layout layout : {Layout::kBalanced, Layout::kStandard, Layout::kNonstandard}) {
-    std::vector<double> img(32 * 32, 3.5);
+    std::vector<double> img = orig;
     decompose(test::view(img, 32, 32), s, 3, layout);
     reconstruct(test::view(img, 32, 32), s, 3, 1, layout);
     for (int y = 0; y < 16; ++y)
-      for (int x = 0; x < 16; ++x) ASSERT_NEAR(img[y * 32 + x], 3.5, 1e-12) << layout_name(layout);
+      for (int x = 0; x < 16; ++x)
+        ASSERT_NEAR(img[y * 32 + x], coarse[y * 32 + x], 1e-12) << layout_name(layout) << " " << x << "," << y;
   }
 }
 
