@@ -12,16 +12,20 @@ namespace lw {
 namespace {
 
 // Every 8- and 16-bit pixel comes back bit for bit after rounding, for every
-// filter set, at the deepest depth it accepts (capped at 7 to keep the test
-// small; tools/measure_integer_exactness covers 11), on full-range noise.
+// filter set, at the deepest depth it accepts (capped at 9, where the
+// coarse image is 2^-9 of a side and the 16-bit limits of the high-gain sets
+// start to matter; tools/measure_integer_exactness covers 11), on
+// full-range noise.
 TEST(IntegerExactness, RoundTripWithinLimits) {
+  constexpr int kMaxLevels = 9;
   std::mt19937 rng(31);
   for (const FilterSet& f : filter_sets()) {
     const BalancedScheme& s = BalancedScheme::of(f);
     for (int bits : {8, 16}) {
       const int limit = exact_levels_limit(f, bits);
-      const int levels = limit < 0 ? 7 : std::min(limit, 7);
-      const int w = (s.level(levels).min_coarse + 1 + static_cast<int>(rng() % 3)) << levels;
+      const int levels = limit < 0 ? kMaxLevels : std::min(limit, kMaxLevels);
+      const int extra = static_cast<int>(rng() % 3);  // a random width, but the smallest at 8 and 9 levels
+      const int w = (s.level(levels).min_coarse + 1 + (levels > 7 ? 0 : extra)) << levels;
       const int h = (s.level(levels).min_coarse + 1) << levels;
       const float top = static_cast<float>((1 << bits) - 1);
       std::vector<float> img(static_cast<size_t>(w) * h);

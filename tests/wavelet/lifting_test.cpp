@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 
 #include "tests/test_util.h"
 #include "wavelet/balanced_transform.h"
@@ -228,6 +229,29 @@ TEST(Lifting, Bior22IsTheJpeg2000FiveThree) {
   EXPECT_DOUBLE_EQ(ls.steps[1].taps[0].weight, 0.25);
   EXPECT_DOUBLE_EQ(ls.steps[1].taps[1].weight, 0.25);
   EXPECT_DOUBLE_EQ(ls.detail_gain, -0.5);
+}
+
+// Damaged or extreme data: a coefficient that would leave int32 is refused
+// with a WaveletError naming the way out, never wrapped around silently.
+// Samples alternating between the ends of int32 make every detail about
+// 2^32, for every filter set; data in the 8/16-bit range passes.
+TEST(Lifting, IntegerOverflowIsRefused) {
+  for (const FilterSet& f : filter_sets()) {
+    const BalancedScheme& s = BalancedScheme::of(f);
+    SCOPED_TRACE(f.name);
+    const int n = 16;
+    std::vector<int32_t> line(2 * n), c(n), d(n);
+    for (int i = 0; i < 2 * n; ++i) line[i] = (i % 2) ? INT32_MAX : INT32_MIN;
+    const IntegerLineKernel k(f, s.level(1));
+    try {
+      k.analyze_line(line.data(), n, c.data(), d.data());
+      ADD_FAILURE() << "no refusal";
+    } catch (const WaveletError& e) {
+      EXPECT_NE(std::string(e.what()).find("32-bit range"), std::string::npos) << e.what();
+    }
+    for (int i = 0; i < 2 * n; ++i) line[i] = (i % 2) ? 65535 : 0;
+    EXPECT_NO_THROW(k.analyze_line(line.data(), n, c.data(), d.data()));
+  }
 }
 
 }  // namespace
