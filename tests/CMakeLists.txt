@@ -16,8 +16,7 @@ add_executable(wavelet_tests
   wavelet/parallel_test.cpp
   wavelet/roi_test.cpp
   wavelet/sizing_test.cpp
-  wavelet/streaming_decompose_test.cpp
-  wavelet/streaming_lifting_test.cpp)
+  wavelet/streaming_decompose_test.cpp)
 target_link_libraries(wavelet_tests PRIVATE lenswave_wavelet GTest::gtest_main)
 gtest_discover_tests(wavelet_tests DISCOVERY_TIMEOUT 60)
 

@@ -11,7 +11,6 @@
 #include "wavelet/error.h"
 #include "wavelet/lifting_kernels.h"
 #include "wavelet/lifting_scheme.h"
-#include "wavelet/roi.h"
 #include "wavelet/sizing.h"
 
 namespace lw {
@@ -103,48 +102,6 @@ TEST(Lifting, OneAndThreeDimensionalRoundTrips) {
     balanced_decompose_3d(v.data(), W, H, D, s, 2, true);
     balanced_reconstruct_3d(v.data(), W, H, D, s, 2, true);
     EXPECT_EQ(v, vol);
-  }
-}
-
-// A query window of an integer transform is exactly the crop of the full
-// reconstruction (EXPECT_EQ, not a tolerance), windows on the borders too.
-TEST(Lifting, RoiEqualsCropExactly) {
-  std::mt19937 rng(11);
-  for (const FilterSet& f : filter_sets()) {
-    const BalancedScheme& s = BalancedScheme::of(f);
-    SCOPED_TRACE(f.name);
-    for (int t = 0; t < 3; ++t) {
-      const int L = 2 + static_cast<int>(rng() % 4);
-      const int W = (s.level(L).min_coarse + 3 + static_cast<int>(rng() % 10)) << L;
-      const int H = (s.level(L).min_coarse + 3 + static_cast<int>(rng() % 10)) << L;
-      std::vector<int32_t> tr = random_ints(static_cast<size_t>(W) * H, 16, rng);
-      BalancedTransform2D<int32_t> engine(s);
-      engine.decompose(test::view(tr, W, H), L);
-      PlaneSource<int32_t> src(PlaneView<const int32_t>{tr.data(), W, W, H});
-      RoiReconstructor<int32_t> roi(s, W, H, L);
-      for (int q = 0; q < 10; ++q) {
-        const int d = static_cast<int>(rng() % (L + 1)), r = static_cast<int>(rng() % (d + 1));
-        const int wd = W >> d, hd = H >> d;
-        const int ww = 1 + static_cast<int>(rng() % std::min(wd, 32)), wh = 1 + static_cast<int>(rng() % std::min(hd, 32));
-        const auto place = [&](int extent, int size) {
-          const int k = static_cast<int>(rng() % 3);
-          return k == 0 ? 0 : k == 1 ? extent - size : static_cast<int>(rng() % (extent - size + 1));
-        };
-        const RoiRequest req{d, place(wd, ww), place(hd, wh), ww, wh, r};
-        std::vector<int32_t> full = tr, ctx = tr;
-        engine.reconstruct(test::view(full, W, H), L, d - r);
-        engine.reconstruct(test::view(ctx, W, H), L, d);
-        const int ow = ww << r, oh = wh << r;
-        std::vector<int32_t> out(static_cast<size_t>(ow) * oh), out2(out.size()), want(out.size());
-        roi.reconstruct(src, req, test::view(out, ow, oh));
-        roi.reconstruct(src, req, PlaneView<const int32_t>{ctx.data(), W, W >> d, H >> d}, test::view(out2, ow, oh));
-        for (int y = 0; y < oh; ++y)
-          for (int x = 0; x < ow; ++x)
-            want[static_cast<size_t>(y) * ow + x] = full[static_cast<size_t>((req.y << r) + y) * W + (req.x << r) + x];
-        ASSERT_EQ(out, want) << "window " << req.x << "," << req.y << " level " << d << " up " << r;
-        ASSERT_EQ(out2, want) << "from the context";
-      }
-    }
   }
 }
 

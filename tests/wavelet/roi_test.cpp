@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <type_traits>
+
 #include "tests/test_util.h"
 #include "wavelet/balanced_transform.h"
 #include "wavelet/error.h"
@@ -23,19 +26,40 @@ class CountingSource : public PlaneSource<T> {
 
 // A window's result equals the crop of the full reconstruction at level
 // d - r, for random windows (a third of them on the borders), every filter
-// set, from the coarsest level and from a given context image.
-TEST(Roi, EqualsCropOfFullReconstruction) {
+// set, from the coarsest level and from a given context image; for both
+// engines (float filter bank, integer lifting) as one typed test. The same
+// kernels on the same samples: bit-identical (EXPECT_EQ), as the README says.
+template <class T>
+class RoiOf : public ::testing::Test {};
+using SampleTypes = ::testing::Types<float, int32_t>;
+TYPED_TEST_SUITE(RoiOf, SampleTypes);
+
+template <class T>
+std::vector<T> coefficients_source(int w, int h, std::mt19937& rng) {
+  if constexpr (std::is_same_v<T, int32_t>) {
+    std::vector<int32_t> v(static_cast<size_t>(w) * h);
+    for (int32_t& x : v) x = static_cast<int32_t>(rng() % 65536);
+    return v;
+  } else {
+    return test::random_plane<T>(w, h, rng, 0, 255);
+  }
+}
+
+TYPED_TEST(RoiOf, EqualsCropOfFullReconstruction) {
+  using T = TypeParam;
   std::mt19937 rng(17);
   for (const FilterSet& f : filter_sets()) {
     const BalancedScheme& s = BalancedScheme::of(f);
-    for (int t = 0; t < 4; ++t) {
+    SCOPED_TRACE(f.name);
+    for (int t = 0; t < 3; ++t) {
       const int L = 2 + static_cast<int>(rng() % 4);
       const int W = (s.level(L).min_coarse + 3 + static_cast<int>(rng() % 12)) << L;
       const int H = (s.level(L).min_coarse + 3 + static_cast<int>(rng() % 12)) << L;
-      std::vector<float> tr = test::random_plane<float>(W, H, rng, 0, 255);
-      balanced_decompose(test::view(tr, W, H), s, L);
-      PlaneSource<float> src(PlaneView<const float>{tr.data(), W, W, H});
-      RoiReconstructor<float> roi(s, W, H, L);
+      std::vector<T> tr = coefficients_source<T>(W, H, rng);
+      BalancedTransform2D<T> engine(s);
+      engine.decompose(test::view(tr, W, H), L);
+      PlaneSource<T> src(PlaneView<const T>{tr.data(), W, W, H});
+      RoiReconstructor<T> roi(s, W, H, L);
       for (int q = 0; q < 8; ++q) {
         const int d = static_cast<int>(rng() % (L + 1)), r = static_cast<int>(rng() % (d + 1));
         const int wd = W >> d, hd = H >> d;
@@ -45,24 +69,18 @@ TEST(Roi, EqualsCropOfFullReconstruction) {
           return k == 0 ? 0 : k == 1 ? extent - size : static_cast<int>(rng() % (extent - size + 1));
         };
         const RoiRequest req{d, place(wd, ww), place(hd, wh), ww, wh, r};
-        std::vector<float> full = tr;
-        balanced_reconstruct(test::view(full, W, H), s, L, d - r);
-        std::vector<float> ctx = tr;
-        balanced_reconstruct(test::view(ctx, W, H), s, L, d);
-        std::vector<float> out((ww << r) * (wh << r)), out2(out.size());
-        roi.reconstruct(src, req, test::view(out, ww << r, wh << r));
-        roi.reconstruct(src, req, PlaneView<const float>{ctx.data(), W, W >> d, H >> d},
-                        test::view(out2, ww << r, wh << r));
-        double worst = 0, worst2 = 0;
-        for (int y = 0; y < (wh << r); ++y)
-          for (int x = 0; x < (ww << r); ++x) {
-            const float want = full[static_cast<size_t>((req.y << r) + y) * W + (req.x << r) + x];
-            worst = std::max(worst, std::fabs(double(out[y * (ww << r) + x]) - want));
-            worst2 = std::max(worst2, std::fabs(double(out2[y * (ww << r) + x]) - want));
-          }
-        // The same kernels on the same samples: bit-identical, as the README says.
-        ASSERT_EQ(worst, 0) << f.name << " d=" << d << " r=" << r;
-        ASSERT_EQ(worst2, 0) << f.name << " context d=" << d << " r=" << r;
+        std::vector<T> full = tr, ctx = tr;
+        engine.reconstruct(test::view(full, W, H), L, d - r);
+        engine.reconstruct(test::view(ctx, W, H), L, d);
+        const int ow = ww << r, oh = wh << r;
+        std::vector<T> out(static_cast<size_t>(ow) * oh), out2(out.size()), want(out.size());
+        roi.reconstruct(src, req, test::view(out, ow, oh));
+        roi.reconstruct(src, req, PlaneView<const T>{ctx.data(), W, W >> d, H >> d}, test::view(out2, ow, oh));
+        for (int y = 0; y < oh; ++y)
+          for (int x = 0; x < ow; ++x)
+            want[static_cast<size_t>(y) * ow + x] = full[static_cast<size_t>((req.y << r) + y) * W + (req.x << r) + x];
+        ASSERT_EQ(out, want) << "window " << req.x << "," << req.y << " level " << d << " up " << r;
+        ASSERT_EQ(out2, want) << "from the context";
       }
     }
   }

@@ -1,15 +1,50 @@
+// Both streaming decomposers, float (streaming_decompose.h) and integer
+// (streaming_lifting.h), as one typed test: row by row gives exactly the
+// in-memory transform of the same engine.
 #include "wavelet/streaming_decompose.h"
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <limits>
+
 #include "tests/test_util.h"
 #include "wavelet/balanced_transform.h"
+#include "wavelet/streaming_lifting.h"
 
 namespace lw {
 namespace {
 
-// Row by row gives exactly the in-memory transform, every sample emitted once.
-TEST(StreamingDecompose, EqualsInMemoryTransform) {
+template <class T>
+struct StreamerOf {
+  using type = StreamingDecomposer;
+};
+template <>
+struct StreamerOf<int32_t> {
+  using type = IntegerStreamingDecomposer;
+};
+
+template <class T>
+class Streaming : public ::testing::Test {};
+using SampleTypes = ::testing::Types<float, int32_t>;
+TYPED_TEST_SUITE(Streaming, SampleTypes);
+
+// Samples as the build gives them: 8-bit-range floats, 16-bit integers.
+template <class T>
+std::vector<T> samples(int w, int h, std::mt19937& rng) {
+  if constexpr (std::is_same_v<T, int32_t>) {
+    std::vector<int32_t> v(static_cast<size_t>(w) * h);
+    for (int32_t& x : v) x = static_cast<int32_t>(rng() % 65536);
+    return v;
+  } else {
+    return test::random_plane<T>(w, h, rng, 0, 255);
+  }
+}
+
+// Row by row gives exactly the in-memory transform, every sample emitted
+// once, for every filter set and random sizes and depths.
+TYPED_TEST(Streaming, EqualsInMemoryTransform) {
+  using T = TypeParam;
   std::mt19937 rng(41);
   for (const FilterSet& f : filter_sets()) {
     const BalancedScheme& s = BalancedScheme::of(f);
@@ -17,12 +52,12 @@ TEST(StreamingDecompose, EqualsInMemoryTransform) {
       const int L = 1 + static_cast<int>(rng() % 5);
       const int W = (s.level(L).min_coarse + static_cast<int>(rng() % 9)) << L;
       const int H = (s.level(L).min_coarse + static_cast<int>(rng() % 9)) << L;
-      const std::vector<float> img = test::random_plane<float>(W, H, rng, 0, 255);
-      std::vector<float> want = img;
-      balanced_decompose(test::view(want, W, H), s, L, {1});
-      std::vector<float> got(img.size(), -1e30f);
+      const std::vector<T> img = samples<T>(W, H, rng);
+      std::vector<T> want = img;
+      BalancedTransform2D<T>(s, {1}).decompose(test::view(want, W, H), L);
+      std::vector<T> got(img.size(), std::numeric_limits<T>::lowest());
       std::vector<int> hits(img.size(), 0);
-      StreamingDecomposer sd(s, W, H, L, [&](int y, int x, int w, const float* v) {
+      typename StreamerOf<T>::type sd(s, W, H, L, [&](int y, int x, int w, const T* v) {
         for (int i = 0; i < w; ++i) {
           got[static_cast<size_t>(y) * W + x + i] = v[i];
           hits[static_cast<size_t>(y) * W + x + i]++;
