@@ -4,9 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 
-#include "io/image_io.h"
 #include "common/io_error.h"
 #include "store/store.h"
 #include "tests/test_util.h"
@@ -49,34 +47,10 @@ TEST(TransformFile, RoundTripKeepsHeaderDataAndChannelOrder) {
   EXPECT_EQ(back.planes, t.planes);
 }
 
-TEST(TransformFile, RefusesPlainExr) {
-  const std::string path = temp_path("plain.exr");
-  Image img;
-  img.width = img.height = 8;
-  img.channel_names = {"Y"};
-  img.planes.assign(64, 1.f);
-  write_image(path, img, PixelType::kFloat);
-  try {
-    read_transform(path);
-    FAIL();
-  } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find("not a Lenswave store"), std::string::npos) << e.what();
-  }
-}
-
-TEST(TransformFile, RefusesNewerVersionAndTruncatedFiles) {
-  TransformData t = sample();
-  t.header.format_version = kStoreFormatVersion + 1;
-  const std::string newer = temp_path("newer.exr");
-  write_transform(newer, t);
-  EXPECT_THROW(open_store(newer), IoError);
-
-  const std::string good = temp_path("good.exr"), cut = temp_path("cut.exr");
-  write_transform(good, sample());
-  std::ifstream in(good, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
-  EXPECT_THROW(read_transform(cut), IoError);
+// Refusals of damaged, foreign, newer and truncated files are open_store's
+// (read_transform(path) opens through it): Store.RejectsBadFiles checks each
+// message. Here only that the path form passes them on.
+TEST(TransformFile, RefusalsComeFromTheStore) {
   EXPECT_THROW(read_transform(temp_path("absent.exr")), IoError);
 }
 

@@ -6,7 +6,10 @@
 
 #include "common/io_error.h"
 #include "store/store.h"
+#include "io/image_io.h"
+#include "io/slice_source.h"
 #include "pipeline/reconstruct.h"
+#include "pipeline/store_build.h"
 #include "pipeline/transform_build.h"
 #include "tests/io/io_test_util.h"
 
@@ -70,14 +73,13 @@ TEST(Store, UncommittedWriteLeavesNothing) {
 
 // Random access: a context image at level d decodes exactly the tiles of
 // the transform's top-left (W>>d) x (H>>d); a query window decodes the
-// tiles its footprint overlaps.
-TEST(Store, ReadsOnlyTheTilesItNeeds) {
-  const std::string dir = test::temp_dir("store_tiles");
-  const Image img = test::noise_image(1024, 768, {"Y"}, PixelType::kUInt8, 3);
-  BuildOptions o;
-  o.levels = 5;
-  write_transform(dir + "/t.exr", build_transform(img, o, "mem"));
-  const auto store = open_store(dir + "/t.exr");
+// tiles its footprint overlaps. Both formats: the OpenEXR store (float
+// transform, from write_transform) and the compact .lws (the integer
+// transform of 8-bit data, from the streamed build).
+template <class T>
+void expect_reads_only_needed_tiles(const std::string& path) {
+  SCOPED_TRACE(path);
+  const auto store = open_store(path);
   for (int d : {2, 3, 4, 5}) {
     store->clear_cache();
     store->reset_tiles_read();
@@ -89,13 +91,27 @@ TEST(Store, ReadsOnlyTheTilesItNeeds) {
   store->clear_cache();
   store->reset_tiles_read();
   reconstruct_roi(*store, 0, req);
-  const RoiReconstructor<float> roi(BalancedScheme::of("short-quadratic"), 1024, 768, 5);
+  const RoiReconstructor<T> roi(BalancedScheme::of("short-quadratic"), 1024, 768, 5);
   std::set<std::pair<int, int>> tiles;
   for (const Rect& r : roi.footprint(req, false))
     for (int ty = r.y / 64; ty * 64 < r.y + r.height; ++ty)
       for (int tx = r.x / 64; tx * 64 < r.x + r.width; ++tx) tiles.insert({tx, ty});
   EXPECT_EQ(store->tiles_read(), static_cast<long long>(tiles.size()));
   EXPECT_LT(store->tiles_read(), 12 * 16 / 4);  // far fewer than the image's 192 tiles
+}
+
+TEST(Store, ReadsOnlyTheTilesItNeeds) {
+  const std::string dir = test::temp_dir("store_tiles");
+  const Image img = test::noise_image(1024, 768, {"Y"}, PixelType::kUInt8, 3);
+  BuildOptions o;
+  o.levels = 5;
+  write_transform(dir + "/t.exr", build_transform(img, o, "mem"));
+  expect_reads_only_needed_tiles<float>(dir + "/t.exr");
+  write_image(dir + "/t.png", img, PixelType::kUInt8);
+  StoreBuildOptions so;
+  so.build.levels = 5;
+  build_store(*open_slices({dir + "/t.png"}), dir + "/t.lws", so);
+  expect_reads_only_needed_tiles<int32_t>(dir + "/t.lws");
 }
 
 // The store path of a window from a fraction of its coefficients: keep = 1
@@ -112,8 +128,7 @@ TEST(Store, WindowsKeepAFractionOfCoefficients) {
   const Image all = reconstruct_roi(*store, 0, req), all_ctx = reconstruct_roi(*store, 0, req, context, 1.0);
   const Image some = reconstruct_roi(*store, 0, req, context, 0.1);
   EXPECT_EQ(all.planes, reconstruct_roi(*store, 0, req, 1.0).planes);
-  ASSERT_EQ(all.planes.size(), all_ctx.planes.size());
-  for (size_t i = 0; i < all.planes.size(); ++i) ASSERT_NEAR(all.planes[i], all_ctx.planes[i], 1e-3);
+  EXPECT_EQ(all.planes, all_ctx.planes);  // the same samples through the same kernels: bit-identical
   EXPECT_NE(some.planes, all_ctx.planes);
   EXPECT_THROW(reconstruct_roi(*store, 0, req, 0.0), IoError);
 }
@@ -158,7 +173,8 @@ TEST(Store, RejectsBadFiles) {
       EXPECT_EQ(std::string(e.what()).rfind(path, 0), 0u) << e.what();
     }
   };
-  // Not an EXR at all; an EXR that is not a store; truncated; newer version; absurd sizes.
+  // Absent; not an EXR at all; an EXR that is not a store; truncated; newer version; absurd sizes.
+  fails_with(dir + "/absent.exr", "cannot open: No such file");
   std::ofstream(dir + "/text.exr") << "hello";
   fails_with(dir + "/text.exr", "not an OpenEXR file");
   Image plain = test::noise_image(16, 16, {"Y"}, PixelType::kFloat, 1);
