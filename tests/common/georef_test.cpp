@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "store/part_header.h"
@@ -16,31 +17,37 @@ namespace {
 // The sampling level_sampling reports is the one the transform has: every
 // table has sum(a) = 1 and is symmetric, so the coarse image of a ramp
 // f(x, y) = x (level-0 sample centre x) holds, away from the borders, the
-// level-0 position of each coarse sample's centre.
+// level-0 position of each coarse sample's centre; likewise f(x, y) = y for
+// the y direction (whose odd end alternates as x's does, but down the columns).
 TEST(Georef, LevelSamplingIsWhereTheTransformPutsItsSamples) {
-  const int W = 256, H = 64, L = 4;
-  for (const FilterSet& f : filter_sets()) {
-    PartHeader h;
-    h.filter = f.name;
-    h.levels = L;
-    h.original_width = h.padded_width = W;
-    h.original_height = h.padded_height = H;
-    std::vector<float> plane(static_cast<size_t>(W) * H);
-    for (int y = 0; y < H; ++y)
-      for (int x = 0; x < W; ++x) plane[static_cast<size_t>(y) * W + x] = static_cast<float>(x);
-    BalancedTransform2D<float> engine(BalancedScheme::of(f.name));
-    engine.decompose(PlaneView<float>{plane.data(), W, W, H}, L);
-    for (int k = L; k >= 1; --k) {
-      std::vector<float> work = plane;
-      engine.reconstruct(PlaneView<float>{work.data(), W, W, H}, L, k);
-      const LevelSampling s = level_sampling(h, k);
-      EXPECT_EQ(s.scale_x, 1 << k) << f.name;
-      const int n = W >> k;
-      for (int i = n / 4; i < 3 * n / 4; ++i) {
-        // Centre of sample i in level-0 pixel-corner coordinates, less 0.5
-        // for the ramp's sample-centre values.
-        const double centre = s.offset_x + (i + 0.5) * s.scale_x - 0.5;
-        EXPECT_NEAR(work[static_cast<size_t>(H >> k) / 2 * W + i], centre, 1e-3) << f.name << " level " << k << " i " << i;
+  const int L = 4;
+  for (const bool along_y : {false, true}) {
+    const int W = along_y ? 64 : 256, H = along_y ? 256 : 64;
+    for (const FilterSet& f : filter_sets()) {
+      PartHeader h;
+      h.filter = f.name;
+      h.levels = L;
+      h.original_width = h.padded_width = W;
+      h.original_height = h.padded_height = H;
+      std::vector<float> plane(static_cast<size_t>(W) * H);
+      for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) plane[static_cast<size_t>(y) * W + x] = static_cast<float>(along_y ? y : x);
+      BalancedTransform2D<float> engine(BalancedScheme::of(f.name));
+      engine.decompose(PlaneView<float>{plane.data(), W, W, H}, L);
+      for (int k = L; k >= 1; --k) {
+        SCOPED_TRACE(f.name + (along_y ? " y" : " x") + " level " + std::to_string(k));
+        std::vector<float> work = plane;
+        engine.reconstruct(PlaneView<float>{work.data(), W, W, H}, L, k);
+        const LevelSampling s = level_sampling(h, k);
+        EXPECT_EQ(along_y ? s.scale_y : s.scale_x, 1 << k);
+        const int n = (along_y ? H : W) >> k;
+        for (int i = n / 4; i < 3 * n / 4; ++i) {
+          // Centre of sample i in level-0 pixel-corner coordinates, less 0.5
+          // for the ramp's sample-centre values.
+          const double centre = along_y ? s.offset_y + (i + 0.5) * s.scale_y - 0.5 : s.offset_x + (i + 0.5) * s.scale_x - 0.5;
+          const size_t at = along_y ? static_cast<size_t>(i) * W + (W >> k) / 2 : static_cast<size_t>(H >> k) / 2 * W + i;
+          EXPECT_NEAR(work[at], centre, 1e-3) << "i " << i;
+        }
       }
     }
   }
