@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace lw::curves {
@@ -58,12 +59,30 @@ TEST(ClosedCurve, SmoothingIsContinuousInTheLevel) {
   }
 }
 
+// Distance from q to the closed polygon through `p`, measured here rather
+// than trusted from the fit's own report.
+double distance_to_polygon(const Point& q, const std::vector<Point>& p) {
+  double best = 1e300;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Point &a = p[i], &b = p[(i + 1) % p.size()];
+    const double ex = b.x - a.x, ey = b.y - a.y, len2 = ex * ex + ey * ey;
+    const double t = len2 > 0 ? std::clamp(((q.x - a.x) * ex + (q.y - a.y) * ey) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, std::hypot(a.x + t * ex - q.x, a.y + t * ey - q.y));
+  }
+  return best;
+}
+
 TEST(ClosedCurve, FitMeetsItsTolerance) {
   const std::vector<Point> outline = star(2000);
   for (double tol : {2.0, 0.5, 0.1}) {
     const ClosedCurveFit f = fit_closed_curve(outline, tol);
     EXPECT_LE(f.max_error, tol) << tol;
     EXPECT_LT(f.kept, f.total) << tol;
+    const std::vector<Point> v = f.curve.vertices();
+    double worst = 0;
+    for (const Point& q : outline) worst = std::max(worst, distance_to_polygon(q, v));
+    EXPECT_LE(worst, tol) << tol;
+    EXPECT_NEAR(worst, f.max_error, 1e-9) << tol;  // the report is the measured error
   }
 }
 

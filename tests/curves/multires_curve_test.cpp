@@ -26,7 +26,11 @@ TEST(MultiresCurve, RoundTripAndLevels) {
     const std::vector<Point> c = wiggle(function_count(d, J));
     const MultiresCurve m(d, J, c);
     const std::vector<Point> back = m.control();
-    for (size_t i = 0; i < c.size(); ++i) ASSERT_NEAR(back[i].y, c[i].y, 1e-9);
+    ASSERT_EQ(back.size(), c.size());
+    for (size_t i = 0; i < c.size(); ++i) {
+      ASSERT_NEAR(back[i].x, c[i].x, 1e-9) << i;
+      ASSERT_NEAR(back[i].y, c[i].y, 1e-9) << i;
+    }
     EXPECT_EQ(static_cast<int>(m.at_level(2).size()), function_count(d, 2));
   }
 }
