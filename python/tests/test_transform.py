@@ -9,10 +9,12 @@ FILTERS = ["haar", "linear", "short-quadratic", "short-cubic", "cubic-inverse-po
            "bior2.2", "bior3.1", "bior3.3", "rbior2.2", "rbior3.1", "d4"]
 
 
-def test_filter_list_is_the_command_lines():
-    out = run_cli("filters").stdout
-    for f in FILTERS:
-        assert f in out
+def test_sweeps_cover_every_filter_set():
+    # FILTERS parametrizes the sweeps below; it must be the library's whole
+    # list (whose names tests/wavelet/filter_set_test.cpp checks), as the
+    # command lists it: first word of each line after the heading.
+    out = run_cli("filters").stdout.splitlines()
+    assert sorted(line.split()[0] for line in out[1:] if line.strip()) == sorted(FILTERS)
 
 
 @pytest.mark.parametrize("filter", FILTERS)
@@ -81,9 +83,9 @@ def test_float_transform_equals_the_openexr_stores(lenswave, tmp_path):
     a = smooth_image(64, 128, 0, np.float32)
     s = lenswave.build(a, tmp_path / "s.exr", "short-quadratic", 3)
     c = lenswave.decompose(a, "short-quadratic", 3)
-    np.testing.assert_allclose(s.context(3), c[:8, :16], rtol=0, atol=1e-4)
-    np.testing.assert_allclose(s.reconstruct(1), lenswave.reconstruct(c, "short-quadratic", 3, to_level=1),
-                               rtol=0, atol=1e-4)
+    # The same float32 kernels on both paths: bit-identical, not close.
+    np.testing.assert_array_equal(s.context(3), c[:8, :16])
+    np.testing.assert_array_equal(s.reconstruct(1), lenswave.reconstruct(c, "short-quadratic", 3, to_level=1))
 
 
 def test_default_levels(lenswave):
