@@ -312,5 +312,36 @@ TEST(CliImages, GeoTiffKeepsItsPlaceThroughTheStore) {
   }
 }
 
+// The matrix form of GeoTIFF georeferencing (ModelTransformationTag, which
+// GDAL writes for a rotated or sheared grid): read into the store, written
+// back at level 0, and moved with the level's sampling at level 2.
+TEST(CliImages, GeoTiffMatrixFormKeepsItsPlace) {
+  if (!has_tool("gdal_translate") || !has_tool("gdalinfo")) GTEST_SKIP() << "needs gdal-bin";
+  const std::string png = dir() + "/sheared.png", vrt = dir() + "/sheared.vrt", geo = dir() + "/sheared.tif";
+  write_image(png, noise(200, 120, {"Y"}, PixelType::kUInt8, 11), PixelType::kUInt8);
+  const std::vector<double> t = {500000, 10, 2, 4650000, 1, -10};
+  std::ofstream(vrt) << "<VRTDataset rasterXSize=\"200\" rasterYSize=\"120\"><SRS>EPSG:32633</SRS>"
+                        "<GeoTransform>500000, 10, 2, 4650000, 1, -10</GeoTransform>"
+                        "<VRTRasterBand dataType=\"Byte\" band=\"1\"><SimpleSource><SourceFilename relativeToVRT=\"0\">"
+                     << png << "</SourceFilename><SourceBand>1</SourceBand></SimpleSource></VRTRasterBand></VRTDataset>\n";
+  auto r = test::run_command("gdal_translate -q -of GTiff " + vrt + " " + geo);
+  ASSERT_EQ(r.first, 0) << r.second;
+  ASSERT_EQ(geotransform(geo), t);  // the input itself holds the matrix form
+  const std::string s = dir() + "/sheared.lws";
+  r = run("build " + geo + " -o " + s + " --quiet --filter bior2.2");
+  ASSERT_EQ(r.first, 0) << r.second;
+  r = run("info --json " + s);
+  EXPECT_NE(r.second.find("\"georef\": {\"transform\": [500000, 10, 2, 4650000, 1, -10]"), std::string::npos) << r.second;
+  ASSERT_EQ(run("reconstruct " + s + " -o " + dir() + "/sheared_l0.tif").first, 0);
+  EXPECT_EQ(geotransform(dir() + "/sheared_l0.tif"), t);
+  PartHeader h;
+  h.filter = "bior2.2";
+  const LevelSampling s2 = level_sampling(h, 2);
+  ASSERT_EQ(run("reconstruct " + s + " --level 2 -o " + dir() + "/sheared_l2.tif").first, 0);
+  EXPECT_EQ(geotransform(dir() + "/sheared_l2.tif"),
+            (std::vector<double>{t[0] + t[1] * s2.offset_x + t[2] * s2.offset_y, t[1] * 4, t[2] * 4,
+                                 t[3] + t[4] * s2.offset_x + t[5] * s2.offset_y, t[4] * 4, t[5] * 4}));
+}
+
 }  // namespace
 }  // namespace lw
