@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -12,7 +13,9 @@
 #include <map>
 #include <sstream>
 
+#include "curves/curve_io.h"
 #include "io/image_io.h"
+#include "wavelet/filter_set.h"
 #include "tests/test_util.h"
 
 namespace lw {
@@ -121,9 +124,8 @@ TEST(Cli, ErrorsAreOneLineAndLeaveNoOutput) {
 TEST(Cli, FiltersAndBench) {
   CommandResult r = run("filters");
   ASSERT_EQ(r.code, 0);
-  for (const char* name : {"haar", "linear", "short-quadratic", "short-cubic", "cubic-inverse-powers", "optimal-cubic",
-                           "bior2.2", "bior3.1", "bior3.3", "rbior2.2", "rbior3.1", "d4"})
-    EXPECT_NE(r.out.find(name), std::string::npos) << name;
+  // Every filter set of the library (FilterSet.EveryIssueNameIsListed holds the list itself).
+  for (const FilterSet& f : filter_sets()) EXPECT_NE(r.out.find(f.name), std::string::npos) << f.name;
   r = run("bench transform --width 256 --height 256 --levels 4 --threads 1 --roi-windows 10");
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* key : {"\"decompose_mpix_s\"", "\"reconstruct_mpix_s\"", "\"roi_us\""})
@@ -166,6 +168,42 @@ TEST(Cli, StackBuildInfoVerifyAndSlices) {
   ASSERT_EQ(run("build " + stack + " -o " + dir() + "/r2.exr --levels 3 --slices 2-3 -q").code, 0);
   ASSERT_EQ(run("merge " + dir() + "/r2.exr " + dir() + "/r1.exr -o " + dir() + "/m.exr").code, 0);
   EXPECT_EQ(run("verify " + stack + " " + dir() + "/m.exr").code, 0);
+}
+
+// merge on the compact .lws (coded tiles copied: the merged store verifies
+// bit for bit), and its refusals: ranges built with other settings, and
+// ranges of another transform or codec, each a one-line error and no output.
+TEST(Cli, MergeCompactRangesAndRefuseMismatches) {
+  const std::string stack = dir() + "/mstack";
+  std::filesystem::create_directories(stack);
+  for (int z = 0; z < 4; ++z) make_png("mstack/frame" + std::to_string(z + 1) + ".png", 96, 64, z + 3);
+  const auto range = [&](const std::string& name, const std::string& slices, const std::string& extra) {
+    const std::string out = dir() + "/" + name;
+    const CommandResult r = run("build " + stack + " -o " + out + " --levels 3 --slices " + slices + " -q " + extra);
+    EXPECT_EQ(r.code, 0) << r.out;
+    return out;
+  };
+  const std::string a = range("ma.lws", "0-1", ""), b = range("mb.lws", "2-3", "");
+  const std::string merged = dir() + "/merged.lws";
+  CommandResult r = run("merge " + b + " " + a + " -o " + merged);
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("verify " + stack + " " + merged);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("slice 3: max abs error 0"), std::string::npos) << r.out;
+  r = run("info " + merged + " --json");
+  EXPECT_NE(r.out.find("\"slices\": 4"), std::string::npos) << r.out;
+  const std::string out = dir() + "/refused.lws";
+  // Another filter; another transform (float coefficients) or format (an
+  // OpenEXR range), which the sample type and compression already tell
+  // apart; another colour transform, the same in every other setting.
+  expect_one_line_error(run("merge " + a + " " + range("mbq.lws", "2-3", "--filter haar") + " -o " + out),
+                        "other settings");
+  expect_one_line_error(run("merge " + a + " " + range("mbf.lws", "2-3", "--transform float") + " -o " + out),
+                        "other settings");
+  expect_one_line_error(run("merge " + a + " " + range("mbe.exr", "2-3", "") + " -o " + out), "other settings");
+  expect_one_line_error(run("merge " + a + " " + range("mbc.lws", "2-3", "--color none") + " -o " + out),
+                        "store with the integer transform, unlike");
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 // Other tools open the store: OpenEXR's exrinfo and OpenImageIO's oiiotool.
@@ -299,6 +337,37 @@ TEST(Cli, CompressMeetsItsTargets) {
   EXPECT_FALSE(std::filesystem::exists(dir() + "/x.exr"));
 }
 
+// Largest distance from a point of `points` to the polyline `curve`.
+double distance_from(const std::vector<curves::Point>& points, const std::vector<curves::Point>& curve) {
+  double worst = 0;
+  for (const curves::Point& q : points) {
+    double best = 1e300;
+    for (size_t i = 0; i + 1 < curve.size(); ++i) {
+      const curves::Point &a = curve[i], &b = curve[i + 1];
+      const double ex = b.x - a.x, ey = b.y - a.y, len2 = ex * ex + ey * ey;
+      const double t = len2 > 0 ? std::clamp(((q.x - a.x) * ex + (q.y - a.y) * ey) / len2, 0.0, 1.0) : 0.0;
+      best = std::min(best, std::hypot(a.x + t * ex - q.x, a.y + t * ey - q.y));
+    }
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+double length_of(const std::vector<curves::Point>& c) {
+  double l = 0;
+  for (size_t i = 0; i + 1 < c.size(); ++i) l += std::hypot(c[i + 1].x - c[i].x, c[i + 1].y - c[i].y);
+  return l;
+}
+double mean_x(const std::vector<curves::Point>& c) {
+  double m = 0;
+  for (const curves::Point& p : c) m += p.x;
+  return m / std::max<size_t>(1, c.size());
+}
+double mean_y(const std::vector<curves::Point>& c) {
+  double m = 0;
+  for (const curves::Point& p : c) m += p.y;
+  return m / std::max<size_t>(1, c.size());
+}
+
 // curve: fit meets its tolerance (reported and re-read from the written
 // Bezier path), smooth and edit write SVG, bad input is one line.
 TEST(Cli, CurveCommands) {
@@ -314,9 +383,30 @@ TEST(Cli, CurveCommands) {
   std::stringstream text;
   text << svg.rdbuf();
   EXPECT_NE(text.str().find(" C "), std::string::npos);  // cubic Bezier out
+  const std::vector<curves::Point> wave = read_curve(dir() + "/wave.svg");
+  // The fit, re-measured from the written Bezier path (read back densely
+  // sampled): every input point within the tolerance of it.
+  EXPECT_LE(distance_from(wave, read_curve(dir() + "/fit.svg")), 0.5 + 1e-3);
+  // smooth: the fine wiggle (amplitude 3) goes, the broad shape stays.
   ASSERT_EQ(run("curve smooth " + dir() + "/wave.svg --level 2.5 -o " + dir() + "/smooth.svg").code, 0);
+  const std::vector<curves::Point> smooth = read_curve(dir() + "/smooth.svg");
+  EXPECT_LT(length_of(smooth), 0.95 * length_of(wave)) << length_of(smooth) << " vs " << length_of(wave);
+  EXPECT_LE(distance_from(wave, smooth), 6.0);
+  // edit --move at level 0: a broad sweep edit raises much of the curve.
   ASSERT_EQ(run("curve edit " + dir() + "/wave.svg --level 0 --move 1:0,20 -o " + dir() + "/edit.txt").code, 0);
-  ASSERT_EQ(run("curve edit " + dir() + "/wave.svg --level 3 --character " + dir() + "/fit.svg -o " + dir() + "/ch.svg").code, 0);
+  const std::vector<curves::Point> edited = read_curve(dir() + "/edit.txt");
+  EXPECT_GT(mean_y(edited), mean_y(wave) + 3) << mean_y(edited) << " vs " << mean_y(wave);
+  EXPECT_NEAR(mean_x(edited), mean_x(wave), 5.0);
+  // edit --character: the fine levels (>= 3) of the smoothed curve, which has
+  // none, replace the input's: its wiggle goes, its sweep stays.
+  ASSERT_EQ(run("curve edit " + dir() + "/wave.svg --level 3 --character " + dir() + "/smooth.svg -o " + dir() + "/ch.svg").code,
+            0);
+  const std::vector<curves::Point> character = read_curve(dir() + "/ch.svg");
+  EXPECT_LT(length_of(character), 0.95 * length_of(wave)) << length_of(character) << " vs " << length_of(wave);
+  EXPECT_LE(distance_from(wave, character), 6.0);
+  // From the curve's own fit: the same curve, within about the fit's tolerance.
+  ASSERT_EQ(run("curve edit " + dir() + "/wave.svg --level 3 --character " + dir() + "/fit.svg -o " + dir() + "/ch2.svg").code, 0);
+  EXPECT_LE(distance_from(wave, read_curve(dir() + "/ch2.svg")), 1.0);
   std::ofstream(dir() + "/arc.svg") << "<svg><path d=\"M 0 0 A 5 5 0 0 1 10 0\"/></svg>";
   expect_one_line_error(run("curve fit " + dir() + "/arc.svg -o " + dir() + "/x.svg"), "not supported");
   std::ofstream(dir() + "/empty.svg") << "<svg><path d=\"\"/></svg>";
@@ -339,6 +429,11 @@ TEST(Cli, CurveCommands) {
   std::stringstream ring_text;
   ring_text << ring_svg.rdbuf();
   EXPECT_NE(ring_text.str().find(" Z\""), std::string::npos);
+  // Re-measured from the written outline (closed: back to its first point).
+  std::vector<curves::Point> ring_fit = read_curve(dir() + "/ring_fit.svg");
+  ASSERT_FALSE(ring_fit.empty());
+  ring_fit.push_back(ring_fit.front());
+  EXPECT_LE(distance_from(read_curve(dir() + "/ring.svg"), ring_fit), 0.5 + 1e-3);
   ASSERT_EQ(run("curve smooth " + dir() + "/ring.svg --level 1.5 -o " + dir() + "/ring_smooth.txt").code, 0);
   expect_one_line_error(run("curve edit " + dir() + "/ring.svg --character " + dir() + "/wave.svg -o " + dir() + "/x.svg"),
                         "open curve");
