@@ -10,7 +10,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "common/georef.h"
 #include "io/image_io.h"
+#include "store/store.h"
 #include "tests/test_util.h"
 #include "viewer/display_mapping.h"
 
@@ -25,6 +27,13 @@ std::string dir() {
 std::pair<int, std::string> shell(const std::string& cmd) { return test::run_command(cmd); }
 
 const std::string kXvfb = "xvfb-run -a -s '-screen 0 1600x1000x24' ";
+
+// Shell: W = the viewer's window, waiting at most 30 s (xdotool's --sync
+// alone waits forever, until ctest's timeout); on time out the viewer ($pid)
+// is stopped and the script fails with a message.
+const std::string kAwaitWindow =
+    "W=$(timeout 30 xdotool search --sync --name Lenswave | head -1); "
+    "[ -n \"$W\" ] || { echo 'timed out: no Lenswave window within 30 s'; kill $pid; exit 1; }; ";
 
 // The channel that shows as screen channel `ch` (0, 1, 2).
 int shown_channel(const viewer::DisplaySettings& d, int available, int ch) {
@@ -85,7 +94,9 @@ void expect_closeups_match(const std::string& store, const std::string& args, in
         }
       }
     EXPECT_EQ(worst, 0) << "close-up at " << x0 << "," << y0 << ", " << where;
-    EXPECT_LT(edges, n * n * 3 / 10);  // about 4% (bior2.2 gives many halves); the rest is checked  // the shader's arithmetic is display_rgb's
+    // At most about 4% on a rounding edge (bior2.2's close-up gives many
+    // halves; the others under 0.5%): more skipped means fewer checked.
+    EXPECT_LT(edges * 20, n * n * 3) << edges << " of " << n * n * 3 << " bytes on a rounding edge";
   }
 }
 
@@ -147,7 +158,7 @@ TEST(Viewer, MouseAndKeys) {
   const std::string script =
       "cd " + work + " && " + until + "(" + LENSWAVE_VIEW_BIN + " " + store +
       " --size 1400x800 --context-level 2 --state-file state.json & pid=$!; " +
-      "W=$(xdotool search --sync --name Lenswave | head -1); await_state '\"slice\":0'; "
+      kAwaitWindow + "await_state '\"slice\":0'; "
       "xdotool mousemove --window $W 300 300; await_state '\"mouse\":\\[300,300\\]'; xdotool click 1; "
       "await_state '\"windows\":\\[\\[[0-9]+,[0-9]+\\]\\]'; await_state '\"mouse_down\":false'; "
       "xdotool mousemove --window $W 500 450; await_state '\"mouse\":\\[500,450\\]'; xdotool click 1; "
@@ -194,25 +205,43 @@ TEST(Viewer, ReadoutShowsMapCoordinates) {
   const std::string until =
       "await_state() { for i in $(seq 400); do grep -Eq \"$1\" state.json 2>/dev/null && return 0; sleep 0.05; done; "
       "echo \"timed out waiting for $1: $(cat state.json)\"; kill $pid; exit 1; }; ";
-  const std::string script = "cd " + work + " && " + until + "(" + LENSWAVE_VIEW_BIN + " " + store +
-                             " --size 1400x800 --context-level 0 --state-file state.json & pid=$!; " +
-                             "W=$(xdotool search --sync --name Lenswave | head -1); await_state '\"slice\":0'; "
-                             "xdotool mousemove --window $W 300 300; await_state '\"readout\":\"[^\"]*map'; kill $pid; wait $pid)";
-  std::ofstream(work + "/drive.sh") << script << "\n";
-  auto [rc2, out2] = shell(kXvfb + "bash " + work + "/drive.sh");
-  std::ifstream f(work + "/state.json");
-  const std::string readout = nlohmann::json::parse(f)["readout"];
-  ASSERT_NE(readout.find("map "), std::string::npos) << readout << out2;
-  int x = -1, y = -1;
-  double mx = 0, my = 0;
-  ASSERT_EQ(std::sscanf(readout.c_str(), "%d px, %d px:", &x, &y), 2) << readout;
-  ASSERT_EQ(std::sscanf(readout.c_str() + readout.find("map "), "map %lf, %lf", &mx, &my), 2) << readout;
-  EXPECT_GT(x, 0);
-  EXPECT_GT(y, 0);
-  // Level 0: sample (x, y) has its centre at (x + 0.5, y + 0.5) pixels.
-  EXPECT_DOUBLE_EQ(mx, 500000 + (x + 0.5) * 10);
-  EXPECT_DOUBLE_EQ(my, 4650000 - (y + 0.5) * 10);
-  EXPECT_NE(readout.find("EPSG:32633 (WGS 84 / UTM zone 33N)"), std::string::npos) << readout;
+  // Level 0, and level 2, where a sample's centre is not 4 times level 0's:
+  // the filter's phase moves it (level_sampling), in x and in y.
+  for (const int level : {0, 2}) {
+    SCOPED_TRACE("context level " + std::to_string(level));
+    std::filesystem::remove(work + "/state.json");
+    const std::string script = "cd " + work + " && " + until + "(" + LENSWAVE_VIEW_BIN + " " + store +
+                               " --size 1400x800 --context-level " + std::to_string(level) +
+                               " --state-file state.json & pid=$!; " + kAwaitWindow +
+                               "await_state '\"slice\":0'; "
+                               "xdotool mousemove --window $W 300 300; await_state '\"readout\":\"[^\"]*map'; kill $pid; wait $pid)";
+    std::ofstream(work + "/drive.sh") << script << "\n";
+    auto [rc2, out2] = shell(kXvfb + "bash " + work + "/drive.sh");
+    std::ifstream f(work + "/state.json");
+    const std::string readout = nlohmann::json::parse(f)["readout"];
+    ASSERT_NE(readout.find("map "), std::string::npos) << readout << out2;
+    int x = -1, y = -1;
+    double mx = 0, my = 0;
+    ASSERT_EQ(std::sscanf(readout.c_str(), "%d px, %d px:", &x, &y), 2) << readout;
+    ASSERT_EQ(std::sscanf(readout.c_str() + readout.find("map "), "map %lf, %lf", &mx, &my), 2) << readout;
+    EXPECT_GT(x, 0);
+    EXPECT_GT(y, 0);
+    if (level == 0) {
+      // Level 0: sample (x, y) has its centre at (x + 0.5, y + 0.5) pixels.
+      EXPECT_DOUBLE_EQ(mx, 500000 + (x + 0.5) * 10);
+      EXPECT_DOUBLE_EQ(my, 4650000 - (y + 0.5) * 10);
+    } else {
+      // The readout gives level-0 pixels of the level-K sample (x >> K, y >> K).
+      const int k = 1 << level;
+      ASSERT_EQ(x % k, 0) << readout;
+      ASSERT_EQ(y % k, 0) << readout;
+      const LevelSampling s = level_sampling(open_store(store)->header(0), level);
+      ASSERT_TRUE(s.offset_x != 0 || s.offset_y != 0) << "a filter whose phase shows";
+      EXPECT_NEAR(mx, 500000 + 10 * (s.offset_x + (x / k + 0.5) * s.scale_x), 1e-3) << readout;
+      EXPECT_NEAR(my, 4650000 - 10 * (s.offset_y + (y / k + 0.5) * s.scale_y), 1e-3) << readout;
+    }
+    EXPECT_NE(readout.find("EPSG:32633 (WGS 84 / UTM zone 33N)"), std::string::npos) << readout;
+  }
 }
 
 // No panel covers a close-up, and every close-up is inside the window and
@@ -298,8 +327,10 @@ TEST(Viewer, PlainImageStoreIsTemporary) {
   // Killed by SIGTERM while running: removed as well.
   auto [rc2, out2] = shell(kXvfb + "bash -c 'env TMPDIR=" + tmp + " " + LENSWAVE_VIEW_BIN + " " + LENSWAVE_SOURCE_DIR +
                            "/samples/astronaut.png --state-file " + dir() + "/plain_state.json & pid=$!; "
-                           "for i in $(seq 400); do grep -q busy.:false " + dir() + "/plain_state.json 2>/dev/null && break; sleep 0.05; done; "
+                           "ok=; for i in $(seq 400); do grep -q busy.:false " + dir() + "/plain_state.json 2>/dev/null && ok=1 && break; sleep 0.05; done; "
+                           "[ -n \"$ok\" ] || { echo \"timed out: not idle within 20 s: $(cat " + dir() + "/plain_state.json)\"; kill $pid; exit 1; }; "
                            "ls " + tmp + "/*/astronaut.lws; kill $pid; wait $pid'");
+  ASSERT_EQ(out2.find("timed out"), std::string::npos) << out2;
   EXPECT_NE(out2.find("astronaut.lws"), std::string::npos) << out2;  // it was there while running
   EXPECT_TRUE(std::filesystem::is_empty(tmp)) << out2;
 }
