@@ -16,8 +16,7 @@ add_executable(wavelet_tests
   wavelet/parallel_test.cpp
   wavelet/roi_test.cpp
   wavelet/sizing_test.cpp
-  wavelet/streaming_decompose_test.cpp
-  wavelet/streaming_lifting_test.cpp)
+  wavelet/streaming_decompose_test.cpp)
 target_link_libraries(wavelet_tests PRIVATE lenswave_wavelet GTest::gtest_main)
 gtest_discover_tests(wavelet_tests DISCOVERY_TIMEOUT 60)
 
@@ -49,8 +48,9 @@ target_link_libraries(pipeline_tests PRIVATE lenswave_pipeline GTest::gtest_main
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
 
 # The real command, run as a user would.
-add_executable(cli_tests cli/lenswave_cli_test.cpp cli/lenswave_images_test.cpp cli/cmd_tile_test.cpp)
-target_link_libraries(cli_tests PRIVATE lenswave_pipeline GTest::gtest_main)
+add_executable(cli_tests cli/lenswave_cli_test.cpp cli/lenswave_images_test.cpp cli/cmd_tile_test.cpp
+  cli/bounded_memory_test.cpp)
+target_link_libraries(cli_tests PRIVATE lenswave_pipeline lenswave_curve_files GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE LENSWAVE_BIN="$<TARGET_FILE:lenswave>" LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests lenswave)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

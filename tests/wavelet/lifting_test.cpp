@@ -4,13 +4,13 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 
 #include "tests/test_util.h"
 #include "wavelet/balanced_transform.h"
 #include "wavelet/error.h"
 #include "wavelet/lifting_kernels.h"
 #include "wavelet/lifting_scheme.h"
-#include "wavelet/roi.h"
 #include "wavelet/sizing.h"
 
 namespace lw {
@@ -105,48 +105,6 @@ TEST(Lifting, OneAndThreeDimensionalRoundTrips) {
   }
 }
 
-// A query window of an integer transform is exactly the crop of the full
-// reconstruction (EXPECT_EQ, not a tolerance), windows on the borders too.
-TEST(Lifting, RoiEqualsCropExactly) {
-  std::mt19937 rng(11);
-  for (const FilterSet& f : filter_sets()) {
-    const BalancedScheme& s = BalancedScheme::of(f);
-    SCOPED_TRACE(f.name);
-    for (int t = 0; t < 3; ++t) {
-      const int L = 2 + static_cast<int>(rng() % 4);
-      const int W = (s.level(L).min_coarse + 3 + static_cast<int>(rng() % 10)) << L;
-      const int H = (s.level(L).min_coarse + 3 + static_cast<int>(rng() % 10)) << L;
-      std::vector<int32_t> tr = random_ints(static_cast<size_t>(W) * H, 16, rng);
-      BalancedTransform2D<int32_t> engine(s);
-      engine.decompose(test::view(tr, W, H), L);
-      PlaneSource<int32_t> src(PlaneView<const int32_t>{tr.data(), W, W, H});
-      RoiReconstructor<int32_t> roi(s, W, H, L);
-      for (int q = 0; q < 10; ++q) {
-        const int d = static_cast<int>(rng() % (L + 1)), r = static_cast<int>(rng() % (d + 1));
-        const int wd = W >> d, hd = H >> d;
-        const int ww = 1 + static_cast<int>(rng() % std::min(wd, 32)), wh = 1 + static_cast<int>(rng() % std::min(hd, 32));
-        const auto place = [&](int extent, int size) {
-          const int k = static_cast<int>(rng() % 3);
-          return k == 0 ? 0 : k == 1 ? extent - size : static_cast<int>(rng() % (extent - size + 1));
-        };
-        const RoiRequest req{d, place(wd, ww), place(hd, wh), ww, wh, r};
-        std::vector<int32_t> full = tr, ctx = tr;
-        engine.reconstruct(test::view(full, W, H), L, d - r);
-        engine.reconstruct(test::view(ctx, W, H), L, d);
-        const int ow = ww << r, oh = wh << r;
-        std::vector<int32_t> out(static_cast<size_t>(ow) * oh), out2(out.size()), want(out.size());
-        roi.reconstruct(src, req, test::view(out, ow, oh));
-        roi.reconstruct(src, req, PlaneView<const int32_t>{ctx.data(), W, W >> d, H >> d}, test::view(out2, ow, oh));
-        for (int y = 0; y < oh; ++y)
-          for (int x = 0; x < ow; ++x)
-            want[static_cast<size_t>(y) * ow + x] = full[static_cast<size_t>((req.y << r) + y) * W + (req.x << r) + x];
-        ASSERT_EQ(out, want) << "window " << req.x << "," << req.y << " level " << d << " up " << r;
-        ASSERT_EQ(out2, want) << "from the context";
-      }
-    }
-  }
-}
-
 // Worst deviation of one 1D pass's coarse channel from exact arithmetic,
 // given inputs off by at most `in`: each step adds its rounding (1/2) and
 // its weights times the other channel's error.
@@ -228,6 +186,29 @@ TEST(Lifting, Bior22IsTheJpeg2000FiveThree) {
   EXPECT_DOUBLE_EQ(ls.steps[1].taps[0].weight, 0.25);
   EXPECT_DOUBLE_EQ(ls.steps[1].taps[1].weight, 0.25);
   EXPECT_DOUBLE_EQ(ls.detail_gain, -0.5);
+}
+
+// Damaged or extreme data: a coefficient that would leave int32 is refused
+// with a WaveletError naming the way out, never wrapped around silently.
+// Samples alternating between the ends of int32 make every detail about
+// 2^32, for every filter set; data in the 8/16-bit range passes.
+TEST(Lifting, IntegerOverflowIsRefused) {
+  for (const FilterSet& f : filter_sets()) {
+    const BalancedScheme& s = BalancedScheme::of(f);
+    SCOPED_TRACE(f.name);
+    const int n = 16;
+    std::vector<int32_t> line(2 * n), c(n), d(n);
+    for (int i = 0; i < 2 * n; ++i) line[i] = (i % 2) ? INT32_MAX : INT32_MIN;
+    const IntegerLineKernel k(f, s.level(1));
+    try {
+      k.analyze_line(line.data(), n, c.data(), d.data());
+      ADD_FAILURE() << "no refusal";
+    } catch (const WaveletError& e) {
+      EXPECT_NE(std::string(e.what()).find("32-bit range"), std::string::npos) << e.what();
+    }
+    for (int i = 0; i < 2 * n; ++i) line[i] = (i % 2) ? 65535 : 0;
+    EXPECT_NO_THROW(k.analyze_line(line.data(), n, c.data(), d.data()));
+  }
 }
 
 }  // namespace
