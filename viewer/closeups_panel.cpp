@@ -79,15 +79,19 @@ std::vector<Intent> ViewerApp::draw_closeups_panel(const Rect& r) {
     } else if (cell.kind == 1) {
       images_->pass.draw(dl, c.pinned, p, q);
       shown = &c.pinned;
+      comparisons_.push_back({ComparisonCell::kPinned, cell.window, {p.x, p.y, size, size}});
     } else if (cell.kind == 2) {
       images_->pass.draw(dl, c.difference.image, p, q);
       shown = &c.difference.image;
+      comparisons_.push_back({ComparisonCell::kPinnedDifference, cell.window, {p.x, p.y, size, size}, 0, c.difference.limit()});
     } else if (cell.kind == 4) {
       images_->pass.draw(dl, images_->ab_difference.image, p, q);
       shown = &images_->ab_difference.image;
+      comparisons_.push_back({ComparisonCell::kDifference, cell.window, {p.x, p.y, size, size}, 0, images_->ab_difference.limit()});
     } else {
       // Swipe: A left of the divider, B right of it.
       const float t = std::clamp(s.swipe_at, 0.f, 1.f), xs = p.x + size * t;
+      comparisons_.push_back({ComparisonCell::kSwipe, cell.window, {p.x, p.y, size, size}, xs});
       images_->pass.draw(dl, c.image, p, ImVec2(xs, q.y), ImVec2(0, 0), ImVec2(t, 1));
       images_->pass.draw(dl, images_->closeups[s.swipe_b]->image, ImVec2(xs, p.y), q, ImVec2(t, 0), ImVec2(1, 1));
       dl->AddLine(ImVec2(xs, p.y), ImVec2(xs, q.y), IM_COL32(255, 255, 255, 220), 2);

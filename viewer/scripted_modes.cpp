@@ -100,6 +100,27 @@ void ViewerApp::save_layout(const std::string& path) const {
                              {"keep", s.windows[i].keep}, {"pinned", s.windows[i].pinned},
                              {"limits", {d.low, d.high}}});
   }
+  // The comparison cells drawn (0-based close-up indices, dataset slices).
+  j["comparisons"] = nlohmann::json::array();
+  for (const ComparisonCell& c : comparisons_) {
+    nlohmann::json o = {{"x", c.drawn.x}, {"y", c.drawn.y}, {"size", c.drawn.width}};
+    const QueryWindow& w = s.windows[c.window];
+    switch (c.kind) {
+      case ComparisonCell::kPinned:
+        o.update({{"kind", "pinned"}, {"window", c.window}, {"slice", w.pinned}});
+        break;
+      case ComparisonCell::kPinnedDifference:
+        o.update({{"kind", "pinned_difference"}, {"window", c.window}, {"slice", w.pinned}, {"limits", {-c.limit, c.limit}}});
+        break;
+      case ComparisonCell::kSwipe:
+        o.update({{"kind", "swipe"}, {"a", s.swipe_a}, {"b", s.swipe_b}, {"at", s.swipe_at}, {"divider", c.divider}});
+        break;
+      case ComparisonCell::kDifference:
+        o.update({{"kind", "difference"}, {"a", s.diff_a}, {"b", s.diff_b}, {"limits", {-c.limit, c.limit}}});
+        break;
+    }
+    j["comparisons"].push_back(o);
+  }
   const ContextExtent e = extent();
   j["context_size"] = {e.width, e.height};
   if (store_) j["units"] = store_->units.name;

@@ -489,6 +489,7 @@ void ViewerApp::draw_frame() {
   ImGui::NewFrame();
   panels_.clear();
   fills_.clear();
+  comparisons_.clear();
   images_->pass.begin_frame();
   std::vector<Intent> intents = key_intents(platform_.take_keys());
   if (state_.playing && parts() > 1 && now_s() - state_.last_step >= 1.0 / state_.session.fps) {

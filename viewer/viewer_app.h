@@ -94,6 +94,7 @@ class DifferenceImage {
   void update(const std::shared_ptr<const ViewImage>& a, const std::shared_ptr<const ViewImage>& b,
               const DisplaySettings& shown);
   const std::shared_ptr<const ViewImage>& first() const { return a_; }  // the a of `image`
+  float limit() const { return limit_; }  // `image` shows -limit..limit
   GlImage image;
 
  private:
@@ -115,6 +116,15 @@ struct GpuImages {
   std::shared_ptr<const ViewImage> contrast_source;  // context the auto contrast was taken from
   std::vector<float> histogram;
   float hist_lo = 0, hist_hi = 1;
+};
+
+// A comparison cell the close-ups panel drew this frame, for the layout JSON.
+struct ComparisonCell {
+  enum Kind { kPinned = 1, kPinnedDifference = 2, kSwipe = 3, kDifference = 4 } kind;
+  int window;        // the close-up (pinned, pinned difference) or A (swipe, difference)
+  Rect drawn;        // screen pixels
+  float divider = 0; // swipe: the divider's screen x
+  float limit = 0;   // differences: shown with limits -limit..limit
 };
 
 class ViewerApp {
@@ -172,6 +182,7 @@ class ViewerApp {
   std::unique_ptr<GpuImages> images_ = std::make_unique<GpuImages>();
   std::vector<std::pair<std::string, Rect>> panels_;  // drawn this frame
   std::vector<Platform::Fill> fills_;                 // panel backgrounds this frame
+  std::vector<ComparisonCell> comparisons_;           // comparison cells drawn this frame
   std::string screenshot_request_;                   // saved after the current frame is drawn
   std::unique_ptr<TempDir> building_dir_;            // destroyed after building_ (declared before it)
   std::future<std::string> building_;                // plain image being built into a temporary store

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "common/georef.h"
@@ -448,6 +449,200 @@ TEST(Viewer, BadInput) {
   EXPECT_NE(rc2, 0);
   EXPECT_EQ(std::count(out2.begin(), out2.end(), '\n'), 1) << out2;
   EXPECT_EQ(out2.rfind("lenswave-view: ", 0), 0u) << out2;
+}
+
+// --- Comparison cells (pinned slice, swipe, A - B), pixel for pixel ---
+
+// The head phantom (32 slices, 16-bit) at context level 2 (64x64), shared
+// by the comparison tests.
+std::string phantom_store() {
+  return build_store(std::string(LENSWAVE_SOURCE_DIR) + "/samples/head_phantom", "compare.lws", "--levels 3");
+}
+
+// Two close-ups at r = 1 (64x64 samples at level 1), one screen pixel per
+// sample, viridis with auto contrast; `extra` adds session fields.
+nlohmann::json phantom_session(const std::string& store, const nlohmann::json& extra) {
+  nlohmann::json s = {{"store", store},
+                      {"slice", 5},
+                      {"context_level", 2},
+                      {"one_to_one", true},
+                      {"windows", {{{"x", 16}, {"y", 14}, {"levels_up", 1}}, {{"x", 26}, {"y", 20}, {"levels_up", 1}}}},
+                      {"display", {{"auto_contrast", true}, {"colormap", "viridis"}}}};
+  s.update(extra);
+  return s;
+}
+
+struct Shot {
+  nlohmann::json layout;
+  Image screen;
+  viewer::DisplaySettings display;  // as the layout JSON gives it
+};
+
+Shot screenshot_of(const nlohmann::json& session, const std::string& name, const std::string& args = "") {
+  const std::string path = dir() + "/" + name + ".session.json", shot = dir() + "/" + name + ".png";
+  std::ofstream(path) << session.dump(2) << "\n";
+  auto [rc, out] = shell(kXvfb + LENSWAVE_VIEW_BIN + " --session " + path + " --screenshot " + shot + " --size 1500x900 " + args);
+  EXPECT_EQ(rc, 0) << out;
+  Shot s;
+  std::ifstream f(shot + ".json");
+  s.layout = nlohmann::json::parse(f);
+  s.screen = read_image(shot);
+  s.display.low = s.layout["display"]["low"];
+  s.display.high = s.layout["display"]["high"];
+  s.display.gamma = s.layout["display"]["gamma"];
+  s.display.colormap = s.layout["display"]["colormap"];
+  return s;
+}
+
+// `lenswave roi` of close-up `c` of the layout JSON, on dataset slice `slice`.
+Image roi_of(const std::string& store, const nlohmann::json& layout, const nlohmann::json& c, int slice) {
+  const std::string roi = dir() + "/cmp_roi.exr";
+  auto [rc, out] = shell(std::string(LENSWAVE_BIN) + " roi " + store + " --slice " + std::to_string(slice) + " --context-level " +
+                         std::to_string(layout["context_level"].get<int>()) + " --at " + std::to_string(c["window"][0].get<int>()) +
+                         "," + std::to_string(c["window"][1].get<int>()) + " --levels " +
+                         std::to_string(c["levels_up"].get<int>()) + " -o " + roi);
+  EXPECT_EQ(rc, 0) << out;
+  return read_image(roi);
+}
+
+// The n x n screen cell at `cell` (one pixel per sample) shows value(x, y)
+// of a one-channel image through `d`, exactly, in the columns `use` keeps;
+// a value on a rounding edge is skipped, as in expect_closeups_match.
+// Returns how many samples were checked.
+int expect_cell(const Shot& shot, const nlohmann::json& cell, int n, const std::function<float(int, int)>& value,
+                const viewer::DisplaySettings& d, const std::function<bool(int)>& use = nullptr) {
+  const int x0 = static_cast<int>(cell["x"].get<float>()), y0 = static_cast<int>(cell["y"].get<float>());
+  EXPECT_EQ(cell["size"].get<float>(), static_cast<float>(n)) << cell;
+  EXPECT_EQ(cell["x"].get<float>(), static_cast<float>(x0)) << cell;
+  int worst = 0, edges = 0, checked = 0;
+  std::string where;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      if (use && !use(x)) continue;
+      const float v = value(x, y);
+      const float level = viewer::display_level(v, d);
+      if (std::fabs(level - std::floor(level) - 0.5f) < 1e-3f) {
+        ++edges;
+        continue;
+      }
+      ++checked;
+      const auto want = viewer::display_rgb(&v, 1, d);
+      for (int ch = 0; ch < 3; ++ch) {
+        const int got = static_cast<int>(shot.screen.plane(ch)[static_cast<size_t>(y0 + y) * shot.screen.width + x0 + x]);
+        const int off = std::abs(got - static_cast<int>(want[ch]));
+        if (off > worst)
+          where = "sample " + std::to_string(x) + "," + std::to_string(y) + " channel " + std::to_string(ch) + " value " +
+                  std::to_string(v) + ": screen " + std::to_string(got) + ", expected " + std::to_string(want[ch]);
+        worst = std::max(worst, off);
+      }
+    }
+  EXPECT_EQ(worst, 0) << cell["kind"] << " cell at " << x0 << "," << y0 << ", " << where;
+  EXPECT_LT(edges * 20, n * n) << edges << " of " << n * n << " samples on a rounding edge";
+  return checked;
+}
+
+const nlohmann::json* comparison(const nlohmann::json& layout, const std::string& kind) {
+  for (const auto& c : layout["comparisons"])
+    if (c["kind"] == kind) return &c;
+  return nullptr;
+}
+
+// A - B of two close-ups: close-up A's reconstruction minus B's, sample by
+// sample (DifferenceImage), shown through the session's colormap with
+// limits -L..L, L = max |A - B|, and gamma 1.
+TEST(Viewer, DifferenceCellIsAMinusB) {
+  const std::string store = phantom_store();
+  const Shot shot = screenshot_of(phantom_session(store, {{"difference", {1, 0}}}), "difference");
+  const auto& j = shot.layout;
+  ASSERT_EQ(j["closeups"].size(), 2u);
+  ASSERT_EQ(j["comparisons"].size(), 1u) << j["comparisons"];
+  const nlohmann::json* cell = comparison(j, "difference");
+  ASSERT_NE(cell, nullptr);
+  EXPECT_EQ((*cell)["a"], 1);
+  EXPECT_EQ((*cell)["b"], 0);
+  const Image a = roi_of(store, j, j["closeups"][1], 5), b = roi_of(store, j, j["closeups"][0], 5);
+  const int n = a.width;
+  ASSERT_EQ(n, 64);
+  float limit = 0;
+  for (int k = 0; k < n * n; ++k) limit = std::max(limit, std::fabs(a.plane(0)[k] - b.plane(0)[k]));
+  ASSERT_GT(limit, 100.f);  // the two windows differ
+  const float shown = (*cell)["limits"][1];
+  EXPECT_EQ((*cell)["limits"][0].get<float>(), -shown);
+  EXPECT_NEAR(shown, limit, 1e-4f * limit);
+  viewer::DisplaySettings d = shot.display;
+  d.low = -shown;
+  d.high = shown;
+  d.gamma = 1;
+  EXPECT_GT(expect_cell(shot, *cell, n, [&](int x, int y) { return a.plane(0)[y * n + x] - b.plane(0)[y * n + x]; }, d),
+            n * n * 9 / 10);
+}
+
+// The swipe: close-up A's pixels left of the divider, B's right of it, each
+// at its own sample position (the cell is A and B cut at `at`).
+TEST(Viewer, SwipeCellShowsALeftAndBRight) {
+  const std::string store = phantom_store();
+  const Shot shot = screenshot_of(phantom_session(store, {{"swipe", {0, 1, 0.375}}}), "swipe");
+  const auto& j = shot.layout;
+  ASSERT_EQ(j["comparisons"].size(), 1u) << j["comparisons"];
+  const nlohmann::json* cell = comparison(j, "swipe");
+  ASSERT_NE(cell, nullptr);
+  EXPECT_EQ((*cell)["a"], 0);
+  EXPECT_EQ((*cell)["b"], 1);
+  const Image a = roi_of(store, j, j["closeups"][0], 5), b = roi_of(store, j, j["closeups"][1], 5);
+  const int n = a.width;
+  const float x0 = (*cell)["x"], divider = (*cell)["divider"];
+  EXPECT_FLOAT_EQ(divider, x0 + 0.375f * n);
+  // The divider line (2 px, white) covers about a pixel either side of it.
+  const auto left = [&](int x) { return x0 + x + 1 < divider - 2; };
+  const auto right = [&](int x) { return x0 + x > divider + 2; };
+  int differ = 0;
+  for (int k = 0; k < n * n; ++k) differ += std::fabs(a.plane(0)[k] - b.plane(0)[k]) > 50;
+  ASSERT_GT(differ, n * n / 4);  // A and B look different, so a swap shows
+  const int l = expect_cell(shot, *cell, n, [&](int x, int y) { return a.plane(0)[y * n + x]; }, shot.display, left);
+  const int r = expect_cell(shot, *cell, n, [&](int x, int y) { return b.plane(0)[y * n + x]; }, shot.display, right);
+  EXPECT_GT(l, n * 15);
+  EXPECT_GT(r, n * 30);
+}
+
+// A window pinned to slice 20: its pinned cell is the close-up reconstructed
+// from slice 20 whatever the current slice, the live close-up follows the
+// current slice, and the cell beside them is live minus pinned.
+TEST(Viewer, PinnedCellKeepsItsSlice) {
+  const std::string store = phantom_store();
+  nlohmann::json session = phantom_session(store, nlohmann::json::object());
+  session["windows"] = {{{"x", 16}, {"y", 14}, {"levels_up", 1}, {"pinned", 20}}};
+  Image pinned;
+  for (const int slice : {5, 12}) {
+    SCOPED_TRACE("slice " + std::to_string(slice));
+    const Shot shot = screenshot_of(session, "pinned" + std::to_string(slice), "--slice " + std::to_string(slice));
+    const auto& j = shot.layout;
+    ASSERT_EQ(j["slice"].get<int>(), slice);
+    ASSERT_EQ(j["closeups"].size(), 1u);
+    ASSERT_EQ(j["comparisons"].size(), 2u) << j["comparisons"];
+    const nlohmann::json *pin = comparison(j, "pinned"), *diff = comparison(j, "pinned_difference");
+    ASSERT_NE(pin, nullptr);
+    ASSERT_NE(diff, nullptr);
+    EXPECT_EQ((*pin)["slice"], 20);
+    EXPECT_EQ((*pin)["window"], 0);
+    const Image live = roi_of(store, j, j["closeups"][0], slice);
+    if (slice == 5) pinned = roi_of(store, j, j["closeups"][0], 20);
+    const int n = live.width;
+    int differ = 0;
+    for (int k = 0; k < n * n; ++k) differ += std::fabs(live.plane(0)[k] - pinned.plane(0)[k]) > 50;
+    ASSERT_GT(differ, n * n / 10);  // the slices look different, so showing the wrong one shows
+    expect_cell(shot, j["closeups"][0], n, [&](int x, int y) { return live.plane(0)[y * n + x]; }, shot.display);
+    expect_cell(shot, *pin, n, [&](int x, int y) { return pinned.plane(0)[y * n + x]; }, shot.display);
+    // Live minus pinned, limits -L..L.
+    float limit = 0;
+    for (int k = 0; k < n * n; ++k) limit = std::max(limit, std::fabs(live.plane(0)[k] - pinned.plane(0)[k]));
+    const float shown = (*diff)["limits"][1];
+    EXPECT_NEAR(shown, limit, 1e-4f * limit);
+    viewer::DisplaySettings d = shot.display;
+    d.low = -shown;
+    d.high = shown;
+    d.gamma = 1;
+    expect_cell(shot, *diff, n, [&](int x, int y) { return live.plane(0)[y * n + x] - pinned.plane(0)[y * n + x]; }, d);
+  }
 }
 
 }  // namespace
