@@ -19,6 +19,7 @@
 #include <random>
 #include <string>
 #include <utility>
+#include <type_traits>
 #include <vector>
 
 #include "wavelet/plane.h"
@@ -31,6 +32,19 @@ std::vector<T> random_plane(int w, int h, std::mt19937& rng, double lo = -1.0, d
   std::vector<T> v(static_cast<size_t>(w) * h);
   for (T& x : v) x = static_cast<T>(u(rng));
   return v;
+}
+
+// Samples as the build hands them to the engines: 8-bit-range floats for the
+// float transform, 16-bit integers for the integer one.
+template <class T>
+std::vector<T> engine_samples(int w, int h, std::mt19937& rng) {
+  if constexpr (std::is_integral_v<T>) {
+    std::vector<T> v(static_cast<size_t>(w) * h);
+    for (T& x : v) x = static_cast<T>(rng() % 65536);
+    return v;
+  } else {
+    return random_plane<T>(w, h, rng, 0, 255);
+  }
 }
 
 template <class T>

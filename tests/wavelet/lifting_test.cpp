@@ -166,7 +166,9 @@ TEST(Lifting, MirrorIndexStaysInside) {
         for (int j = -20; j < n + 20; ++j) {
           const int m = mirror_index(j, n, l, r);
           ASSERT_TRUE(m >= 0 && m < n) << j << " " << n;
-          if (j >= 0 && j < n) EXPECT_EQ(m, j);
+          if (j >= 0 && j < n) {
+            EXPECT_EQ(m, j);
+          }
         }
   EXPECT_EQ(mirror_index(-1, 5, Extension::kWholeSymmetric, Extension::kHalfSymmetric), 1);
   EXPECT_EQ(mirror_index(-1, 5, Extension::kHalfSymmetric, Extension::kHalfSymmetric), 0);

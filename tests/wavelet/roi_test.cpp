@@ -34,17 +34,6 @@ class RoiOf : public ::testing::Test {};
 using SampleTypes = ::testing::Types<float, int32_t>;
 TYPED_TEST_SUITE(RoiOf, SampleTypes);
 
-template <class T>
-std::vector<T> coefficients_source(int w, int h, std::mt19937& rng) {
-  if constexpr (std::is_same_v<T, int32_t>) {
-    std::vector<int32_t> v(static_cast<size_t>(w) * h);
-    for (int32_t& x : v) x = static_cast<int32_t>(rng() % 65536);
-    return v;
-  } else {
-    return test::random_plane<T>(w, h, rng, 0, 255);
-  }
-}
-
 TYPED_TEST(RoiOf, EqualsCropOfFullReconstruction) {
   using T = TypeParam;
   std::mt19937 rng(17);
@@ -55,7 +44,7 @@ TYPED_TEST(RoiOf, EqualsCropOfFullReconstruction) {
       const int L = 2 + static_cast<int>(rng() % 4);
       const int W = (s.level(L).min_coarse + 3 + static_cast<int>(rng() % 12)) << L;
       const int H = (s.level(L).min_coarse + 3 + static_cast<int>(rng() % 12)) << L;
-      std::vector<T> tr = coefficients_source<T>(W, H, rng);
+      std::vector<T> tr = test::engine_samples<T>(W, H, rng);
       BalancedTransform2D<T> engine(s);
       engine.decompose(test::view(tr, W, H), L);
       PlaneSource<T> src(PlaneView<const T>{tr.data(), W, W, H});

@@ -29,18 +29,6 @@ class Streaming : public ::testing::Test {};
 using SampleTypes = ::testing::Types<float, int32_t>;
 TYPED_TEST_SUITE(Streaming, SampleTypes);
 
-// Samples as the build gives them: 8-bit-range floats, 16-bit integers.
-template <class T>
-std::vector<T> samples(int w, int h, std::mt19937& rng) {
-  if constexpr (std::is_same_v<T, int32_t>) {
-    std::vector<int32_t> v(static_cast<size_t>(w) * h);
-    for (int32_t& x : v) x = static_cast<int32_t>(rng() % 65536);
-    return v;
-  } else {
-    return test::random_plane<T>(w, h, rng, 0, 255);
-  }
-}
-
 // Row by row gives exactly the in-memory transform, every sample emitted
 // once, for every filter set and random sizes and depths.
 TYPED_TEST(Streaming, EqualsInMemoryTransform) {
@@ -52,7 +40,7 @@ TYPED_TEST(Streaming, EqualsInMemoryTransform) {
       const int L = 1 + static_cast<int>(rng() % 5);
       const int W = (s.level(L).min_coarse + static_cast<int>(rng() % 9)) << L;
       const int H = (s.level(L).min_coarse + static_cast<int>(rng() % 9)) << L;
-      const std::vector<T> img = samples<T>(W, H, rng);
+      const std::vector<T> img = test::engine_samples<T>(W, H, rng);
       std::vector<T> want = img;
       BalancedTransform2D<T>(s, {1}).decompose(test::view(want, W, H), L);
       std::vector<T> got(img.size(), std::numeric_limits<T>::lowest());
