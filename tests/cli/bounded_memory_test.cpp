@@ -21,11 +21,12 @@ namespace {
 
 // 64 MiB of uint8 samples, 256 MiB of int32 or float32 coefficients.
 constexpr int kSide = 8192;
-// Address space of the whole process, its ~40 MiB of libraries included: as
-// large as the input file, a quarter of its coefficients. The build takes
-// about 20 MiB of RSS; a build that holds the image (--fit resample, which
-// does not stream) takes 1.1 GiB and fails here with std::bad_alloc.
-constexpr long long kLimit = 64LL << 20;
+// Address space of the whole process, its ~40 MiB of libraries included:
+// 1.5x the input file, 3/8 of its coefficients. The .lws build takes about
+// 20 MiB of RSS and passes down to 48 MiB (measured with prlimit); the
+// margin is for other machines' libraries. A build that holds the image
+// (--fit resample, which does not stream) takes 1.1 GiB and fails here.
+constexpr long long kLimit = 96LL << 20;
 
 // The environment of the child: the CLI would re-exec itself once with
 // glibc.malloc.hugetlb=1 and a 64 MiB top_pad (cli/huge_page_heap.cpp),
