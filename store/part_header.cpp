@@ -122,12 +122,6 @@ const char* compression_label(const PartHeader& h) {
 
 const char* store_format_name(StoreCodec c) { return c == StoreCodec::kCompact ? "compact" : "OpenEXR"; }
 
-bool known_compression(const std::string& name) {
-  for (const CompressionName& c : kCompressions)
-    if (name == c.name) return true;
-  return false;
-}
-
 LevelExtent original_extent(const PartHeader& h, int level) {
   if (h.fit == Fit::kPad)
     return {(h.original_width + (1 << level) - 1) >> level, (h.original_height + (1 << level) - 1) >> level};

@@ -111,9 +111,6 @@ const char* store_format_name(StoreCodec c);
 // Checks sizes and levels that every store must satisfy (both formats).
 void validate_part_header(const PartHeader& h, const std::string& path);
 
-// Compressions the store accepts, by OpenEXR's names.
-bool known_compression(const std::string& name);
-
 // Header values are parsed once, when a store is opened: every string of
 // the file is checked there, and code compares enums.
 

@@ -28,12 +28,8 @@
 #include <stdexcept>
 
 #include "store/store.h"
-#include "common/georef.h"
 #include "io/image_io.h"
-#include "common/io_error.h"
 #include "pipeline/store_build.h"
-#include "pipeline/reconstruct.h"
-#include "pipeline/transform_build.h"
 #include "viewer/panel_drawing.h"
 #include "wavelet/parallel.h"
 
