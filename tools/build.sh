@@ -12,5 +12,7 @@ else
   dir=build
   flags=(-DCMAKE_BUILD_TYPE=Release -DLENSWAVE_BENCH=ON -DLENSWAVE_VIEWER=ON)
 fi
+# ccache, where installed, shares compiled objects between checkouts (base_dir).
+command -v ccache >/dev/null && flags+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 cmake -S . -B "$dir" -G Ninja "${flags[@]}" >/dev/null
 cmake --build "$dir" -j "$(nproc)"

@@ -465,6 +465,25 @@ void ContainerReader::read_blob(int part, int tx, int ty, int channel, std::vect
     throw IoError(path_, tile_name(part, tx, ty, channel) + " is corrupt (checksum)");
 }
 
+void ContainerReader::read_blobs(const std::vector<BlobKey>& keys, std::vector<std::vector<uint8_t>>* out) const {
+  out->resize(keys.size());
+  std::vector<ByteRange> ranges;
+  ranges.reserve(keys.size());
+  std::vector<const Impl::BlobEntry*> entries(keys.size());
+  for (size_t i = 0; i < keys.size(); ++i) {
+    const BlobKey& k = keys[i];
+    entries[i] = &impl_->blob_at(k.part, k.tx, k.ty, k.channel, path_);
+    (*out)[i].resize(entries[i]->size);
+    if (entries[i]->size > 0) ranges.push_back({entries[i]->offset, entries[i]->size, (*out)[i].data()});
+  }
+  source_->read_ranges(ranges);
+  for (size_t i = 0; i < keys.size(); ++i)
+    if (crc_of((*out)[i].data(), (*out)[i].size()) != entries[i]->crc) {
+      const BlobKey& k = keys[i];
+      throw IoError(path_, tile_name(k.part, k.tx, k.ty, k.channel) + " is corrupt (checksum)");
+    }
+}
+
 bool has_container_magic(const uint8_t* bytes, size_t size) {
   return size >= 8 && std::memcmp(bytes, kMagic, 8) == 0;
 }

@@ -124,6 +124,13 @@ class ContainerReader {
   // position). Throws IoError: read error, checksum mismatch.
   void read_blob(int part, int tx, int ty, int channel, std::vector<uint8_t>* out) const;
 
+  // Several blobs in one vectored read of the source (a remote source plans
+  // them into few requests): blob i of `keys` into (*out)[i], each checked.
+  struct BlobKey {
+    int part = 0, tx = 0, ty = 0, channel = 0;
+  };
+  void read_blobs(const std::vector<BlobKey>& keys, std::vector<std::vector<uint8_t>>* out) const;
+
  private:
   struct Impl;
   std::shared_ptr<const ByteSource> source_;

@@ -219,12 +219,10 @@ LwsStoreReader::LwsStoreReader(std::shared_ptr<const ByteSource> source, size_t 
 LwsStoreReader::~LwsStoreReader() = default;
 
 long long LwsStoreReader::decode(const std::vector<TileKey>& keys, const TileSink& deliver) const {
-  const auto one = [&](const TileKey& k) {
+  const auto one = [&](const TileKey& k, const std::vector<uint8_t>& bytes) {
     const PartHeader& h = header(k.part);
     const int ts = h.tile_size;
     const int tw = std::min(ts, h.padded_width - k.tx * ts), th = std::min(ts, h.padded_height - k.ty * ts);
-    thread_local std::vector<uint8_t> bytes;
-    container_->read_blob(k.part, k.tx, k.ty, k.channel, &bytes);
     auto tile = std::make_shared<TileSamples>();
     try {
       if (h.transform == TransformKind::kInteger) {
@@ -241,14 +239,34 @@ long long LwsStoreReader::decode(const std::vector<TileKey>& keys, const TileSin
     }
     deliver(k, std::move(tile));
   };
-  const int count = static_cast<int>(keys.size());
-  // Many tiles (a context, a deep window, a prefetch): on all cores.
-  if (count >= 8) parallel_for(count, 0, [&](int b, int e) {
-      for (int i = b; i < e; ++i) one(keys[i]);
-    });
-  else
-    for (const TileKey& k : keys) one(k);
-  return count;
+  // The coded bytes of a batch come in one vectored read (a remote source
+  // turns it into few requests), in pieces of at most kBatchBytes so that a
+  // whole-level read does not hold every coded tile at once.
+  constexpr uint64_t kBatchBytes = 16u << 20;
+  std::vector<ContainerReader::BlobKey> batch;
+  std::vector<std::vector<uint8_t>> blobs;
+  size_t begin = 0;
+  while (begin < keys.size()) {
+    size_t end = begin;
+    uint64_t bytes = 0;
+    batch.clear();
+    while (end < keys.size() && (end == begin || bytes < kBatchBytes)) {
+      const TileKey& k = keys[end++];
+      batch.push_back({k.part, k.tx, k.ty, k.channel});
+      bytes += container_->blob_size(k.part, k.tx, k.ty, k.channel);
+    }
+    container_->read_blobs(batch, &blobs);
+    const int count = static_cast<int>(end - begin);
+    // Many tiles (a context, a deep window, a prefetch): on all cores.
+    if (count >= 8)
+      parallel_for(count, 0, [&](int b, int e) {
+        for (int i = b; i < e; ++i) one(keys[begin + i], blobs[i]);
+      });
+    else
+      for (int i = 0; i < count; ++i) one(keys[begin + i], blobs[i]);
+    begin = end;
+  }
+  return static_cast<long long>(keys.size());
 }
 
 }  // namespace lw
