@@ -66,6 +66,13 @@ add_subdirectory(store)
 add_subdirectory(pipeline)
 add_subdirectory(tiling)
 add_subdirectory(curves)
+# Deterministic stores: the float path (samples -> transform -> coded bytes)
+# must round the same on every CPU, so no fused multiply-add where
+# -march=native offers one (GCC contracts across expressions by default in
+# C++, clang within them). Only these libraries do coefficient arithmetic.
+foreach(float_path lenswave_wavelet lenswave_codec lenswave_io lenswave_pipeline)
+  target_compile_options(${float_path} PRIVATE -ffp-contract=off)
+endforeach()
 add_subdirectory(cli)
 add_subdirectory(tools)
 option(LENSWAVE_VIEWER "Build the viewer (needs GLFW, ImGui, OpenGL)" ON)

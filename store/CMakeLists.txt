@@ -11,6 +11,7 @@ add_library(lenswave_store STATIC
   exr/exr_store_writer.cpp
   exr/exr_stream.cpp
   lws/container.cpp
+  lws/tile_order.cpp
   lws/lws_header.cpp
   lws/lws_store.cpp)
 target_include_directories(lenswave_store PUBLIC ${PROJECT_SOURCE_DIR})

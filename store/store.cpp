@@ -1,4 +1,4 @@
-// Which format a store is: decided here, from its first bytes (to read) or
+// Which format a store is: decided here, from its last or first bytes (to read) or
 // its header's codec (to write). The only file that includes the formats.
 #include "store/store.h"
 
@@ -15,7 +15,16 @@ namespace {
 
 enum class Magic { kNone, kLws, kExr };
 
+// The tail first: a compact store of format 3 opens from its end alone (a
+// remote source reads it with one suffix request), so its end marker is
+// what names it; then the head (OpenEXR's magic, or an unfinished or
+// format-2 compact store). Both reads are cheap for a local file.
 Magic magic_of(const ByteSource& source) {
+  const uint64_t size = source.size();
+  uint8_t tail[8];
+  if (size >= sizeof tail && source.read_at(size - sizeof tail, sizeof tail, tail) == sizeof tail &&
+      has_container_end_marker(tail, sizeof tail))
+    return Magic::kLws;
   uint8_t head[8];
   const size_t n = source.read_at(0, sizeof head, head);
   if (has_container_magic(head, n)) return Magic::kLws;

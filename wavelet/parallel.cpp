@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <condition_variable>
+#include <cstdlib>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -9,7 +10,17 @@
 
 namespace lw {
 
-int hardware_threads() { return std::max(1u, std::thread::hardware_concurrency()); }
+int hardware_threads() {
+  // Read once: the pool is sized from it.
+  static const int threads = [] {
+    if (const char* env = std::getenv("LENSWAVE_THREADS")) {
+      const int n = std::atoi(env);
+      if (n > 0) return std::min(n, 1024);
+    }
+    return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  }();
+  return threads;
+}
 
 namespace {
 

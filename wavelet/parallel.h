@@ -4,7 +4,9 @@
 
 namespace lw {
 
-// Number of hardware threads (at least 1).
+// Number of hardware threads (at least 1), or the environment's
+// LENSWAVE_THREADS where set to a positive count: what "all cores" means
+// for every pool (tests pin it to show that results do not depend on it).
 int hardware_threads();
 
 // Runs fn(begin, end) over [0, count) split into about `threads` contiguous

@@ -244,6 +244,11 @@ long long LwsStoreReader::decode(const std::vector<TileKey>& keys, const TileSin
   // whole-level read does not hold every coded tile at once.
   constexpr uint64_t kBatchBytes = 16u << 20;
   std::vector<ContainerReader::BlobKey> batch;
+  // Format 3 reads index pages on demand: every page the keys need, first,
+  // in one vectored read, so the sizes below cost no further reads.
+  batch.reserve(keys.size());
+  for (const TileKey& k : keys) batch.push_back({k.part, k.tx, k.ty, k.channel});
+  container_->fetch_index(batch);
   std::vector<std::vector<uint8_t>> blobs;
   size_t begin = 0;
   while (begin < keys.size()) {

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "common/io_error.h"
+#include "store/lws/tile_order.h"
 #include "tests/test_util.h"
 
 namespace lw {
@@ -75,14 +76,15 @@ Contents random_contents(std::mt19937& rng, int max_parts = 4) {
 
 // Puts every blob in a shuffled order from `threads` threads, then commits;
 // rethrows the first error a thread met.
-void write_contents(const std::string& path, const Contents& c, std::mt19937& rng, int threads = 4) {
+void write_contents(const std::string& path, const Contents& c, std::mt19937& rng, int threads = 4,
+                    uint32_t version = kContainerVersion) {
   std::vector<std::array<int, 4>> order;  // part, tx, ty, channel
   for (size_t p = 0; p < c.parts.size(); ++p)
     for (int ty = 0; ty < c.parts[p].tiles_y; ++ty)
       for (int tx = 0; tx < c.parts[p].tiles_x; ++tx)
         for (int ch = 0; ch < c.parts[p].channels; ++ch) order.push_back({static_cast<int>(p), tx, ty, ch});
   std::shuffle(order.begin(), order.end(), rng);
-  ContainerWriter w(path, c.parts);
+  ContainerWriter w(path, c.parts, version);
   std::atomic<size_t> next{0};
   std::mutex mu;
   std::exception_ptr error;
@@ -238,10 +240,19 @@ class ContainerTest : public ::testing::Test {
                     {Bytes(10, 3), Bytes(3, 4)}};
     std::mt19937 rng(1);
     write_contents(fixed_path(), fixed_, rng);
+    write_contents(fixed2_path(), fixed_, rng, 4, 2);
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string file(const std::string& name) const { return dir_ + "/" + name; }
-  std::string fixed_path() const { return file("fixed.lws"); }
+  std::string fixed_path() const { return file("fixed.lws"); }    // format 3
+  std::string fixed2_path() const { return file("fixed2.lws"); }  // format 2
+  // Where format 3's blobs end and its index pages begin.
+  uint64_t fixed_pages_offset() const {
+    uint64_t end = 16;
+    for (const auto& part : fixed_.blobs)
+      for (const Bytes& b : part) end += b.size();
+    return end;
+  }
 
   std::string dir_;
   Contents fixed_;
@@ -253,9 +264,12 @@ TEST_F(ContainerTest, RoundTripsRandomLayoutsPutInAnyOrderFromSeveralThreads) {
     std::mt19937 rng(seed);
     const Contents c = random_contents(rng);
     const std::string path = file("random.lws");
-    write_contents(path, c, rng);
-    expect_contents(path, c);
-    EXPECT_TRUE(is_container_file(path));
+    for (uint32_t version : {2u, 3u}) {
+      write_contents(path, c, rng, 4, version);
+      expect_contents(path, c);
+      EXPECT_TRUE(is_container_file(path));
+      EXPECT_EQ(ContainerReader(open_byte_source(path)).version(), version);
+    }
   }
   EXPECT_FALSE(has_temporaries(dir_));
 }
@@ -319,17 +333,19 @@ TEST_F(ContainerTest, CopyOfAMismatchedPartIsRefused) {
 }
 
 TEST_F(ContainerTest, EveryTruncationIsAnErrorNotACrash) {
-  const Bytes whole = read_file(fixed_path());
-  const std::string path = file("truncated.lws");
-  for (size_t n = 0; n < whole.size(); ++n) {
-    SCOPED_TRACE(n);
-    write_file(path, Bytes(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(n)));
-    io_error_of(path, [&] { ContainerReader r(open_byte_source(path)); });
+  for (const std::string& fixed : {fixed_path(), fixed2_path()}) {
+    const Bytes whole = read_file(fixed);
+    const std::string path = file("truncated.lws");
+    for (size_t n = 0; n < whole.size(); ++n) {
+      SCOPED_TRACE(fixed + " " + std::to_string(n));
+      write_file(path, Bytes(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(n)));
+      io_error_of(path, [&] { ContainerReader r(open_byte_source(path)); });
+    }
   }
 }
 
-TEST_F(ContainerTest, EveryFlippedByteIsCaughtOnOpenOrOnRead) {
-  const Bytes whole = read_file(fixed_path());
+TEST_F(ContainerTest, EveryFlippedByteOfFormat2IsCaughtOnOpenOrOnRead) {
+  const Bytes whole = read_file(fixed2_path());
   const uint64_t index_offset = load_u64(whole, whole.size() - 32);
   const std::string path = file("flipped.lws");
   for (size_t at = 0; at < whole.size(); ++at)
@@ -338,13 +354,41 @@ TEST_F(ContainerTest, EveryFlippedByteIsCaughtOnOpenOrOnRead) {
       Bytes b = whole;
       b[at] ^= mask;
       write_file(path, b);
-      const bool reserved = (at >= 12 && at < 16) || (at >= whole.size() - 12 && at < whole.size() - 8);
+      // The header's reserved field is ignored; the trailer's is format 3's
+      // version now, so a flip there is an error (below).
+      const bool reserved = at >= 12 && at < 16;
       if (reserved) {
         EXPECT_EQ(open_and_read_all(path), "");  // written 0, ignored on read
       } else if (at >= 16 && at < index_offset) {
         // Blob bytes: the index is fine, the blob's checksum is not.
         const std::string what = open_and_read_all(path);
         EXPECT_NE(what.find("is corrupt (checksum)"), std::string::npos) << what;
+      } else {
+        io_error_of(path, [&] { ContainerReader r(open_byte_source(path)); });
+      }
+    }
+}
+
+// Format 3 never reads its first 16 bytes (it opens from the end); every
+// other byte is checked on open (root, trailer) or on first use (a page, a blob).
+TEST_F(ContainerTest, EveryFlippedByteIsCaughtOnOpenOrOnRead) {
+  const Bytes whole = read_file(fixed_path());
+  const uint64_t root_offset = load_u64(whole, whole.size() - 32), pages_offset = fixed_pages_offset();
+  const std::string path = file("flipped.lws");
+  for (size_t at = 0; at < whole.size(); ++at)
+    for (uint8_t mask : {0x01, 0x80, 0xff}) {
+      SCOPED_TRACE(std::to_string(at) + " ^ " + std::to_string(mask));
+      Bytes b = whole;
+      b[at] ^= mask;
+      write_file(path, b);
+      if (at < 16) {
+        EXPECT_EQ(open_and_read_all(path), "");
+      } else if (at < pages_offset) {
+        const std::string what = open_and_read_all(path);
+        EXPECT_NE(what.find("is corrupt (checksum)"), std::string::npos) << what;
+      } else if (at < root_offset) {
+        const std::string what = open_and_read_all(path);
+        EXPECT_NE(what.find("damaged index page"), std::string::npos) << what;
       } else {
         io_error_of(path, [&] { ContainerReader r(open_byte_source(path)); });
       }
@@ -369,8 +413,8 @@ TEST_F(ContainerTest, CorruptBlobNamesTheTile) {
   EXPECT_NE(what.find("tile 1,0 channel 1 of part 0 is corrupt (checksum)"), std::string::npos) << what;
 }
 
-TEST_F(ContainerTest, DamagedIndexWithAValidChecksumIsStillRefused) {
-  const Bytes whole = read_file(fixed_path());
+TEST_F(ContainerTest, DamagedFormat2IndexWithAValidChecksumIsStillRefused) {
+  const Bytes whole = read_file(fixed2_path());
   const std::string path = file("crafted.lws");
   const uint64_t index_offset = load_u64(whole, whole.size() - 32);
   struct Case {
@@ -418,8 +462,8 @@ TEST_F(ContainerTest, DamagedIndexWithAValidChecksumIsStillRefused) {
   }
 }
 
-TEST_F(ContainerTest, DamagedTrailerAndHeaderAreRefused) {
-  const Bytes whole = read_file(fixed_path());
+TEST_F(ContainerTest, DamagedFormat2TrailerAndHeaderAreRefused) {
+  const Bytes whole = read_file(fixed2_path());
   const size_t t = whole.size() - 32;
   const std::string path = file("trailer.lws");
   struct Case {
@@ -436,8 +480,9 @@ TEST_F(ContainerTest, DamagedTrailerAndHeaderAreRefused) {
       {"index checksum", [&](Bytes& b) { b[t + 16] ^= 1; }, "damaged index (checksum)"},
       {"end marker", [&](Bytes& b) { b[t + 24] = 'X'; }, "no end marker"},
       {"magic", [](Bytes& b) { b[0] = 'X'; }, "not a Lenswave store"},
-      {"newer version", [](Bytes& b) { store_u32(b, 8, 3); },
-       "made by a newer Lenswave (store format 3; this one reads up to 2)"},
+      {"newer version", [](Bytes& b) { store_u32(b, 8, 4); },
+       "made by a newer Lenswave (store format 4; this one reads up to 3)"},
+      {"format 3 head, format 2 trailer", [](Bytes& b) { store_u32(b, 8, 3); }, "damaged trailer"},
       {"much newer version", [](Bytes& b) { store_u32(b, 8, 0xffffffff); }, "store format 4294967295;"},
       {"older version", [](Bytes& b) { store_u32(b, 8, 1); }, "unknown store format 1"},
       {"appended bytes", [](Bytes& b) { b.push_back(0); }, "no end marker"},
@@ -450,6 +495,203 @@ TEST_F(ContainerTest, DamagedTrailerAndHeaderAreRefused) {
     const std::string what = io_error_of(path, [&] { ContainerReader r(open_byte_source(path)); });
     EXPECT_NE(what.find(c.expect), std::string::npos) << what;
   }
+}
+
+// Format 3's root directory, edited with its checksum made to match: the
+// offsets of blobs, pages and root must still follow each other.
+TEST_F(ContainerTest, DamagedRootWithAValidChecksumIsStillRefused) {
+  const Bytes whole = read_file(fixed_path());
+  const std::string path = file("crafted.lws");
+  // Part 0: 2 attributes, grid at part0_grid, then page_tiles and one page
+  // reference (data offset, data size, page offset, crc).
+  struct Case {
+    const char* name;
+    std::function<void(Bytes&)> edit;
+    const char* expect;
+  };
+  const std::vector<Case> cases = {
+      {"huge part count", [](Bytes& i) { store_u32(i, 0, 0xffffffff); }, "part count"},
+      {"extra part", [](Bytes& i) { store_u32(i, 0, 3); }, "part count 3"},
+      {"no parts", [](Bytes& i) { store_u32(i, 0, 0); }, "bytes after the last part"},
+      {"huge attribute count", [](Bytes& i) { store_u32(i, 4, 0xffffffff); }, "attribute count"},
+      {"huge grid", [](Bytes& i) { store_u32(i, part0_grid(i), 0x7fffffff); }, "grid"},
+      {"empty grid", [](Bytes& i) { store_u32(i, part0_grid(i) + 4, 0); }, "grid"},
+      {"more pages than written", [](Bytes& i) { store_u32(i, part0_grid(i) + 12, 1); }, "damaged index"},
+      {"pages of no tiles", [](Bytes& i) { store_u32(i, part0_grid(i) + 12, 0); }, "pages of 0 tiles"},
+      {"data offset moved", [](Bytes& i) { store_u64(i, part0_grid(i) + 16, 17); }, "lie outside the file"},
+      {"data size huge", [](Bytes& i) { store_u64(i, part0_grid(i) + 24, ~0ull); }, "lie outside the file"},
+      {"data size short", [](Bytes& i) { store_u64(i, part0_grid(i) + 24, load_u64(i, part0_grid(i) + 24) - 1); },
+       "lie outside the file"},
+      {"page offset moved", [](Bytes& i) { store_u64(i, part0_grid(i) + 32, load_u64(i, part0_grid(i) + 32) + 8); },
+       "lies outside the file"},
+      {"trailing bytes", [](Bytes& i) { i.push_back(0); }, "bytes after the last part"},
+      {"empty root", [](Bytes& i) { i.clear(); }, "runs past the end"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    write_file(path, with_edited_index(whole, c.edit));
+    const std::string what = io_error_of(path, [&] { ContainerReader r(open_byte_source(path)); });
+    EXPECT_NE(what.find(c.expect), std::string::npos) << what;
+  }
+}
+
+// A page whose checksum matches but whose sizes do not add up to its data.
+TEST_F(ContainerTest, DamagedPageWithAValidChecksumIsRefusedOnUse) {
+  Bytes whole = read_file(fixed_path());
+  const std::string path = file("page.lws");
+  const uint64_t root = load_u64(whole, whole.size() - 32);
+  Bytes index(whole.begin() + static_cast<std::ptrdiff_t>(root), whole.end() - 32);
+  const size_t ref = part0_grid(index) + 16;
+  const uint64_t page = load_u64(index, ref + 16);
+  store_u32(whole, page, load_u32(whole, page) + 1);  // blob 0's size
+  store_u32(index, ref + 24, static_cast<uint32_t>(crc32(0, whole.data() + page, 6 * 8)));
+  write_file(path, with_edited_index(whole, [&](Bytes& i) { i = index; }));
+  ContainerReader r(open_byte_source(path));
+  Bytes b;
+  const std::string what = io_error_of(path, [&] { r.read_blob(0, 0, 0, 0, &b); });
+  EXPECT_NE(what.find("damaged index page 0 of part 0 (its tiles overrun their data)"), std::string::npos) << what;
+  r.read_blob(1, 0, 1, 0, &b);  // another part's page is fine
+  EXPECT_EQ(b, fixed_.blobs[1][1]);
+}
+
+TEST_F(ContainerTest, DamagedFormat3TrailerIsRefused) {
+  const Bytes whole = read_file(fixed_path());
+  const size_t t = whole.size() - 32;
+  const std::string path = file("trailer.lws");
+  struct Case {
+    const char* name;
+    std::function<void(Bytes&)> edit;
+    const char* expect;
+  };
+  const std::vector<Case> cases = {
+      {"root offset 0", [&](Bytes& b) { store_u64(b, t, 0); }, "damaged trailer"},
+      {"root size off by one", [&](Bytes& b) { store_u64(b, t + 8, load_u64(b, t + 8) + 1); }, "damaged trailer"},
+      {"root checksum", [&](Bytes& b) { b[t + 16] ^= 1; }, "damaged index (checksum)"},
+      {"newer version", [&](Bytes& b) { store_u32(b, t + 20, 4); },
+       "made by a newer Lenswave (store format 4; this one reads up to 3)"},
+      {"version 1", [&](Bytes& b) { store_u32(b, t + 20, 1); }, "damaged trailer (store format 1)"},
+      {"version 0 (format 2's)", [&](Bytes& b) { store_u32(b, t + 20, 0); }, "damaged trailer (store format 0"},
+      {"end marker", [&](Bytes& b) { b[t + 24] = 'X'; }, "no end marker"},
+      {"appended bytes", [](Bytes& b) { b.push_back(0); }, "no end marker"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    Bytes b = whole;
+    c.edit(b);
+    write_file(path, b);
+    const std::string what = io_error_of(path, [&] { ContainerReader r(open_byte_source(path)); });
+    EXPECT_NE(what.find(c.expect), std::string::npos) << what;
+  }
+}
+
+// Property: whatever the order and threads of the puts, the blobs lie in
+// the file in Morton order of their tiles, a tile's channels together, back
+// to back from byte 16; and the file's bytes are the same.
+TEST_F(ContainerTest, BlobsLieInMortonOrderAndTheBytesDoNotDependOnThePuts) {
+  for (unsigned seed = 0; seed < 20; ++seed) {
+    SCOPED_TRACE(seed);
+    std::mt19937 rng(100 + seed);
+    Contents c = random_contents(rng, 3);
+    c.parts[0].tiles_x = std::uniform_int_distribution<int>(1, 40)(rng);  // bigger grids too
+    c.parts[0].tiles_y = std::uniform_int_distribution<int>(1, 40)(rng);
+    c.blobs[0].assign(static_cast<size_t>(c.parts[0].tiles_x) * c.parts[0].tiles_y * c.parts[0].channels, Bytes{});
+    for (Bytes& b : c.blobs[0]) b.assign(rng() % 50, static_cast<uint8_t>(rng()));
+    write_contents(file("one.lws"), c, rng, 1);
+    write_contents(file("four.lws"), c, rng, 4);
+    EXPECT_EQ(read_file(file("one.lws")), read_file(file("four.lws")));
+    ContainerReader r(open_byte_source(file("four.lws")));
+    uint64_t at = 16;
+    for (int p = 0; p < r.parts(); ++p)
+      for_each_tile_in_morton_order(r.tiles_x(p), r.tiles_y(p), [&](uint32_t tx, uint32_t ty) {
+        for (int ch = 0; ch < r.channels(p); ++ch) {
+          ASSERT_EQ(r.blob_offset(p, tx, ty, ch), at);
+          at += r.blob_size(p, tx, ty, ch);
+        }
+      });
+    expect_contents(file("four.lws"), c);
+  }
+}
+
+// Counts what a reader asks of its source.
+class CountingSource : public ByteSource {
+ public:
+  explicit CountingSource(std::shared_ptr<const ByteSource> inner) : inner_(std::move(inner)) {}
+  const std::string& name() const override { return inner_->name(); }
+  uint64_t size() const override { return inner_->size(); }
+  size_t read_at(uint64_t offset, size_t n, void* dst) const override {
+    note(offset, n);
+    return inner_->read_at(offset, n, dst);
+  }
+  void read_ranges(const std::vector<ByteRange>& ranges) const override {
+    ++vectored_;
+    for (const ByteRange& r : ranges) note(r.offset, r.size);
+    inner_->read_ranges(ranges);
+  }
+  void reset() {
+    std::lock_guard<std::mutex> lock(mu_);
+    ranges_ = 0, bytes_ = 0, vectored_ = 0, lowest_ = ~0ull;
+  }
+  uint64_t ranges() const { return ranges_; }
+  uint64_t bytes() const { return bytes_; }
+  uint64_t lowest() const { return lowest_; }
+  int vectored() const { return vectored_; }
+
+ private:
+  void note(uint64_t offset, size_t n) const {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++ranges_;
+    bytes_ += n;
+    lowest_ = std::min(lowest_, offset);
+  }
+  std::shared_ptr<const ByteSource> inner_;
+  mutable std::mutex mu_;
+  mutable uint64_t ranges_ = 0, bytes_ = 0, lowest_ = ~0ull;
+  mutable int vectored_ = 0;
+};
+
+// A 10^6-tile part opens from one read of its last kilobytes; a tile's
+// entry then costs one index page; a batch over several pages reads them
+// in one vectored read.
+TEST_F(ContainerTest, OpeningAMillionTilePartReadsOnlyTheTail) {
+  const std::string path = file("big.lws");
+  const int side = 1000;
+  {
+    ContainerWriter w(path, {ContainerPartLayout{{{"k", "v"}}, side, side, 1}});
+    for (int ty = 0; ty < side; ++ty)
+      for (int tx = 0; tx < side; ++tx) {
+        const uint8_t byte = static_cast<uint8_t>(tx ^ ty);
+        // Mostly empty blobs keep the file small; every 97th has a byte.
+        w.put(0, tx, ty, 0, &byte, (tx + ty * side) % 97 == 0 ? 1 : 0);
+      }
+    w.commit();
+  }
+  const auto counting = std::make_shared<CountingSource>(open_byte_source(path));
+  const uint64_t size = counting->size();
+  ContainerReader r(counting);
+  EXPECT_EQ(counting->ranges(), 1u);
+  EXPECT_LE(counting->bytes(), 16u << 10);
+  EXPECT_GE(counting->lowest(), size - (16u << 10));
+  EXPECT_EQ(r.tiles_x(0), side);
+  EXPECT_EQ(r.attributes(0).at("k"), "v");
+
+  counting->reset();
+  Bytes b;
+  r.read_blob(0, 0, 97, 0, &b);  // rank 97 * ... : some page
+  EXPECT_EQ(b, Bytes{static_cast<uint8_t>(97)});
+  EXPECT_EQ(counting->ranges(), 2u);  // its page (4096 entries of 8 bytes) and the blob
+  EXPECT_LE(counting->bytes(), 4096u * 8 + 1);
+
+  // Tiles far apart: several pages, one vectored read for all of them.
+  counting->reset();
+  std::vector<ContainerReader::BlobKey> keys = {{0, 999, 999, 0}, {0, 500, 0, 0}, {0, 0, 500, 0}, {0, 999, 0, 0}};
+  r.fetch_index(keys);
+  EXPECT_EQ(counting->vectored(), 1);
+  EXPECT_EQ(counting->ranges(), 4u);
+  counting->reset();
+  std::vector<Bytes> blobs;
+  r.read_blobs(keys, &blobs);  // pages already read: only the blobs
+  EXPECT_EQ(counting->vectored(), 1);
+  EXPECT_EQ(blobs[3], (999 % 97 == 0) ? Bytes{static_cast<uint8_t>(999)} : Bytes{});
 }
 
 TEST_F(ContainerTest, NotAContainer) {
