@@ -40,6 +40,7 @@ gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60)
 add_executable(store_tests store/byte_source_test.cpp store/store_test.cpp store/tile_cache_test.cpp store/lws/lws_store_test.cpp
   store/lws/container_test.cpp store/lws/tile_order_test.cpp)
 target_link_libraries(store_tests PRIVATE lenswave_pipeline GTest::gtest_main)
+target_compile_definitions(store_tests PRIVATE LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(pipeline_tests pipeline/store_build_test.cpp pipeline/transform_file_test.cpp

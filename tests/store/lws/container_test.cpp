@@ -17,6 +17,7 @@
 
 #include "common/io_error.h"
 #include "store/lws/tile_order.h"
+#include "tests/store/counting_byte_source.h"
 #include "tests/test_util.h"
 
 namespace lw {
@@ -612,43 +613,6 @@ TEST_F(ContainerTest, BlobsLieInMortonOrderAndTheBytesDoNotDependOnThePuts) {
   }
 }
 
-// Counts what a reader asks of its source.
-class CountingSource : public ByteSource {
- public:
-  explicit CountingSource(std::shared_ptr<const ByteSource> inner) : inner_(std::move(inner)) {}
-  const std::string& name() const override { return inner_->name(); }
-  uint64_t size() const override { return inner_->size(); }
-  size_t read_at(uint64_t offset, size_t n, void* dst) const override {
-    note(offset, n);
-    return inner_->read_at(offset, n, dst);
-  }
-  void read_ranges(const std::vector<ByteRange>& ranges) const override {
-    ++vectored_;
-    for (const ByteRange& r : ranges) note(r.offset, r.size);
-    inner_->read_ranges(ranges);
-  }
-  void reset() {
-    std::lock_guard<std::mutex> lock(mu_);
-    ranges_ = 0, bytes_ = 0, vectored_ = 0, lowest_ = ~0ull;
-  }
-  uint64_t ranges() const { return ranges_; }
-  uint64_t bytes() const { return bytes_; }
-  uint64_t lowest() const { return lowest_; }
-  int vectored() const { return vectored_; }
-
- private:
-  void note(uint64_t offset, size_t n) const {
-    std::lock_guard<std::mutex> lock(mu_);
-    ++ranges_;
-    bytes_ += n;
-    lowest_ = std::min(lowest_, offset);
-  }
-  std::shared_ptr<const ByteSource> inner_;
-  mutable std::mutex mu_;
-  mutable uint64_t ranges_ = 0, bytes_ = 0, lowest_ = ~0ull;
-  mutable int vectored_ = 0;
-};
-
 // A 10^6-tile part opens from one read of its last kilobytes; a tile's
 // entry then costs one index page; a batch over several pages reads them
 // in one vectored read.
@@ -665,7 +629,7 @@ TEST_F(ContainerTest, OpeningAMillionTilePartReadsOnlyTheTail) {
       }
     w.commit();
   }
-  const auto counting = std::make_shared<CountingSource>(open_byte_source(path));
+  const auto counting = std::make_shared<test::CountingByteSource>(open_byte_source(path));
   const uint64_t size = counting->size();
   ContainerReader r(counting);
   EXPECT_EQ(counting->ranges(), 1u);

@@ -1,6 +1,7 @@
-// The compact store (format 2): exact round trips through the integer
+// The compact store (format 3; format 2 read): exact round trips through the integer
 // transform and the coefficient codec, windows equal to the crop of the
-// full reconstruction, float input, merge, damaged files.
+// full reconstruction, float input, merge, damaged files, bytes that do not
+// depend on the put order, format-2 files, opening from the tail.
 #include "store/lws/lws_header.h"
 #include "store/lws/lws_store.h"
 
@@ -8,6 +9,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <random>
 #include <thread>
 
 #include "store/lws/container.h"
@@ -16,6 +18,7 @@
 #include "pipeline/store_merge.h"
 #include "store/store.h"
 #include "tests/io/io_test_util.h"
+#include "tests/store/counting_byte_source.h"
 #include "wavelet/balanced_transform.h"
 #include "wavelet/color_transform.h"
 #include "wavelet/sizing.h"
@@ -53,6 +56,11 @@ class MemorySource : public SliceSource {
   std::vector<Image> slices_;
   SliceInfo info_;
 };
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 
 std::vector<std::string> channel_names(int n) {
   if (n == 1) return {"Y"};
@@ -259,7 +267,116 @@ TEST(CompactStore, RangesMergeIntoTheWholeStore) {
     EXPECT_EQ(reconstruct_level(*merged, z, 0).planes, slices[z].planes);
     EXPECT_EQ(reconstruct_level(*merged, z, 1).planes, reconstruct_level(*all, z, 1).planes);
   }
+  EXPECT_EQ(file_bytes(dir + "/m.lws"), file_bytes(dir + "/all.lws"));  // merged = built on one machine
   EXPECT_THROW(merge_stores({dir + "/a.lws"}, dir + "/m.exr"), IoError);
+}
+
+// Deterministic stores: the coefficients of a built store, put again row
+// piece by row piece in a shuffled order, give the same bytes; so does a
+// part-by-part copy (what a merge of parts built elsewhere does).
+TEST(CompactStore, BytesComeFromTheContentNotThePutOrder) {
+  const std::string dir = test::temp_dir("compact_determinism");
+  for (const bool integer : {true, false}) {
+    SCOPED_TRACE(integer);
+    std::vector<Image> slices = {test_image(150, 90, 3, PixelType::kUInt8, 41), test_image(150, 90, 3, PixelType::kUInt8, 42)};
+    if (!integer)
+      for (Image& s : slices) s = test::noise_image(150, 90, channel_names(3), PixelType::kFloat, 43);
+    MemorySource src(slices);
+    StoreBuildOptions o;
+    o.build.levels = 3;
+    o.build.tile_size = 16;
+    const std::string built = dir + "/built.lws";
+    build_store(src, built, o);
+    const auto store = open_store(built);
+    std::vector<PartHeader> headers;
+    for (int p = 0; p < store->parts(); ++p) headers.push_back(store->header(p));
+
+    // Every (part, channel, row, piece) in a shuffled order.
+    struct Piece {
+      int part, channel, y, x, width;
+    };
+    std::vector<Piece> pieces;
+    std::mt19937 rng(5);
+    for (int p = 0; p < store->parts(); ++p)
+      for (int c = 0; c < static_cast<int>(headers[p].channels.size()); ++c)
+        for (int y = 0; y < headers[p].padded_height; ++y)
+          for (int x = 0; x < headers[p].padded_width;) {
+            const int w = std::min<int>(1 + rng() % 40, headers[p].padded_width - x);
+            pieces.push_back({p, c, y, x, w});
+            x += w;
+          }
+    std::shuffle(pieces.begin(), pieces.end(), rng);
+    const std::string again = dir + "/again.lws";
+    {
+      const auto w = create_store(again, headers);
+      std::vector<int32_t> ints;
+      std::vector<float> floats;
+      for (const Piece& q : pieces) {
+        const Rect r{q.x, q.y, q.width, 1};
+        if (integer) {
+          ints.resize(q.width);
+          store->read(q.part, q.channel, r, ints.data(), q.width);
+          w->put(q.part, q.channel, q.y, q.x, q.width, ints.data());
+        } else {
+          floats.resize(q.width);
+          store->read(q.part, q.channel, r, floats.data(), q.width);
+          w->put(q.part, q.channel, q.y, q.x, q.width, floats.data());
+        }
+      }
+      w->commit();
+    }
+    EXPECT_EQ(file_bytes(again), file_bytes(built));
+
+    const std::string copied = dir + "/copied.lws";
+    {
+      const auto w = create_store(copied, headers);
+      for (int p = store->parts(); p-- > 0;) w->copy_part(p, *store, p);  // any order
+      w->commit();
+    }
+    EXPECT_EQ(file_bytes(copied), file_bytes(built));
+  }
+}
+
+// Format 2 stays readable: the fuzz corpus's compact stores were written by
+// Lenswave 0.1 (format 2); copied into format 3 they decode the same.
+TEST(CompactStore, Format2StoresStillReadAndCopyIntoFormat3) {
+  const std::string dir = test::temp_dir("compact_format2");
+  for (const char* name : {"rgb8.lws", "stack.lws", "f32.lws"}) {
+    SCOPED_TRACE(name);
+    const std::string old_path = std::string(LENSWAVE_SOURCE_DIR) + "/tests/fuzz/store/corpus/" + name;
+    const auto old_store = open_store(old_path);
+    EXPECT_EQ(dynamic_cast<const LwsStoreReader&>(*old_store).container().version(), 2u);
+    std::vector<PartHeader> headers;
+    for (int p = 0; p < old_store->parts(); ++p) headers.push_back(old_store->header(p));
+    const std::string new_path = dir + "/" + name;
+    {
+      const auto w = create_store(new_path, headers);
+      for (int p = 0; p < old_store->parts(); ++p) w->copy_part(p, *old_store, p);
+      w->commit();
+    }
+    const auto new_store = open_store(new_path);
+    EXPECT_EQ(dynamic_cast<const LwsStoreReader&>(*new_store).container().version(), 3u);
+    for (int p = 0; p < old_store->parts(); ++p)
+      for (int level = 0; level <= headers[p].levels; ++level)
+        EXPECT_EQ(reconstruct_level(*new_store, p, level).planes, reconstruct_level(*old_store, p, level).planes);
+  }
+}
+
+// open_store knows a format-3 store from its tail and opens it from there:
+// no read near the start (a remote source: one suffix request).
+TEST(CompactStore, OpeningReadsOnlyTheTail) {
+  const std::string dir = test::temp_dir("compact_tail");
+  MemorySource src({test_image(512, 512, 3, PixelType::kUInt8, 12)});
+  StoreBuildOptions o;
+  o.build.levels = 3;
+  build_store(src, dir + "/s.lws", o);
+  const auto counting = std::make_shared<test::CountingByteSource>(open_byte_source(dir + "/s.lws"));
+  ASSERT_GT(counting->size(), 64u << 10);
+  const auto store = open_store(counting);
+  EXPECT_LE(counting->ranges(), 2u);
+  EXPECT_LE(counting->bytes(), (16u << 10) + 8);
+  EXPECT_GE(counting->lowest(), counting->size() - (16u << 10));
+  EXPECT_EQ(store->header(0).padded_width, 512);
 }
 
 // What a build cannot be is refused with a reason, and leaves no file.
