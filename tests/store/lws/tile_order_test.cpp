@@ -2,8 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <random>
+#include <set>
 #include <vector>
+
+#include "wavelet/balanced_scheme.h"
+#include "wavelet/roi.h"
 
 namespace lw {
 namespace {
@@ -61,6 +67,67 @@ TEST(TileOrder, HugeGridsRankWithoutOverflow) {
   EXPECT_EQ(morton_rank(0, 0, big, big), 0u);
   EXPECT_EQ(morton_rank(big - 1, big - 1, big, big), static_cast<uint64_t>(big) * big - 1);
   EXPECT_EQ(morton_rank(0, 1, big, 2), 2u);  // (0,0),(1,0) first
+}
+
+
+// Reads of a sorted set of tile positions when gaps of up to `gap` tiles
+// are read through (as the remote source merges gaps of up to 256 KiB):
+// gap 0 counts the contiguous runs.
+int reads_of(std::vector<uint64_t> positions, uint64_t gap) {
+  std::sort(positions.begin(), positions.end());
+  int reads = 0;
+  for (size_t i = 0; i < positions.size(); ++i) reads += (i == 0 || positions[i] > positions[i - 1] + 1 + gap) ? 1 : 0;
+  return reads;
+}
+
+// The layout's purpose: the tiles a 512x512 window reads (its footprint in
+// the Figure-1 layout, every level from the coarsest) lie close together in
+// Morton order: with the remote source's gap merging (256 KiB: about 32
+// tiles of a photograph's store, 64x64 tiles of three channels at ~5.5 KiB
+// a tile) they take a few reads, where grid order needs one per tile row
+// of every band. A 32768x32768 image in
+// 64x64 tiles (a 512x512 grid), windows at output levels 0, 2 and 4, two
+// levels up from their context level.
+TEST(TileOrder, AWindowIsAFewRunsOfTheFile) {
+  const int side = 32768, tile = 64, levels = 7, grid = side / tile;
+  const uint64_t gap = 32;
+  const int windows = 32;
+  RoiReconstructor<float> roi(BalancedScheme::of("short-quadratic"), side, side, levels);
+  std::mt19937 rng(3);
+  for (int out_level : {0, 2, 4}) {
+    long long tiles_sum = 0, morton_runs = 0, morton_reads = 0, row_runs = 0, row_reads = 0;
+    int worst_morton = 0, worst_rows = 0;
+    for (int trial = 0; trial < windows; ++trial) {
+      RoiRequest q;
+      q.levels_up = 2;
+      q.level = out_level + q.levels_up;
+      q.width = q.height = 512 >> q.levels_up;
+      const int level_side = side >> q.level;
+      q.x = static_cast<int>(rng() % (level_side - q.width));
+      q.y = static_cast<int>(rng() % (level_side - q.height));
+      std::set<std::pair<int, int>> tiles;
+      for (const Rect& r : roi.footprint(q, false))
+        for (int ty = r.y / tile; ty <= (r.y + r.height - 1) / tile; ++ty)
+          for (int tx = r.x / tile; tx <= (r.x + r.width - 1) / tile; ++tx) tiles.insert({tx, ty});
+      std::vector<uint64_t> morton, rows;
+      for (const auto& [tx, ty] : tiles) {
+        morton.push_back(morton_rank(tx, ty, grid, grid));
+        rows.push_back(static_cast<uint64_t>(ty) * grid + tx);
+      }
+      tiles_sum += static_cast<long long>(tiles.size());
+      morton_runs += reads_of(morton, 0), row_runs += reads_of(rows, 0);
+      morton_reads += reads_of(morton, gap), row_reads += reads_of(rows, gap);
+      worst_morton = std::max(worst_morton, reads_of(morton, gap));
+      worst_rows = std::max(worst_rows, reads_of(rows, gap));
+    }
+    std::printf(
+        "output level %d, mean of %d windows: %.0f tiles; Morton %.1f runs, %.1f reads (worst %d); grid order %.1f "
+        "runs, %.1f reads (worst %d)\n",
+        out_level, windows, double(tiles_sum) / windows, double(morton_runs) / windows, double(morton_reads) / windows,
+        worst_morton, double(row_runs) / windows, double(row_reads) / windows, worst_rows);
+    EXPECT_LE(morton_reads * 3, row_reads * 2) << "level " << out_level;  // at least a third fewer reads
+    EXPECT_LE(worst_morton, worst_rows) << "level " << out_level;
+  }
 }
 
 }  // namespace
