@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "common/io_error.h"
+#include "store/lws/container.h"
 
 namespace lw {
 namespace {
@@ -75,7 +76,7 @@ class AttributeParser {
 
 std::map<std::string, std::string> to_attributes(const PartHeader& h) {
   std::map<std::string, std::string> a;
-  a["lenswave.formatVersion"] = std::to_string(kCompactStoreFormatVersion);
+  a["lenswave.formatVersion"] = std::to_string(kContainerVersion);
   a["lenswave.filter"] = h.filter;
   a["lenswave.levels"] = std::to_string(h.levels);
   a["lenswave.layout"] = layout_name(h.layout);
@@ -105,10 +106,12 @@ PartHeader from_attributes(const std::map<std::string, std::string>& attributes,
   PartHeader h;
   h.codec = StoreCodec::kCompact;
   h.format_version = a.integer("formatVersion");
-  if (h.format_version > kCompactStoreFormatVersion)
+  // The compact store's format is its container's: 2 (read only) or 3.
+  if (h.format_version > static_cast<int>(kContainerVersion))
     throw IoError(path, "made by a newer Lenswave (store format " + std::to_string(h.format_version) +
-                            "; this one reads up to " + std::to_string(kCompactStoreFormatVersion) + ")");
-  if (h.format_version != kCompactStoreFormatVersion)
+                            "; this one reads up to " + std::to_string(kContainerVersion) + ")");
+  // 2: the container of format 2 (read only); 3: format 3's (written now).
+  if (h.format_version < kCompactStoreFormatVersion)
     throw IoError(path, "invalid lenswave.formatVersion " + std::to_string(h.format_version));
   h.filter = a.text("filter");
   if (h.filter.empty() || h.filter.find('\0') != std::string::npos) a.bad("filter");

@@ -489,7 +489,7 @@ TEST(Cli, CompactStoreEndToEnd) {
   EXPECT_NE(r.out.find("max abs error 0"), std::string::npos) << r.out;
   r = run("info " + store + " --json");
   ASSERT_EQ(r.code, 0) << r.out;
-  for (const char* kv : {"\"codec\": \"lw\"", "\"transform\": \"integer\"", "\"color\": \"rct\"", "\"format_version\": 2"})
+  for (const char* kv : {"\"codec\": \"lw\"", "\"transform\": \"integer\"", "\"color\": \"rct\"", "\"format_version\": 3"})
     EXPECT_NE(r.out.find(kv), std::string::npos) << kv << " in " << r.out;
   const std::string back = dir() + "/compact_back.png";
   ASSERT_EQ(run("reconstruct " + store + " -o " + back).code, 0);
