@@ -113,8 +113,10 @@ class ContainerReader;
 
 // Writes a container to a temporary next to `path`; commit() renames it into
 // place. Blobs go to an unlinked spill file as soon as they are put, so
-// memory holds only the index (24 bytes a blob); commit() copies them into
-// the file's order (copy_file_range: in the kernel, no buffer).
+// memory holds only the index (24 bytes a blob, 8 more while commit()
+// writes the index pages); commit() copies them into the file's order
+// (copy_file_range: in the kernel, no buffer). The disk holds the blobs
+// twice until commit() returns.
 class ContainerWriter {
  public:
   // Throws IoError: the temporary cannot be created (no such folder, no
