@@ -106,11 +106,11 @@ PartHeader from_attributes(const std::map<std::string, std::string>& attributes,
   PartHeader h;
   h.codec = StoreCodec::kCompact;
   h.format_version = a.integer("formatVersion");
-  // The compact store's format is its container's: 2 (read only) or 3.
+  // The compact store's format is its container's: 2 (read only) or 3
+  // (written now; store/lws/container.h).
   if (h.format_version > static_cast<int>(kContainerVersion))
     throw IoError(path, "made by a newer Lenswave (store format " + std::to_string(h.format_version) +
                             "; this one reads up to " + std::to_string(kContainerVersion) + ")");
-  // 2: the container of format 2 (read only); 3: format 3's (written now).
   if (h.format_version < kCompactStoreFormatVersion)
     throw IoError(path, "invalid lenswave.formatVersion " + std::to_string(h.format_version));
   h.filter = a.text("filter");
