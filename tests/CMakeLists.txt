@@ -43,7 +43,7 @@ target_link_libraries(store_tests PRIVATE lenswave_pipeline GTest::gtest_main)
 gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(pipeline_tests pipeline/store_build_test.cpp pipeline/transform_file_test.cpp
-  pipeline/reconstruct_test.cpp)
+  pipeline/reconstruct_test.cpp pipeline/context_tiles_test.cpp)
 target_link_libraries(pipeline_tests PRIVATE lenswave_pipeline GTest::gtest_main)
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
 
@@ -59,7 +59,7 @@ if(LENSWAVE_VIEWER)
   # The viewer in a real window under xvfb-run (Mesa llvmpipe).
   add_executable(viewer_tests viewer/viewer_test.cpp viewer/session_test.cpp viewer/display_mapping_test.cpp
     viewer/layout_test.cpp viewer/lru_cache_test.cpp viewer/scale_bar_test.cpp viewer/view_mapping_test.cpp
-    viewer/window_ops_test.cpp)
+    viewer/window_ops_test.cpp viewer/context_levels_test.cpp viewer/url_display_test.cpp)
   target_link_libraries(viewer_tests PRIVATE lenswave_viewer_core GTest::gtest_main)
   target_compile_definitions(viewer_tests PRIVATE LENSWAVE_BIN="$<TARGET_FILE:lenswave>"
                              LENSWAVE_VIEW_BIN="$<TARGET_FILE:lenswave-view>" LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

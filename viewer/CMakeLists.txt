@@ -10,7 +10,7 @@ find_package(nlohmann_json CONFIG REQUIRED)
 set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
 
 # Everything without GL: tested on its own (tests/viewer).
-add_library(lenswave_viewer_core STATIC display_mapping.cpp layout.cpp reconstruction_service.cpp scale_bar.cpp
+add_library(lenswave_viewer_core STATIC context_levels.cpp display_mapping.cpp layout.cpp reconstruction_service.cpp scale_bar.cpp url_display.cpp
   session.cpp view_mapping.cpp window_ops.cpp)
 target_link_libraries(lenswave_viewer_core PUBLIC lenswave_pipeline nlohmann_json::nlohmann_json)
 

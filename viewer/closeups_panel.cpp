@@ -45,6 +45,12 @@ std::vector<Intent> ViewerApp::draw_closeups_panel(const Rect& r) {
                   images_->ab_difference.image.ready() &&
                   images_->ab_difference.first() == images_->closeups[s.diff_a]->image.source();
   if (ab) cells.push_back({s.diff_a, 4});
+  if (n == 0 && store_) {
+    // Say how to add one.
+    ImGui::TextWrapped("No close-ups yet. Click the context image (left) to add a 32x32 query window there; "
+                       "drag it to move it, 0-9 set its r (levels up), Delete removes the selected one.");
+    if (ImGui::Button("Keyboard help (F1)")) out.push_back(intent::ToggleHelp{});
+  }
   const ImGuiStyle& style = ImGui::GetStyle();
   const float label_h = 2 * ImGui::GetFrameHeightWithSpacing();  // a label line, a scale-bar line
   const float gap = 8 + style.ItemSpacing.x;
@@ -74,7 +80,16 @@ std::vector<Intent> ViewerApp::draw_closeups_panel(const Rect& r) {
     const ImVec2 q(p.x + size, p.y + size);
     const GlImage* shown = &c.image;
     if (cell.kind == 0) {
-      images_->pass.draw(dl, c.image, p, q);
+      if (c.approximate && images_->context.ready()) {
+        // Not decoded yet: the overview's samples of the window, scaled up.
+        const auto& src = images_->context.source();
+        const float k = static_cast<float>(1 << std::max(0, images_->overview_level - s.context_level));
+        const float u0 = w.x / k / src->width, v0 = w.y / k / src->height;
+        const float u1 = (w.x + kWindowSize) / k / src->width, v1 = (w.y + kWindowSize) / k / src->height;
+        images_->pass.draw(dl, images_->context, p, q, ImVec2(u0, v0), ImVec2(u1, v1));
+      } else {
+        images_->pass.draw(dl, c.image, p, q);
+      }
       c.drawn = {p.x, p.y, size, size};
     } else if (cell.kind == 1) {
       images_->pass.draw(dl, c.pinned, p, q);

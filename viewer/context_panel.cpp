@@ -38,12 +38,24 @@ std::vector<Intent> ViewerApp::draw_context_panel(const Rect& r) {
   }
   ViewMapping& view = state_.view;
   view.set_frame(gv(p0), gv(avail), c.width, c.height);
-  dl->PushClipRect(p0, ImVec2(p0.x + avail.x, p0.y + avail.y), true);
+  state_.context_canvas = {p0.x, p0.y, avail.x, avail.y};
+  // The overview, then the tiles of the draw level over it (those not yet
+  // decoded leave the overview's coarser samples showing), clipped to the
+  // image: a coarser level's last sample may reach a little past its edge.
+  const glm::vec2 i0 = view.to_screen({0, 0}), i1 = view.to_screen({static_cast<float>(c.width), static_cast<float>(c.height)});
+  const ImVec2 clip0(std::max(p0.x, i0.x), std::max(p0.y, i0.y));
+  dl->PushClipRect(clip0, ImVec2(std::max(clip0.x, std::min(p0.x + avail.x, i1.x)), std::max(clip0.y, std::min(p0.y + avail.y, i1.y))),
+                   true);
   if (images_->context.ready()) {
     const auto& src = images_->context.source();
+    const float k = static_cast<float>(1 << std::max(0, images_->overview_level - s.context_level));
     images_->pass.draw(dl, images_->context, im(view.to_screen({0, 0})),
-                                    im(view.to_screen({static_cast<float>(src->width), static_cast<float>(src->height)})));
+                       im(view.to_screen({static_cast<float>(src->width) * k, static_cast<float>(src->height) * k})));
   }
+  for (const TileDraw& t : images_->tile_draws)
+    images_->pass.draw(dl, *t.image, im(view.to_screen({t.x, t.y})), im(view.to_screen({t.x + t.width, t.y + t.height})));
+  dl->PopClipRect();
+  dl->PushClipRect(p0, ImVec2(p0.x + avail.x, p0.y + avail.y), true);
   // Query windows, numbered in close-up order.
   for (size_t i = 0; i < s.windows.size(); ++i) {
     const QueryWindow& w = s.windows[i];
@@ -71,12 +83,26 @@ std::vector<Intent> ViewerApp::draw_context_panel(const Rect& r) {
       if (hit >= 0) out.push_back(intent::Press{hit, mouse});
       else out.push_back(intent::AddWindow{mouse});
     }
-    // Readout: the context sample under the cursor, at level-0 coordinates.
-    const int ix = static_cast<int>(std::floor(mouse.x)), iy = static_cast<int>(std::floor(mouse.y));
-    const auto& src = images_->context.source();
-    if (src && ix >= 0 && iy >= 0 && ix < src->width && iy < src->height) {
-      state_.readout = readout_of(*src, ix, iy, s.context_level, ix, iy);
+    // Readout: the finest sample drawn under the cursor (a tile's, else the
+    // overview's), at level-0 coordinates.
+    bool read = false;
+    for (const TileDraw& t : images_->tile_draws) {
+      if (mouse.x < t.x || mouse.y < t.y || mouse.x >= t.x + t.width || mouse.y >= t.y + t.height) continue;
+      const auto& src = t.image->source();
+      const float k = t.width / static_cast<float>(src->width);
+      const int sx = std::clamp(static_cast<int>((mouse.x - t.x) / k), 0, src->width - 1);
+      const int sy = std::clamp(static_cast<int>((mouse.y - t.y) / k), 0, src->height - 1);
+      const int level = images_->draw_level;
+      state_.readout = readout_of(*src, sx, sy, level, static_cast<int>(t.x / k) + sx, static_cast<int>(t.y / k) + sy);
+      read = true;
+      break;
     }
+    const auto& src = images_->context.source();
+    const int level = images_->overview_level;
+    const float k = static_cast<float>(1 << std::max(0, level - s.context_level));
+    const int ix = static_cast<int>(std::floor(mouse.x / k)), iy = static_cast<int>(std::floor(mouse.y / k));
+    if (!read && src && mouse.x >= 0 && mouse.y >= 0 && ix < src->width && iy < src->height)
+      state_.readout = readout_of(*src, ix, iy, std::max(level, s.context_level), ix, iy);
   }
   if (state_.dragging >= 0) {
     if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) out.push_back(intent::DragTo{mouse});
@@ -86,8 +112,9 @@ std::vector<Intent> ViewerApp::draw_context_panel(const Rect& r) {
     out.push_back(intent::Pan{gv(io.MouseDelta)});
   draw_scale_bar(dl, scale_bar(store_->units, s.context_level, view.scale(), 150), ImVec2(p0.x + 14, p0.y + avail.y - 34));
   char info[160];
-  std::snprintf(info, sizeof info, "slice %d/%d   context level %d (%dx%d)   %.1f ms/frame", state_.part + 1, parts(),
-                s.context_level, c.width, c.height, state_.frame_ms);
+  const int pending = store_->service->idle() ? 0 : 1;
+  std::snprintf(info, sizeof info, "slice %d/%d   context level %d (%dx%d)%s   %.1f ms/frame", state_.part + 1, parts(),
+                s.context_level, c.width, c.height, pending ? "   decoding..." : "", state_.frame_ms);
   const ImVec2 at(p0.x + 6, p0.y + avail.y - 18), ts = ImGui::CalcTextSize(info);
   dl->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + ts.x + 4, at.y + ts.y + 2), IM_COL32(0, 0, 0, 170));
   dl->AddText(at, IM_COL32(230, 230, 230, 255), info);

@@ -11,6 +11,7 @@
 
 #include "common/image.h"
 #include "viewer/panel_drawing.h"
+#include "viewer/url_display.h"
 
 namespace lw::viewer {
 
@@ -21,9 +22,19 @@ std::vector<Intent> ViewerApp::draw_controls_panel(const Rect& r) {
   ImGui::SetNextWindowSize(ImVec2(r.width, r.height));
   ImGui::Begin("Controls", nullptr, ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse);
   note_panel("Controls", true);
+  // Open a store by path or URL (http://, https://, s3://): in the
+  // background; if it fails, why (one line) and the old store stays.
+  ImGui::SetNextItemWidth(std::max(120.f, r.width - 130));
+  const bool enter = ImGui::InputTextWithHint("##url", "store path or URL (https://, s3://)", state_.url, sizeof state_.url,
+                                              ImGuiInputTextFlags_EnterReturnsTrue);
+  const ImVec2 f0 = ImGui::GetItemRectMin(), f1 = ImGui::GetItemRectMax();
+  state_.url_field = {f0.x, f0.y, f1.x - f0.x, f1.y - f0.y};
+  ImGui::SameLine();
+  if ((ImGui::Button("Open URL") || enter) && state_.url[0]) out.push_back(intent::OpenUrl{state_.url});
+  if (!state_.url_error.empty()) ImGui::TextColored(ImVec4(1.f, 0.45f, 0.4f, 1.f), "%s", state_.url_error.c_str());
   if (store_) {
     const PartHeader& h = store_->reader->header(0);
-    ImGui::TextWrapped("%s: %dx%d, %d slice(s), %s, %s, L=%d", s.store.c_str(), h.original_width, h.original_height,
+    ImGui::TextWrapped("%s: %dx%d, %d slice(s), %s, %s, L=%d", mask_credentials(s.store).c_str(), h.original_width, h.original_height,
                        parts(), pixel_type_name(h.pixel_type), h.filter.c_str(), h.levels);
     int d = s.context_level;
     if (ImGui::SliderInt("context level", &d, 0, levels())) out.push_back(intent::SetLevel{d});
@@ -66,18 +77,29 @@ std::vector<Intent> ViewerApp::draw_controls_panel(const Rect& r) {
     ImGui::Checkbox("1:1 close-ups", &s.one_to_one);
     ImGui::SameLine();
     ImGui::Checkbox("linear", &s.display.linear);
-    // Two close-up numbers (-1: none) on one row.
-    const auto pair_row = [n](const char* a_label, const char* b_label, int* a, int* b) {
-      ImGui::SetNextItemWidth(80);
-      ImGui::InputInt(a_label, a);
-      ImGui::SameLine();
-      ImGui::SetNextItemWidth(80);
-      ImGui::InputInt(b_label, b);
-      *a = std::clamp(*a, -1, n - 1);
-      *b = std::clamp(*b, -1, n - 1);
+    // Comparisons: two labelled pickers per row ("off" or a close-up).
+    const auto pick = [n](const char* label, int* v, const char* tip) {
+      ImGui::SetNextItemWidth(110);
+      char shown[32] = "off";
+      if (*v >= 0 && *v < n) std::snprintf(shown, sizeof shown, "close-up %d", *v + 1);
+      if (ImGui::BeginCombo(label, shown)) {
+        if (ImGui::Selectable("off", *v < 0)) *v = -1;
+        for (int k = 0; k < n; ++k) {
+          char item[32];
+          std::snprintf(item, sizeof item, "close-up %d", k + 1);
+          if (ImGui::Selectable(item, *v == k)) *v = k;
+        }
+        ImGui::EndCombo();
+      }
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tip);
+      *v = std::clamp(*v, -1, n - 1);
     };
-    pair_row("diff A", "B##diff", &s.diff_a, &s.diff_b);
-    pair_row("swipe A", "B##swipe", &s.swipe_a, &s.swipe_b);
+    pick("difference A", &s.diff_a, "Difference cell: close-up A minus close-up B (same r), limits +-max |A - B|. off: no cell.");
+    ImGui::SameLine();
+    pick("minus B##diff", &s.diff_b, "The close-up subtracted from A. off: no cell.");
+    pick("swipe left A", &s.swipe_a, "Swipe cell: close-up A left of a divider, B right of it (same r); click or drag in the cell to move it. off: no cell.");
+    ImGui::SameLine();
+    pick("right B##swipe", &s.swipe_b, "The close-up right of the swipe divider. off: no cell.");
     ImGui::Separator();
     DisplaySettings& ds = s.display;
     ImGui::DragFloatRange2("limits", &ds.low, &ds.high, std::max(0.01f, (images_->hist_hi - images_->hist_lo) / 500.f));
@@ -91,9 +113,7 @@ std::vector<Intent> ViewerApp::draw_controls_panel(const Rect& r) {
       ImGui::EndCombo();
     }
     draw_channel_pick(ds);
-    if (!images_->histogram.empty())
-      ImGui::PlotHistogram("##hist", images_->histogram.data(), static_cast<int>(images_->histogram.size()), 0, nullptr, 0.f,
-                           FLT_MAX, ImVec2(r.width - 20, 50));
+    if (!images_->histogram.empty()) draw_histogram(r.width - 20, 60);
     ImGui::TextUnformatted(state_.readout.c_str());
   }
   ImGui::Separator();
@@ -111,9 +131,36 @@ std::vector<Intent> ViewerApp::draw_controls_panel(const Rect& r) {
   if (ImGui::Button("Load")) out.push_back(intent::LoadSession{state_.session_path});
   ImGui::SameLine();
   if (ImGui::Button("Help (F1)")) out.push_back(intent::ToggleHelp{});
-  if (!state_.status.empty()) ImGui::TextWrapped("%s", state_.status.c_str());
+  if (!state_.status.empty()) ImGui::TextWrapped("%s", mask_credentials(state_.status).c_str());
   ImGui::End();
   return out;
+}
+
+void ViewerApp::draw_histogram(float width, float height) {
+  // Log counts (a mostly black slice still shows its other values), over
+  // the data range, with the contrast limits drawn on it.
+  const std::vector<float>& bins = images_->histogram;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  ImGui::Dummy(ImVec2(width, height));
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Histogram of the shown channels (log counts) over %g..%g; lines: the contrast limits", images_->hist_lo,
+                      images_->hist_hi);
+  dl->AddRectFilled(p, ImVec2(p.x + width, p.y + height), IM_COL32(20, 20, 24, 255));
+  float top = 0;
+  for (const float b : bins) top = std::max(top, std::log1p(b));
+  const float bw = width / static_cast<float>(bins.size());
+  for (size_t k = 0; k < bins.size(); ++k) {
+    if (bins[k] <= 0 || top <= 0) continue;
+    const float h = height * std::log1p(bins[k]) / top;
+    dl->AddRectFilled(ImVec2(p.x + k * bw, p.y + height - h), ImVec2(p.x + (k + 1) * bw - 1, p.y + height),
+                      IM_COL32(170, 170, 180, 255));
+  }
+  const float span = images_->hist_hi - images_->hist_lo;
+  for (const float v : {state_.session.display.low, state_.session.display.high}) {
+    const float x = p.x + width * std::clamp((v - images_->hist_lo) / span, 0.f, 1.f);
+    dl->AddLine(ImVec2(x, p.y), ImVec2(x, p.y + height), IM_COL32(255, 200, 60, 255), 2);
+  }
 }
 
 void ViewerApp::draw_channel_pick(DisplaySettings& ds) {

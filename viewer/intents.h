@@ -29,6 +29,7 @@ struct SaveSession { std::string path; };
 struct LoadSession { std::string path; };
 struct ExportCloseup { int window; };
 struct Open { std::string path; };
+struct OpenUrl { std::string location; };            // the "Open URL" field: errors shown beside it
 
 }  // namespace lw::viewer::intent
 
@@ -37,5 +38,5 @@ using Intent = std::variant<intent::StepPart, intent::SetPart, intent::SetLevel,
                             intent::DragTo, intent::Release, intent::RemoveWindow, intent::SetR, intent::Pin,
                             intent::ZoomAt, intent::Pan, intent::Fit, intent::TogglePlay, intent::ToggleHelp,
                             intent::AutoContrast, intent::Screenshot, intent::SaveSession, intent::LoadSession,
-                            intent::ExportCloseup, intent::Open>;
+                            intent::ExportCloseup, intent::Open, intent::OpenUrl>;
 }  // namespace lw::viewer

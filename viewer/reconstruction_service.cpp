@@ -12,7 +12,9 @@ ReconstructionService::ReconstructionService(std::shared_ptr<const StoreReader> 
                                              std::function<void()> on_result)
     : store_(std::move(store)),
       on_result_(std::move(on_result)),
-      cache_(size_t(1) << 30, [](const std::shared_ptr<const ViewImage>& v) { return v->data.size() * sizeof(float); }) {
+      cache_(size_t(512) << 20, [](const std::shared_ptr<const ViewImage>& v) { return v->data.size() * sizeof(float); }),
+      tiles_(size_t(192) << 20, [](const std::shared_ptr<const ViewImage>& v) { return v->data.size() * sizeof(float); }),
+      levels_(size_t(256) << 20, [](const std::shared_ptr<const Image>& i) { return i->planes.size() * sizeof(float); }) {
   // Every worker reads through the one reader: reads are thread-safe and
   // share its tile cache, whatever the store's format.
   for (int i = 0; i < std::max(1, workers); ++i) threads_.emplace_back([this] { work(); });
@@ -28,11 +30,39 @@ ReconstructionService::~ReconstructionService() {
 }
 
 std::shared_ptr<const ViewImage> ReconstructionService::context(int part, int level) {
-  return get({part, level, 0, 0, 0, 0, 1.f}, true);
+  return get({kContext, part, level, 0, 0, 0, 0, 1.f}, true);
 }
 
 ReconstructionService::Key ReconstructionService::key_of(int part, const CloseupRequest& w) {
-  return {part, w.roi.level, w.roi.x, w.roi.y, w.roi.width, w.roi.levels_up, w.keep};
+  return {kCloseup, part, w.roi.level, w.roi.x, w.roi.y, w.roi.width, w.roi.levels_up, w.keep};
+}
+
+ContextTileGrid ReconstructionService::tile_grid(int part, int level) const {
+  return context_tile_grid(store_->header(part), level, kTileSize);
+}
+
+std::shared_ptr<const ViewImage> ReconstructionService::tile(int part, const ContextTile& t, bool urgent) {
+  return get(key_of(part, t), urgent);
+}
+
+std::shared_ptr<const ViewImage> ReconstructionService::peek_tile(int part, const ContextTile& t) {
+  std::lock_guard<std::mutex> lock(mu_);
+  const auto* hit = tiles_.find(key_of(part, t));
+  return hit ? *hit : nullptr;
+}
+
+void ReconstructionService::keep_tiles(const std::set<std::tuple<int, int, int, int>>& wanted) {
+  std::lock_guard<std::mutex> lock(mu_);
+  for (auto it = queue_.begin(); it != queue_.end();) {
+    const Key& k = it->key;
+    if (std::get<0>(k) == kTile && !wanted.count({std::get<1>(k), std::get<2>(k), std::get<3>(k), std::get<4>(k)})) {
+      in_flight_.erase(k);
+      it = queue_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  if (queue_.empty() && busy_ == 0) idle_cv_.notify_all();
 }
 
 std::shared_ptr<const ViewImage> ReconstructionService::closeup(int part, const CloseupRequest& w) {
@@ -40,13 +70,13 @@ std::shared_ptr<const ViewImage> ReconstructionService::closeup(int part, const 
 }
 
 void ReconstructionService::prefetch(int part, int level, const std::vector<CloseupRequest>& windows) {
-  get({part, level, 0, 0, 0, 0, 1.f}, false);
+  get({kContext, part, level, 0, 0, 0, 0, 1.f}, false);
   for (const CloseupRequest& w : windows) get(key_of(part, w), false);
 }
 
 std::shared_ptr<const ViewImage> ReconstructionService::get(const Key& key, bool urgent) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (const auto* hit = cache_.find(key)) return *hit;
+  if (const auto* hit = (std::get<0>(key) == kTile ? tiles_ : cache_).find(key)) return *hit;
   if (failed_.count(key)) return nullptr;
   if (!in_flight_.count(key)) {
     in_flight_.insert(key);
@@ -67,7 +97,7 @@ std::shared_ptr<const ViewImage> ReconstructionService::get(const Key& key, bool
 void ReconstructionService::focus(int part, int radius) {
   std::lock_guard<std::mutex> lock(mu_);
   for (auto it = queue_.begin(); it != queue_.end();) {
-    if (std::abs(std::get<0>(it->key) - part) > radius) {
+    if (std::abs(std::get<1>(it->key) - part) > radius) {
       in_flight_.erase(it->key);
       it = queue_.erase(it);
     } else {
@@ -94,36 +124,50 @@ std::string ReconstructionService::take_error() {
   return e;
 }
 
-std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key) {
-  const StoreReader& reader = *store_;
-  const auto [part, level, x, y, size, r, keep] = key;
-  std::shared_ptr<const Image> whole;
+std::shared_ptr<const Image> ReconstructionService::whole_level(int part, int level) {
   {
     std::lock_guard<std::mutex> lock(mu_);
-    if (const auto* hit = levels_.find({part, level})) whole = *hit;
+    if (const auto* hit = levels_.find({part, level})) return *hit;
   }
-  if (!whole) {
-    whole = std::make_shared<const Image>(reconstruct_level(reader, part, level, false));
-    std::lock_guard<std::mutex> lock(mu_);
-    levels_.put({part, level}, whole);
-  }
+  auto whole = std::make_shared<const Image>(reconstruct_level(*store_, part, level, false));
+  std::lock_guard<std::mutex> lock(mu_);
+  levels_.put({part, level}, whole);
+  return whole;
+}
+
+std::shared_ptr<ViewImage> ReconstructionService::compute(const Key& key) {
+  const StoreReader& reader = *store_;
+  const auto [kind, part, level, x, y, size, r, keep] = key;
+  const PartHeader& h = reader.header(part);
+  // A close-up starts from the whole padded level only where that is small;
+  // of a fine level of a huge store it reads just its own store tiles.
+  const bool small_level = static_cast<long long>(h.padded_width >> level) * (h.padded_height >> level) <= kWholeLevelSamples;
   Image img;
-  if (size == 0) {
+  if (kind == kTile) {
+    img = reconstruct_context_tile(reader, part, tile_grid(part, level), {level, x, y});
+  } else if (kind == kContext) {
     // The context as shown: cropped to the original image's footprint (a
     // level that is not balanced-padded comes back cropped already).
-    const LevelExtent e = original_extent(store_->header(part), level);
-    img = *whole;
-    if (e.width < whole->width || e.height < whole->height) {
-      img.width = std::min(whole->width, e.width);
-      img.height = std::min(whole->height, e.height);
-      img.planes.resize(static_cast<size_t>(img.width) * img.height * img.channels());
-      for (int c = 0; c < img.channels(); ++c)
-        for (int yy = 0; yy < img.height; ++yy)
-          std::copy_n(whole->plane(c) + static_cast<size_t>(yy) * whole->width, img.width,
-                      img.plane(c) + static_cast<size_t>(yy) * img.width);
+    const LevelExtent e = original_extent(h, level);
+    if (!small_level) {
+      img = reconstruct_level(reader, part, level, true);
+    } else {
+      const std::shared_ptr<const Image> whole = whole_level(part, level);
+      img = *whole;
+      if (e.width < whole->width || e.height < whole->height) {
+        img.width = std::min(whole->width, e.width);
+        img.height = std::min(whole->height, e.height);
+        img.planes.resize(static_cast<size_t>(img.width) * img.height * img.channels());
+        for (int c = 0; c < img.channels(); ++c)
+          for (int yy = 0; yy < img.height; ++yy)
+            std::copy_n(whole->plane(c) + static_cast<size_t>(yy) * whole->width, img.width,
+                        img.plane(c) + static_cast<size_t>(yy) * img.width);
+      }
     }
+  } else if (small_level) {
+    img = reconstruct_roi(reader, part, RoiRequest{level, x, y, size, size, r}, *whole_level(part, level), keep);
   } else {
-    img = reconstruct_roi(reader, part, RoiRequest{level, x, y, size, size, r}, *whole, keep);
+    img = reconstruct_roi(reader, part, RoiRequest{level, x, y, size, size, r}, keep);
   }
   auto v = std::make_shared<ViewImage>();
   v->width = img.width;
@@ -163,7 +207,7 @@ void ReconstructionService::work() {
     --busy_;
     in_flight_.erase(job.key);
     if (result) {
-      cache_.put(job.key, std::move(result));
+      (std::get<0>(job.key) == kTile ? tiles_ : cache_).put(job.key, std::move(result));
     } else {
       failed_.insert(job.key);
       if (error_.empty()) error_ = err;

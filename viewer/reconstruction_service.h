@@ -1,9 +1,11 @@
-// Reconstructions for the viewer, off the UI thread: context images and
-// query-window close-ups, computed by worker threads through the engine
-// (RoiReconstructor via io/), cached per (part, window, level) in an LRU
-// cache, with neighbouring parts prefetched. The UI asks every frame and
-// shows what is ready; `on_result` wakes it when something arrives (the
-// viewer passes glfwPostEmptyEvent). Nothing here touches GL.
+// Reconstructions for the viewer, off the UI thread: whole (small) context
+// levels, context tiles (a rectangle of a level, pipeline/context_tiles.h:
+// a fine level of a huge store costs what is on screen) and query-window
+// close-ups, computed by worker threads through the engine (RoiReconstructor
+// via pipeline/), cached in LRU caches bounded in bytes, with neighbouring
+// parts prefetched. The UI asks every frame and shows what is ready (never
+// waiting); `on_result` wakes it when something arrives (the viewer passes
+// glfwPostEmptyEvent). Nothing here touches GL.
 //
 // "part" is the store's part index (0 .. parts()-1), not the dataset slice
 // a part holds (a `--slices 2-3` store has parts 0 and 1 = slices 2 and 3).
@@ -20,6 +22,7 @@
 #include <vector>
 
 #include "common/image.h"
+#include "pipeline/context_tiles.h"
 #include "store/store.h"
 #include "viewer/lru_cache.h"
 #include "wavelet/roi.h"
@@ -50,6 +53,15 @@ class ReconstructionService {
   // A request that failed is not retried (take_error says why).
   std::shared_ptr<const ViewImage> context(int part, int level);
   std::shared_ptr<const ViewImage> closeup(int part, const CloseupRequest& window);
+  // Context tiles of kTileSize (grid: tile_grid). `urgent` false: a
+  // prefetch. `peek`: the tile if cached, never queued (a coarser stand-in).
+  static constexpr int kTileSize = 256;
+  ContextTileGrid tile_grid(int part, int level) const;
+  std::shared_ptr<const ViewImage> tile(int part, const ContextTile& t, bool urgent);
+  std::shared_ptr<const ViewImage> peek_tile(int part, const ContextTile& t);
+  // Queued tiles not in `wanted` (part, level, column, row) are dropped:
+  // the view moved on before a worker got to them.
+  void keep_tiles(const std::set<std::tuple<int, int, int, int>>& wanted);
   // Low priority: the same images for other parts.
   void prefetch(int part, int level, const std::vector<CloseupRequest>& windows);
   // The part on screen: queued work for parts further than `radius`
@@ -63,8 +75,13 @@ class ReconstructionService {
   std::string take_error();
 
  private:
-  using Key = std::tuple<int, int, int, int, int, int, float>;  // part, level, x, y, size, r, keep (size 0: context)
+  // kind, part, level, x, y, size, r, keep. Context: x = y = size = 0;
+  // tile: x, y = column, row, size = kTileSize.
+  enum Kind { kContext = 0, kCloseup = 1, kTile = 2 };
+  using Key = std::tuple<int, int, int, int, int, int, int, float>;
   static Key key_of(int part, const CloseupRequest& w);
+  static Key key_of(int part, const ContextTile& t) { return {kTile, part, t.level, t.column, t.row, kTileSize, 0, 1.f}; }
+  std::shared_ptr<const Image> whole_level(int part, int level);
   struct Job {
     Key key;
     bool urgent;
@@ -78,11 +95,14 @@ class ReconstructionService {
   std::condition_variable cv_, idle_cv_;
   std::deque<Job> queue_;
   std::function<void()> on_result_;
-  LruCache<Key, std::shared_ptr<const ViewImage>> cache_;  // 1 GiB of samples
+  LruCache<Key, std::shared_ptr<const ViewImage>> cache_;  // contexts and close-ups: 512 MiB of samples
+  LruCache<Key, std::shared_ptr<const ViewImage>> tiles_;  // context tiles: 192 MiB
   std::set<Key> in_flight_, failed_;
   // Whole padded context levels per (part, level), the starting point of
-  // close-ups: a few parts' worth, the least recently used dropped first.
-  LruCache<std::pair<int, int>, std::shared_ptr<const Image>> levels_{64};
+  // close-ups, only of levels up to kWholeLevelSamples (a close-up of a
+  // finer level reads its own store tiles): 256 MiB, least recent dropped.
+  static constexpr long long kWholeLevelSamples = 2048 * 2048;
+  LruCache<std::pair<int, int>, std::shared_ptr<const Image>> levels_;
   int busy_ = 0;
   bool stop_ = false;
   std::string error_;

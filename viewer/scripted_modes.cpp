@@ -98,7 +98,7 @@ void ViewerApp::save_layout(const std::string& path) const {
     j["closeups"].push_back({{"x", c.x}, {"y", c.y}, {"size", c.width}, {"window", {r.x, r.y}},
                              {"levels_up", r.levels_up}, {"samples", kWindowSize << r.levels_up},
                              {"keep", s.windows[i].keep}, {"pinned", s.windows[i].pinned},
-                             {"limits", {d.low, d.high}}});
+                             {"limits", {d.low, d.high}}, {"approximate", images_->closeups[i]->approximate}});
   }
   // The comparison cells drawn (0-based close-up indices, dataset slices).
   j["comparisons"] = nlohmann::json::array();
@@ -123,6 +123,11 @@ void ViewerApp::save_layout(const std::string& path) const {
   }
   const ContextExtent e = extent();
   j["context_size"] = {e.width, e.height};
+  // The levels drawn: the overview under the tiles of the draw level.
+  j["overview_level"] = images_->overview_level;
+  j["draw_level"] = images_->draw_level;
+  j["tiles_drawn"] = images_->tile_draws.size();
+  j["tiles_missing"] = images_->tiles_missing;
   if (store_) j["units"] = store_->units.name;
   std::ofstream(path) << j.dump(2) << "\n";
 }
@@ -131,12 +136,20 @@ int ViewerApp::screenshot(const std::string& path) {
   wait_for_build();
   if (!store_) throw std::runtime_error(state_.error.empty() ? "nothing to show: give a store" : state_.error);
   platform_.set_vsync(false);
-  // Frames until every image is in and the layout has settled.
-  for (int i = 0; i < 6; ++i) {
+  // Frames until every image is in and the layout has settled: the only
+  // place the viewer waits for a reconstruction (complete, final pixels).
+  const auto complete = [&] {
+    if (images_->tiles_missing > 0 || !images_->context.ready()) return false;
+    for (const auto& c : images_->closeups)
+      if (c->approximate) return false;
+    return true;
+  };
+  for (int i = 0;; ++i) {
     platform_.wait_events(0);
     draw_frame();
     platform_.render(fills_);
-    if (i < 5) platform_.swap();
+    if (i >= 5 && (complete() || i >= 60)) break;
+    platform_.swap();
     store_->service->wait_idle();
   }
   if (!state_.error.empty()) throw std::runtime_error(state_.error);
@@ -171,7 +184,8 @@ int ViewerApp::bench(int frames) {
   // close-ups fill in when ready (the UI never waits). Completion: from the
   // slice change until its context and all close-ups are on screen.
   const auto slice_ready = [&] {
-    if (images_->context.source() != service.context(state_.part, s.context_level)) return false;
+    if (images_->context.source() != service.context(state_.part, images_->overview_level) || images_->tiles_missing > 0)
+      return false;
     for (size_t i = 0; i < images_->closeups.size(); ++i)
       if (images_->closeups[i]->image.source() != service.closeup(state_.part, closeup_of(s.windows[i]))) return false;
     return images_->context.source() != nullptr;

@@ -25,12 +25,15 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <stdexcept>
 
 #include "store/store.h"
 #include "io/image_io.h"
 #include "pipeline/store_build.h"
+#include "viewer/context_levels.h"
 #include "viewer/panel_drawing.h"
+#include "viewer/url_display.h"
 #include "wavelet/parallel.h"
 
 namespace lw::viewer {
@@ -64,6 +67,7 @@ ViewerApp::ViewerApp(const ViewerOptions& o)
   if (!o.session.empty()) {
     s = load_session(o.session);
     state_.keep_display = true;
+    state_.from_session = true;
   }
   if (o.slice >= 0) s.slice = o.slice;
   const std::string path = !o.store.empty() ? o.store : s.store;
@@ -103,6 +107,20 @@ void ViewerApp::apply_start_options() {
   sync_closeups();
 }
 
+namespace {
+
+// A new session's first close-up: a window at the centre of the context.
+void add_centre_window(std::vector<QueryWindow>& windows, const ContextExtent& c) {
+  if (!c.holds_a_window()) return;
+  QueryWindow w;
+  w.x = (c.width - kWindowSize) / 2;
+  w.y = (c.height - kWindowSize) / 2;
+  w.levels_up = std::min(w.levels_up, c.level);
+  windows.push_back(w);
+}
+
+}  // namespace
+
 ViewerApp::~ViewerApp() {
   // GL objects before the platform (members go in reverse order: images_,
   // then store_, then platform_).
@@ -141,6 +159,36 @@ void ViewerApp::poll_async_build() {
   }
 }
 
+void ViewerApp::open_url(const std::string& location) {
+  // Opening a remote store reads its header over the network: off the UI
+  // thread, so frames keep coming; the old store stays until it succeeds.
+  if (opening_.valid()) return;  // one at a time
+  state_.url_error.clear();
+  opening_location_ = location;
+  state_.status = "opening " + mask_credentials(location) + " ...";
+  opening_ = std::async(std::launch::async, [location] {
+    std::unique_ptr<StoreReader> r = lw::open_store(location);
+    Platform::wake();
+    return r;
+  });
+}
+
+void ViewerApp::poll_url_open() {
+  if (!opening_.valid() || opening_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+  state_.status.clear();
+  try {
+    std::unique_ptr<StoreReader> reader = opening_.get();
+    state_.selected = state_.dragging = -1;
+    show_store(std::move(reader), opening_location_, nullptr);
+    state_.url[0] = '\0';  // opened: the typed URL (and any credentials in it) leaves the screen
+  } catch (const std::exception& e) {
+    // One line, in the panel: the old store stays on screen.
+    std::string why = mask_credentials(e.what());
+    std::replace(why.begin(), why.end(), '\n', ' ');
+    state_.url_error = why;
+  }
+}
+
 void ViewerApp::wait_for_build() {
   if (building_.valid()) {
     building_.wait();
@@ -163,11 +211,24 @@ void ViewerApp::show_store(std::unique_ptr<StoreReader> reader, const std::strin
   Session& s = state_.session;
   s.store = path;
   const PartHeader& h = store_->reader->header(0);
-  if (s.context_level < 0 || s.context_level > h.levels) s.context_level = std::min(h.levels, 2);
-  // The session names a dataset slice; a range store may not start at 0.
-  state_.part = 0;
-  for (int p = 0; p < parts(); ++p)
-    if (store_->reader->header(p).slice == s.slice) state_.part = p;
+  // A session keeps its level, slice and windows; a store opened afresh
+  // starts at the level that fits the context panel, on its middle slice
+  // (as napari opens every axis at its middle), with one close-up at the
+  // centre. --context-level, --slice and --roi override (apply_start_options).
+  const bool from_session = state_.from_session;
+  state_.from_session = false;
+  if (!from_session || s.context_level < 0 || s.context_level > h.levels) {
+    const PanelLayout layout = panel_layout(static_cast<float>(options_.width), static_cast<float>(options_.height));
+    s.context_level = default_context_level(h, layout.context.width, layout.context.height);
+  }
+  state_.part = parts() / 2;
+  if (from_session) {
+    // The session names a dataset slice; a range store may not start at 0.
+    state_.part = 0;
+    for (int p = 0; p < parts(); ++p)
+      if (store_->reader->header(p).slice == s.slice) state_.part = p;
+  }
+  s.slice = dataset_slice(state_.part);
   // A loaded session keeps its display; otherwise start from the data range.
   if (h.value_max > h.value_min && !s.auto_contrast && !state_.keep_display) {
     s.display.low = h.value_min;
@@ -179,6 +240,10 @@ void ViewerApp::show_store(std::unique_ptr<StoreReader> reader, const std::strin
   clamp_windows(s.windows, c);
   sync_closeups();
   if (!start_options_applied_) apply_start_options();
+  if (!from_session && s.windows.empty()) {
+    add_centre_window(s.windows, extent());
+    sync_closeups();
+  }
 }
 
 // --- state ---
@@ -269,25 +334,39 @@ void ViewerApp::request_images() {
   s.slice = dataset_slice(p);
   service.focus(p, 2);
   sync_closeups();
-  // Auto contrast and histogram follow the context image; the limits are
-  // settled before anything is mapped for display.
-  const std::shared_ptr<const ViewImage> context = service.context(p, d);
+  // The overview (a small whole level, the stand-in under the tiles) is
+  // asked for first: there is always a coarser image at hand.
+  const PartHeader& h = store_->reader->header(p);
+  const int overview = overview_level(h, d);
+  if (overview != images_->overview_level) {
+    images_->overview_level = overview;
+    images_->contrast_source.reset();
+  }
+  const std::shared_ptr<const ViewImage> context = service.context(p, overview);
+  // Auto contrast and histogram follow the overview, over the shown
+  // channels only; the limits are settled before anything is mapped.
   const auto& ctx = context ? context : images_->context.source();
-  if (ctx && ctx != images_->contrast_source) {
+  const std::vector<int> shown_now = ctx ? shown_channels(s.display, ctx->channels) : std::vector<int>{};
+  if (ctx && (ctx != images_->contrast_source || shown_now != images_->contrast_channels)) {
     images_->contrast_source = ctx;
-    const PartHeader& h = store_->reader->header(p);
+    images_->contrast_channels = shown_now;
+    std::vector<float> values;
+    values.reserve(static_cast<size_t>(ctx->width) * ctx->height * shown_now.size());
+    for (size_t k = 0; k < static_cast<size_t>(ctx->width) * ctx->height; ++k)
+      for (const int c : shown_now) values.push_back(ctx->data[k * ctx->channels + c]);
     images_->hist_lo = h.value_min;
     images_->hist_hi = h.value_max > h.value_min ? h.value_max : h.value_min + 1;
-    images_->histogram = histogram(ctx->data, images_->hist_lo, images_->hist_hi, 64);
+    images_->histogram = histogram(values, images_->hist_lo, images_->hist_hi, 64);
     if (s.auto_contrast) {
-      // Percentiles of the context, kept inside the data's own range (a
-      // coarse approximation can ring past it at sharp edges).
-      s.display.low = std::max(percentile(ctx->data, 0.5f), h.value_min);
-      s.display.high = std::min(percentile(ctx->data, 99.5f), h.value_max);
+      // Percentiles of the shown channels, kept inside the data's own range
+      // (a coarse approximation can ring past it at sharp edges).
+      s.display.low = std::max(percentile(values, 0.5f), h.value_min);
+      s.display.high = std::min(percentile(values, 99.5f), h.value_max);
       if (s.display.high <= s.display.low) s.display.high = s.display.low + 1;
     }
   }
   images_->context.update(context, s.display);
+  request_context_tiles();
   std::vector<CloseupRequest> reqs;
   if (extent().holds_a_window())
     for (size_t i = 0; i < s.windows.size(); ++i) {
@@ -295,11 +374,23 @@ void ViewerApp::request_images() {
       CloseupImages& c = *images_->closeups[i];
       const DisplaySettings shown = display_of(w);
       reqs.push_back(closeup_of(w));
-      c.image.update(service.closeup(p, reqs.back()), shown);
+      const RoiRequest& q = reqs.back().roi;
+      const std::shared_ptr<const ViewImage> img = service.closeup(p, reqs.back());
+      c.image.update(img, shown);
+      if (img) {
+        c.shown_for = q;
+        c.shown_keep = w.keep;
+      }
+      // Another window than the one shown (new, moved, other r): until its
+      // own samples arrive the cell shows the context's coarser ones. A
+      // slice step keeps the last slice's close-up instead (same window).
+      const RoiRequest& was = c.shown_for;
+      c.approximate = !img && (was.level != q.level || was.x != q.x || was.y != q.y || was.levels_up != q.levels_up ||
+                               c.shown_keep != w.keep || !c.image.ready());
       if (w.pinned < 0) continue;
       // The same window on the pinned slice, and current minus pinned.
-      for (int q = 0; q < parts(); ++q)
-        if (dataset_slice(q) == w.pinned) c.pinned.update(service.closeup(q, reqs.back()), shown);
+      for (int q2 = 0; q2 < parts(); ++q2)
+        if (dataset_slice(q2) == w.pinned) c.pinned.update(service.closeup(q2, reqs.back()), shown);
       c.difference.update(c.image.source(), c.pinned.source(), shown);
     }
   // Difference of two close-ups of the same size.
@@ -309,10 +400,76 @@ void ViewerApp::request_images() {
   // Neighbouring slices next, so scrubbing finds them ready.
   for (int ds : {1, -1, 2}) {
     const int next = p + ds;
-    if (next >= 0 && next < parts()) service.prefetch(next, d, reqs);
+    if (next >= 0 && next < parts()) service.prefetch(next, overview, reqs);
   }
   const std::string err = service.take_error();
   if (!err.empty()) state_.error = err;
+}
+
+void ViewerApp::request_context_tiles() {
+  // Where the context panel shows level d (last frame's mapping; the first
+  // frame's from the layout), in samples of the draw level: about one per
+  // screen pixel. Finer than the overview: tiles of it, the visible ones
+  // first, then a margin of half a view each side and the neighbouring
+  // slices' visible ones (prefetch); queued tiles no longer wanted dropped.
+  ReconstructionService& service = *store_->service;
+  const int p = state_.part, d = state_.session.context_level;
+  images_->tile_draws.clear();
+  images_->tiles_missing = 0;
+  Rect canvas = state_.context_canvas;
+  if (canvas.width <= 0) {
+    const ImVec2 size = ImGui::GetIO().DisplaySize;
+    canvas = panel_layout(size.x, size.y).context;
+    const ContextExtent c = extent();
+    state_.view.set_frame({canvas.x, canvas.y}, {canvas.width, canvas.height}, c.width, c.height);
+  }
+  const int level = draw_level(d, state_.view.scale(), levels());
+  images_->draw_level = level;
+  std::set<std::tuple<int, int, int, int>> wanted;
+  if (level >= images_->overview_level) {
+    service.keep_tiles(wanted);
+    return;
+  }
+  const float k = static_cast<float>(1 << (level - d));  // level-d samples per draw-level sample
+  const glm::vec2 a = state_.view.to_sample({canvas.x, canvas.y}) / k;
+  const glm::vec2 b = state_.view.to_sample({canvas.x + canvas.width, canvas.y + canvas.height}) / k;
+  const glm::vec2 margin = (b - a) * 0.5f;
+  const ContextTileGrid grid = service.tile_grid(p, level);
+  const std::vector<ContextTile> visible = grid.covering(a.x, a.y, b.x, b.y);
+  std::set<std::tuple<int, int, int>> shown;
+  for (const ContextTile& t : visible) {
+    wanted.insert({p, t.level, t.column, t.row});
+    shown.insert({t.level, t.column, t.row});
+    std::unique_ptr<GlImage>& gl = images_->tiles[{t.level, t.column, t.row}];
+    if (!gl) gl = std::make_unique<GlImage>();
+    // A tile of another slice stays on screen until this slice's arrives.
+    const std::shared_ptr<const ViewImage> tile = service.tile(p, t, true);
+    if (!tile) ++images_->tiles_missing;
+    gl->update(tile, state_.session.display);
+    if (!gl->ready()) continue;
+    int x, y, w, h;
+    grid.rect(t.column, t.row, &x, &y, &w, &h);
+    images_->tile_draws.push_back({gl.get(), x * k, y * k, w * k, h * k});
+  }
+  for (const ContextTile& t : grid.covering(a.x - margin.x, a.y - margin.y, b.x + margin.x, b.y + margin.y))
+    if (!shown.count({t.level, t.column, t.row})) {
+      wanted.insert({p, t.level, t.column, t.row});
+      service.tile(p, t, false);
+    }
+  for (const int ds : {1, -1}) {
+    const int next = p + ds;
+    if (next < 0 || next >= parts()) continue;
+    for (const ContextTile& t : visible) {
+      wanted.insert({next, t.level, t.column, t.row});
+      service.tile(next, t, false);
+    }
+  }
+  service.keep_tiles(wanted);
+  // GL textures of tiles off screen go once there are more than a few
+  // screens' worth (llvmpipe keeps them in main memory).
+  if (images_->tiles.size() > 3 * shown.size() + 16)
+    for (auto it = images_->tiles.begin(); it != images_->tiles.end();)
+      it = shown.count(it->first) ? std::next(it) : images_->tiles.erase(it);
 }
 
 // --- panels ---
@@ -391,6 +548,7 @@ void ViewerApp::apply(const Intent& any) {
           try {
             s = load_session(i.path);
             state_.keep_display = true;
+            state_.from_session = true;
             state_.selected = state_.dragging = -1;
             if (!s.store.empty()) open(s.store);
             clamp_windows(s.windows, extent());
@@ -403,6 +561,17 @@ void ViewerApp::apply(const Intent& any) {
             open(i.path);
           } catch (const std::exception& e) {
             state_.error = e.what();
+          }
+        } else if constexpr (std::is_same_v<T, intent::OpenUrl>) {
+          if (is_url(i.location)) {
+            open_url(i.location);
+          } else {
+            try {
+              state_.url_error.clear();
+              open(i.location);
+            } catch (const std::exception& e) {
+              state_.url_error = mask_credentials(e.what());
+            }
           }
         } else if (!store_) {
           return;  // the rest needs a store
@@ -479,6 +648,7 @@ void ViewerApp::apply(const Intent& any) {
 
 void ViewerApp::draw_frame() {
   poll_async_build();
+  poll_url_open();
   const std::string drop = platform_.take_drop();
   if (!drop.empty()) apply(intent::Open{drop});
   platform_.new_frame();
@@ -534,7 +704,9 @@ void ViewerApp::write_state_file() {
   j["mouse_down"] = ImGui::GetIO().MouseDown[0];
   j["windows"] = nlohmann::json::array();
   for (const QueryWindow& w : s.windows) j["windows"].push_back({w.x, w.y});
-  j["busy"] = building_.valid() || (store_ && !store_->service->idle());
+  j["busy"] = building_.valid() || opening_.valid() || (store_ && !store_->service->idle());
+  j["url_error"] = state_.url_error;
+  j["url_field"] = {state_.url_field.x, state_.url_field.y, state_.url_field.width, state_.url_field.height};
   j["readout"] = state_.readout;  // the sample (and map coordinates) under the mouse
   const std::string text = j.dump();
   if (text == last_state_) return;

@@ -15,6 +15,7 @@
 #include <glm/vec2.hpp>
 
 #include <future>
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -80,10 +81,15 @@ struct ViewerState {
   glm::vec2 drag_offset{0, 0};  // cursor minus the dragged window's top-left, in samples
   bool playing = false, show_help = false;
   bool keep_display = false;    // the next open keeps the session's display settings
+  bool from_session = false;    // the next open keeps the session's level, slice and windows
   double last_step = 0;
   std::string error, status, readout;
   double frame_ms = 0;
   char session_path[256] = "session.json";
+  char url[1024] = "";          // the "Open URL" field
+  std::string url_error;        // why the last URL did not open (one line, credentials masked)
+  Rect context_canvas;          // where the context panel drew its image last frame (screen)
+  Rect url_field;               // where the "Open URL" field is (screen; scripts click it)
 };
 
 // a - b of two shown images, with symmetric limits +-max |a - b| and no
@@ -107,13 +113,28 @@ struct CloseupImages {
   GlImage image, pinned;
   DifferenceImage difference;  // image - pinned
   Rect drawn;  // screen pixels
+  // The window `image` shows; while the current one is not decoded
+  // (`approximate`), the cell shows the context's coarser samples of it.
+  RoiRequest shown_for{-1, 0, 0, 0, 0, 0};
+  float shown_keep = 1;
+  bool approximate = false;
+};
+// A context tile on the GPU, and where it goes (level-d samples).
+struct TileDraw {
+  const GlImage* image;
+  float x, y, width, height;
 };
 struct GpuImages {
   DisplayPass pass;  // draws every image below (its programs outlive them: declared first)
-  GlImage context;
+  GlImage context;   // the overview: a small whole level (overview_level), under the tiles
+  int overview_level = -1, draw_level = -1;
+  std::map<std::tuple<int, int, int>, std::unique_ptr<GlImage>> tiles;  // (level, column, row) of the part shown
+  std::vector<TileDraw> tile_draws;  // this frame's, over the overview
+  int tiles_missing = 0;             // visible tiles of this slice not decoded yet
   std::vector<std::unique_ptr<CloseupImages>> closeups;
   DifferenceImage ab_difference;  // close-up diff_a minus close-up diff_b
   std::shared_ptr<const ViewImage> contrast_source;  // context the auto contrast was taken from
+  std::vector<int> contrast_channels;                 // of contrast_source, the shown ones
   std::vector<float> histogram;
   float hist_lo = 0, hist_hi = 1;
 };
@@ -141,6 +162,8 @@ class ViewerApp {
   void open(const std::string& path);
   void show_store(std::unique_ptr<StoreReader> reader, const std::string& path, std::unique_ptr<TempDir> temp);
   void poll_async_build();
+  void open_url(const std::string& url);  // in the background; a failure leaves the old store
+  void poll_url_open();
   void wait_for_build();
   void apply_start_options();
   // state
@@ -154,11 +177,13 @@ class ViewerApp {
   void set_level(int d);
   void sync_closeups();
   void request_images();
+  void request_context_tiles();  // the visible tiles of the draw level, a margin, the neighbours' tiles
   // panels: draw, and say what the user asked for
   std::vector<Intent> draw_context_panel(const Rect& r);
   std::vector<Intent> draw_closeups_panel(const Rect& r);
   std::vector<Intent> draw_controls_panel(const Rect& r);
   void draw_channel_pick(DisplaySettings& ds);  // in the controls panel
+  void draw_histogram(float width, float height);  // in the controls panel
   // The readout of sample (sx, sy) of `src`, which is sample (lx, ly) of `level`.
   std::string readout_of(const ViewImage& src, int sx, int sy, int level, int lx, int ly) const;
   void draw_help();
@@ -186,6 +211,8 @@ class ViewerApp {
   std::string screenshot_request_;                   // saved after the current frame is drawn
   std::unique_ptr<TempDir> building_dir_;            // destroyed after building_ (declared before it)
   std::future<std::string> building_;                // plain image being built into a temporary store
+  std::future<std::unique_ptr<StoreReader>> opening_; // a URL (or path) from the "Open URL" field
+  std::string opening_location_;
   std::string last_state_;
   bool start_options_applied_ = false;
 };

@@ -13,7 +13,9 @@
 
 #include "common/georef.h"
 #include "io/image_io.h"
+#include "pipeline/reconstruct.h"
 #include "store/store.h"
+#include "tests/io/io_test_util.h"
 #include "tests/test_util.h"
 #include "viewer/display_mapping.h"
 
@@ -152,13 +154,17 @@ TEST(Viewer, MouseAndKeys) {
   const std::string store = build_store(std::string(LENSWAVE_SOURCE_DIR) + "/samples/head_phantom", "people.exr", "--levels 3");
   const std::string work = dir() + "/people";
   std::filesystem::create_directories(work);
+  // A session with no windows on slice 0 (a store opened afresh starts on
+  // its middle slice with one close-up at the centre).
+  std::ofstream(work + "/start.json") << nlohmann::json{{"store", store}, {"slice", 0}, {"context_level", 2},
+                                                        {"windows", nlohmann::json::array()}}.dump() << "\n";
   // await_state PATTERN: polls the state file for an extended regex, at most 20 s.
   const std::string until =
       "await_state() { for i in $(seq 400); do grep -Eq \"$1\" state.json 2>/dev/null && return 0; sleep 0.05; done; "
       "echo \"timed out waiting for $1: $(cat state.json)\"; kill $pid; exit 1; }; ";
   const std::string script =
-      "cd " + work + " && " + until + "(" + LENSWAVE_VIEW_BIN + " " + store +
-      " --size 1400x800 --context-level 2 --state-file state.json & pid=$!; " +
+      "cd " + work + " && " + until + "(" + LENSWAVE_VIEW_BIN + " --session start.json" +
+      " --size 1400x800 --state-file state.json & pid=$!; " +
       kAwaitWindow + "await_state '\"slice\":0'; "
       "xdotool mousemove --window $W 300 300; await_state '\"mouse\":\\[300,300\\]'; xdotool click 1; "
       "await_state '\"windows\":\\[\\[[0-9]+,[0-9]+\\]\\]'; await_state '\"mouse_down\":false'; "
@@ -302,12 +308,12 @@ TEST(Viewer, SliceRangeStore) {
   const std::string store =
       build_store(std::string(LENSWAVE_SOURCE_DIR) + "/samples/head_phantom", "range.lws", "--levels 3 --slices 2-3");
   expect_closeups_match(store, "--slice 3 --context-level 3 --roi 1,2,2", 1);
-  // Without --slice it starts at the first slice it holds; a slice it lacks is one line.
+  // Without --slice it starts at the middle of the slices it holds; a slice it lacks is one line.
   const std::string shot = dir() + "/range.png";
   auto [rc, out] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --screenshot " + shot + " --size 800x500");
   ASSERT_EQ(rc, 0) << out;
   std::ifstream f(shot + ".json");
-  EXPECT_EQ(nlohmann::json::parse(f)["slice"].get<int>(), 2);
+  EXPECT_EQ(nlohmann::json::parse(f)["slice"].get<int>(), 3);
   auto [rc2, out2] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --slice 7 --screenshot " + shot);
   EXPECT_NE(rc2, 0);
   EXPECT_NE(out2.find("no slice 7"), std::string::npos) << out2;
@@ -643,6 +649,127 @@ TEST(Viewer, PinnedCellKeepsItsSlice) {
     d.gamma = 1;
     expect_cell(shot, *diff, n, [&](int x, int y) { return live.plane(0)[y * n + x] - pinned.plane(0)[y * n + x]; }, d);
   }
+}
+
+}  // namespace
+}  // namespace lw
+
+namespace lw {
+namespace {
+
+// --- Defaults and the tiled context ---
+
+// A volume opened with no options: its middle slice, the context level that
+// fits the panel, one close-up at the centre (its pixels are `lenswave roi`'s
+// of that window), and limits that are the 0.5% / 99.5% percentiles of the
+// shown channel of the context.
+TEST(Viewer, VolumeOpensAtItsMiddleSliceWithOneCloseup) {
+  const std::string store = phantom_store();  // 32 slices of 256x256, 3 levels
+  const std::string shot = dir() + "/defaults.png";
+  auto [rc, out] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --screenshot " + shot);
+  ASSERT_EQ(rc, 0) << out;
+  std::ifstream f(shot + ".json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["slice"].get<int>(), 16);
+  EXPECT_EQ(j["context_level"].get<int>(), 2);  // 64x64: fits; finer than 2 would leave no levels for close-ups
+  ASSERT_EQ(j["closeups"].size(), 1u);
+  const int cw = j["context_size"][0], ch = j["context_size"][1];
+  EXPECT_EQ(j["closeups"][0]["window"][0].get<int>(), (cw - 32) / 2);
+  EXPECT_EQ(j["closeups"][0]["window"][1].get<int>(), (ch - 32) / 2);
+  EXPECT_FALSE(j["closeups"][0]["approximate"].get<bool>());
+  // The limits: percentiles of the context of slice 16 (the overview is the context level here).
+  EXPECT_EQ(j["overview_level"].get<int>(), 2);
+  const auto reader = open_store(store);
+  const PartHeader& h = reader->header(16);
+  const Image level = reconstruct_level(*reader, 16, 2);
+  EXPECT_FLOAT_EQ(j["display"]["low"].get<float>(), std::max(viewer::percentile(level.planes, 0.5f), h.value_min));
+  EXPECT_FLOAT_EQ(j["display"]["high"].get<float>(), std::min(viewer::percentile(level.planes, 99.5f), h.value_max));
+  EXPECT_LT(j["display"]["low"].get<float>(), j["display"]["high"].get<float>());
+  // The close-up shows `lenswave roi` of its window, through those limits.
+  expect_closeups_match(store, "", 1);
+}
+
+// Auto contrast takes the shown channels only: channel 1 of an image whose
+// channel 0 is dark and channel 2 bright gets channel 1's percentiles.
+TEST(Viewer, AutoContrastOfTheShownChannelsOnly) {
+  const std::string input = dir() + "/three_bands.png";
+  Image img = test::noise_image(96, 80, {"R", "G", "B"}, PixelType::kUInt8, 11);
+  const size_t n = static_cast<size_t>(img.width) * img.height;
+  for (size_t k = 0; k < n; ++k) {
+    img.planes[k] = std::fmod(img.planes[k], 20.f);                       // 0..19
+    img.planes[n + k] = 100 + std::fmod(img.planes[n + k], 50.f);         // 100..149
+    img.planes[2 * n + k] = 230 + std::fmod(img.planes[2 * n + k], 25.f);  // 230..254
+  }
+  write_image(input, img, PixelType::kUInt8);
+  const std::string store = build_store(input, "three_bands.lws", "--color none --levels 3");
+  const std::string shot = dir() + "/bands.png";
+  auto [rc, out] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --screenshot " + shot + " --size 800x500 --channels 1");
+  ASSERT_EQ(rc, 0) << out;
+  std::ifstream f(shot + ".json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  const auto reader = open_store(store);
+  const Image level = reconstruct_level(*reader, 0, j["overview_level"].get<int>());
+  const std::vector<float> g(level.plane(1), level.plane(1) + static_cast<size_t>(level.width) * level.height);
+  EXPECT_FLOAT_EQ(j["display"]["low"].get<float>(), std::max(viewer::percentile(g, 0.5f), reader->header(0).value_min));
+  EXPECT_FLOAT_EQ(j["display"]["high"].get<float>(), std::min(viewer::percentile(g, 99.5f), reader->header(0).value_max));
+  EXPECT_GT(j["display"]["low"].get<float>(), 90.f);
+  EXPECT_LT(j["display"]["high"].get<float>(), 160.f);
+}
+
+// A context larger than the overview is drawn from tiles of the draw level,
+// only those on screen, all decoded before a screenshot is saved; close-ups
+// of it still equal `lenswave roi`.
+TEST(Viewer, LargeContextIsDrawnFromTiles) {
+  const std::string input = dir() + "/large.png";
+  write_image(input, test::noise_image(2048, 2048, {"Y"}, PixelType::kUInt8, 5), PixelType::kUInt8);
+  const std::string store = build_store(input, "large.lws", "--levels 4");
+  const std::string shot = dir() + "/large_shot.png";
+  auto [rc, out] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --screenshot " + shot +
+                         " --size 1500x900 --context-level 1 --roi 100,200,1");
+  ASSERT_EQ(rc, 0) << out;
+  std::ifstream f(shot + ".json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["context_size"][0].get<int>(), 1024);
+  EXPECT_EQ(j["overview_level"].get<int>(), 2);  // 512x512
+  EXPECT_EQ(j["draw_level"].get<int>(), 1);      // 1024 samples in ~870 pixels: level 1 itself
+  EXPECT_EQ(j["tiles_drawn"].get<int>(), 16);    // 4 x 4 tiles of 256, every one on screen
+  EXPECT_EQ(j["tiles_missing"].get<int>(), 0);
+  expect_closeups_match(store, "--context-level 1 --roi 100,200,1 --roi 900,40,1", 2);
+  // With no --context-level it opens at the level that fits: 512x512 (level 2), one whole image.
+  auto [rc2, out2] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --screenshot " + shot + " --size 1500x900");
+  ASSERT_EQ(rc2, 0) << out2;
+  std::ifstream f2(shot + ".json");
+  const nlohmann::json j2 = nlohmann::json::parse(f2);
+  EXPECT_EQ(j2["context_level"].get<int>(), 2);
+  EXPECT_EQ(j2["tiles_drawn"].get<int>(), 0);
+}
+
+// The "Open URL" field: a location that does not open leaves the store on
+// screen and says why under the field, with the URL's password masked.
+TEST(Viewer, OpenUrlFailureKeepsTheStore) {
+  const std::string store = phantom_store();
+  const std::string work = dir() + "/url";
+  std::filesystem::create_directories(work);
+  const std::string until =
+      "await_state() { for i in $(seq 400); do grep -Eq \"$1\" state.json 2>/dev/null && return 0; sleep 0.05; done; "
+      "echo \"timed out waiting for $1: $(cat state.json)\"; kill $pid; exit 1; }; ";
+  // A click in the field (the state file gives where it is), the URL typed, Return.
+  const std::string script =
+      "cd " + work + " && " + until + "(" + LENSWAVE_VIEW_BIN + " " + store +
+      " --size 1400x800 --state-file state.json & pid=$!; " + kAwaitWindow + "await_state '\"url_field\":\\[[0-9]'; " +
+      "xy=$(/usr/bin/python3 -c 'import json; r = json.load(open(\"state.json\"))[\"url_field\"]; print(int(r[0] + r[2] / 2), int(r[1] + r[3] / 2))'); "
+      "xdotool mousemove --window $W $xy; xdotool click 1; sleep 0.3; "
+      "xdotool type --delay 20 'file:///no/such/store.lws?token=abc'; xdotool key --window $W Return; "
+      "await_state '\"url_error\":\"[^\"]+'; kill $pid; wait $pid)";
+  std::ofstream(work + "/drive.sh") << script << "\n";
+  auto [rc, out] = shell(kXvfb + "bash " + work + "/drive.sh");
+  std::ifstream f(work + "/state.json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  const std::string why = j["url_error"];
+  EXPECT_NE(why.find("no/such/store.lws"), std::string::npos) << why << out;
+  EXPECT_EQ(why.find("abc"), std::string::npos) << why;
+  EXPECT_EQ(why.find('\n'), std::string::npos) << why;
+  EXPECT_EQ(j["slice"].get<int>(), 16);  // the phantom is still shown
 }
 
 }  // namespace
