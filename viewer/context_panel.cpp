@@ -46,7 +46,7 @@ std::vector<Intent> ViewerApp::draw_context_panel(const Rect& r) {
   const ImVec2 clip0(std::max(p0.x, i0.x), std::max(p0.y, i0.y));
   dl->PushClipRect(clip0, ImVec2(std::max(clip0.x, std::min(p0.x + avail.x, i1.x)), std::max(clip0.y, std::min(p0.y + avail.y, i1.y))),
                    true);
-  if (images_->context.ready()) {
+  if (images_->context.ready() && !images_->overview_covered) {
     const auto& src = images_->context.source();
     const float k = static_cast<float>(1 << std::max(0, images_->overview_level - s.context_level));
     images_->pass.draw(dl, images_->context, im(view.to_screen({0, 0})),

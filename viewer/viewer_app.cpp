@@ -416,6 +416,7 @@ void ViewerApp::request_context_tiles() {
   const int p = state_.part, d = state_.session.context_level;
   images_->tile_draws.clear();
   images_->tiles_missing = 0;
+  images_->overview_covered = false;
   Rect canvas = state_.context_canvas;
   if (canvas.width <= 0) {
     const ImVec2 size = ImGui::GetIO().DisplaySize;
@@ -451,6 +452,9 @@ void ViewerApp::request_context_tiles() {
     grid.rect(t.column, t.row, &x, &y, &w, &h);
     images_->tile_draws.push_back({gl.get(), x * k, y * k, w * k, h * k});
   }
+  // Under llvmpipe a frame's time is mostly fill: the overview is drawn
+  // only where a tile is not on screen yet.
+  images_->overview_covered = images_->tile_draws.size() == visible.size();
   for (const ContextTile& t : grid.covering(a.x - margin.x, a.y - margin.y, b.x + margin.x, b.y + margin.y))
     if (!shown.count({t.level, t.column, t.row})) {
       wanted.insert({p, t.level, t.column, t.row});

@@ -131,6 +131,7 @@ struct GpuImages {
   std::map<std::tuple<int, int, int>, std::unique_ptr<GlImage>> tiles;  // (level, column, row) of the part shown
   std::vector<TileDraw> tile_draws;  // this frame's, over the overview
   int tiles_missing = 0;             // visible tiles of this slice not decoded yet
+  bool overview_covered = false;     // every visible tile is drawn: the overview under them is not
   std::vector<std::unique_ptr<CloseupImages>> closeups;
   DifferenceImage ab_difference;  // close-up diff_a minus close-up diff_b
   std::shared_ptr<const ViewImage> contrast_source;  // context the auto contrast was taken from
