@@ -112,9 +112,9 @@ std::vector<Intent> ViewerApp::draw_context_panel(const Rect& r) {
     out.push_back(intent::Pan{gv(io.MouseDelta)});
   draw_scale_bar(dl, scale_bar(store_->units, s.context_level, view.scale(), 150), ImVec2(p0.x + 14, p0.y + avail.y - 34));
   char info[160];
-  const int pending = store_->service->idle() ? 0 : 1;
+  const bool decoding = !store_->service->idle();  // tiles or close-ups on the way
   std::snprintf(info, sizeof info, "slice %d/%d   context level %d (%dx%d)%s   %.1f ms/frame", state_.part + 1, parts(),
-                s.context_level, c.width, c.height, pending ? "   decoding..." : "", state_.frame_ms);
+                s.context_level, c.width, c.height, decoding ? "   decoding..." : "", state_.frame_ms);
   const ImVec2 at(p0.x + 6, p0.y + avail.y - 18), ts = ImGui::CalcTextSize(info);
   dl->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + ts.x + 4, at.y + ts.y + 2), IM_COL32(0, 0, 0, 170));
   dl->AddText(at, IM_COL32(230, 230, 230, 255), info);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "viewer/panel_drawing.h"
+#include "viewer/url_display.h"
 
 namespace lw::viewer {
 
@@ -25,7 +26,8 @@ void ViewerApp::draw_help() {
       "Space                   play / pause",               "[  ]                    context level down / up",
       "ctrl + wheel, + -       zoom;  right drag: pan",     "Home                    fit the image",
       "L                       nearest / linear display",   "F12                     screenshot",
-      "F1                      this help"};
+      "F1                      this help",
+      "Open URL (controls)     a store by path or http(s):// / s3:// URL"};
   for (const char* l : lines) ImGui::TextUnformatted(l);
   ImGui::End();
 }
@@ -34,7 +36,7 @@ void ViewerApp::draw_error() {
   if (!state_.error.empty()) ImGui::OpenPopup("Error");
   if (ImGui::BeginPopupModal("Error", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     note_panel("Error");
-    ImGui::TextUnformatted(state_.error.c_str());
+    ImGui::TextUnformatted(mask_credentials(state_.error).c_str());  // a URL's password never shows
     if (ImGui::Button("OK")) {
       state_.error.clear();
       ImGui::CloseCurrentPopup();

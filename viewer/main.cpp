@@ -5,6 +5,7 @@
 
 #include <cstdio>
 
+#include "viewer/url_display.h"
 #include "viewer/viewer_app.h"
 
 int main(int argc, char** argv) {
@@ -19,7 +20,7 @@ int main(int argc, char** argv) {
   std::string screenshot, size;
   std::vector<std::string> rois;
   int bench = 0;
-  app.add_option("STORE", o.store, "Store (.lws or .exr) from 'lenswave build', or a plain image (built on the fly)");
+  app.add_option("STORE", o.store, "Store (.lws or .exr) from 'lenswave build' (a path or an http://, https://, s3:// URL), or a plain image (built on the fly)");
   app.add_option("--session", o.session, "Session JSON to load (windows, levels, slice, display)");
   app.add_option("--screenshot", screenshot, "Render one frame to this PNG (plus PNG.json with the close-up layout) and exit");
   app.add_option("--size", size, "Window size WxH (default 1600x900)");
@@ -68,7 +69,7 @@ int main(int argc, char** argv) {
     if (bench > 0) return viewer.bench(bench);
     return viewer.run();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "lenswave-view: %s\n", e.what());
+    std::fprintf(stderr, "lenswave-view: %s\n", lw::viewer::mask_credentials(e.what()).c_str());  // a URL's password never shows
     return 1;
   }
 }

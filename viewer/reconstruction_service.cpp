@@ -45,12 +45,6 @@ std::shared_ptr<const ViewImage> ReconstructionService::tile(int part, const Con
   return get(key_of(part, t), urgent);
 }
 
-std::shared_ptr<const ViewImage> ReconstructionService::peek_tile(int part, const ContextTile& t) {
-  std::lock_guard<std::mutex> lock(mu_);
-  const auto* hit = tiles_.find(key_of(part, t));
-  return hit ? *hit : nullptr;
-}
-
 void ReconstructionService::keep_tiles(const std::set<std::tuple<int, int, int, int>>& wanted) {
   std::lock_guard<std::mutex> lock(mu_);
   for (auto it = queue_.begin(); it != queue_.end();) {

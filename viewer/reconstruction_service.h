@@ -53,12 +53,10 @@ class ReconstructionService {
   // A request that failed is not retried (take_error says why).
   std::shared_ptr<const ViewImage> context(int part, int level);
   std::shared_ptr<const ViewImage> closeup(int part, const CloseupRequest& window);
-  // Context tiles of kTileSize (grid: tile_grid). `urgent` false: a
-  // prefetch. `peek`: the tile if cached, never queued (a coarser stand-in).
+  // Context tiles of kTileSize (grid: tile_grid). `urgent` false: a prefetch.
   static constexpr int kTileSize = 256;
   ContextTileGrid tile_grid(int part, int level) const;
   std::shared_ptr<const ViewImage> tile(int part, const ContextTile& t, bool urgent);
-  std::shared_ptr<const ViewImage> peek_tile(int part, const ContextTile& t);
   // Queued tiles not in `wanted` (part, level, column, row) are dropped:
   // the view moved on before a worker got to them.
   void keep_tiles(const std::set<std::tuple<int, int, int, int>>& wanted);
