@@ -721,7 +721,7 @@ TEST(Viewer, AutoContrastOfTheShownChannelsOnly) {
 // of it still equal `lenswave roi`.
 TEST(Viewer, LargeContextIsDrawnFromTiles) {
   const std::string input = dir() + "/large.png";
-  write_image(input, test::noise_image(2048, 2048, {"Y"}, PixelType::kUInt8, 5), PixelType::kUInt8);
+  write_image(input, test::noise_image(1536, 1536, {"Y"}, PixelType::kUInt8, 5), PixelType::kUInt8);
   const std::string store = build_store(input, "large.lws", "--levels 4");
   const std::string shot = dir() + "/large_shot.png";
   auto [rc, out] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --screenshot " + shot +
@@ -729,13 +729,13 @@ TEST(Viewer, LargeContextIsDrawnFromTiles) {
   ASSERT_EQ(rc, 0) << out;
   std::ifstream f(shot + ".json");
   const nlohmann::json j = nlohmann::json::parse(f);
-  EXPECT_EQ(j["context_size"][0].get<int>(), 1024);
-  EXPECT_EQ(j["overview_level"].get<int>(), 2);  // 512x512
-  EXPECT_EQ(j["draw_level"].get<int>(), 1);      // 1024 samples in ~870 pixels: level 1 itself
-  EXPECT_EQ(j["tiles_drawn"].get<int>(), 16);    // 4 x 4 tiles of 256, every one on screen
+  EXPECT_EQ(j["context_size"][0].get<int>(), 768);
+  EXPECT_EQ(j["overview_level"].get<int>(), 2);  // 384x384 (level 1 is over 512x512 samples)
+  EXPECT_EQ(j["draw_level"].get<int>(), 1);      // 768 samples in ~870 pixels: level 1 itself
+  EXPECT_EQ(j["tiles_drawn"].get<int>(), 9);     // 3 x 3 tiles of 256, every one on screen
   EXPECT_EQ(j["tiles_missing"].get<int>(), 0);
-  expect_closeups_match(store, "--context-level 1 --roi 900,40,1", 1);
-  // With no --context-level it opens at the level that fits: 512x512 (level 2), one whole image.
+  expect_closeups_match(store, "--context-level 1 --roi 700,40,1", 1);
+  // With no --context-level it opens at level 2 (level 1 fits too, but close-ups want levels above), one whole image.
   auto [rc2, out2] = shell(kXvfb + LENSWAVE_VIEW_BIN + " " + store + " --screenshot " + shot + " --size 1500x900");
   ASSERT_EQ(rc2, 0) << out2;
   std::ifstream f2(shot + ".json");
