@@ -5,12 +5,14 @@ add_executable(lenswave
   arguments.cpp
   cmd_bench.cpp
   cmd_build.cpp
+  cmd_build_task.cpp
   cmd_compress.cpp
   cmd_contours.cpp
   cmd_curve.cpp
   cmd_filters.cpp
   cmd_info.cpp
   cmd_merge.cpp
+  cmd_plan.cpp
   cmd_reconstruct.cpp
   cmd_roi.cpp
   cmd_verify.cpp

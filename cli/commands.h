@@ -13,6 +13,8 @@ void add_roi(CLI::App& app);
 void add_bench(CLI::App& app);
 void add_info(CLI::App& app);
 void add_merge(CLI::App& app);
+void add_plan(CLI::App& app);
+void add_build_task(CLI::App& app);
 void add_verify(CLI::App& app);
 void add_view(CLI::App& app);
 void add_tile(CLI::App& app);

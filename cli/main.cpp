@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   lw::cli::add_info(app);
   lw::cli::add_verify(app);
   lw::cli::add_merge(app);
+  lw::cli::add_plan(app);
+  lw::cli::add_build_task(app);
   lw::cli::add_compress(app);
   lw::cli::add_contours(app);
   lw::cli::add_tile(app);

@@ -99,7 +99,7 @@ class ImageRows : public RowReader {
   }
 
   void next(float* planes) override {
-    if (row_ >= band_y0_ + band_count_) load_band();
+    if (row_ >= band_y0_ + band_count_ || row_ < band_y0_) load_band();
     const int ch = static_cast<int>(info_.channels.size()), w = info_.width;
     const size_t base = static_cast<size_t>(row_ - band_y0_) * w * ch;
     const auto put = [&](auto* src) {
@@ -114,6 +114,8 @@ class ImageRows : public RowReader {
     }
     ++row_;
   }
+  // Tiled and striped files decode only the bands asked for.
+  void skip(int rows, float*) override { row_ += rows; }
 
  private:
   void load_band() {
@@ -280,6 +282,10 @@ class RawRows : public RowReader {
   }
   ~RawRows() override {
     if (f_) std::fclose(f_);
+  }
+  void skip(int rows, float*) override {
+    if (fseeko(f_, static_cast<off_t>(rows) * static_cast<off_t>(buf_.size()), SEEK_CUR) != 0)
+      throw IoError(path_, "cannot seek");
   }
   void next(float* row) override {
     if (std::fread(buf_.data(), 1, buf_.size(), f_) != buf_.size()) throw IoError(path_, "file ends early");

@@ -25,6 +25,11 @@ class RowReader {
   virtual ~RowReader() = default;
   // The next row: channels() planes of width samples, channel after channel.
   virtual void next(float* planes) = 0;
+  // Passes over `rows` rows (a band of a distributed build starts lower).
+  // `scratch` holds one row; readers that can seek do not touch it.
+  virtual void skip(int rows, float* scratch) {
+    for (int i = 0; i < rows; ++i) next(scratch);
+  }
 };
 
 class SliceSource {

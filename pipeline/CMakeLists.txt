@@ -1,6 +1,8 @@
 # Pipelines: slice sources (io/) through the transform (wavelet/) into stores
 # (store/) and back: build, reconstruct, compress, merge.
 add_library(lenswave_pipeline STATIC
+  build_plan.cpp
+  build_task.cpp
   slice_build.cpp
   store_build.cpp
   store_compress.cpp
@@ -9,4 +11,5 @@ add_library(lenswave_pipeline STATIC
   reconstruct.cpp
   transform_build.cpp)
 target_include_directories(lenswave_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lenswave_pipeline PUBLIC lenswave_store lenswave_io lenswave_wavelet)
+find_package(nlohmann_json CONFIG REQUIRED)
+target_link_libraries(lenswave_pipeline PUBLIC lenswave_store lenswave_io lenswave_wavelet PRIVATE nlohmann_json::nlohmann_json)

@@ -11,6 +11,35 @@
 
 namespace lw {
 
+void pad_integer_row(const float* row, int W, int PW, int C, ColorTransform color, int32_t* padded, int32_t* lo,
+                     int32_t* hi) {
+  int32_t vlo = *lo, vhi = *hi;
+  for (int c = 0; c < C; ++c) {
+    int32_t* p = padded + static_cast<size_t>(c) * PW;
+    const float* r = row + static_cast<size_t>(c) * W;
+    for (int x = 0; x < W; ++x) {
+      p[x] = static_cast<int32_t>(std::lrint(r[x]));
+      vlo = std::min(vlo, p[x]);
+      vhi = std::max(vhi, p[x]);
+    }
+  }
+  if (color != ColorTransform::kNone) forward_color(color, padded, padded + PW, padded + 2 * static_cast<size_t>(PW), W);
+  for (int c = 0; c < C; ++c) {
+    int32_t* p = padded + static_cast<size_t>(c) * PW;
+    std::fill(p + W, p + PW, p[W - 1]);  // lossless padding: repeat the last column
+  }
+  *lo = vlo;
+  *hi = vhi;
+}
+
+void pad_float_row(const float* row, int W, int PW, int C, float* padded) {
+  for (int c = 0; c < C; ++c) {
+    float* p = padded + static_cast<size_t>(c) * PW;
+    std::copy(row + static_cast<size_t>(c) * W, row + static_cast<size_t>(c + 1) * W, p);
+    std::fill(p + W, p + PW, p[W - 1]);  // lossless padding: repeat the last column
+  }
+}
+
 void build_integer_slice(RowReader& rows, const BalancedScheme& scheme, const SliceShape& s, ColorTransform color,
                          const CoefficientSink<int32_t>& put, const ProgressSink& progress, float* lo, float* hi) {
   const int W = s.width, H = s.height, PW = s.padded_width, PH = s.padded_height, C = s.channels;
@@ -24,21 +53,7 @@ void build_integer_slice(RowReader& rows, const BalancedScheme& scheme, const Sl
   for (int y = 0; y < PH; ++y) {
     if (y < H) {
       rows.next(row.data());
-      for (int c = 0; c < C; ++c) {
-        int32_t* p = padded.data() + static_cast<size_t>(c) * PW;
-        const float* r = row.data() + static_cast<size_t>(c) * W;
-        for (int x = 0; x < W; ++x) {
-          p[x] = static_cast<int32_t>(std::lrint(r[x]));
-          vlo = std::min(vlo, p[x]);
-          vhi = std::max(vhi, p[x]);
-        }
-      }
-      if (color != ColorTransform::kNone)
-        forward_color(color, padded.data(), padded.data() + PW, padded.data() + 2 * static_cast<size_t>(PW), W);
-      for (int c = 0; c < C; ++c) {
-        int32_t* p = padded.data() + static_cast<size_t>(c) * PW;
-        std::fill(p + W, p + PW, p[W - 1]);  // lossless padding: repeat the last column
-      }
+      pad_integer_row(row.data(), W, PW, C, color, padded.data(), &vlo, &vhi);
     }  // below the image: the last row again
     for (int c = 0; c < C; ++c) dec[c]->push_row(padded.data() + static_cast<size_t>(c) * PW);
     if (y % 64 == 63 || y == PH - 1) progress(static_cast<long long>(W) * std::min(64, y % 64 + 1) * H / PH);
@@ -58,11 +73,7 @@ void build_float_streaming_slice(RowReader& rows, const BalancedScheme& scheme, 
   for (int y = 0; y < PH; ++y) {
     if (y < H) {
       rows.next(row.data());
-      for (int c = 0; c < C; ++c) {
-        float* p = padded.data() + static_cast<size_t>(c) * PW;
-        std::copy(row.begin() + static_cast<std::ptrdiff_t>(c) * W, row.begin() + static_cast<std::ptrdiff_t>(c + 1) * W, p);
-        std::fill(p + W, p + PW, p[W - 1]);  // lossless padding: repeat the last column
-      }
+      pad_float_row(row.data(), W, PW, C, padded.data());
     }  // below the image: the last row again
     for (int c = 0; c < C; ++c) dec[c]->push_row(padded.data() + static_cast<size_t>(c) * PW);
     if (y % 64 == 63 || y == PH - 1) progress(static_cast<long long>(W) * std::min(64, y % 64 + 1) * H / PH);

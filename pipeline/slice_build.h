@@ -27,6 +27,15 @@ using CoefficientSink = std::function<void(int c, int y, int x, int w, const T* 
 // Input samples done since the last call, now and then.
 using ProgressSink = std::function<void(long long samples)>;
 
+// One input row (C planes of W samples) as the streaming builds push it,
+// into C planes of PW: rounded to int32 (exact for 8/16-bit input) and
+// colour-transformed, *lo and *hi widened by its samples; or float as it is.
+// Padded by repeating the last column. Shared by the bands of a
+// distributed build (build_task.h), so theirs are the same rows.
+void pad_integer_row(const float* row, int W, int PW, int C, ColorTransform color, int32_t* padded, int32_t* lo,
+                     int32_t* hi);
+void pad_float_row(const float* row, int W, int PW, int C, float* padded);
+
 // Rows rounded to int32 (exact for 8/16-bit input), colour-transformed,
 // padded by repeating the last column and row, and pushed through one
 // streaming lifting decomposer per channel. *lo, *hi: the input's range.

@@ -136,6 +136,43 @@ StoreKind resolve_store_kind(const StoreBuildOptions& o, const SliceInfo& info, 
   return k;
 }
 
+ResolvedBuild resolve_build(const SliceSource& src, const std::string& out, const StoreBuildOptions& o) {
+  const SliceInfo& info = src.info();
+  const BuildOptions& b = o.build;
+  ResolvedBuild r;
+  r.kind = resolve_store_kind(o, info, out);
+  const bool integer = r.kind.transform == TransformKind::kInteger;
+  with_source_wavelet_errors(src.name(0), [&] {
+    r.filters = &find_filter_set(!b.filter.empty() ? b.filter : integer ? default_integer_filter_name() : default_filter_name());
+    r.levels = resolve_levels(info.width, info.height, *r.filters, info.pixel_type, b.levels, integer);
+    if (integer) {
+      const BalancedScheme& s = BalancedScheme::of(*r.filters);
+      // Through the engine, whose derivations are cached: the streams use the same ones.
+      r.gains = {IntegerLineKernel(*r.filters, s.level(1)).lifting().detail_gain,
+                 IntegerLineKernel(*r.filters, s.level(2)).lifting().detail_gain};
+    }
+  });
+  r.streaming = b.fit == Fit::kPad && b.layout == Layout::kBalanced;
+  return r;
+}
+
+PartHeader ResolvedBuild::header(const SliceSource& src, int z, const StoreBuildOptions& o) const {
+  const SliceInfo& info = src.info();
+  PartHeader h = transform_header(info.width, info.height, info.channels, info.pixel_type, *filters, levels, o.build);
+  h.slice = z;
+  h.slice_count = src.count();
+  h.spacing = o.spacing[0] > 0 ? o.spacing : src.spacing;
+  h.source = src.name(z);
+  h.geo = src.geo;
+  h.compression = o.compression;
+  h.codec = kind.codec;
+  h.transform = kind.transform;
+  h.color = kind.color;
+  h.detail_gain = gains;
+  if (kind.codec == StoreCodec::kCompact) h.format_version = kCompactStoreFormatVersion;
+  return h;
+}
+
 StoreBuildStats build_store(const SliceSource& src, const std::string& out, const StoreBuildOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const SliceInfo& info = src.info();
@@ -146,22 +183,12 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
   if (first < 0 || last >= count || first > last)
     throw IoError(first_name, "--slices " + std::to_string(first) + "-" + std::to_string(last) + " is outside the " +
                                   std::to_string(count) + " slices 0-" + std::to_string(count - 1));
-  const StoreKind kind = resolve_store_kind(o, info, out);
+  const ResolvedBuild r = resolve_build(src, out, o);
+  const StoreKind kind = r.kind;
   const bool integer = kind.transform == TransformKind::kInteger;
-  const FilterSet* filters;
-  int levels;
-  std::array<double, 2> gains = {1, 1};
-  with_source_wavelet_errors(first_name, [&] {
-    filters = &find_filter_set(!b.filter.empty() ? b.filter : integer ? default_integer_filter_name() : default_filter_name());
-    levels = resolve_levels(info.width, info.height, *filters, info.pixel_type, b.levels, integer);
-    if (integer) {
-      const BalancedScheme& s = BalancedScheme::of(*filters);
-      // Through the engine, whose derivations are cached: the streams below use the same ones.
-      gains = {IntegerLineKernel(*filters, s.level(1)).lifting().detail_gain,
-               IntegerLineKernel(*filters, s.level(2)).lifting().detail_gain};
-    }
-  });
-  const bool streaming = b.fit == Fit::kPad && b.layout == Layout::kBalanced;
+  const FilterSet* filters = r.filters;
+  const int levels = r.levels;
+  const bool streaming = r.streaming;
   const int W = info.width, H = info.height, C = static_cast<int>(info.channels.size());
   const long long per_slice = static_cast<long long>(W) * H;
   Progress checking(o, 0, per_slice * (last - first + 1)), progress(o, 1, per_slice * (last - first + 1));
@@ -204,20 +231,9 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
 
   std::vector<PartHeader> parts;
   for (int z = first; z <= last; ++z) {
-    PartHeader h = transform_header(W, H, info.channels, info.pixel_type, *filters, levels, b);
+    PartHeader h = r.header(src, z, o);
     h.value_min = vmin[z];
     h.value_max = vmax[z];
-    h.slice = z;
-    h.slice_count = count;
-    h.spacing = o.spacing[0] > 0 ? o.spacing : src.spacing;
-    h.source = src.name(z);
-    h.geo = src.geo;
-    h.compression = o.compression;
-    h.codec = kind.codec;
-    h.transform = kind.transform;
-    h.color = kind.color;
-    h.detail_gain = gains;
-    if (kind.codec == StoreCodec::kCompact) h.format_version = kCompactStoreFormatVersion;
     parts.push_back(h);
   }
   // Pass 2: transform and write.

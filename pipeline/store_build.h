@@ -61,6 +61,21 @@ constexpr ColorTransform kDefaultColor = ColorTransform::kRct;
 void parse_store_choices(const std::string& compression, const std::string& codec, const std::string& transform,
                          const std::string& color, const std::string& out, StoreBuildOptions* o);
 
+// What a build settles before it reads a pixel: what it writes, the filter
+// set, the depth, each part's header. build_store and the distributed
+// build (pipeline/build_plan.h, build_task.h) share it, so a task's tiles
+// and headers are the one-machine build's. Throws IoError.
+struct ResolvedBuild {
+  StoreKind kind;
+  const FilterSet* filters = nullptr;
+  int levels = 0;
+  std::array<double, 2> gains = {1, 1};  // the integer transform's detail gains (header)
+  bool streaming = false;                // balanced layout, padded fit: the streaming builders
+  // Slice z's header, its value range 0..0 (known once its pixels are read).
+  PartHeader header(const SliceSource& src, int z, const StoreBuildOptions& o) const;
+};
+ResolvedBuild resolve_build(const SliceSource& src, const std::string& out, const StoreBuildOptions& o);
+
 // Throws IoError naming the offending file; the output then does not exist.
 StoreBuildStats build_store(const SliceSource& source, const std::string& out, const StoreBuildOptions& options);
 

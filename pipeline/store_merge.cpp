@@ -7,7 +7,10 @@
 
 #include "common/atomic_file.h"
 #include "common/io_error.h"
+#include "pipeline/build_plan.h"
+#include "pipeline/build_task.h"
 #include "store/store.h"
+#include "store/tile_part.h"
 
 namespace lw {
 
@@ -51,6 +54,64 @@ MergeResult merge_stores(const std::vector<std::string>& inputs, const std::stri
     writer->copy_part(static_cast<int>(i), *stores[parts[i].file], parts[i].part);
   writer->commit();
   return {static_cast<int>(parts.size()), a.slice_count};
+}
+
+MergeResult merge_plan(const BuildPlan& plan) {
+  for (const PlanTask& t : plan.tasks) {
+    const std::string m = missing_task_file(t);
+    if (!m.empty()) throw IoError(plan.output, "cannot merge: " + m);
+  }
+  // Per slice: the store part holding it, or the band parts of its stages.
+  struct Slice {
+    int store = -1, part = -1;
+    std::vector<int> bands;  // indices into `tiles`
+    PartHeader header;
+    bool have = false;
+  };
+  std::vector<Slice> slices(plan.slices);
+  std::vector<std::unique_ptr<StoreReader>> stores;
+  std::vector<std::unique_ptr<TilePartReader>> tiles;
+  std::vector<int> tile_stage;
+  for (const PlanTask& t : plan.tasks) {
+    if (t.kind == "slices") {
+      stores.push_back(open_store(t.part_file));
+      const StoreReader& r = *stores.back();
+      for (int p = 0; p < r.parts(); ++p) {
+        const int z = r.header(p).slice;
+        if (z < 0 || z >= plan.slices || slices[z].have) throw IoError(t.part_file, "a slice the plan does not give this task");
+        slices[z] = {static_cast<int>(stores.size()) - 1, p, {}, r.header(p), true};
+      }
+      continue;
+    }
+    tiles.push_back(std::make_unique<TilePartReader>(t.part_file));
+    tile_stage.push_back(t.stage);
+    Slice& s = slices.at(t.first_slice);
+    const PartHeader& h = tiles.back()->header();
+    if (h.slice != t.first_slice) throw IoError(t.part_file, "holds slice " + std::to_string(h.slice) + ", not the plan's");
+    // The header is the whole slice's; stage 0 bands each found the value
+    // range of their rows.
+    if (!s.have) {
+      s.header = h;
+      s.have = true;
+    } else if (t.stage == 0) {
+      s.header.value_min = std::min(s.header.value_min, h.value_min);
+      s.header.value_max = std::max(s.header.value_max, h.value_max);
+    }
+    s.bands.push_back(static_cast<int>(tiles.size()) - 1);
+  }
+  std::vector<PartHeader> headers;
+  for (int z = 0; z < plan.slices; ++z) {
+    if (!slices[z].have) throw IoError(plan.output, "no task of the plan builds slice " + std::to_string(z));
+    headers.push_back(slices[z].header);
+  }
+  const std::unique_ptr<StoreWriter> writer = create_store(plan.output, headers);
+  for (int z = 0; z < plan.slices; ++z) {
+    const Slice& s = slices[z];
+    if (s.store >= 0) writer->copy_part(z, *stores[s.store], s.part);
+    for (int b : s.bands) writer->copy_tiles(z, *tiles[b]);
+  }
+  writer->commit();
+  return {plan.slices, plan.slices};
 }
 
 }  // namespace lw

@@ -16,4 +16,11 @@ struct MergeResult {
 // tiles and compression, and no slice may appear twice. Atomic. Throws IoError.
 MergeResult merge_stores(const std::vector<std::string>& inputs, const std::string& out);
 
+struct BuildPlan;
+// The final store of a distributed build (pipeline/build_plan.h) at the
+// plan's output: every task's part file must be there (IoError naming the
+// first that is not); slice-range parts are copied part by part, band
+// parts tile by tile, coded tiles as they are. Atomic.
+MergeResult merge_plan(const BuildPlan& plan);
+
 }  // namespace lw

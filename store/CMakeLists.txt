@@ -5,6 +5,7 @@ add_library(lenswave_store STATIC
   store.cpp
   store_reader.cpp
   tile_cache.cpp
+  tile_part.cpp
   exr/exr_header.cpp
   exr/exr_header_check.cpp
   exr/exr_store_reader.cpp

@@ -8,8 +8,13 @@
 #include "store/exr/exr_store.h"
 #include "store/lws/container.h"
 #include "store/lws/lws_store.h"
+#include "store/tile_part.h"
 
 namespace lw {
+
+void StoreWriter::copy_tiles(int, const TilePartReader& source) {
+  throw IoError(source.path(), "tiles of a task's part file go into a compact store only");
+}
 
 namespace {
 

@@ -26,6 +26,8 @@
 
 namespace lw {
 
+class TilePartReader;
+
 constexpr size_t kDefaultTileCacheBytes = 256u << 20;
 
 // One decoded channel of one tile, row-major, as wide and high as the tile
@@ -115,6 +117,10 @@ class StoreWriter {
   // they are (merge): `source` must be a store of this writer's format with
   // the same grid, channels and compression. Throws IoError.
   virtual void copy_part(int part, const StoreReader& source, int source_part) = 0;
+  // Copies the coded tiles of a task's part file (store/tile_part.h) into
+  // part `part`, as they are (merge of a distributed build). Compact stores
+  // only (the default throws IoError); the grids must match.
+  virtual void copy_tiles(int part, const TilePartReader& source);
   // Checks that every tile of every part was written, closes, renames.
   virtual void commit() = 0;
   // Unfinished tiles held now (for the bounded-memory tests).

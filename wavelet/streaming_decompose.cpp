@@ -8,9 +8,12 @@ namespace lw {
 // One level: heightwise on a ring of input rows, then widthwise on each
 // coarse row; the coarse half feeds the next stage (or the sink at the last).
 struct StreamingDecomposer::Stage {
-  Stage(const BalancedScheme& s, int level, int w, int h)
-      : kern(s.filters(), s.level(level)), k(level), width(w), height(h), ring(kRing * static_cast<size_t>(w)),
-        ring_row(kRing, -1), c(w), d(w), line(w), idx(kern.max_taps()), ptrs(kern.max_taps()) {}
+  Stage(const BalancedScheme& s, int level, int w, int h, int first_row)
+      : kern(s.filters(), s.level(level)), k(level), width(w), height(h), received(first_row),
+        ring(kRing * static_cast<size_t>(w)), ring_row(kRing, -1), c(w), d(w), line(w), idx(kern.max_taps()),
+        ptrs(kern.max_taps()) {
+    next_out = first_output(first_row);
+  }
 
   static constexpr int kRing = 32;  // rows kept: far more than any filter's reach
 
@@ -22,6 +25,23 @@ struct StreamingDecomposer::Stage {
   std::vector<float> c, d, line;
   std::vector<int> idx;
   std::vector<const float*> ptrs;
+
+  // The first output whose taps (detail and coarse) all lie at or below
+  // row `first`: 0 for a whole image. Taps move down with the output, so
+  // every later output's do too.
+  int first_output(int first) {
+    if (first == 0) return 0;
+    const int nh = height / 2;
+    for (int i = 0; i < nh; ++i) {
+      bool ok = true;
+      for (bool detail : {false, true}) {
+        const int taps = kern.analysis_rows(nh, i, detail, idx.data());
+        for (int t = 0; t < taps; ++t) ok = ok && idx[t] >= first;
+      }
+      if (ok) return i;
+    }
+    return nh;
+  }
 
   // Gathers the rows output i reads; false while one has not arrived yet.
   bool gather(int i, bool detail, int* taps) {
@@ -36,12 +56,17 @@ struct StreamingDecomposer::Stage {
   }
 };
 
-StreamingDecomposer::StreamingDecomposer(const BalancedScheme& scheme, int width, int height, int levels, Sink sink)
+StreamingDecomposer::StreamingDecomposer(const BalancedScheme& scheme, int width, int height, int levels, Sink sink,
+                                         int first_level, int first_row)
     : sink_(std::move(sink)) {
-  check_levels(width, height, levels, scheme, "streaming decompose");
+  check_levels(width << (first_level - 1), height << (first_level - 1), first_level - 1 + levels, scheme,
+               "streaming decompose");
   if (levels == 0) throw WaveletError("streaming decompose", "needs at least one level");
-  for (int k = 1; k <= levels; ++k)
-    stages_.push_back(std::make_unique<Stage>(scheme, k, width >> (k - 1), height >> (k - 1)));
+  for (int k = first_level; k < first_level + levels; ++k) {
+    const int shift = k - first_level;
+    stages_.push_back(std::make_unique<Stage>(scheme, k, width >> shift, height >> shift, first_row));
+    first_row = stages_.back()->next_out;  // the next level's first row: this level's first coarse output
+  }
 }
 
 StreamingDecomposer::~StreamingDecomposer() = default;

@@ -19,7 +19,16 @@ class StreamingDecomposer {
   using Sink = std::function<void(int y, int x, int width, const float* samples)>;
 
   // width x height: the (padded) size, divisible by 2^levels.
-  StreamingDecomposer(const BalancedScheme& scheme, int width, int height, int levels, Sink sink);
+  //
+  // A band of a distributed build (pipeline/build_task.h) starts later: the
+  // input is then the coarse image of level first_level - 1 (the full
+  // width x height of that level), and its rows arrive from first_row on
+  // (global row numbers; rows above are never pushed). Every output whose
+  // filter taps all lie in the rows pushed is emitted, with its place in
+  // the whole layout, and is exactly the whole-image value; the others
+  // are not emitted. The defaults are the one-machine build.
+  StreamingDecomposer(const BalancedScheme& scheme, int width, int height, int levels, Sink sink, int first_level = 1,
+                      int first_row = 0);
   ~StreamingDecomposer();
 
   // The next fine row, `width` samples. Rows 0 .. height-1 in order.

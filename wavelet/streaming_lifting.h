@@ -18,7 +18,11 @@ class IntegerStreamingDecomposer {
  public:
   using Sink = std::function<void(int y, int x, int width, const int32_t* samples)>;
 
-  IntegerStreamingDecomposer(const BalancedScheme& scheme, int width, int height, int levels, Sink sink);
+  // first_level, first_row: a band of a distributed build, as in
+  // StreamingDecomposer (streaming_decompose.h); every emitted sample is the
+  // whole-image value.
+  IntegerStreamingDecomposer(const BalancedScheme& scheme, int width, int height, int levels, Sink sink,
+                             int first_level = 1, int first_row = 0);
   ~IntegerStreamingDecomposer();
 
   void push_row(const int32_t* row);

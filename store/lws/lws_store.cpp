@@ -14,6 +14,7 @@
 #include "codec/coefficient_codec.h"
 #include "common/io_error.h"
 #include "store/lws/lws_header.h"
+#include "store/tile_part.h"
 #include "wavelet/parallel.h"
 
 namespace lw {
@@ -175,6 +176,19 @@ void LwsStoreWriter::copy_part(int part, const StoreReader& source, int source_p
   const auto* lws = dynamic_cast<const LwsStoreReader*>(&source);
   if (!lws) throw IoError(source.name(), "is not a compact store like " + impl_->path);
   impl_->out->put_part_copy(part, lws->container(), source_part);
+}
+
+void LwsStoreWriter::copy_tiles(int part, const TilePartReader& source) {
+  const PartHeader& h = impl_->parts.at(part);
+  const PartHeader& s = source.header();
+  if (s.padded_width != h.padded_width || s.padded_height != h.padded_height || s.tile_size != h.tile_size ||
+      s.channels != h.channels || s.transform != h.transform)
+    throw IoError(source.path(), "was built with another grid, channels or transform than " + impl_->path);
+  const auto& tiles = source.tiles();
+  const int channels = static_cast<int>(h.channels.size());
+  for (size_t i = 0; i < tiles.size(); ++i)
+    for (int c = 0; c < channels; ++c)
+      impl_->out->put_copy(part, tiles[i].first, tiles[i].second, c, source.container(), 0, static_cast<int>(i), 0, c);
 }
 
 void LwsStoreWriter::set_value_range(int part, float lo, float hi) {

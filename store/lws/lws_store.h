@@ -28,6 +28,7 @@ class LwsStoreWriter : public StoreWriter {
   // The coded tiles of another compact store, copied blob by blob
   // (checksums verified on the way), never decoded.
   void copy_part(int part, const StoreReader& source, int source_part) override;
+  void copy_tiles(int part, const TilePartReader& source) override;
   void commit() override;
   size_t pending_tiles() const override;
 

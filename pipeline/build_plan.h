@@ -1,0 +1,94 @@
+// The plan of a distributed build (`lenswave plan`): the one-machine build
+// of pipeline/store_build.h cut into tasks that separate machines run
+// (`lenswave build-task PLAN I`, pipeline/build_task.h) and that `lenswave
+// merge PLAN` (pipeline/store_merge.h) joins into the very store `build`
+// would have written.
+//
+// Two kinds of task:
+//  - "slices": slices A-B of a stack, built whole by build_store into their
+//    own store (the --slices build); stacks of at least --tasks slices, and
+//    builds that do not stream (OpenEXR stores, --fit resample, other layouts).
+//  - "band": rows row0..row1-1 of one slice at one stage. The transform is
+//    local, so a band's tiles come out exact from its rows plus a halo
+//    (read0..read1-1, found by running the decomposer dry on a narrow
+//    image). Stage 0 reads the image and does levels 1..d; it keeps its rows
+//    of the level-d coarse image in a coarse file (int32, or float32 for the
+//    float transform), which the bands of stage 1 read, and so on; once the
+//    coarse image is no bigger than one task's share, one task does the
+//    remaining levels. A band owns whole tiles only: band edges are
+//    multiples of tile_size * 2^d rows, and a level ends a stage only where
+//    its coarse image is tile-aligned; a level that is not stays in the
+//    stage that does the rest.
+//
+// The plan is JSON (version 1):
+//   {"version": 1, "workdir": "/abs", "output": "...", "inputs": [...],
+//    "options": {build options as the command line words them}, "stages": K,
+//    "slices": S, "tasks": [{"id": i, "stage": s, "kind": "band"|"slices",
+//      "slices": [A, B],                                  (both kinds)
+//      "levels": [first, last], "rows": [row0, row1],      (band: rows of the
+//      "read_rows": [read0, read1],                         level first-1 image)
+//      "coarse_file": "...",                               (band, not last stage)
+//      "part_file": "...", "needs": [ids]}]}
+// Inputs and the output are as given on plan's command line, relative to
+// `workdir` (where plan ran); part and coarse files are absolute, in
+// OUTPUT.parts/. Tasks are listed stage by stage; a task needs only tasks
+// of the stage before.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "pipeline/store_build.h"
+
+namespace lw {
+
+// The build options a plan carries, as the command line words them (the
+// words build-task parses again, exactly as `build` does).
+struct PlanOptions {
+  std::string filter, fit = "pad", layout = "balanced", compression = "zip", codec, transform, color, raw, spacing;
+  int levels = -1, tile_size = 64, threads = 0;
+  bool allow_nonfinite = false;
+};
+
+struct PlanTask {
+  int id = 0, stage = 0;
+  std::string kind;  // "band" | "slices"
+  int first_slice = 0, last_slice = 0;
+  int first_level = 1, last_level = 1;  // band
+  int row0 = 0, row1 = 0, read0 = 0, read1 = 0;  // band
+  std::string coarse_file;  // band of a stage that is not the last: empty otherwise
+  std::string part_file;
+  std::vector<int> needs;
+};
+
+struct BuildPlan {
+  int version = 1;
+  std::string workdir, output;
+  std::vector<std::string> inputs;
+  PlanOptions options;
+  int stages = 1, slices = 1;
+  std::vector<PlanTask> tasks;
+};
+
+// The options as build_store takes them. Throws IoError naming `out`.
+StoreBuildOptions store_build_options(const PlanOptions& o, const std::string& out);
+// The inputs' slice source (--raw from the options).
+std::unique_ptr<SliceSource> open_plan_inputs(const BuildPlan& plan);
+
+// Plans a build of `inputs` into `output` in at most `tasks` tasks a stage.
+// Reads the inputs' headers only. Throws IoError.
+BuildPlan make_build_plan(const std::vector<std::string>& inputs, const std::string& output, const PlanOptions& o,
+                          int tasks);
+
+// JSON, and back. read_build_plan throws IoError naming the file.
+std::string build_plan_json(const BuildPlan& plan);
+void write_build_plan(const BuildPlan& plan, const std::string& path);  // atomic
+BuildPlan read_build_plan(const std::string& path);
+
+// The rows halo a band needs: the largest read0 <= row0 and smallest read1
+// >= row1 from which the decomposer of levels first..last of an image h
+// rows high (level first - 1) emits every output of rows row0..row1-1 (and
+// their coarse rows at the last level), for the integer or float transform.
+void band_read_rows(const BalancedScheme& scheme, bool integer, int width, int height, int first_level, int levels,
+                    int row0, int row1, int* read0, int* read1);
+
+}  // namespace lw
