@@ -47,6 +47,10 @@ add_executable(pipeline_tests pipeline/store_build_test.cpp pipeline/transform_f
 target_link_libraries(pipeline_tests PRIVATE lenswave_pipeline GTest::gtest_main)
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(build_plan_tests pipeline/build_plan_test.cpp)
+target_link_libraries(build_plan_tests PRIVATE lenswave_pipeline GTest::gtest_main)
+gtest_discover_tests(build_plan_tests DISCOVERY_TIMEOUT 60)
+
 # The real command, run as a user would.
 add_executable(cli_tests cli/lenswave_cli_test.cpp cli/lenswave_images_test.cpp cli/cmd_tile_test.cpp
   cli/bounded_memory_test.cpp)

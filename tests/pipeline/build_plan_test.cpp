@@ -1,0 +1,301 @@
+// Distributed builds (pipeline/build_plan.h, build_task.h, merge_plan in
+// store_merge.h): plan, run every task, merge, and compare with the
+// one-machine build_store of the same input: the same headers, the same
+// decoded coefficients in every tile, the same coded bytes of every tile,
+// and (once commits lay tiles out by content, the format3 branch) the
+// same file; over random sizes, tile sizes, filters, transforms, depths,
+// channel counts and task counts, for images and volumes, and after tasks
+// killed midway and run again.
+#include "pipeline/build_plan.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <fstream>
+#include <random>
+
+#include "common/io_error.h"
+#include "pipeline/build_task.h"
+#include "pipeline/store_merge.h"
+#include "store/lws/container.h"
+#include "store/lws/lws_header.h"
+#include "store/store.h"
+#include "tests/test_util.h"
+
+namespace lw {
+namespace {
+
+struct Case {
+  int width = 0, height = 0, depth = 1, channels = 1;
+  bool is_float = false;
+  PlanOptions options;
+  std::string describe() const {
+    return std::to_string(width) + "x" + std::to_string(height) + "x" + std::to_string(depth) + " c" +
+           std::to_string(channels) + (is_float ? " float" : " 8-bit") + " tile " +
+           std::to_string(options.tile_size) + " filter '" + options.filter + "' levels " +
+           std::to_string(options.levels) + " transform '" + options.transform + "'";
+  }
+};
+
+// The input as a file: raw (gray, any depth) or a binary PPM (RGB, one slice).
+std::vector<std::string> write_input(const Case& c, const std::string& dir, std::mt19937& rng) {
+  std::uniform_int_distribution<int> byte(0, 255);
+  if (c.channels == 3) {
+    const std::string path = dir + "/in.ppm";
+    std::ofstream f(path, std::ios::binary);
+    f << "P6 " << c.width << " " << c.height << " 255\n";
+    for (long long i = 0; i < 3LL * c.width * c.height; ++i) f.put(static_cast<char>(byte(rng)));
+    return {path};
+  }
+  const std::string path = dir + "/in.raw";
+  std::ofstream f(path, std::ios::binary);
+  std::uniform_real_distribution<float> real(-100.f, 100.f);
+  for (long long i = 0; i < 1LL * c.width * c.height * c.depth; ++i) {
+    if (c.is_float) {
+      const float v = real(rng);
+      f.write(reinterpret_cast<const char*>(&v), 4);
+    } else {
+      f.put(static_cast<char>(byte(rng)));
+    }
+  }
+  return {path};
+}
+
+PlanOptions with_raw(const Case& c) {
+  PlanOptions o = c.options;
+  if (c.channels == 1)
+    o.raw = std::to_string(c.width) + "x" + std::to_string(c.height) + "x" + std::to_string(c.depth) +
+            (c.is_float ? ":float32" : ":uint8");
+  return o;
+}
+
+std::string one_machine(const std::vector<std::string>& inputs, const Case& c, const std::string& dir) {
+  BuildPlan p;
+  p.inputs = inputs;
+  p.options = with_raw(c);
+  const std::string out = dir + "/one.lws";
+  build_store(*open_plan_inputs(p), out, store_build_options(p.options, out));
+  return out;
+}
+
+BuildPlan plan_of(const std::vector<std::string>& inputs, const Case& c, const std::string& dir, int tasks) {
+  const std::string out = dir + "/planned" + std::to_string(tasks) + ".lws";
+  std::filesystem::remove_all(out + ".parts");
+  return make_build_plan(inputs, out, with_raw(c), tasks);
+}
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+// Headers, decoded coefficients and coded bytes of every tile alike; "" or what differs.
+std::string compare_stores(const std::string& a, const std::string& b) {
+  const auto ra = open_store(a), rb = open_store(b);
+  if (ra->parts() != rb->parts()) return "part counts differ";
+  ContainerReader ca(std::make_shared<FileByteSource>(a)), cb(std::make_shared<FileByteSource>(b));
+  for (int p = 0; p < ra->parts(); ++p) {
+    const PartHeader& h = ra->header(p);
+    if (to_attributes(h) != to_attributes(rb->header(p))) return "headers of part " + std::to_string(p) + " differ";
+    const Rect all{0, 0, h.padded_width, h.padded_height};
+    for (int c = 0; c < static_cast<int>(h.channels.size()); ++c) {
+      if (h.transform == TransformKind::kInteger) {
+        std::vector<int32_t> x(static_cast<size_t>(all.width) * all.height), y(x.size());
+        ra->read(p, c, all, x.data(), all.width);
+        rb->read(p, c, all, y.data(), all.width);
+        if (x != y) return "coefficients of part " + std::to_string(p) + " channel " + std::to_string(c) + " differ";
+      } else {
+        std::vector<float> x(static_cast<size_t>(all.width) * all.height), y(x.size());
+        ra->read(p, c, all, x.data(), all.width);
+        rb->read(p, c, all, y.data(), all.width);
+        if (std::memcmp(x.data(), y.data(), x.size() * 4) != 0)
+          return "coefficients of part " + std::to_string(p) + " channel " + std::to_string(c) + " differ";
+      }
+    }
+    std::vector<uint8_t> u, v;
+    for (int ty = 0; ty < ca.tiles_y(p); ++ty)
+      for (int tx = 0; tx < ca.tiles_x(p); ++tx)
+        for (int c = 0; c < ca.channels(p); ++c) {
+          ca.read_blob(p, tx, ty, c, &u);
+          cb.read_blob(p, tx, ty, c, &v);
+          if (u != v) return "coded tile " + std::to_string(tx) + "," + std::to_string(ty) + " differs";
+        }
+  }
+  return "";
+}
+
+void run_all(const BuildPlan& plan) {
+  for (size_t i = 0; i < plan.tasks.size(); ++i) run_build_task(plan, static_cast<int>(i));
+  merge_plan(plan);
+}
+
+// The property over random cases: tiles, headers and coefficients equal.
+TEST(BuildPlan, TilesEqualOneMachineBuildOverRandomCases) {
+  std::mt19937 rng(2024);
+  const std::string dir = test::temp_dir("build_plan_random");
+  const char* filters[] = {"", "bior2.2", "haar", "bior3.3", "d4", "short-quadratic"};
+  int banded = 0;
+  for (int t = 0; t < 14; ++t) {
+    Case c;
+    c.channels = t % 5 == 4 ? 3 : 1;
+    c.is_float = c.channels == 1 && t % 3 == 1;
+    c.width = 40 + static_cast<int>(rng() % 400);
+    c.height = 40 + static_cast<int>(rng() % 400);
+    c.options.tile_size = 8 << (rng() % 3);
+    c.options.filter = filters[rng() % 6];
+    if (rng() % 2) c.options.levels = 1 + static_cast<int>(rng() % 4);
+    if (t % 4 == 3 && !c.is_float) c.options.transform = "float";
+    const auto inputs = write_input(c, dir, rng);
+    std::string one;
+    try {
+      one = one_machine(inputs, c, dir);
+    } catch (const IoError&) {
+      continue;  // a depth this size cannot take: nothing to compare
+    }
+    for (int tasks : {1, 2, 7, 64}) {
+      const BuildPlan plan = plan_of(inputs, c, dir, tasks);
+      banded += plan.tasks.size() > 1 && plan.tasks[0].kind == "band";
+      run_all(plan);
+      EXPECT_EQ(compare_stores(one, plan.output), "") << c.describe() << ", " << tasks << " tasks";
+    }
+  }
+  EXPECT_GT(banded, 10);  // most cases split into bands
+}
+
+// A band task reads its rows plus a halo, not the whole image.
+TEST(BuildPlan, BandsReadTheirRowsAndAHalo) {
+  std::mt19937 rng(5);
+  Case c;
+  c.width = 512;
+  c.height = 512;
+  c.options.tile_size = 16;
+  const std::string dir = test::temp_dir("build_plan_halo");
+  const BuildPlan plan = plan_of(write_input(c, dir, rng), c, dir, 8);
+  ASSERT_GT(plan.stages, 1);
+  for (const PlanTask& t : plan.tasks) {
+    if (t.stage + 1 == plan.stages) continue;
+    EXPECT_LE(t.read1 - t.read0, t.row1 - t.row0 + 16) << "task " << t.id;
+    EXPECT_LE(t.read0, t.row0);
+    EXPECT_GE(t.read1, t.row1);
+  }
+}
+
+// SHA-256 of the merged store equals the one-machine build's (compared as
+// bytes: equal bytes, equal digest). Needs deterministic tile order at
+// commit (format3 branch): before it, tiles are in coding order.
+void expect_byte_identical(const Case& c, const std::string& tag) {
+  std::mt19937 rng(11);
+  const std::string dir = test::temp_dir(tag);
+  const auto inputs = write_input(c, dir, rng);
+  const std::string one = one_machine(inputs, c, dir);
+  for (int tasks : {1, 2, 7, 64}) {
+    const BuildPlan plan = plan_of(inputs, c, dir, tasks);
+    run_all(plan);
+    EXPECT_EQ(compare_stores(one, plan.output), "") << tasks << " tasks";
+    EXPECT_TRUE(bytes_of(one) == bytes_of(plan.output)) << tasks << " tasks: the files differ";
+  }
+}
+
+TEST(BuildPlan, ImageByteIdenticalToBuild) {
+  Case c;
+  c.width = 300;
+  c.height = 200;
+  c.options.tile_size = 8;
+  expect_byte_identical(c, "build_plan_sha_image");
+}
+
+TEST(BuildPlan, VolumeByteIdenticalToBuild) {
+  Case c;
+  c.width = 96;
+  c.height = 64;
+  c.depth = 5;
+  c.options.tile_size = 8;
+  expect_byte_identical(c, "build_plan_sha_volume");
+}
+
+// Tasks killed with SIGKILL at random moments and run again: the same store.
+TEST(BuildPlan, KilledTasksRunAgainGiveTheSameStore) {
+  std::mt19937 rng(77);
+  Case c;
+  c.width = 640;
+  c.height = 512;
+  c.options.tile_size = 16;
+  const std::string dir = test::temp_dir("build_plan_kill");
+  const auto inputs = write_input(c, dir, rng);
+  const std::string one = one_machine(inputs, c, dir);
+  const BuildPlan plan = plan_of(inputs, c, dir, 7);
+  int killed = 0;
+  for (size_t i = 0; i < plan.tasks.size(); ++i) {
+    if (rng() % 2) {
+      std::fflush(nullptr);
+      const pid_t pid = fork();
+      if (pid == 0) {
+        try {
+          run_build_task(plan, static_cast<int>(i));
+        } catch (...) {
+        }
+        _exit(0);
+      }
+      usleep(static_cast<useconds_t>(rng() % 4000));
+      kill(pid, SIGKILL);
+      int status = 0;
+      waitpid(pid, &status, 0);
+      killed += WIFSIGNALED(status);
+    }
+    run_build_task(plan, static_cast<int>(i));
+    if (rng() % 3 == 0) run_build_task(plan, static_cast<int>(i));  // and once more: idempotent
+  }
+  merge_plan(plan);
+  EXPECT_GT(killed, 0);
+  EXPECT_EQ(compare_stores(one, plan.output), "");
+  EXPECT_TRUE(bytes_of(one) == bytes_of(plan.output)) << "the files differ (tile order until format3)";
+}
+
+// A task whose inputs are not there yet stops with one line saying which;
+// so does a merge before every task is done.
+TEST(BuildPlan, MissingInputsAreNamed) {
+  std::mt19937 rng(3);
+  Case c;
+  c.width = 512;
+  c.height = 512;
+  c.options.tile_size = 16;
+  const std::string dir = test::temp_dir("build_plan_missing");
+  const BuildPlan plan = plan_of(write_input(c, dir, rng), c, dir, 4);
+  ASSERT_GT(plan.stages, 1);
+  const PlanTask& last = plan.tasks.back();
+  ASSERT_FALSE(last.needs.empty());
+  try {
+    run_build_task(plan, last.id);
+    FAIL() << "ran without its inputs";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("needs task " + std::to_string(last.needs[0]) + " is not done yet"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    merge_plan(plan);
+    FAIL() << "merged without the tasks";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot merge: task 0 is not done yet"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(plan.output));
+}
+
+// The plan survives its JSON.
+TEST(BuildPlan, JsonRoundTrip) {
+  std::mt19937 rng(9);
+  Case c;
+  c.width = 256;
+  c.height = 256;
+  c.options.tile_size = 8;
+  const std::string dir = test::temp_dir("build_plan_json");
+  const BuildPlan plan = plan_of(write_input(c, dir, rng), c, dir, 7);
+  write_build_plan(plan, dir + "/plan.json");
+  EXPECT_EQ(build_plan_json(read_build_plan(dir + "/plan.json")), build_plan_json(plan));
+}
+
+}  // namespace
+}  // namespace lw
