@@ -13,7 +13,11 @@ void add_build_task(CLI::App& app) {
   auto task = std::make_shared<int>(0);
   cmd->add_option("PLAN", *plan, "The plan (JSON)")->required();
   cmd->add_option("I", *task, "The task's id (0-based)")->required();
-  cmd->callback([=] { run_build_task(read_build_plan(*plan), *task); });
+  cmd->callback([=] {
+    const BuildPlan p = read_build_plan(*plan);
+    enter_plan_workdir(p);
+    run_build_task(p, *task);
+  });
 }
 
 }  // namespace lw::cli

@@ -20,7 +20,9 @@ void add_merge(CLI::App& app) {
   cmd->callback([=] {
     if (ins->size() == 1 && lower_extension((*ins)[0]) == "json") {
       if (!out->empty()) throw IoError(*out, "merge PLAN writes the plan's output: no -o");
-      merge_plan(read_build_plan((*ins)[0]));
+      const BuildPlan plan = read_build_plan((*ins)[0]);
+      enter_plan_workdir(plan);
+      merge_plan(plan);
       return;
     }
     if (out->empty()) throw IoError((*ins)[0], "merge wants -o STORE (or one plan, PLAN.json)");

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -118,8 +120,12 @@ std::vector<StagePlan> plan_stages(const BalancedScheme& scheme, bool integer, i
   for (;;) {
     const int h = PH >> k, w = PW >> k;
     const int units1 = h / (T << 1);
-    const int bands = std::min(n, units1);
-    const bool split = k + 1 < L && aligned(k + 1) && bands >= 2 && static_cast<long long>(h) * w * n > total;
+    // Each band about one task's share of the slice (a stage's bands do a
+    // quarter of the stage before's work per level): every task then costs
+    // about the same, and later stages do not start many tiny processes.
+    const long long share = (static_cast<long long>(h) * w * n + total - 1) / total;
+    const int bands = static_cast<int>(std::min<long long>(std::min(n, units1), share));
+    const bool split = k + 1 < L && aligned(k + 1) && bands >= 2;
     StagePlan s;
     s.first_level = k + 1;
     if (!split) {  // the rest on one task
@@ -274,6 +280,11 @@ BuildPlan make_build_plan(const std::vector<std::string>& inputs, const std::str
     }
   }
   return plan;
+}
+
+void enter_plan_workdir(const BuildPlan& plan) {
+  if (::chdir(plan.workdir.c_str()) != 0)
+    throw IoError(plan.workdir, std::string("cannot enter the plan's workdir: ") + std::strerror(errno));
 }
 
 std::string build_plan_json(const BuildPlan& p) {

@@ -79,6 +79,11 @@ std::unique_ptr<SliceSource> open_plan_inputs(const BuildPlan& plan);
 BuildPlan make_build_plan(const std::vector<std::string>& inputs, const std::string& output, const PlanOptions& o,
                           int tasks);
 
+// Makes the plan's workdir the current folder, so that its relative
+// inputs and output (and the sources the headers name) are the ones plan
+// saw. Throws IoError.
+void enter_plan_workdir(const BuildPlan& plan);
+
 // JSON, and back. read_build_plan throws IoError naming the file.
 std::string build_plan_json(const BuildPlan& plan);
 void write_build_plan(const BuildPlan& plan, const std::string& path);  // atomic

@@ -53,8 +53,9 @@ gtest_discover_tests(build_plan_tests DISCOVERY_TIMEOUT 60)
 
 # The real command, run as a user would.
 add_executable(cli_tests cli/lenswave_cli_test.cpp cli/lenswave_images_test.cpp cli/cmd_tile_test.cpp
-  cli/bounded_memory_test.cpp)
-target_link_libraries(cli_tests PRIVATE lenswave_pipeline lenswave_curve_files GTest::gtest_main)
+  cli/bounded_memory_test.cpp cli/cmd_plan_test.cpp)
+find_package(nlohmann_json CONFIG REQUIRED)
+target_link_libraries(cli_tests PRIVATE lenswave_pipeline lenswave_curve_files GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE LENSWAVE_BIN="$<TARGET_FILE:lenswave>" LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests lenswave)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

@@ -193,6 +193,7 @@ void expect_byte_identical(const Case& c, const std::string& tag) {
   const std::string one = one_machine(inputs, c, dir);
   for (int tasks : {1, 2, 7, 64}) {
     const BuildPlan plan = plan_of(inputs, c, dir, tasks);
+    if (tasks > 1) EXPECT_GT(plan.tasks.size(), 1u);
     run_all(plan);
     EXPECT_EQ(compare_stores(one, plan.output), "") << tasks << " tasks";
     EXPECT_TRUE(bytes_of(one) == bytes_of(plan.output)) << tasks << " tasks: the files differ";
@@ -201,8 +202,8 @@ void expect_byte_identical(const Case& c, const std::string& tag) {
 
 TEST(BuildPlan, ImageByteIdenticalToBuild) {
   Case c;
-  c.width = 300;
-  c.height = 200;
+  c.width = 300;  // padded to 304x256: bands split down to tiles of 8
+  c.height = 256;
   c.options.tile_size = 8;
   expect_byte_identical(c, "build_plan_sha_image");
 }

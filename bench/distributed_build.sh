@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# CPU time of a planned build's tasks against the one-machine build, and
+# the merge's throughput, on a random 8-bit image (default 8192x8192).
+# Usage: bench/distributed_build.sh [SIZE] [TASKS]   (run from the repository root)
+set -euo pipefail
+N=${1:-8192}
+T=${2:-64}
+L=${LENSWAVE:-build/cli/lenswave}
+D=$(mktemp -d /tmp/lenswave_distributed_XXXXXX)
+trap 'rm -rf "$D"' EXIT
+/usr/bin/python3 - "$D/in.raw" "$N" <<'PY'
+import sys, random
+n = int(sys.argv[2]); r = random.Random(1)
+row = bytes(r.randrange(256) for _ in range(n))
+with open(sys.argv[1], "wb") as f:
+    for y in range(n):  # smooth-ish content, not constant: each row shifted
+        f.write(row[y % n:] + row[:y % n])
+PY
+RAW="--raw ${N}x${N}x1:uint8"
+cpu() { awk '/User time/ {u=$4} /System time/ {s=$4} END {print u+s}' "$1"; }
+/usr/bin/time -v "$L" build "$D/in.raw" $RAW -o "$D/one.lws" -q 2>"$D/one.time"
+ONE=$(cpu "$D/one.time")
+"$L" plan "$D/in.raw" $RAW -o "$D/out.lws" --tasks "$T" 2>&1
+COUNT=$(/usr/bin/python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['tasks']))" "$D/out.lws.plan.json")
+TASKS=0
+for i in $(seq 0 $((COUNT - 1))); do
+  /usr/bin/time -v "$L" build-task "$D/out.lws.plan.json" "$i" 2>"$D/task.time"
+  TASKS=$(echo "$TASKS $(cpu "$D/task.time")" | awk '{print $1 + $2}')
+done
+sync
+S=$(date +%s.%N)
+/usr/bin/time -v "$L" merge "$D/out.lws.plan.json" 2>"$D/merge.time"
+E=$(date +%s.%N)
+BYTES=$(stat -c %s "$D/out.lws")
+echo "one-machine build CPU: $ONE s; $COUNT tasks CPU total: $TASKS s; ratio $(echo "$TASKS $ONE" | awk '{printf "%.3f", $1/$2}')"
+echo "merge: $BYTES bytes in $(echo "$S $E" | awk '{printf "%.3f", $2-$1}') s wall, CPU $(cpu "$D/merge.time") s: $(echo "$S $E $BYTES" | awk '{printf "%.2f", $3/($2-$1)/1e9}') GB/s"

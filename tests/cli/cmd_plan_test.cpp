@@ -1,0 +1,56 @@
+// `lenswave plan`, `build-task` and `merge PLAN` as an engine runs them:
+// each task from another folder, then the merge; the store reconstructs the
+// input exactly and matches `build` (verify), and a task run before its
+// inputs exits non-zero with one line naming them.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "tests/test_util.h"
+
+namespace lw {
+namespace {
+
+std::pair<int, std::string> run(const std::string& args) { return test::run_command(std::string(LENSWAVE_BIN) + " " + args); }
+
+TEST(PlanCommands, PlanTasksMergeFromAnotherFolder) {
+  const std::string d = test::temp_dir("cli_plan");
+  std::mt19937 rng(1);
+  {
+    std::ofstream f(d + "/in.pgm", std::ios::binary);
+    f << "P5 320 256 255\n";
+    for (int i = 0; i < 320 * 256; ++i) f.put(static_cast<char>(rng() % 256));
+  }
+  auto r = test::run_command("cd " + d + " && " + LENSWAVE_BIN + " plan in.pgm -o out.lws --tasks 5 --tile-size 16");
+  ASSERT_EQ(r.first, 0) << r.second;
+  std::ifstream in(d + "/out.lws.plan.json");
+  const nlohmann::json plan = nlohmann::json::parse(in);
+  ASSERT_GT(plan.at("tasks").size(), 2u);
+  EXPECT_EQ(plan.at("version"), 1);
+  // The last task needs others: run first, it names what is missing.
+  const int last = static_cast<int>(plan.at("tasks").size()) - 1;
+  r = run("build-task " + d + "/out.lws.plan.json " + std::to_string(last));
+  EXPECT_NE(r.first, 0);
+  EXPECT_EQ(std::count(r.second.begin(), r.second.end(), '\n'), 1) << r.second;
+  EXPECT_NE(r.second.find("is not done yet"), std::string::npos) << r.second;
+  for (int i = 0; i <= last; ++i) {  // from / : the plan's workdir is what counts
+    r = test::run_command(std::string("cd / && ") + LENSWAVE_BIN + " build-task " + d + "/out.lws.plan.json " +
+                          std::to_string(i));
+    ASSERT_EQ(r.first, 0) << r.second;
+  }
+  r = run("merge " + d + "/out.lws.plan.json");
+  ASSERT_EQ(r.first, 0) << r.second;
+  r = test::run_command("cd " + d + " && " + LENSWAVE_BIN + " verify in.pgm out.lws");
+  EXPECT_EQ(r.first, 0) << r.second;
+  r = test::run_command("cd " + d + " && " + LENSWAVE_BIN + " build in.pgm -o one.lws --tile-size 16 -q && " +
+                        LENSWAVE_BIN + " info --json one.lws | sed 's/\"one.lws\"//' > one.json && " + LENSWAVE_BIN +
+                        " info --json out.lws | sed 's/\"out.lws\"//' > out.json && cmp one.json out.json");
+  EXPECT_EQ(r.first, 0) << r.second;
+}
+
+}  // namespace
+}  // namespace lw
