@@ -6,7 +6,7 @@ set -euo pipefail
 N=${1:-8192}
 T=${2:-64}
 L=${LENSWAVE:-build/cli/lenswave}
-D=$(mktemp -d /tmp/lenswave_distributed_XXXXXX)
+D=$(mktemp -d "${TMPDIR:-/tmp}/lenswave_distributed_XXXXXX")   # TMPDIR=/dev/shm: the merge without the disk
 trap 'rm -rf "$D"' EXIT
 /usr/bin/python3 - "$D/in.raw" "$N" <<'PY'
 import sys, random

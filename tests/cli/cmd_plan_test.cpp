@@ -21,11 +21,10 @@ TEST(PlanCommands, PlanTasksMergeFromAnotherFolder) {
   const std::string d = test::temp_dir("cli_plan");
   std::mt19937 rng(1);
   {
-    std::ofstream f(d + "/in.pgm", std::ios::binary);
-    f << "P5 320 256 255\n";
+    std::ofstream f(d + "/in.raw", std::ios::binary);  // raw: no OpenImageIO to load in every task
     for (int i = 0; i < 320 * 256; ++i) f.put(static_cast<char>(rng() % 256));
   }
-  auto r = test::run_command("cd " + d + " && " + LENSWAVE_BIN + " plan in.pgm -o out.lws --tasks 5 --tile-size 16");
+  auto r = test::run_command("cd " + d + " && " + LENSWAVE_BIN + " plan in.raw --raw 320x256x1:uint8 -o out.lws --tasks 3 --tile-size 16");
   ASSERT_EQ(r.first, 0) << r.second;
   std::ifstream in(d + "/out.lws.plan.json");
   const nlohmann::json plan = nlohmann::json::parse(in);
@@ -44,9 +43,9 @@ TEST(PlanCommands, PlanTasksMergeFromAnotherFolder) {
   }
   r = run("merge " + d + "/out.lws.plan.json");
   ASSERT_EQ(r.first, 0) << r.second;
-  r = test::run_command("cd " + d + " && " + LENSWAVE_BIN + " verify in.pgm out.lws");
+  r = test::run_command("cd " + d + " && " + LENSWAVE_BIN + " verify in.raw out.lws --raw 320x256x1:uint8");
   EXPECT_EQ(r.first, 0) << r.second;
-  r = test::run_command("cd " + d + " && " + LENSWAVE_BIN + " build in.pgm -o one.lws --tile-size 16 -q && " +
+  r = test::run_command("cd " + d + " && " + LENSWAVE_BIN + " build in.raw --raw 320x256x1:uint8 -o one.lws --tile-size 16 -q && " +
                         LENSWAVE_BIN + " info --json one.lws | sed 's/\"one.lws\"//' > one.json && " + LENSWAVE_BIN +
                         " info --json out.lws | sed 's/\"out.lws\"//' > out.json && cmp one.json out.json");
   EXPECT_EQ(r.first, 0) << r.second;
