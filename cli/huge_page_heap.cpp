@@ -50,7 +50,7 @@ void use_huge_page_heap(char** argv) {
 }
 
 bool is_light_command(const char* name) {
-  for (const char* light : {"info", "filters", "build-task", "plan"})
+  for (const char* light : {"info", "filters", "plan"})
     if (std::strcmp(name, light) == 0) return true;
   return false;
 }

@@ -119,8 +119,8 @@ class ImageRows : public RowReader {
 
  private:
   void load_band() {
-    band_y0_ = row_;
-    band_count_ = std::min(band_rows_, info_.height - row_);
+    band_y0_ = row_ / band_rows_ * band_rows_;  // whole tile rows (after a skip, too)
+    band_count_ = std::min(band_rows_, info_.height - band_y0_);
     in_->read_rows(band_y0_, band_y0_ + band_count_, info_.pixel_type, band_.data());
   }
 

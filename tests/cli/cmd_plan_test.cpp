@@ -51,5 +51,31 @@ TEST(PlanCommands, PlanTasksMergeFromAnotherFolder) {
   EXPECT_EQ(r.first, 0) << r.second;
 }
 
+// A band task reads its rows of a tiled BigTIFF: whole tile rows from the
+// first one its halo touches (not from the top).
+TEST(PlanCommands, TiledBigTiffBands) {
+  const std::string d = test::temp_dir("cli_plan_tiff");
+  std::mt19937 rng(2);
+  {
+    std::ofstream f(d + "/in.pgm", std::ios::binary);
+    f << "P5 256 256 255\n";
+    for (int i = 0; i < 256 * 256; ++i) f.put(static_cast<char>(rng() % 256));
+  }
+  auto r = test::run_command("cd " + d + " && gdal_translate -q -co TILED=YES -co BLOCKXSIZE=48 -co BLOCKYSIZE=48 " +
+                             "-co BIGTIFF=YES in.pgm in.tif");
+  ASSERT_EQ(r.first, 0) << "gdal_translate (gdal-bin, tools/install_deps.sh) is needed: " << r.second;
+  const std::string cd = "cd " + d + " && " + LENSWAVE_BIN;
+  r = test::run_command(cd + " plan in.tif -o out.lws --tasks 3 --tile-size 16");
+  ASSERT_EQ(r.first, 0) << r.second;
+  std::ifstream in(d + "/out.lws.plan.json");
+  const nlohmann::json plan = nlohmann::json::parse(in);
+  for (size_t i = 0; i < plan.at("tasks").size(); ++i) {
+    r = test::run_command(cd + " build-task out.lws.plan.json " + std::to_string(i));
+    ASSERT_EQ(r.first, 0) << r.second;
+  }
+  r = test::run_command(cd + " merge out.lws.plan.json && " + LENSWAVE_BIN + " verify in.tif out.lws");
+  EXPECT_EQ(r.first, 0) << r.second;
+}
+
 }  // namespace
 }  // namespace lw
