@@ -16,6 +16,7 @@ add_executable(lenswave
   cmd_verify.cpp
   cmd_tile.cpp
   cmd_view.cpp
-  progress.cpp)
-target_link_libraries(lenswave PRIVATE lenswave_pipeline lenswave_tiling_files lenswave_curve_files CLI11::CLI11)
+  progress.cpp
+  request_flags.cpp)
+target_link_libraries(lenswave PRIVATE lenswave_pipeline lenswave_store_remote lenswave_tiling_files lenswave_curve_files CLI11::CLI11)
 install(TARGETS lenswave RUNTIME DESTINATION bin)

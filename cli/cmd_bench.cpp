@@ -8,7 +8,10 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/request_flags.h"
 #include "common/io_error.h"
+#include "store/remote/remote_counters.h"
+#include "store/remote/url.h"
 #include "store/store.h"
 #include "pipeline/reconstruct.h"
 #include "pipeline/transform_build.h"
@@ -94,19 +97,86 @@ struct StoreBenchArgs {
   int context_level = -1, levels_up = -1, size = 32, slice = 0, windows = 50;
 };
 
+// What one step of a remote read cost: its time and the counters' change.
+struct RemoteStep {
+  double ms = 0;
+  RemoteCounters c;
+};
+
+std::string remote_step_json(const char* name, const RemoteStep& s) {
+  char b[256];
+  std::snprintf(b, sizeof b,
+                "\"%s\": {\"ms\": %.1f, \"requests\": %llu, \"bytes\": %llu, \"waves\": %llu, \"retries\": %llu}", name,
+                s.ms, static_cast<unsigned long long>(s.c.requests), static_cast<unsigned long long>(s.c.bytes),
+                static_cast<unsigned long long>(s.c.waves), static_cast<unsigned long long>(s.c.retries));
+  return b;
+}
+
+// The counters since the remote section: the timed loop's requests.
+std::string totals_json() {
+  const RemoteCounters c = remote_counters();
+  char b[256];
+  std::snprintf(b, sizeof b,
+                ", \"requests\": %llu, \"bytes\": %llu, \"waves\": %llu, \"max_in_flight\": %llu, \"retries\": %llu",
+                static_cast<unsigned long long>(c.requests), static_cast<unsigned long long>(c.bytes),
+                static_cast<unsigned long long>(c.waves), static_cast<unsigned long long>(c.max_in_flight),
+                static_cast<unsigned long long>(c.retries));
+  return b;
+}
+
+template <class F>
+RemoteStep remote_step(F&& f) {
+  reset_remote_counters();
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  RemoteStep s;
+  s.ms = seconds_since(t0) * 1e3;
+  s.c = remote_counters();
+  return s;
+}
+
 // Window and context reads from a store as the viewer makes them, each with
 // an empty tile cache (the OS file cache stays warm: the file was just read).
+// For a URL, first what the viewer's first frames cost on the network: the
+// open, a cold window, its neighbour, a slice step after a prefetch.
 void run_store_bench(const StoreBenchArgs& a) {
-  const auto store = open_store(a.store);
+  const bool remote = is_remote_location(a.store);
+  const std::string shown = remote ? mask_url(a.store) : a.store;
+  std::unique_ptr<StoreReader> store;
+  const RemoteStep open = remote_step([&] { store = open_store(a.store); });
   const int part = part_of_slice(*store, a.slice);
   const PartHeader& h = store->header(part);
   const int d = a.context_level, r = a.levels_up;
-  if (d < 0 || d > h.levels) throw IoError(a.store, "--context-level must be within 0.." + std::to_string(h.levels));
-  if (r < 0 || r > d) throw IoError(a.store, "--levels must be within 0.." + std::to_string(d) + " (the context level)");
+  if (d < 0 || d > h.levels) throw IoError(shown, "--context-level must be within 0.." + std::to_string(h.levels));
+  if (r < 0 || r > d) throw IoError(shown, "--levels must be within 0.." + std::to_string(d) + " (the context level)");
   const int wd = h.padded_width >> d, hd = h.padded_height >> d;
   if (a.size < 1 || a.size > std::min(wd, hd))
-    throw IoError(a.store, "--size must be within 1.." + std::to_string(std::min(wd, hd)) + " at level " + std::to_string(d));
-  if (a.windows < 1) throw IoError(a.store, "--windows must be at least 1");
+    throw IoError(shown, "--size must be within 1.." + std::to_string(std::min(wd, hd)) + " at level " + std::to_string(d));
+  if (a.windows < 1) throw IoError(shown, "--windows must be at least 1");
+  std::string remote_json;
+  if (remote) {
+    // The middle of the image, its right-hand neighbour half a window on,
+    // and the same window one slice on after the viewer's prefetch of it.
+    const RoiRequest cold{d, (wd - a.size) / 2, (hd - a.size) / 2, a.size, a.size, r};
+    RoiRequest next = cold;
+    next.x = std::min(wd - a.size, cold.x + std::max(1, a.size / 2));
+    const RemoteStep cold_step = remote_step([&] { reconstruct_roi(*store, part, cold); });
+    const RemoteStep next_step = remote_step([&] { reconstruct_roi(*store, part, next); });
+    remote_json = ", \"remote\": {" + remote_step_json("open", open) + ", " + remote_step_json("cold_window", cold_step) +
+                  ", " + remote_step_json("neighbour_window", next_step);
+    if (store->parts() > 1) {
+      const int step_part = (part + 1) % store->parts();
+      const int C = static_cast<int>(h.channels.size());
+      std::vector<int> channels(C);
+      for (int c = 0; c < C; ++c) channels[c] = c;
+      const RoiReconstructor<float> plan(BalancedScheme::of(h.filter), h.padded_width, h.padded_height, h.levels);
+      const RemoteStep prefetch = remote_step([&] { store->prefetch(step_part, channels, plan.footprint(cold, false)); });
+      const RemoteStep step = remote_step([&] { reconstruct_roi(*store, step_part, cold); });
+      remote_json += ", " + remote_step_json("slice_prefetch", prefetch) + ", " + remote_step_json("slice_step", step);
+    }
+    remote_json += "}";
+    reset_remote_counters();
+  }
   const int C = static_cast<int>(h.channels.size());
   // Decode speed: every tile of the slice, all channels, from cold.
   store->clear_cache();
@@ -141,11 +211,11 @@ void run_store_bench(const StoreBenchArgs& a) {
   std::printf(
       "{\"store\": \"%s\", \"codec\": \"%s\", \"transform\": \"%s\", \"window\": \"%dx%d at level %d -> %dx%d at level %d\", "
       "\"roi_ms\": %.3f, \"roi_from_context_ms\": %.3f, \"context_ms\": %.3f, \"decode_mpix_s\": %.1f, "
-      "\"tiles_per_window\": %.1f, \"windows\": %d, \"threads\": %d}\n",
-      a.store.c_str(), store_codec_name(h.codec), transform_kind_name(h.transform), a.size, a.size, d, a.size << r,
+      "\"tiles_per_window\": %.1f, \"windows\": %d, \"threads\": %d%s}\n",
+      shown.c_str(), store_codec_name(h.codec), transform_kind_name(h.transform), a.size, a.size, d, a.size << r,
       a.size << r, d - r, median(roi_ms), median(roi_ctx_ms), median(ctx_ms),
       static_cast<double>(plane.size()) * C / 1e6 / decode_s, static_cast<double>(tiles) / a.windows, a.windows,
-      hardware_threads());
+      hardware_threads(), remote ? (remote_json + totals_json()).c_str() : "");
 }
 
 }  // namespace
@@ -167,7 +237,10 @@ void add_bench(CLI::App& app) {
       "Time reads from a store as the viewer makes them (JSON): random windows of --size at --context-level "
       "reconstructed --levels up, and the context, each with an empty tile cache; and decode MPix/s");
   auto sa = std::make_shared<StoreBenchArgs>();
-  st->add_option("STORE", sa->store, "Store (.lws or .exr)")->required();
+  st->add_option("STORE", sa->store, "Store (.lws or .exr), or a URL of a .lws: then \"remote\" gives the requests, "
+                 "bytes and waves of the open, a cold window, its neighbour and a prefetched slice step, and "
+                 "requests/bytes/waves/max_in_flight/retries total those of the timed reads")->required();
+  add_request_flags(st);
   st->add_option("--context-level", sa->context_level, "Level D of the windows and the context")->required();
   st->add_option("--levels", sa->levels_up, "Levels R each window is reconstructed up (result (size*2^R)^2 at D-R)")
       ->required();

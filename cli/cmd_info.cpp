@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "cli/commands.h"
+#include "cli/request_flags.h"
 #include "store/store.h"
 
 namespace lw::cli {
@@ -52,6 +53,7 @@ std::string georef_text(const GeoReference& g) {
 
 void add_info(CLI::App& app) {
   auto* cmd = app.add_subcommand("info", "Describe a store: size, slices, filter, levels, pixel type, spacing");
+  add_request_flags(cmd);
   auto in = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   cmd->add_option("STORE", *in, "Store (.lws or .exr)")->required();

@@ -1,4 +1,5 @@
 #include "cli/commands.h"
+#include "cli/request_flags.h"
 #include "common/atomic_file.h"
 #include "common/georef.h"
 #include "io/image_io.h"
@@ -10,6 +11,7 @@ namespace lw::cli {
 
 void add_reconstruct(CLI::App& app) {
   auto* cmd = app.add_subcommand("reconstruct", "Write the approximation of one slice of a store at one level");
+  add_request_flags(cmd);
   auto in = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto level = std::make_shared<int>(0);

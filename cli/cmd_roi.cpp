@@ -1,6 +1,7 @@
 #include <cstdio>
 
 #include "cli/commands.h"
+#include "cli/request_flags.h"
 #include "common/atomic_file.h"
 #include "common/georef.h"
 #include "io/image_io.h"
@@ -13,6 +14,7 @@ namespace lw::cli {
 
 void add_roi(CLI::App& app) {
   auto* cmd = app.add_subcommand("roi", "Reconstruct one query window of the context image, R levels up");
+  add_request_flags(cmd);
   auto in = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto at = std::make_shared<std::string>();

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "cli/commands.h"
+#include "cli/request_flags.h"
 #include "common/io_error.h"
 #include "io/slice_source.h"
 #include "store/store.h"
@@ -16,6 +17,7 @@ namespace lw::cli {
 void add_verify(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "verify", "Reconstruct every slice of STORE and compare it with INPUT; non-zero exit on any mismatch");
+  add_request_flags(cmd);
   auto args = std::make_shared<std::vector<std::string>>();
   auto raw = std::make_shared<std::string>();
   cmd->add_option("INPUT... STORE", *args, "The input(s) as given to 'build', then the store")->required()->expected(2, -1);

@@ -15,4 +15,8 @@ add_library(lenswave_store STATIC
   lws/lws_store.cpp)
 target_include_directories(lenswave_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lenswave_store PUBLIC lenswave_common lenswave_wavelet lenswave_codec PkgConfig::OPENEXR
-                      PRIVATE ZLIB::ZLIB)
+                      PRIVATE ZLIB::ZLIB lenswave_store_remote)
+add_subdirectory(remote)
+# HttpByteSource derives from ByteSource (byte_source.cpp): the two static
+# libraries need each other.
+target_link_libraries(lenswave_store_remote PUBLIC lenswave_store)

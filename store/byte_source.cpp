@@ -9,6 +9,8 @@
 #include <cstring>
 
 #include "common/io_error.h"
+#include "store/remote/http_byte_source.h"
+#include "store/remote/url.h"
 
 namespace lw {
 
@@ -73,6 +75,7 @@ size_t MemoryByteSource::read_at(uint64_t offset, size_t n, void* dst) const {
 }
 
 std::shared_ptr<const ByteSource> open_byte_source(const std::string& location) {
+  if (is_remote_location(location)) return std::make_shared<HttpByteSource>(location);
   return std::make_shared<FileByteSource>(location);
 }
 

@@ -1,5 +1,5 @@
 // Bytes by offset from anywhere a store can live: a local file (pread), a
-// buffer in memory, and later a URL. Sources hold no seek position, so one
+// buffer in memory, a URL (store/remote/). Sources hold no seek position, so one
 // source serves every thread at once; formats (store/lws, store/exr) read
 // through them and never open files themselves.
 #pragma once
@@ -72,7 +72,9 @@ class MemoryByteSource : public ByteSource {
   std::string name_;
 };
 
-// The source for a store's location: today a local path.
+// The source for a store's location: http://, https:// and s3:// URLs
+// (store/remote/http_byte_source.h, with the process's request_options()),
+// else a local path.
 std::shared_ptr<const ByteSource> open_byte_source(const std::string& location);
 
 }  // namespace lw

@@ -9,6 +9,7 @@ packages=(
   libglfw3-dev libglm-dev libimgui-dev nlohmann-json3-dev libgl-dev libgl1-mesa-dri xvfb xauth xdotool
   python3-numpy python3-pywt python3-pytest pybind11-dev python3-pybind11 time
   libtiff-dev libpng-dev gdal-bin libopenjp2-tools
+  libcurl4-openssl-dev libssl-dev nginx libnginx-mod-http-lua openssl
   clang libclang-rt-14-dev
 )
 missing=()
