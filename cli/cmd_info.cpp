@@ -80,7 +80,7 @@ void add_info(CLI::App& app) {
           "\"filter\": \"%s\", \"levels\": %d, \"layout\": \"%s\", \"fit\": \"%s\", \"tile_size\": %d, "
           "\"compression\": \"%s\", \"spacing\": [%g, %g, %g], \"codec\": \"%s\", \"transform\": \"%s\", "
           "\"color\": \"%s\", \"georef\": %s}\n",
-          json_escape(*in).c_str(), static_cast<long long>(bytes), h.format_version, s->parts(), first, last,
+          json_escape(s->name()).c_str(), static_cast<long long>(bytes), h.format_version, s->parts(), first, last,
           h.slice_count, h.original_width, h.original_height, h.padded_width, h.padded_height, ch.c_str(),
           pixel_type_name(h.pixel_type), lo, hi, h.filter.c_str(), h.levels, layout_name(h.layout), fit_name(h.fit),
           h.tile_size, compression_label(h), h.spacing[0],
@@ -88,7 +88,7 @@ void add_info(CLI::App& app) {
           transform_kind_name(h.transform), color_transform_name(h.color), georef_json(h.geo).c_str());
       return;
     }
-    std::printf("%s: Lenswave store, format %d, %.2f MiB\n", in->c_str(), h.format_version, bytes / 1048576.0);
+    std::printf("%s: Lenswave store, format %d, %.2f MiB\n", s->name().c_str(), h.format_version, bytes / 1048576.0);
     std::printf("  slices       %d (%d-%d of %d)\n", s->parts(), first, last, h.slice_count);
     std::printf("  size         %dx%d (transform %dx%d, fit %s)\n", h.original_width, h.original_height, h.padded_width,
                 h.padded_height, fit_name(h.fit));

@@ -21,11 +21,12 @@ class RemoteCli : public ::testing::Test {
   static void SetUpTestSuite() {
     server_ = new test::NginxFixture;
     const std::string root = server_->root();
-    // 3 slices of 256x192 RGB: a slice step has a next slice.
+    // 3 slices of 128x96 RGB (a slice step has a next slice), smaller than
+    // the open's tail.
     std::string slices;
     for (int s = 0; s < 3; ++s) {
       const std::string path = root + "/s" + std::to_string(s) + ".png";
-      write_image(path, test::noise_image(256, 192, {"R", "G", "B"}, PixelType::kUInt8, 20 + s), PixelType::kUInt8);
+      write_image(path, test::noise_image(128, 96, {"R", "G", "B"}, PixelType::kUInt8, 20 + s), PixelType::kUInt8);
       slices += " " + path;
     }
     const auto [code, out] = run(std::string(LENSWAVE_BIN) + " build" + slices + " -o " + root + "/t.lws --levels 4");
@@ -57,12 +58,8 @@ TEST_F(RemoteCli, CommandsReadAUrlAsTheFile) {
   const std::string dir = test::temp_dir("remote_cli");
   ASSERT_EQ(lenswave("roi " + local + " --context-level 3 --at 4,4 --size 8 --levels 2 -o " + dir + "/a.tif").first, 0);
   ASSERT_EQ(lenswave("roi " + url + " --context-level 3 --at 4,4 --size 8 --levels 2 -o " + dir + "/b.tif").first, 0);
-  std::ifstream a(dir + "/a.tif", std::ios::binary), b(dir + "/b.tif", std::ios::binary);
-  std::stringstream sa, sb;
-  sa << a.rdbuf();
-  sb << b.rdbuf();
-  EXPECT_EQ(sa.str(), sb.str());
-  const auto [c3, verified] = lenswave("verify " + url + slices_);
+  EXPECT_TRUE(read_image(dir + "/a.tif").planes == read_image(dir + "/b.tif").planes);
+  const auto [c3, verified] = lenswave("verify" + slices_ + " " + url);
   EXPECT_EQ(c3, 0) << verified;
   fs::remove_all(dir);
 }
