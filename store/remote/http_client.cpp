@@ -282,8 +282,10 @@ void set_up(Transfer& t) {
     // every second stream on an h2c prior-knowledge connection, one after
     // the other or multiplexed: a connection per request there.
     curl_easy_setopt(e, CURLOPT_FORBID_REUSE, 1L);
-  } else {
-    curl_easy_setopt(e, CURLOPT_PIPEWAIT, 1L);  // a stream on an HTTP/2 connection beats a new connection
+  } else if (https) {
+    // A stream on an HTTP/2 connection beats a new connection; plain http
+    // is HTTP/1.1, where waiting to learn that costs a round trip.
+    curl_easy_setopt(e, CURLOPT_PIPEWAIT, 1L);
   }
   curl_easy_setopt(e, CURLOPT_CONNECTTIMEOUT_MS, o.connect_timeout_ms);
   curl_easy_setopt(e, CURLOPT_LOW_SPEED_LIMIT, o.low_speed_bytes);
