@@ -17,7 +17,7 @@ pybind11_add_module(lenswave_python MODULE
   transform_binding.cpp)
 set_target_properties(lenswave_python PROPERTIES OUTPUT_NAME lenswave LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(lenswave_python PRIVATE LENSWAVE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(lenswave_python PRIVATE lenswave_pipeline)
+target_link_libraries(lenswave_python PRIVATE lenswave_pipeline lenswave_store_remote)
 
 # Where `import lenswave` finds it: the interpreter's own site directory for
 # local installs (Debian: /usr/local/lib/python3.X/dist-packages, not dpkg's).

@@ -11,6 +11,9 @@
 #include "common/atomic_file.h"
 #include "io/image_io.h"
 #include "pipeline/store_build.h"
+#include "store/remote/http_byte_source.h"
+#include "store/remote/request_options.h"
+#include "store/remote/url.h"
 #include "store/store.h"
 #include "pipeline/reconstruct.h"
 #include "pipeline/transform_build.h"
@@ -30,6 +33,11 @@ class Store {
   explicit Store(const std::string& path) {
     pb::gil_scoped_release nogil;
     reader_ = open_store(path);
+  }
+  // A URL with its own request options (headers, CA file, no verification).
+  Store(const std::string& url, const RequestOptions& options) {
+    pb::gil_scoped_release nogil;
+    reader_ = open_store(std::make_shared<HttpByteSource>(url, options));
   }
   const StoreReader& reader() const { return *reader_; }
   const PartHeader& header() const { return reader_->header(0); }
@@ -228,8 +236,26 @@ void bind_store(pb::module_& m) {
                ", " + std::to_string(h.levels) + " levels>";
       });
 
-  m.def("open", [](const pb::object& path) { return Store(path_of(path)); }, "path"_a,
-        "Opens a store made by `lenswave build` or lenswave.build.");
+  m.def(
+      "open",
+      [](const pb::object& path, const std::vector<std::string>& headers, const std::string& cacert, bool insecure) {
+        const std::string where = path_of(path);
+        if (!is_remote_location(where)) return Store(where);
+        RequestOptions o = request_options();  // $LENSWAVE_HTTP_HEADERS included
+        for (const std::string& h : headers) {
+          check_header(h);  // std::invalid_argument -> ValueError
+          o.headers.push_back(h);
+        }
+        if (!cacert.empty()) o.cacert = cacert;
+        o.insecure = o.insecure || insecure;
+        return Store(where, o);
+      },
+      "path"_a, pb::kw_only(), "headers"_a = std::vector<std::string>{}, "cacert"_a = "", "insecure"_a = false,
+      "Opens a store made by `lenswave build` or lenswave.build: a path, or an http://, https:// or s3://bucket/key "
+      "URL of a .lws store (one request to open; tiles fetched as windows need them). headers: extra request "
+      "headers \"Name: value\" (e.g. \"Authorization: Bearer TOKEN\"; also one a line in $LENSWAVE_HTTP_HEADERS), "
+      "sent to the store's own host only; cacert: a PEM file of CAs for https; insecure: no TLS verification. "
+      "s3:// uses AWS_ACCESS_KEY_ID, AWS_SECRET_ACCESS_KEY, AWS_SESSION_TOKEN, AWS_REGION, AWS_ENDPOINT_URL.");
   m.def("build", &build, "source"_a, "path"_a, "filter"_a = pb::none(), "levels"_a = pb::none(), pb::kw_only(),
         "axes"_a = pb::none(), "channel_names"_a = pb::none(), "transform"_a = pb::none(), "color"_a = pb::none(),
         "codec"_a = pb::none(), "fit"_a = "pad", "layout"_a = "balanced", "tile_size"_a = 64, "compression"_a = "zip",
