@@ -43,6 +43,10 @@ class Remote : public ::testing::Test {
     // A store smaller than the open's tail.
     write_image(dir + "/small.png", test::noise_image(128, 96, {"Y"}, PixelType::kUInt8, 12), PixelType::kUInt8);
     build_store(*open_slices({dir + "/small.png"}), server_->root() + "/small.lws", so);
+    // An OpenEXR store: read through the same source, a request per read
+    // the OpenEXR library makes outside what was fetched.
+    so.codec = StoreCodec::kExr;
+    build_store(*open_slices({dir + "/t.png"}), server_->root() + "/t.exr", so);
     fs::remove_all(dir);
   }
   static void TearDownTestSuite() {
@@ -266,6 +270,13 @@ TEST_F(Remote, TlsIsVerifiedUnlessInsecureIsAskedFor) {
   RequestOptions insecure;
   insecure.insecure = true;
   expect_same_windows(source(url, insecure), 12);
+}
+
+TEST_F(Remote, AnOpenExrStoreReadsToo) {
+  const auto a = open_store(server_->root() + "/t.exr");
+  const auto b = open_store(source(server_->http("/f/t.exr")));
+  const RoiRequest q{3, 20, 10, 16, 16, 2};
+  EXPECT_EQ(reconstruct_roi(*a, 0, q).planes, reconstruct_roi(*b, 0, q).planes);
 }
 
 TEST_F(Remote, UserinfoIsMaskedInTheName) {
