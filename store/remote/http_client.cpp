@@ -353,12 +353,18 @@ class IoThread {
       }
       // Cancelled: out, before they cost a connection.
       const auto drop_cancelled = [](std::deque<std::shared_ptr<Transfer>>& q) {
-        q.erase(std::remove_if(q.begin(), q.end(), [](const std::shared_ptr<Transfer>& t) { return t->cancelled.load(); }),
+        q.erase(std::remove_if(q.begin(), q.end(),
+                               [](const std::shared_ptr<Transfer>& t) {
+                                 if (!t->cancelled.load()) return false;
+                                 remote_count::cancelled();
+                                 return true;
+                               }),
                 q.end());
       };
       drop_cancelled(waiting_);
       for (auto it = active_.begin(); it != active_.end();) {
         if ((*it)->cancelled.load()) {
+          remote_count::cancelled();
           curl_multi_remove_handle(multi_, (*it)->easy);
           tear_down(**it);
           it = active_.erase(it);
@@ -413,6 +419,7 @@ class IoThread {
 
   void finish(const std::shared_ptr<Transfer>& t, CURLcode code, std::mt19937& rng) {
     if (t->cancelled.load()) {
+      remote_count::cancelled();
       tear_down(*t);
       return;
     }

@@ -6,7 +6,7 @@ namespace lw {
 
 namespace {
 
-std::atomic<uint64_t> g_requests{0}, g_bytes{0}, g_waves{0}, g_max_in_flight{0}, g_retries{0}, g_cache_hits{0};
+std::atomic<uint64_t> g_requests{0}, g_bytes{0}, g_waves{0}, g_max_in_flight{0}, g_retries{0}, g_cache_hits{0}, g_cancelled{0};
 
 }  // namespace
 
@@ -18,6 +18,7 @@ RemoteCounters remote_counters() {
   c.max_in_flight = g_max_in_flight.load();
   c.retries = g_retries.load();
   c.cache_hits = g_cache_hits.load();
+  c.cancelled = g_cancelled.load();
   return c;
 }
 
@@ -28,6 +29,7 @@ void reset_remote_counters() {
   g_max_in_flight = 0;
   g_retries = 0;
   g_cache_hits = 0;
+  g_cancelled = 0;
 }
 
 namespace remote_count {
@@ -36,6 +38,7 @@ void bytes(uint64_t n) { g_bytes += n; }
 void wave() { ++g_waves; }
 void retry() { ++g_retries; }
 void cache_hit() { ++g_cache_hits; }
+void cancelled() { ++g_cancelled; }
 void in_flight(uint64_t now) {
   uint64_t seen = g_max_in_flight.load();
   while (now > seen && !g_max_in_flight.compare_exchange_weak(seen, now)) {

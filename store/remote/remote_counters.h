@@ -12,6 +12,7 @@ struct RemoteCounters {
   uint64_t max_in_flight = 0;  // most requests in flight at once since the last reset
   uint64_t retries = 0;        // requests sent again after a fault
   uint64_t cache_hits = 0;     // ranges served from fetched bytes (the open's tail, the fetched-byte cache, a request in flight)
+  uint64_t cancelled = 0;      // requests dropped because nobody waited for them any more
 };
 
 RemoteCounters remote_counters();
@@ -24,6 +25,7 @@ void bytes(uint64_t n);
 void wave();
 void retry();
 void cache_hit();
+void cancelled();
 void in_flight(uint64_t now);
 }  // namespace remote_count
 

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <random>
+#include <thread>
 
 #include "io/image_io.h"
 #include "io/slice_source.h"
@@ -270,6 +271,46 @@ TEST_F(Remote, TlsIsVerifiedUnlessInsecureIsAskedFor) {
   RequestOptions insecure;
   insecure.insecure = true;
   expect_same_windows(source(url, insecure), 12);
+}
+
+// Ranges asked for by two readers at once: one request each, shared.
+TEST_F(Remote, ReadersShareRequestsInFlight) {
+  const auto src = source(server_->http("/slow/t.lws"));
+  const std::vector<uint64_t> offsets = {10000, 400000};  // more than the merge gap apart
+  const auto read_all = [&](std::vector<std::vector<uint8_t>>* out) {
+    std::vector<ByteRange> ranges;
+    out->assign(offsets.size(), std::vector<uint8_t>(1000));
+    for (size_t i = 0; i < offsets.size(); ++i) ranges.push_back({offsets[i], 1000, (*out)[i].data()});
+    src->read_ranges(ranges);
+  };
+  reset_remote_counters();
+  std::vector<std::vector<uint8_t>> a, b;
+  std::thread other([&] { read_all(&b); });
+  read_all(&a);
+  other.join();
+  EXPECT_EQ(remote_counters().requests, offsets.size());  // not twice that
+  EXPECT_EQ(a, b);
+  const auto file = open_byte_source(local());
+  for (size_t i = 0; i < offsets.size(); ++i) EXPECT_EQ(a[i], file->read_bytes(offsets[i], 1000));
+}
+
+// A request nobody waits for any more is dropped, not sent (here: queued
+// behind a cap of one request in flight).
+TEST_F(Remote, RequestsNobodyNeedsAreCancelled) {
+  RequestOptions o;
+  o.max_total_connections = 1;
+  RangeRequest q;
+  q.url = server_->http("/slow/t.lws");
+  q.first = 0;
+  q.last = 99;
+  q.options = o;
+  reset_remote_counters();
+  std::shared_ptr<RangeFetch> first = fetch_range(q);
+  fetch_range(q).reset();  // dropped while queued
+  EXPECT_EQ(first->wait().error, "");
+  EXPECT_EQ(first->wait().body->size(), 100u);
+  EXPECT_EQ(remote_counters().cancelled, 1u);
+  EXPECT_EQ(remote_counters().requests, 1u);
 }
 
 TEST_F(Remote, AnOpenExrStoreReadsToo) {
