@@ -76,14 +76,15 @@ gtest_discover_tests(curves_tests DISCOVERY_TIMEOUT 60)
 add_subdirectory(fuzz)
 
 # Stores over HTTP(S) and S3, against a real nginx on 127.0.0.1 (the test
-# starts it: tests/store/remote/nginx_fixture.h).
+# starts it: tests/store/remote/nginx_fixture.h). One ctest each, not one per
+# test: a process makes its server, CA and stores once for all its tests.
 find_package(OpenSSL REQUIRED)
 add_executable(store_remote_tests store/remote/url_test.cpp store/remote/read_planner_test.cpp
   store/remote/http_byte_source_test.cpp store/remote/s3_sigv4_test.cpp store/remote/nginx_fixture.cpp)
 target_link_libraries(store_remote_tests PRIVATE lenswave_pipeline lenswave_store_remote OpenSSL::Crypto GTest::gtest_main)
-gtest_discover_tests(store_remote_tests DISCOVERY_TIMEOUT 60)
+add_test(NAME store_remote_tests COMMAND store_remote_tests)
 add_executable(store_remote_cli_tests store/remote/remote_cli_test.cpp store/remote/nginx_fixture.cpp)
 target_link_libraries(store_remote_cli_tests PRIVATE lenswave_pipeline GTest::gtest_main)
 target_compile_definitions(store_remote_cli_tests PRIVATE LENSWAVE_BIN="$<TARGET_FILE:lenswave>")
 add_dependencies(store_remote_cli_tests lenswave)
-gtest_discover_tests(store_remote_cli_tests DISCOVERY_TIMEOUT 60)
+add_test(NAME store_remote_cli_tests COMMAND store_remote_cli_tests)

@@ -139,9 +139,9 @@ NginxFixture::NginxFixture() {
   // A CA, and a certificate for localhost and 127.0.0.1 signed by it.
   ca_ = dir_ + "/ca.pem";
   const std::string d = dir_;
-  run("openssl req -x509 -newkey rsa:2048 -nodes -days 2 -subj /CN=lenswave-test-ca -keyout " + d + "/ca.key -out " + ca_);
+  run("openssl req -x509 -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -days 2 -subj /CN=lenswave-test-ca -keyout " + d + "/ca.key -out " + ca_);
   std::ofstream(d + "/ext.cnf") << "subjectAltName=DNS:localhost,IP:127.0.0.1\n";
-  run("openssl req -newkey rsa:2048 -nodes -subj /CN=localhost -keyout " + d + "/server.key -out " + d + "/server.csr");
+  run("openssl req -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -subj /CN=localhost -keyout " + d + "/server.key -out " + d + "/server.csr");
   run("openssl x509 -req -in " + d + "/server.csr -CA " + ca_ + " -CAkey " + d + "/ca.key -CAcreateserial -days 2 -extfile " +
       d + "/ext.cnf -out " + d + "/server.pem");
   http_ = free_port();
