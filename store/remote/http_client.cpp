@@ -298,11 +298,10 @@ void set_up(Transfer& t) {
   if (!t.left_origin) {
     for (const std::string& header : o.headers) h = curl_slist_append(h, header.c_str());
     if (q.aws) {
-      // Debian's libcurl 7.88 signs the hash of the empty body of a GET but
-      // does not send x-amz-content-sha256, which S3 requires: send that
-      // same hash (S3 checks the header against the signed value).
-      h = curl_slist_append(
-          h, "x-amz-content-sha256: e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+      // Debian's libcurl 7.88 does not send x-amz-content-sha256, which S3
+      // requires; given one, it signs the request with its value as the
+      // payload hash (tests/store/remote/s3_sigv4_test.cpp checks that).
+      h = curl_slist_append(h, "x-amz-content-sha256: UNSIGNED-PAYLOAD");
       if (!q.aws->session_token.empty())
         h = curl_slist_append(h, ("x-amz-security-token: " + q.aws->session_token).c_str());
       const std::string sigv4 = "aws:amz:" + q.aws->region + ":s3";

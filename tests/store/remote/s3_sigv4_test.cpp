@@ -124,7 +124,7 @@ TEST(SigV4, RequestsForAnS3StoreVerifyAsS3WouldCheckThem) {
   ASSERT_EQ(line.authorization.rfind("AWS4-HMAC-SHA256 ", 0), 0u) << line.authorization;
   EXPECT_EQ(line.authorization.find(secret), std::string::npos);
   EXPECT_EQ(field(line.authorization, "Credential"), "AKIDEXAMPLE/" + line.amz_date.substr(0, 8) + "/us-west-2/s3/aws4_request");
-  EXPECT_EQ(line.amz_sha256, kEmptyHash);  // S3 requires the header; 7.88 would not send it
+  EXPECT_EQ(line.amz_sha256, "UNSIGNED-PAYLOAD");  // S3 requires the header; 7.88 would not send it
   // Rebuild the signature from what nginx received.
   const std::map<std::string, std::string> received = {{"host", line.host},
                                                        {"range", line.range},
