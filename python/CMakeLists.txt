@@ -17,7 +17,7 @@ pybind11_add_module(lenswave_python MODULE
   transform_binding.cpp)
 set_target_properties(lenswave_python PROPERTIES OUTPUT_NAME lenswave LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(lenswave_python PRIVATE LENSWAVE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(lenswave_python PRIVATE lenswave_pipeline)
+target_link_libraries(lenswave_python PRIVATE lenswave_pipeline ${CMAKE_DL_LIBS})
 
 # Where `import lenswave` finds it: the interpreter's own site directory for
 # local installs (Debian: /usr/local/lib/python3.X/dist-packages, not dpkg's).
@@ -28,6 +28,14 @@ install(TARGETS lenswave_python LIBRARY DESTINATION ${LENSWAVE_PYTHON_SITE} COMP
 # The OpenImageIO module beside it: io/image_backend.cpp looks for it in the
 # folder of the library holding io/'s code, here the extension's own.
 install(TARGETS lenswave_oiio LIBRARY DESTINATION ${LENSWAVE_PYTHON_SITE} COMPONENT python)
+
+# The pure-Python submodules (lenswave.distributed): the folder lenswave/
+# beside the extension, which module.cpp gives as the package's __path__.
+set(LENSWAVE_PYTHON_SUBMODULES lenswave/distributed.py)
+foreach(file ${LENSWAVE_PYTHON_SUBMODULES})
+  configure_file(${file} ${CMAKE_CURRENT_BINARY_DIR}/${file} COPYONLY)
+  install(FILES ${file} DESTINATION ${LENSWAVE_PYTHON_SITE}/lenswave COMPONENT python)
+endforeach()
 
 if(LENSWAVE_TESTS)
   # pytest against the module in this build folder (PYTHONPATH comes before

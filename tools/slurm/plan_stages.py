@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""Prints the stages of a `lenswave plan` as submit.sh submits them: one line
+per stage, in the order the stages first appear in the plan's `tasks`,
+"STAGE ARRAY_SPEC", the spec being the stage's task ids as sbatch --array
+ranges ("0-3,7"). A task may only need tasks of earlier stages, since each
+stage's array waits for the whole previous array (afterok) and nothing else;
+a plan that breaks this is refused with one line.
+
+Usage: plan_stages.py PLAN.json
+"""
+import json
+import sys
+
+
+def array_spec(ids):
+    """Sorted ids as ranges: [0, 1, 2, 5] -> "0-2,5"."""
+    ids = sorted(ids)
+    runs, start = [], ids[0]
+    for prev, cur in zip(ids, ids[1:] + [None]):
+        if cur != prev + 1:
+            runs.append(str(start) if start == prev else f"{start}-{prev}")
+            start = cur
+    return ",".join(runs)
+
+
+def stages(plan):
+    """[(stage, [ids])] in order of first appearance; checks the ordering."""
+    order, ids, stage_of = [], {}, {}
+    for t in plan["tasks"]:
+        i = t["id"]
+        if not isinstance(i, int) or isinstance(i, bool) or i < 0:
+            raise ValueError(f"task id {i!r} is not a non-negative integer (an sbatch array index)")
+        if t["stage"] not in ids:
+            order.append(t["stage"])
+            ids[t["stage"]] = []
+        ids[t["stage"]].append(i)
+        stage_of[i] = t["stage"]
+    rank = {s: k for k, s in enumerate(order)}
+    for t in plan["tasks"]:
+        for n in t.get("needs", []):
+            if n not in stage_of:
+                raise ValueError(f"task {t['id']} needs task {n!r}, which the plan does not have")
+            if rank[stage_of[n]] >= rank[t["stage"]]:
+                raise ValueError(f"task {t['id']} (stage {t['stage']}) needs task {n} of stage "
+                                 f"{stage_of[n]}, which does not come before it")
+    return [(s, ids[s]) for s in order]
+
+
+def main():
+    path = sys.argv[1]
+    try:
+        with open(path) as f:
+            plan = json.load(f)
+        result = stages(plan)
+        if not result:
+            raise ValueError("the plan has no tasks")
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        reason = f"no {e}" if isinstance(e, KeyError) else str(e)
+        print(f"submit.sh: {path}: {reason}", file=sys.stderr)
+        sys.exit(1)
+    for stage, ids in result:
+        print(stage, array_spec(ids))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Builds a store on a Slurm cluster: writes the plan with `lenswave plan`,
+# then submits one sbatch array per stage of the plan (array index = task
+# id, each element `lenswave build-task PLAN ID`), every array chained to the
+# previous one with --dependency=afterok, and `lenswave merge PLAN` last.
+#
+# Usage: tools/slurm/submit.sh INPUT... -o STORE --tasks N [build options]
+#   The arguments are those of `lenswave plan` (the options of `lenswave build`).
+#   Prints one line per submitted job, "STAGE JOBID", the merge last, and exits;
+#   the store appears when the merge job has finished (squeue shows the rest).
+#
+# The folder of STORE and the inputs must be on a file system every node sees
+# (the plan, the part files and the store are written there). Environment:
+#   LENSWAVE          the lenswave program, on every node (default: lenswave on PATH)
+#   SBATCH_PARTITION, SBATCH_ACCOUNT, SBATCH_TIMELIMIT, ...   read by sbatch itself
+#   LENSWAVE_SBATCH_ARGS   more sbatch options for every job, split on spaces
+#                          (e.g. "--cpus-per-task=4 --mem=4G")
+# Job logs: STORE.slurm/<job name>_<job id>_<task id>.out
+# If a task fails, the arrays after it and the merge are cancelled by Slurm
+# (--kill-on-invalid-dep=yes) instead of waiting for ever.
+set -euo pipefail
+
+lenswave=${LENSWAVE:-lenswave}
+die() { echo "submit.sh: $*" >&2; exit 1; }
+
+store=
+prev=
+for a in "$@"; do
+  [ "$prev" = "-o" ] && store=$a
+  prev=$a
+done
+[ -n "$store" ] || die "no -o STORE (usage: tools/slurm/submit.sh INPUT... -o STORE --tasks N [build options])"
+command -v sbatch >/dev/null || die "sbatch not found (is this a Slurm login node?)"
+command -v "$lenswave" >/dev/null || die "$lenswave: not found (set LENSWAVE to the lenswave program)"
+command -v python3 >/dev/null || die "python3 not found (it reads the plan's JSON)"
+
+# The plan command prints the plan's path; relative paths would depend on the
+# folder each job starts in, so the path handed to the jobs is absolute.
+plan=$("$lenswave" plan "$@" | tail -n 1)
+[ -f "$plan" ] || die "lenswave plan printed '$plan', which is not a file"
+plan=$(realpath "$plan")
+logs=$(realpath -m "$store.slurm")
+mkdir -p "$logs"
+
+# One line per stage, in the plan's order: "STAGE ARRAY_SPEC" (ids as ranges).
+stages=$(python3 "$(dirname "$0")/plan_stages.py" "$plan")
+
+extra=()
+# shellcheck disable=SC2206  # split on spaces on purpose
+[ -n "${LENSWAVE_SBATCH_ARGS:-}" ] && extra=($LENSWAVE_SBATCH_ARGS)
+
+submitted=()
+# A failed sbatch leaves no half-submitted chain behind.
+cancel_submitted() { [ ${#submitted[@]} -gt 0 ] && scancel "${submitted[@]}" 2>/dev/null; true; }
+trap 'cancel_submitted' ERR
+
+after=
+submit() {  # NAME OUTPUT_PATTERN COMMAND [sbatch options...]: chained after the last one
+  local name=$1 output=$2 command=$3; shift 3
+  local id
+  id=$(sbatch --parsable --job-name="lenswave-$name" --output="$logs/$output" --kill-on-invalid-dep=yes \
+              ${after:+--dependency=afterok:$after} "${extra[@]}" "$@" --wrap="$command")
+  id=${id%%;*}  # "ID;CLUSTER" on federated clusters
+  submitted+=("$id")
+  echo "$name $id"
+  after=$id
+}
+
+while read -r stage spec; do
+  submit "$stage" '%x_%A_%a.out' "exec $(printf '%q ' "$lenswave" build-task "$plan")\"\$SLURM_ARRAY_TASK_ID\"" \
+         --array="$spec"
+done <<< "$stages"
+submit merge '%x_%j.out' "exec $(printf '%q ' "$lenswave" merge "$plan")"
