@@ -41,8 +41,15 @@ if(LENSWAVE_TESTS)
   # pytest against the module in this build folder (PYTHONPATH comes before
   # the installed copy) and this build's command line.
   add_test(NAME python_module
-           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+                   --ignore=${CMAKE_CURRENT_SOURCE_DIR}/tests/test_distributed.py)
   set_tests_properties(python_module PROPERTIES
     ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:lenswave_python>;LENSWAVE_CLI=$<TARGET_FILE:lenswave>"
     TIMEOUT 1500)
+  # lenswave.distributed on a Dask scheduler and two workers it starts on 127.0.0.1.
+  add_test(NAME python_distributed
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_distributed.py)
+  set_tests_properties(python_distributed PROPERTIES
+    ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:lenswave_python>;LENSWAVE_CLI=$<TARGET_FILE:lenswave>"
+    TIMEOUT 300)
 endif()

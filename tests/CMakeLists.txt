@@ -74,3 +74,5 @@ gtest_discover_tests(curves_tests DISCOVERY_TIMEOUT 60)
 
 # Fuzz targets: their corpora and found crashes replayed (tests/fuzz/).
 add_subdirectory(fuzz)
+# Slurm (and, in python/, Dask) engines with daemons of their own.
+add_subdirectory(engines)

@@ -10,6 +10,7 @@ packages=(
   python3-numpy python3-pywt python3-pytest pybind11-dev python3-pybind11 time
   libtiff-dev libpng-dev gdal-bin libopenjp2-tools
   clang libclang-rt-14-dev
+  slurm-wlm munge python3-distributed   # the engines' tests: a single-node Slurm, a Dask scheduler and workers
 )
 missing=()
 for p in "${packages[@]}"; do

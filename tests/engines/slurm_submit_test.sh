@@ -22,6 +22,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
 submit="$repo/tools/slurm/submit.sh"
 
+# Debian's python3 (the one the project uses) before any other on PATH.
+export PATH="/usr/bin:$PATH"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 for p in munged slurmctld slurmd sbatch squeue sinfo scontrol scancel python3; do
   command -v "$p" >/dev/null || fail "$p not found: install slurm-wlm and munge (tools/install_deps.sh)"

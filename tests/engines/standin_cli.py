@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """A stand-in for `lenswave plan`, `build-task PLAN I` and `merge PLAN`
 (the distcore branch), made of the commands that exist today: `build
 --slices A-B` and `merge RANGE.lws... -o STORE`. The engine tests use it only
