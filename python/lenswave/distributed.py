@@ -5,7 +5,8 @@
     client = Client("tcp://scheduler:8786")
     s = lenswave.distributed.build(["scan/"], "scan.lws", client, tasks=64, levels=5)
 
-The plan is written on this machine (`lenswave plan`); each stage of it is
+The plan is written on this machine (`lenswave plan`, to STORE.plan.json
+unless plan= says where); each stage of it is
 one `client.map` of `lenswave build-task PLAN ID` over the stage's tasks
 (pure=False: a task is run, never taken from a cache; retries=2: a task that
 fails is run again, twice at most), each stage waiting for the previous one;
@@ -37,8 +38,9 @@ def build(inputs, store, client, tasks, *, cli=None, retries=2, **options):
     (lenswave.open).
 
     inputs   a path or a list of paths (files, folders, quoted globs), as `lenswave build INPUT...`
-    options  the options of `lenswave build` as keywords (levels=5, tile_size=64,
-             raw="512x512x8:uint8", threads=1, quiet=True, ...; see cli_options)
+    options  the options of `lenswave plan` (those of `lenswave build`) as keywords
+             (levels=5, tile_size=64, raw="512x512x8:uint8", threads=1, plan="x.json", ...;
+             see cli_options); the plan goes to `plan`, default STORE.plan.json
     cli      the lenswave program on the workers (default: $LENSWAVE_CLI, else
              lenswave on this machine's PATH, made absolute)
     retries  how often a failed task is run again (client.map's retries)
@@ -51,17 +53,14 @@ def build(inputs, store, client, tasks, *, cli=None, retries=2, **options):
         raise ValueError(f"tasks wants a positive integer, got {tasks!r}")
     cli = _resolve_cli(cli)
     store = os.path.abspath(os.fspath(store))
+    plan_path = os.path.abspath(options["plan"]) if options.get("plan") else store + ".plan.json"
     try:
-        printed = _run([cli, "plan", *map(os.fspath, inputs), "-o", store, "--tasks", str(tasks),
-                        *cli_options(options)]).strip().splitlines()
-        plan_path = os.path.abspath(printed[-1]) if printed else ""
-        if not os.path.isfile(plan_path):
-            raise TaskFailed(f"lenswave plan printed {plan_path!r}, which is not a plan file")
+        _run([cli, "plan", *map(os.fspath, inputs), "-o", store, "--tasks", str(tasks), *cli_options(options)])
         with open(plan_path) as f:
             plan = json.load(f)
         for stage, ids in _stages(plan):
             futures = client.map(_run, [[cli, "build-task", plan_path, str(i)] for i in ids],
-                                 key=[f"lenswave-{stage}-{i}-{os.urandom(4).hex()}" for i in ids],
+                                 key=[f"lenswave-stage{stage}-task{i}-{os.urandom(4).hex()}" for i in ids],
                                  pure=False, retries=retries)
             client.gather(futures)
         client.submit(_run, [cli, "merge", plan_path], key=f"lenswave-merge-{os.urandom(4).hex()}",
@@ -73,7 +72,7 @@ def build(inputs, store, client, tasks, *, cli=None, retries=2, **options):
 
 def cli_options(options):
     """Keyword options as `lenswave build` flags: tile_size=64 -> --tile-size 64,
-    quiet=True -> --quiet (False and None: left out), spacing=(1, 1, 2) -> --spacing 1,1,2."""
+    allow_nonfinite=True -> --allow-nonfinite (False and None: left out), spacing=(1, 1, 2) -> --spacing 1,1,2."""
     flags = []
     for name, value in options.items():
         flag = "--" + name.replace("_", "-")

@@ -34,7 +34,7 @@ from distributed import Client  # python3-distributed (tools/install_deps.sh); m
 
 W, H, D = 96, 80, 6
 RAW = f"{W}x{H}x{D}:uint8"
-OPTIONS = dict(raw=RAW, threads=1, quiet=True)
+OPTIONS = dict(raw=RAW, threads=1)
 
 
 def has_plan_command():
@@ -199,9 +199,9 @@ def test_a_task_that_always_fails_raises_its_message(lenswave, tmp_path, cluster
 
 def test_cli_options_are_build_flags():
     import lenswave.distributed
-    assert lenswave.distributed.cli_options(dict(tile_size=32, quiet=True, stats=False, levels=None,
-                                                 spacing=(1, 1, 2.5), raw=RAW)) == [
-        "--tile-size", "32", "--quiet", "--spacing", "1,1,2.5", "--raw", RAW]
+    assert lenswave.distributed.cli_options(dict(tile_size=32, allow_nonfinite=True, levels=None,
+                                                 spacing=(1, 1, 2.5), raw=RAW, plan="p.json")) == [
+        "--tile-size", "32", "--allow-nonfinite", "--spacing", "1,1,2.5", "--raw", RAW, "--plan", "p.json"]
 
 
 def test_a_worker_killed_during_a_task_does_not_stop_the_build(lenswave, tmp_path, cluster, cli, volume):

@@ -123,8 +123,8 @@ W, H, D = 96, 80, 6
 b = bytearray(int(127 + 100 * math.sin(x / 7 + z) * math.cos(y / 11)) + (x * y * z) % 7
               for z in range(D) for y in range(H) for x in range(W))
 open("volume.raw", "wb").write(b)'
-opts=(--raw 96x80x6:uint8 --threads 1 --quiet)
-"$real_cli" build volume.raw "${opts[@]}" -o reference.lws
+opts=(--raw 96x80x6:uint8 --threads 1)
+"$real_cli" build volume.raw "${opts[@]}" --quiet -o reference.lws
 
 # Waits until none of the given jobs is queued or running (30 s at most).
 wait_jobs() {

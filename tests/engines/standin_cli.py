@@ -5,13 +5,13 @@
 while the real commands are missing (`lenswave plan --help` fails); every
 other command goes to the real CLI (LENSWAVE_REAL_CLI).
 
-Its plan has two stages, so the engines' chaining is exercised: "slices"
-builds a slice range per task, "join" merges two ranges into one part, and
+Its plan has two stages, so the engines' chaining is exercised: stage 0
+builds a slice range per task, stage 1 merges two ranges into one part, and
 `merge PLAN` joins the parts. A task whose inputs are missing fails with one
 line, as the real build-task does. Only --raw WxHxD inputs (D slices) are
 understood, which is all the tests use.
 
-    standin_cli.py plan INPUT... -o STORE --tasks N [build options]   -> STORE.plan.json
+    standin_cli.py plan INPUT... -o STORE --tasks N [--plan PLAN] [build options]   (default STORE.plan.json)
 """
 import json
 import os
@@ -27,11 +27,13 @@ def fail(command, message):
 
 
 def plan(args):
-    rest, store, tasks = [], None, None
+    rest, store, tasks, path = [], None, None, None
     it = iter(args)
     for a in it:
         if a == "-o":
             store = next(it)
+        elif a == "--plan":
+            path = next(it)
         elif a == "--tasks":
             tasks = int(next(it))
         else:
@@ -45,18 +47,18 @@ def plan(args):
     ranges = [(k * depth // tasks, (k + 1) * depth // tasks - 1) for k in range(tasks)]
     plan = {"store": store, "build_args": rest, "tasks": []}
     for k, (a, b) in enumerate(ranges):
-        plan["tasks"].append({"stage": "slices", "id": k, "slices": [a, b],
+        plan["tasks"].append({"stage": 0, "id": k, "slices": [a, b],
                               "part_file": f"{parts}/slices_{a}-{b}.lws", "needs": []})
     slice_tasks = list(plan["tasks"])
     for j in range(0, len(slice_tasks), 2):
         group = slice_tasks[j:j + 2]
-        plan["tasks"].append({"stage": "join", "id": len(plan["tasks"]),
+        plan["tasks"].append({"stage": 1, "id": len(plan["tasks"]),
                               "part_file": f"{parts}/join_{j // 2}.lws", "needs": [t["id"] for t in group]})
-    path = store + ".plan.json"
+    path = path or store + ".plan.json"
     with open(path + ".tmp", "w") as f:
         json.dump(plan, f, indent=1)
     os.replace(path + ".tmp", path)
-    print(path)
+    print(f"{path}: {len(plan['tasks'])} task(s) in 2 stage(s)", file=sys.stderr)
 
 
 def build_task(path, i):
@@ -70,9 +72,9 @@ def build_task(path, i):
     if missing:
         fail("build-task", f"{path}: task {i} needs {missing[0]}, which is not there yet")
     tmp = task["part_file"] + f".{os.getpid()}.tmp.lws"
-    if task["stage"] == "slices":
+    if task["stage"] == 0:
         a, b = task["slices"]
-        cmd = [REAL, "build", *p["build_args"], "--slices", f"{a}-{b}", "-o", tmp]
+        cmd = [REAL, "build", *p["build_args"], "--slices", f"{a}-{b}", "--quiet", "-o", tmp]
     else:
         cmd = [REAL, "merge", *[by_id[n]["part_file"] for n in task["needs"]], "-o", tmp]
     r = subprocess.run(cmd)
@@ -84,7 +86,7 @@ def build_task(path, i):
 def merge(path):
     with open(path) as f:
         p = json.load(f)
-    parts = [t["part_file"] for t in p["tasks"] if t["stage"] == "join"]
+    parts = [t["part_file"] for t in p["tasks"] if t["stage"] == 1]
     missing = [f for f in parts if not os.path.exists(f)]
     if missing:
         fail("merge", f"{path}: {missing[0]} is not there yet")

@@ -6,7 +6,8 @@
 #
 # Usage: tools/slurm/submit.sh INPUT... -o STORE --tasks N [build options]
 #   The arguments are those of `lenswave plan` (the options of `lenswave build`).
-#   Prints one line per submitted job, "STAGE JOBID", the merge last, and exits;
+#   Prints one line per submitted job, "stageS JOBID" (S: the plan's stage), then
+#   "merge JOBID", and exits;
 #   the store appears when the merge job has finished (squeue shows the rest).
 #
 # The folder of STORE and the inputs must be on a file system every node sees
@@ -24,9 +25,11 @@ lenswave=${LENSWAVE:-lenswave}
 die() { echo "submit.sh: $*" >&2; exit 1; }
 
 store=
+plan=
 prev=
 for a in "$@"; do
-  [ "$prev" = "-o" ] && store=$a
+  case "$prev" in -o|--output) store=$a ;; --plan) plan=$a ;; esac
+  case "$a" in --output=*) store=${a#--output=} ;; --plan=*) plan=${a#--plan=} ;; esac
   prev=$a
 done
 [ -n "$store" ] || die "no -o STORE (usage: tools/slurm/submit.sh INPUT... -o STORE --tasks N [build options])"
@@ -34,11 +37,11 @@ command -v sbatch >/dev/null || die "sbatch not found (is this a Slurm login nod
 command -v "$lenswave" >/dev/null || die "$lenswave: not found (set LENSWAVE to the lenswave program)"
 command -v python3 >/dev/null || die "python3 not found (it reads the plan's JSON)"
 
-# The plan command prints the plan's path; relative paths would depend on the
-# folder each job starts in, so the path handed to the jobs is absolute.
-plan=$("$lenswave" plan "$@" | tail -n 1)
-[ -f "$plan" ] || die "lenswave plan printed '$plan', which is not a file"
-plan=$(realpath "$plan")
+# The plan goes to --plan, else STORE.plan.json. Relative paths would depend
+# on the folder each job starts in, so the path handed to the jobs is absolute.
+"$lenswave" plan "$@"
+plan=$(realpath "${plan:-$store.plan.json}")
+[ -f "$plan" ] || die "$plan: lenswave plan wrote no plan there"
 logs=$(realpath -m "$store.slurm")
 mkdir -p "$logs"
 
@@ -67,7 +70,7 @@ submit() {  # NAME OUTPUT_PATTERN COMMAND [sbatch options...]: chained after the
 }
 
 while read -r stage spec; do
-  submit "$stage" '%x_%A_%a.out' "exec $(printf '%q ' "$lenswave" build-task "$plan")\"\$SLURM_ARRAY_TASK_ID\"" \
+  submit "stage$stage" '%x_%A_%a.out' "exec $(printf '%q ' "$lenswave" build-task "$plan")\"\$SLURM_ARRAY_TASK_ID\"" \
          --array="$spec"
 done <<< "$stages"
 submit merge '%x_%j.out' "exec $(printf '%q ' "$lenswave" merge "$plan")"
