@@ -62,7 +62,11 @@ def build(inputs, store, client, tasks, *, cli=None, retries=2, **options):
             futures = client.map(_run, [[cli, "build-task", plan_path, str(i)] for i in ids],
                                  key=[f"lenswave-stage{stage}-task{i}-{os.urandom(4).hex()}" for i in ids],
                                  pure=False, retries=retries)
-            client.gather(futures)
+            try:
+                client.gather(futures)
+            except BaseException:
+                client.cancel(futures)  # the rest of a failed stage is of no use
+                raise
         client.submit(_run, [cli, "merge", plan_path], key=f"lenswave-merge-{os.urandom(4).hex()}",
                       pure=False, retries=retries).result()
     except TaskFailed as e:

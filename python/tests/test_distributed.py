@@ -32,7 +32,7 @@ from conftest import CLI, REPO, run_cli
 
 from distributed import Client  # python3-distributed (tools/install_deps.sh); missing: the tests fail
 
-W, H, D = 96, 80, 6
+W, H, D = 512, 512, 2  # with tasks=4 `lenswave plan` cuts each slice into bands, in two stages
 RAW = f"{W}x{H}x{D}:uint8"
 OPTIONS = dict(raw=RAW, threads=1)
 
@@ -102,9 +102,9 @@ def cluster(tmp_path_factory, cli):
 
 @pytest.fixture
 def volume(tmp_path):
-    """A 6-slice 8-bit raw volume (smooth, a little texture) and its one-machine build."""
+    """An 8-bit raw volume (smooth, a little texture) and its one-machine build."""
     z, y, x = np.mgrid[0:D, 0:H, 0:W]
-    a = (127 + 100 * np.sin(x / 7 + z) * np.cos(y / 11)).astype(np.uint8) + (x * y * z % 7).astype(np.uint8)
+    a = (127 + 100 * np.sin(x / 7 + z) * np.cos(y / 11)).astype(np.uint8) + (x * y * (z + 1) % 7).astype(np.uint8)
     raw = tmp_path / "volume.raw"
     raw.write_bytes(a.tobytes())
     run_cli("build", raw, "--raw", RAW, "--threads", 1, "--quiet", "-o", tmp_path / "reference.lws")
@@ -162,7 +162,7 @@ def cmdline(pid):
 
 def test_build_equals_the_input_and_the_one_machine_build(lenswave, tmp_path, cluster, cli, volume):
     import lenswave.distributed
-    store = lenswave.distributed.build(volume[0], tmp_path / "store.lws", cluster.client, tasks=3,
+    store = lenswave.distributed.build(volume[0], tmp_path / "store.lws", cluster.client, tasks=4,
                                        cli=cli, **OPTIONS)
     assert store.slices == D  # returned opened
     check_store(lenswave, tmp_path / "store.lws", volume)

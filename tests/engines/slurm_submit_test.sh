@@ -115,15 +115,18 @@ else
   export LENSWAVE="$here/standin_cli.py" LENSWAVE_REAL_CLI="$real_cli"
 fi
 
-# A 6-slice 8-bit volume, smooth with a little texture.
+# Two 512x512 8-bit slices, smooth with a little texture: with --tasks 4,
+# `lenswave plan` cuts each slice into bands, in two stages; the stand-in
+# builds a slice a task and joins them.
 cd "$tmp/work"
 python3 -c '
 import math
-W, H, D = 96, 80, 6
-b = bytearray(int(127 + 100 * math.sin(x / 7 + z) * math.cos(y / 11)) + (x * y * z) % 7
+W, H, D = 512, 512, 2
+b = bytearray(int(127 + 100 * math.sin(x / 7 + z) * math.cos(y / 11)) + (x * y * (z + 1)) % 7
               for z in range(D) for y in range(H) for x in range(W))
 open("volume.raw", "wb").write(b)'
-opts=(--raw 96x80x6:uint8 --threads 1)
+raw=512x512x2:uint8
+opts=(--raw $raw --threads 1)
 "$real_cli" build volume.raw "${opts[@]}" --quiet -o reference.lws
 
 # Waits until none of the given jobs is queued or running (30 s at most).
@@ -143,13 +146,21 @@ job_dependency() { scontrol show job "$1" | sed -n 's/.*Dependency=\([^ ]*\).*/\
 if out=$("$submit" volume.raw --tasks 2 2>&1); then fail "submit.sh without -o succeeded"; fi
 [ "$(echo "$out" | wc -l)" = 1 ] || fail "submit.sh without -o: not one line: $out"
 
-# --- a build in 2 tasks: one array per stage, afterok between them, merge last.
-jobs=$("$submit" volume.raw "${opts[@]}" -o "$tmp/work/store.lws" --tasks 2)
+# --- sbatch refusing the jobs (no such partition): non-zero exit, nothing left queued.
+if LENSWAVE_SBATCH_ARGS=--partition=nosuch "$submit" volume.raw "${opts[@]}" -o "$tmp/work/refused.lws" --tasks 2 \
+     > refused.txt 2>&1; then
+  fail "submit.sh succeeded although sbatch refused the jobs: $(cat refused.txt)"
+fi
+grep -q "^submit.sh: sbatch failed" refused.txt || fail "submit.sh: no message for sbatch's refusal: $(cat refused.txt)"
+[ -z "$(squeue -h)" ] || fail "jobs left queued after a refused submission: $(squeue)"
+
+# --- a build in 4 tasks a stage: one array per stage, afterok between them, merge last.
+jobs=$("$submit" volume.raw "${opts[@]}" -o "$tmp/work/store.lws" --tasks 4)
 echo "$jobs"
 mapfile -t names < <(echo "$jobs" | cut -d' ' -f1)
 mapfile -t ids < <(echo "$jobs" | cut -d' ' -f2)
 n=${#ids[@]}
-[ "$n" -ge 2 ] || fail "expected at least one stage and the merge, got: $jobs"
+[ "$n" -ge 3 ] || fail "expected two stages or more and the merge, got: $jobs"
 [ "${names[n-1]}" = merge ] || fail "the merge is not the last job: $jobs"
 for ((k = 1; k < n; k++)); do
   dep=$(job_dependency "${ids[k]}")
@@ -173,9 +184,9 @@ for ((k = 1; k < n; k++)); do
 done
 
 [ -f store.lws ] || fail "no store after the merge"
-"$real_cli" verify volume.raw --raw 96x80x6:uint8 store.lws > verify.txt ||
+"$real_cli" verify volume.raw --raw $raw store.lws > verify.txt ||
   fail "verify: $(cat verify.txt)"
-[ "$(grep -c 'max abs error 0 ' verify.txt)" = 6 ] || fail "not exact: $(cat verify.txt)"
+[ "$(grep -c 'max abs error 0 ' verify.txt)" = 2 ] || fail "not exact: $(cat verify.txt)"
 info() { "$real_cli" info --json "$1" | python3 -c 'import json, sys; d = json.load(sys.stdin); d.pop("file"); print(json.dumps(d, sort_keys=True))'; }
 [ "$(info store.lws)" = "$(info reference.lws)" ] || fail "header differs from the one-machine build: $(info store.lws)"
 if cmp -s store.lws reference.lws; then

@@ -53,16 +53,16 @@ extra=()
 [ -n "${LENSWAVE_SBATCH_ARGS:-}" ] && extra=($LENSWAVE_SBATCH_ARGS)
 
 submitted=()
-# A failed sbatch leaves no half-submitted chain behind.
-cancel_submitted() { [ ${#submitted[@]} -gt 0 ] && scancel "${submitted[@]}" 2>/dev/null; true; }
-trap 'cancel_submitted' ERR
-
 after=
 submit() {  # NAME OUTPUT_PATTERN COMMAND [sbatch options...]: chained after the last one
   local name=$1 output=$2 command=$3; shift 3
   local id
-  id=$(sbatch --parsable --job-name="lenswave-$name" --output="$logs/$output" --kill-on-invalid-dep=yes \
-              ${after:+--dependency=afterok:$after} "${extra[@]}" "$@" --wrap="$command")
+  if ! id=$(sbatch --parsable --job-name="lenswave-$name" --output="$logs/$output" --kill-on-invalid-dep=yes \
+                   ${after:+--dependency=afterok:$after} "${extra[@]}" "$@" --wrap="$command"); then
+    # No half-submitted chain left behind.
+    [ ${#submitted[@]} -eq 0 ] || scancel "${submitted[@]}" 2>/dev/null || true
+    die "sbatch failed for $name (see its message above)${submitted[*]:+; cancelled ${submitted[*]}}"
+  fi
   id=${id%%;*}  # "ID;CLUSTER" on federated clusters
   submitted+=("$id")
   echo "$name $id"

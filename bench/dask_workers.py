@@ -1,0 +1,121 @@
+#!/usr/bin/python3
+"""lenswave.distributed.build with 1 and with 2 Dask workers (--nthreads 1
+each, a scheduler on 127.0.0.1), the same plan, against the one-machine
+`lenswave build --threads 1` of the same input: wall time of each, the
+speedup of 2 workers over 1 (target >= 1.7 on a 2-core machine), and whether
+each store is byte-identical (SHA-256) to the one-machine build.
+
+    PYTHONPATH=build/python bench/dask_workers.py [--side 32768] [--tasks 8] [--work /tmp/lenswave_dask]
+    PYTHONPATH=build/python bench/dask_workers.py --input V.raw --raw 8192x8192x8:uint8 --standin
+
+The default input is a SIDE x SIDE 8-bit TIFF (build/bench/make_big_image,
+1 GiB at 32768; ~4 GiB of disk in --work). --standin runs the tasks through
+tests/engines/standin_cli.py (slice ranges of a --raw stack) where
+`lenswave plan` is missing. Figures: one run, ratios; the machine is shared.
+"""
+import argparse
+import hashlib
+import json
+import os
+import pathlib
+import shutil
+import socket
+import subprocess
+import sys
+import time
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+
+
+def sha256(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def with_workers(n, work, fn):
+    """Runs fn(client) on a fresh scheduler with n single-threaded workers."""
+    from distributed import Client
+    port = free_port()
+    logs = open(work / f"dask_{n}.log", "w")
+    procs = [subprocess.Popen(["dask", "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+                              stdout=logs, stderr=subprocess.STDOUT)]
+    procs += [subprocess.Popen(["dask", "worker", f"tcp://127.0.0.1:{port}", "--nthreads", "1", "--nworkers", "1",
+                                "--no-dashboard", "--local-directory", str(work / f"worker{k}")],
+                               stdout=logs, stderr=subprocess.STDOUT) for k in range(n)]
+    try:
+        with Client(f"tcp://127.0.0.1:{port}", timeout=60) as client:
+            client.wait_for_workers(n, timeout=120)
+            return fn(client)
+    finally:
+        for p in procs:
+            p.kill()
+            p.wait()
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--side", type=int, default=32768)
+    ap.add_argument("--input")
+    ap.add_argument("--raw")
+    ap.add_argument("--tasks", type=int, default=8)
+    ap.add_argument("--work", default="/tmp/lenswave_dask")
+    ap.add_argument("--cli", default=str(REPO / "build" / "cli" / "lenswave"))
+    ap.add_argument("--standin", action="store_true")
+    args = ap.parse_args()
+    import lenswave.distributed
+
+    work = pathlib.Path(args.work)
+    work.mkdir(parents=True, exist_ok=True)
+    real = os.path.abspath(args.cli)
+    cli = real
+    if args.standin:
+        os.environ["LENSWAVE_REAL_CLI"] = real
+        cli = str(REPO / "tests" / "engines" / "standin_cli.py")
+    inp = args.input
+    if not inp:
+        inp = str(work / f"big_{args.side}.tif")
+        if not os.path.exists(inp):
+            subprocess.run([str(REPO / "build" / "bench" / "make_big_image"), inp, str(args.side)], check=True)
+    options = dict(threads=1)
+    if args.raw:
+        options["raw"] = args.raw
+    raw_flags = ["--raw", args.raw] if args.raw else []
+
+    t = time.monotonic()
+    subprocess.run([real, "build", inp, *raw_flags, "--threads", "1", "--quiet", "-o", str(work / "one_machine.lws")],
+                   check=True)
+    one_machine = time.monotonic() - t
+    reference = sha256(work / "one_machine.lws")
+    result = {"input": inp, "tasks": args.tasks, "one_machine_build_s": round(one_machine, 1),
+              "load_before": os.getloadavg()[0]}
+    for n in (1, 2):
+        store = work / f"workers_{n}.lws"
+        for p in (store, pathlib.Path(f"{store}.parts"), pathlib.Path(f"{store}.plan.json")):
+            shutil.rmtree(p, ignore_errors=True) if p.is_dir() else p.unlink(missing_ok=True)
+
+        def run(client):
+            t = time.monotonic()
+            lenswave.distributed.build(inp, store, client, tasks=args.tasks, cli=cli, **options)
+            return time.monotonic() - t
+
+        wall = with_workers(n, work, run)
+        result[f"workers_{n}_s"] = round(wall, 1)
+        result[f"workers_{n}_identical"] = sha256(store) == reference
+        print(f"{n} worker(s): {wall:.1f} s, byte-identical to build: {result[f'workers_{n}_identical']}",
+              file=sys.stderr)
+    result["speedup_2_over_1"] = round(result["workers_1_s"] / result["workers_2_s"], 2)
+    result["load_after"] = os.getloadavg()[0]
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main()
