@@ -1,8 +1,11 @@
 #!/usr/bin/env python3
 """Prints the stages of a `lenswave plan` as submit.sh submits them: one line
 per stage, in the order the stages first appear in the plan's `tasks`,
-"STAGE ARRAY_SPEC", the spec being the stage's task ids as sbatch --array
-ranges ("0-3,7"). A task may only need tasks of earlier stages, since each
+"STAGE OFFSET ARRAY_SPEC": array element K runs task OFFSET + K. A stage
+whose ids are consecutive (distcore's plans) is "FIRST 0-(N-1)", so arrays
+stay small whatever the ids (Slurm's MaxArraySize, 1001 by default, bounds
+the index); any other is "0 IDS" with the ids as ranges ("0-3,7"). A task
+may only need tasks of earlier stages, since each
 stage's array waits for the whole previous array (afterok) and nothing else;
 a plan that breaks this is refused with one line.
 
@@ -59,7 +62,11 @@ def main():
         print(f"submit.sh: {path}: {reason}", file=sys.stderr)
         sys.exit(1)
     for stage, ids in result:
-        print(stage, array_spec(ids))
+        ids = sorted(ids)
+        if ids == list(range(ids[0], ids[0] + len(ids))):
+            print(stage, ids[0], array_spec([i - ids[0] for i in ids]))
+        else:
+            print(stage, 0, array_spec(ids))
 
 
 if __name__ == "__main__":

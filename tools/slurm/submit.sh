@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds a store on a Slurm cluster: writes the plan with `lenswave plan`,
-# then submits one sbatch array per stage of the plan (array index = task
-# id, each element `lenswave build-task PLAN ID`), every array chained to the
-# previous one with --dependency=afterok, and `lenswave merge PLAN` last.
+# then submits one sbatch array per stage of the plan (element K runs
+# `lenswave build-task PLAN ID`, ID the stage's K-th task id), every array
+# chained to the previous one with --dependency=afterok, and `lenswave merge
+# PLAN` last.
 #
 # Usage: tools/slurm/submit.sh INPUT... -o STORE --tasks N [build options]
 #   The arguments are those of `lenswave plan` (the options of `lenswave build`).
@@ -16,13 +17,15 @@
 #   SBATCH_PARTITION, SBATCH_ACCOUNT, SBATCH_TIMELIMIT, ...   read by sbatch itself
 #   LENSWAVE_SBATCH_ARGS   more sbatch options for every job, split on spaces
 #                          (e.g. "--cpus-per-task=4 --mem=4G")
-# Job logs: STORE.slurm/<job name>_<job id>_<task id>.out
+# Job logs: STORE.slurm/lenswave-stageS_<job id>_<K>.out, lenswave-merge_<job id>.out
 # If a task fails, the arrays after it and the merge are cancelled by Slurm
 # (--kill-on-invalid-dep=yes) instead of waiting for ever.
 set -euo pipefail
 
 lenswave=${LENSWAVE:-lenswave}
 die() { echo "submit.sh: $*" >&2; exit 1; }
+# A path relative to here means nothing on a node.
+case "$lenswave" in */*) lenswave=$(realpath "$lenswave") ;; esac
 
 store=
 plan=
@@ -45,7 +48,7 @@ plan=$(realpath "${plan:-$store.plan.json}")
 logs=$(realpath -m "$store.slurm")
 mkdir -p "$logs"
 
-# One line per stage, in the plan's order: "STAGE ARRAY_SPEC" (ids as ranges).
+# One line per stage, in the plan's order: "STAGE OFFSET ARRAY_SPEC" (element K: task OFFSET + K).
 stages=$(python3 "$(dirname "$0")/plan_stages.py" "$plan")
 
 extra=()
@@ -69,8 +72,8 @@ submit() {  # NAME OUTPUT_PATTERN COMMAND [sbatch options...]: chained after the
   after=$id
 }
 
-while read -r stage spec; do
-  submit "stage$stage" '%x_%A_%a.out' "exec $(printf '%q ' "$lenswave" build-task "$plan")\"\$SLURM_ARRAY_TASK_ID\"" \
-         --array="$spec"
+while read -r stage offset spec; do
+  submit "stage$stage" '%x_%A_%a.out' \
+         "exec $(printf '%q ' "$lenswave" build-task "$plan")\"\$(($offset + SLURM_ARRAY_TASK_ID))\"" --array="$spec"
 done <<< "$stages"
 submit merge '%x_%j.out' "exec $(printf '%q ' "$lenswave" merge "$plan")"
