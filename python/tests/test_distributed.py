@@ -100,9 +100,10 @@ def cluster(tmp_path_factory, cli):
     c.close()
 
 
-@pytest.fixture
-def volume(tmp_path):
+@pytest.fixture(scope="module")
+def volume(tmp_path_factory):
     """An 8-bit raw volume (smooth, a little texture) and its one-machine build."""
+    tmp_path = tmp_path_factory.mktemp("volume")
     z, y, x = np.mgrid[0:D, 0:H, 0:W]
     a = (127 + 100 * np.sin(x / 7 + z) * np.cos(y / 11)).astype(np.uint8) + (x * y * (z + 1) % 7).astype(np.uint8)
     raw = tmp_path / "volume.raw"
@@ -209,8 +210,8 @@ def test_a_worker_killed_during_a_task_does_not_stop_the_build(lenswave, tmp_pat
     import threading
 
     import lenswave.distributed
-    # Every build-task first sleeps 2 s, so there is a running task to kill.
-    slow = wrapper(tmp_path, "slow_cli.sh", '[ "$1" = build-task ] && sleep 2')
+    # Every build-task first sleeps 1 s, so there is a running task to kill.
+    slow = wrapper(tmp_path, "slow_cli.sh", '[ "$1" = build-task ] && sleep 1')
     result = {}
 
     def run():
