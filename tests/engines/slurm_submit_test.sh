@@ -108,7 +108,7 @@ done
 [ "$(sinfo -h -o %T 2>/dev/null)" = idle ] || fail "the node did not come up idle: $(sinfo 2>&1 | tail -n 1)"
 
 # --- the jobs' lenswave: the real one once it plans, the stand-in until then.
-if "$real_cli" --help | grep -qE "^  plan "; then
+if "$real_cli" --help | grep -E "^  plan " >/dev/null; then  # not -q: an early exit is a SIGPIPE under pipefail
   export LENSWAVE="$real_cli"
 else
   echo "note: 'lenswave plan' is missing; the jobs run tests/engines/standin_cli.py (the distcore branch brings the real commands)"
