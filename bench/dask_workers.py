@@ -6,12 +6,11 @@ speedup of 2 workers over 1 (target >= 1.7 on a 2-core machine), and whether
 each store is byte-identical (SHA-256) to the one-machine build.
 
     PYTHONPATH=build/python bench/dask_workers.py [--side 32768] [--tasks 8] [--work /tmp/lenswave_dask]
-    PYTHONPATH=build/python bench/dask_workers.py --input V.raw --raw 8192x8192x8:uint8 --standin
+    PYTHONPATH=build/python bench/dask_workers.py --input V.raw --raw 8192x8192x8:uint8
 
 The default input is a SIDE x SIDE 8-bit TIFF (build/bench/make_big_image,
-1 GiB at 32768; ~4 GiB of disk in --work). --standin runs the tasks through
-tests/engines/standin_cli.py (slice ranges of a --raw stack) where
-`lenswave plan` is missing. Figures: one run, ratios; the machine is shared.
+1 GiB at 32768; ~4 GiB of disk in --work). Figures: one run, ratios; the
+machine is shared.
 """
 import argparse
 import hashlib
@@ -69,17 +68,12 @@ def main():
     ap.add_argument("--tasks", type=int, default=8)
     ap.add_argument("--work", default="/tmp/lenswave_dask")
     ap.add_argument("--cli", default=str(REPO / "build" / "cli" / "lenswave"))
-    ap.add_argument("--standin", action="store_true")
     args = ap.parse_args()
     import lenswave.distributed
 
     work = pathlib.Path(args.work)
     work.mkdir(parents=True, exist_ok=True)
-    real = os.path.abspath(args.cli)
-    cli = real
-    if args.standin:
-        os.environ["LENSWAVE_REAL_CLI"] = real
-        cli = str(REPO / "tests" / "engines" / "standin_cli.py")
+    cli = os.path.abspath(args.cli)
     inp = args.input
     if not inp:
         inp = str(work / f"big_{args.side}.tif")
@@ -91,7 +85,7 @@ def main():
     raw_flags = ["--raw", args.raw] if args.raw else []
 
     t = time.monotonic()
-    subprocess.run([real, "build", inp, *raw_flags, "--threads", "1", "--quiet", "-o", str(work / "one_machine.lws")],
+    subprocess.run([cli, "build", inp, *raw_flags, "--threads", "1", "--quiet", "-o", str(work / "one_machine.lws")],
                    check=True)
     one_machine = time.monotonic() - t
     reference = sha256(work / "one_machine.lws")

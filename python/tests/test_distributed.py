@@ -10,10 +10,6 @@ lenswave.Error with the command's message and writes no store. Byte identity
 with the one-machine build (SHA-256) waits for the format3 branch's
 deterministic commit order: until then that test xfails
 (LENSWAVE_EXPECT_IDENTICAL=1 makes it a plain assertion).
-
-Until `lenswave plan` exists (the distcore branch) the tasks run
-tests/engines/standin_cli.py, which plans slice ranges and joins them with
-the commands of today.
 """
 import hashlib
 import json
@@ -22,13 +18,12 @@ import pathlib
 import signal
 import socket
 import subprocess
-import sys
 import time
 
 import numpy as np
 import pytest
 
-from conftest import CLI, REPO, run_cli
+from conftest import CLI, run_cli
 
 from distributed import Client  # python3-distributed (tools/install_deps.sh); missing: the tests fail
 
@@ -37,24 +32,14 @@ RAW = f"{W}x{H}x{D}:uint8"
 OPTIONS = dict(raw=RAW, threads=1)
 
 
-def has_plan_command():
-    out = subprocess.run([CLI, "--help"], capture_output=True, text=True).stdout
-    return any(line.startswith("  plan ") for line in out.splitlines())
-
-
 @pytest.fixture(scope="module")
 def cli():
-    """The CLI the tasks run. The plan runs here and the tasks on the workers,
-    so both get the environment the stand-in and the test wrappers need
-    (the workers inherit it)."""
-    if has_plan_command():
-        cli = CLI
-    else:
-        print("note: 'lenswave plan' is missing; the tasks run tests/engines/standin_cli.py", file=sys.stderr)
-        cli = str(REPO / "tests" / "engines" / "standin_cli.py")
-        os.environ["LENSWAVE_REAL_CLI"] = CLI
-    os.environ["LENSWAVE_INNER"] = cli
-    return cli
+    """The CLI the tasks run; $LENSWAVE_INNER tells the test wrappers (the
+    workers inherit it)."""
+    out = subprocess.run([CLI, "--help"], capture_output=True, text=True).stdout
+    assert any(line.startswith("  plan ") for line in out.splitlines()), f"{CLI} has no 'plan' command"
+    os.environ["LENSWAVE_INNER"] = CLI
+    return CLI
 
 
 def free_port():

@@ -13,9 +13,6 @@
 # then it is reported, not asserted (LENSWAVE_EXPECT_IDENTICAL=1 asserts it).
 #
 # Usage: slurm_submit_test.sh LENSWAVE_BIN
-# Until `lenswave plan` exists (the distcore branch) the jobs run
-# tests/engines/standin_cli.py, which plans slice ranges and joins them with
-# the commands of today.
 set -euo pipefail
 real_cli=$(realpath "$1")
 here=$(cd "$(dirname "$0")" && pwd)
@@ -107,17 +104,12 @@ for _ in $(seq 150); do
 done
 [ "$(sinfo -h -o %T 2>/dev/null)" = idle ] || fail "the node did not come up idle: $(sinfo 2>&1 | tail -n 1)"
 
-# --- the jobs' lenswave: the real one once it plans, the stand-in until then.
-if "$real_cli" --help | grep -E "^  plan " >/dev/null; then  # not -q: an early exit is a SIGPIPE under pipefail
-  export LENSWAVE="$real_cli"
-else
-  echo "note: 'lenswave plan' is missing; the jobs run tests/engines/standin_cli.py (the distcore branch brings the real commands)"
-  export LENSWAVE="$here/standin_cli.py" LENSWAVE_REAL_CLI="$real_cli"
-fi
+# --- the jobs' lenswave: this build's.
+"$real_cli" --help | grep -E "^  plan " >/dev/null || fail "$real_cli has no 'plan' command"  # not -q: SIGPIPE under pipefail
+export LENSWAVE="$real_cli"
 
 # Two 512x512 8-bit slices, smooth with a little texture: with --tasks 4,
-# `lenswave plan` cuts each slice into bands, in two stages; the stand-in
-# builds a slice a task and joins them.
+# `lenswave plan` cuts each slice into bands, in two stages.
 cd "$tmp/work"
 python3 -c '
 import math
