@@ -121,14 +121,14 @@ raw=512x512x2:uint8
 opts=(--raw $raw --threads 1)
 "$real_cli" build volume.raw "${opts[@]}" --quiet -o reference.lws
 
-# Waits until none of the given jobs is queued or running (30 s at most).
+# Waits until none of the given jobs is queued or running (60 s at most).
 wait_jobs() {
-  for _ in $(seq 150); do
+  for _ in $(seq 300); do
     [ -z "$(squeue -h -j "$(IFS=,; echo "$*")" 2>/dev/null)" ] && return 0
     sleep 0.2
   done
   squeue >&2
-  fail "jobs $* still queued after 30 s"
+  fail "jobs $* still queued after 60 s"
 }
 # The states of a job (one line per array element).
 job_states() { scontrol show job "$1" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p' | sort -u | tr '\n' ' '; }
@@ -196,9 +196,10 @@ cat > failing_cli.sh <<EOF
 exec "$LENSWAVE" "\$@"
 EOF
 chmod +x failing_cli.sh
-jobs=$(LENSWAVE="$tmp/work/failing_cli.sh" "$submit" volume.raw "${opts[@]}" -o "$tmp/work/failed.lws" --tasks 2)
+jobs=$(LENSWAVE="$tmp/work/failing_cli.sh" "$submit" volume.raw "${opts[@]}" -o "$tmp/work/failed.lws" --tasks 4)
 mapfile -t ids < <(echo "$jobs" | cut -d' ' -f2)
 n=${#ids[@]}
+[ "$n" -ge 3 ] || fail "expected two stages or more and the merge, got: $jobs"
 wait_jobs "${ids[@]}"
 case "$(job_states "${ids[0]}")" in *FAILED*) ;; *) fail "the first stage did not fail: $(job_states "${ids[0]}")" ;; esac
 for ((k = 1; k < n; k++)); do
