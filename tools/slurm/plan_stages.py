@@ -49,24 +49,31 @@ def stages(plan):
     return [(s, ids[s]) for s in order]
 
 
+def array_lines(plan):
+    """The lines main prints: "STAGE OFFSET ARRAY_SPEC" per stage."""
+    result = stages(plan)
+    if not result:
+        raise ValueError("the plan has no tasks")
+    lines = []
+    for stage, ids in result:
+        ids = sorted(ids)
+        if ids == list(range(ids[0], ids[0] + len(ids))):
+            lines.append(f"{stage} {ids[0]} {array_spec([i - ids[0] for i in ids])}")
+        else:
+            lines.append(f"{stage} 0 {array_spec(ids)}")
+    return lines
+
+
 def main():
     path = sys.argv[1]
     try:
         with open(path) as f:
-            plan = json.load(f)
-        result = stages(plan)
-        if not result:
-            raise ValueError("the plan has no tasks")
+            lines = array_lines(json.load(f))
     except (OSError, ValueError, KeyError, TypeError) as e:
         reason = f"no {e}" if isinstance(e, KeyError) else str(e)
         print(f"submit.sh: {path}: {reason}", file=sys.stderr)
         sys.exit(1)
-    for stage, ids in result:
-        ids = sorted(ids)
-        if ids == list(range(ids[0], ids[0] + len(ids))):
-            print(stage, ids[0], array_spec([i - ids[0] for i in ids]))
-        else:
-            print(stage, 0, array_spec(ids))
+    print("\n".join(lines))
 
 
 if __name__ == "__main__":
