@@ -38,7 +38,7 @@ def build(inputs, store, client, tasks, *, cli=None, retries=2, **options):
     (lenswave.open).
 
     inputs   a path or a list of paths (files, folders, quoted globs), as `lenswave build INPUT...`
-    options  the options of `lenswave plan` (those of `lenswave build`) as keywords
+    options  `lenswave plan`'s options (the build options it takes) as keywords
              (levels=5, tile_size=64, raw="512x512x8:uint8", threads=1, plan="x.json", ...;
              see cli_options); the plan goes to `plan`, default STORE.plan.json
     cli      the lenswave program on the workers (default: $LENSWAVE_CLI, else
@@ -75,7 +75,7 @@ def build(inputs, store, client, tasks, *, cli=None, retries=2, **options):
 
 
 def cli_options(options):
-    """Keyword options as `lenswave build` flags: tile_size=64 -> --tile-size 64,
+    """Keyword options as command-line flags: tile_size=64 -> --tile-size 64,
     allow_nonfinite=True -> --allow-nonfinite (False and None: left out), spacing=(1, 1, 2) -> --spacing 1,1,2."""
     flags = []
     for name, value in options.items():
