@@ -22,7 +22,7 @@ submit="$repo/tools/slurm/submit.sh"
 # Debian's python3 (the one the project uses) before any other on PATH.
 export PATH="/usr/bin:$PATH"
 fail() { echo "FAIL: $*" >&2; exit 1; }
-for p in munged slurmctld slurmd sbatch squeue sinfo scontrol scancel python3; do
+for p in munged slurmctld slurmd sbatch squeue sinfo scontrol scancel python3 setpriv; do
   command -v "$p" >/dev/null || fail "$p not found: install slurm-wlm and munge (tools/install_deps.sh)"
 done
 [ "$(id -u)" = 0 ] || fail "needs root (slurmd starts the jobs; SlurmUser=root)"
@@ -45,15 +45,23 @@ cleanup() {
   rm -rf "$tmp"
 }
 trap cleanup EXIT
+trap 'exit 1' INT TERM HUP PIPE  # so that cleanup runs on these too
+# Starts a daemon in the background, logging to LOG. It dies with this
+# script even when the script is killed outright (a ctest timeout): setpriv
+# --pdeathsig (util-linux), forked by this shell itself (a function run with
+# & would be a subshell, and the signal would follow that one).
+start_daemon() {  # LOG COMMAND...
+  local log=$1; shift
+  setpriv --pdeathsig KILL -- "$@" > "$log" 2>&1 &
+  pids+=($!)
+}
 
 # --- munged: its own key and socket, so nothing on the machine is touched.
 mkdir -m 700 "$tmp/munge"
 dd if=/dev/urandom of="$tmp/munge/munge.key" bs=1024 count=1 status=none
 chmod 400 "$tmp/munge/munge.key"
-munged --foreground --force --socket="$tmp/munge/socket" --key-file="$tmp/munge/munge.key" \
-       --log-file="$tmp/munge/log" --pid-file="$tmp/munge/pid" --seed-file="$tmp/munge/seed" \
-       > "$tmp/munge/out" 2>&1 &
-pids+=($!)
+start_daemon "$tmp/munge/out" munged --foreground --force --socket="$tmp/munge/socket" \
+  --key-file="$tmp/munge/munge.key" --log-file="$tmp/munge/log" --pid-file="$tmp/munge/pid" --seed-file="$tmp/munge/seed"
 for _ in $(seq 50); do [ -S "$tmp/munge/socket" ] && break; sleep 0.1; done
 [ -S "$tmp/munge/socket" ] || fail "munged did not start: $(cat "$tmp/munge/log" 2>/dev/null)"
 
@@ -94,10 +102,8 @@ MinJobAge=600
 NodeName=$host NodeAddr=127.0.0.1 CPUs=2 RealMemory=500 State=UNKNOWN
 PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 EOF
-slurmctld -D -i > "$tmp/log/slurmctld.out" 2>&1 &
-pids+=($!)
-slurmd -D > "$tmp/log/slurmd.out" 2>&1 &
-pids+=($!)
+start_daemon "$tmp/log/slurmctld.out" slurmctld -D -i
+start_daemon "$tmp/log/slurmd.out" slurmd -D
 for _ in $(seq 150); do
   [ "$(sinfo -h -o %T 2>/dev/null)" = idle ] && break
   sleep 0.2
