@@ -17,7 +17,7 @@ pybind11_add_module(lenswave_python MODULE
   transform_binding.cpp)
 set_target_properties(lenswave_python PROPERTIES OUTPUT_NAME lenswave LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(lenswave_python PRIVATE LENSWAVE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(lenswave_python PRIVATE lenswave_pipeline lenswave_store_remote)
+target_link_libraries(lenswave_python PRIVATE lenswave_pipeline lenswave_store_remote ${CMAKE_DL_LIBS})
 
 # Where `import lenswave` finds it: the interpreter's own site directory for
 # local installs (Debian: /usr/local/lib/python3.X/dist-packages, not dpkg's).
@@ -29,12 +29,27 @@ install(TARGETS lenswave_python LIBRARY DESTINATION ${LENSWAVE_PYTHON_SITE} COMP
 # folder of the library holding io/'s code, here the extension's own.
 install(TARGETS lenswave_oiio LIBRARY DESTINATION ${LENSWAVE_PYTHON_SITE} COMPONENT python)
 
+# The pure-Python submodules (lenswave.distributed): the folder lenswave/
+# beside the extension, which module.cpp gives as the package's __path__.
+set(LENSWAVE_PYTHON_SUBMODULES lenswave/distributed.py)
+foreach(file ${LENSWAVE_PYTHON_SUBMODULES})
+  configure_file(${file} ${CMAKE_CURRENT_BINARY_DIR}/${file} COPYONLY)
+  install(FILES ${file} DESTINATION ${LENSWAVE_PYTHON_SITE}/lenswave COMPONENT python)
+endforeach()
+
 if(LENSWAVE_TESTS)
   # pytest against the module in this build folder (PYTHONPATH comes before
   # the installed copy) and this build's command line.
   add_test(NAME python_module
-           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+                   --ignore=${CMAKE_CURRENT_SOURCE_DIR}/tests/test_distributed.py)
   set_tests_properties(python_module PROPERTIES
     ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:lenswave_python>;LENSWAVE_CLI=$<TARGET_FILE:lenswave>"
     TIMEOUT 1500)
+  # lenswave.distributed on a Dask scheduler and two workers it starts on 127.0.0.1.
+  add_test(NAME python_distributed
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_distributed.py)
+  set_tests_properties(python_distributed PROPERTIES
+    ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:lenswave_python>;LENSWAVE_CLI=$<TARGET_FILE:lenswave>"
+    TIMEOUT 300)
 endif()

@@ -94,3 +94,6 @@ target_link_libraries(store_remote_cli_tests PRIVATE lenswave_pipeline GTest::gt
 target_compile_definitions(store_remote_cli_tests PRIVATE LENSWAVE_BIN="$<TARGET_FILE:lenswave>")
 add_dependencies(store_remote_cli_tests lenswave)
 add_test(NAME store_remote_cli_tests COMMAND store_remote_cli_tests)
+
+# Slurm (and, in python/, Dask) engines with daemons of their own.
+add_subdirectory(engines)

@@ -11,6 +11,7 @@ packages=(
   libtiff-dev libpng-dev gdal-bin libopenjp2-tools
   libcurl4-openssl-dev libssl-dev nginx libnginx-mod-http-lua openssl
   clang libclang-rt-14-dev
+  slurm-wlm munge python3-distributed   # the engines' tests: a single-node Slurm, a Dask scheduler and workers
 )
 missing=()
 for p in "${packages[@]}"; do
