@@ -8,6 +8,7 @@ add_executable(lenswave
   cmd_compress.cpp
   cmd_contours.cpp
   cmd_curve.cpp
+  cmd_export.cpp
   cmd_filters.cpp
   cmd_info.cpp
   cmd_merge.cpp

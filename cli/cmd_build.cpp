@@ -5,6 +5,7 @@
 #include "cli/progress.h"
 #include "common/atomic_file.h"
 #include "common/io_error.h"
+#include "io/gdal_slice_source.h"
 #include "pipeline/store_build.h"
 
 namespace lw::cli {
@@ -14,10 +15,13 @@ void add_build(CLI::App& app) {
       "build",
       "Build the balanced wavelet transform store of an image, a slice stack or a time-lapse.\n"
       "INPUT: an image (any format OpenImageIO reads), a folder of slices, a glob ('s*.png', quoted), a list of\n"
-      "files (natural order: slice2 before slice10), a multi-page TIFF, a NIfTI .nii/.nii.gz, or a raw file with --raw.");
+      "files (natural order: slice2 before slice10), a multi-page TIFF, a NIfTI .nii/.nii.gz, a raw file with --raw, or\n"
+      "a GDAL dataset, read by windows: a VRT mosaic (gdalbuildvrt) of any number of tiles, a COG, JPEG 2000 (.jp2),\n"
+      "NetCDF/HDF (NETCDF:\"f.nc\":var, HDF5:\"f.h5\"://path), GTIFF_DIR:N:f.tif; its georeferencing and CRS are kept.");
   auto inputs = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();
   auto raw = std::make_shared<std::string>();
+  auto band = std::make_shared<std::string>();
   auto slices = std::make_shared<std::string>();
   auto o = std::make_shared<StoreBuildOptions>();
   // The words for what is written, parsed in the callback (CLI11 has checked them).
@@ -59,6 +63,8 @@ void add_build(CLI::App& app) {
   cmd->add_option("--compression", *compression, "OpenEXR stores: zip (default), zips, piz or none")
       ->check(CLI::IsMember({"zip", "zips", "piz", "none"}));
   cmd->add_option("--raw", *raw, "Read INPUT as a raw volume: WxHxD:uint8|uint16|float32[:le|be]");
+  cmd->add_option("--band", *band,
+                  "Bands to keep, 1-based, in this order (--band 3,2,1: a many-band scene's true colour); read with GDAL");
   cmd->add_option("--slices", *slices, "Build only slices A-B (0-based, inclusive) into their own file; join with 'merge'");
   cmd->add_option("--threads", o->build.threads, "Slices built at once (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_option("--spacing", *spacing, "Voxel size X,Y,Z to record (default: from NIfTI, else 1,1,1)");
@@ -81,7 +87,15 @@ void add_build(CLI::App& app) {
         throw IoError(*out, e.what());
       }
     }
-    const auto source = open_slices(*inputs, raw->empty() ? nullptr : &spec);
+    std::vector<int> bands;
+    if (!band->empty()) {
+      try {
+        bands = parse_band_list(*band);
+      } catch (const std::invalid_argument& e) {
+        throw IoError((*inputs)[0], e.what());
+      }
+    }
+    const auto source = open_slices(*inputs, raw->empty() ? nullptr : &spec, bands);
     std::vector<std::string> files = *inputs;
     for (int i = 0; i < source->count(); ++i) files.push_back(source->name(i));
     refuse_output_over_input(*out, files);

@@ -6,6 +6,7 @@
 
 #include "cli/commands.h"
 #include "common/io_error.h"
+#include "io/gdal_slice_source.h"
 #include "io/slice_source.h"
 #include "store/store.h"
 #include "pipeline/reconstruct.h"
@@ -20,6 +21,8 @@ void add_verify(CLI::App& app) {
   auto raw = std::make_shared<std::string>();
   cmd->add_option("INPUT... STORE", *args, "The input(s) as given to 'build', then the store")->required()->expected(2, -1);
   cmd->add_option("--raw", *raw, "The input is a raw volume: WxHxD:uint8|uint16|float32[:le|be]");
+  auto band = std::make_shared<std::string>();
+  cmd->add_option("--band", *band, "The bands given to 'build --band' (1-based: 3,2,1)");
   cmd->callback([=] {
     const std::string store_path = args->back();
     const std::vector<std::string> inputs(args->begin(), args->end() - 1);
@@ -31,7 +34,15 @@ void add_verify(CLI::App& app) {
         throw IoError(inputs[0], e.what());
       }
     }
-    const auto source = open_slices(inputs, raw->empty() ? nullptr : &spec);
+    std::vector<int> bands;
+    if (!band->empty()) {
+      try {
+        bands = parse_band_list(*band);
+      } catch (const std::invalid_argument& e) {
+        throw IoError(inputs[0], e.what());
+      }
+    }
+    const auto source = open_slices(inputs, raw->empty() ? nullptr : &spec, bands);
     const auto store = open_store(store_path);
     const SliceInfo& info = source->info();
     const PixelType type = info.pixel_type;

@@ -19,5 +19,6 @@ void add_tile(CLI::App& app);
 void add_contours(CLI::App& app);
 void add_compress(CLI::App& app);
 void add_curve(CLI::App& app);
+void add_export(CLI::App& app);
 
 }  // namespace lw::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   lw::cli::add_verify(app);
   lw::cli::add_merge(app);
   lw::cli::add_compress(app);
+  lw::cli::add_export(app);
   lw::cli::add_contours(app);
   lw::cli::add_tile(app);
   lw::cli::add_curve(app);

@@ -1,11 +1,15 @@
 # Plain image files to arrays and back: OpenEXR directly for .exr outputs,
 # every other format through OpenImageIO in the module liblenswave_oiio.so,
 # loaded on first use (io/image_backend.h), so that store commands never load
-# OIIO; slice sources over images, stacks, NIfTI and raw volumes. io/ never
+# OIIO; GDAL datasets and COG writing in liblenswave_gdal.so the same way
+# (io/gdal_io.h); slice sources over images, stacks, NIfTI and raw volumes. io/ never
 # includes store/: what a store is, is store/'s business.
 add_library(lenswave_io STATIC
+  gdal_io.cpp
+  gdal_slice_source.cpp
   image_backend.cpp
   image_io.cpp
+  module_loader.cpp
   slice_source.cpp)
 target_include_directories(lenswave_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lenswave_io PUBLIC lenswave_common PkgConfig::OPENEXR ${NIFTI_LIBRARIES} PRIVATE ${CMAKE_DL_LIBS})
@@ -25,3 +29,16 @@ set_property(TARGET lenswave_oiio APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_S
 target_compile_definitions(lenswave_io PRIVATE LENSWAVE_OIIO_MODULE_BUILD_PATH="$<TARGET_FILE:lenswave_oiio>")
 add_dependencies(lenswave_io lenswave_oiio)
 install(TARGETS lenswave_oiio LIBRARY DESTINATION lib/lenswave)
+
+# The GDAL backend (Debian libgdal-dev), loaded on first use as the OIIO one.
+find_package(GDAL CONFIG REQUIRED)
+add_library(lenswave_gdal MODULE gdal_backend.cpp)
+target_include_directories(lenswave_gdal PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(lenswave_gdal PRIVATE GDAL::GDAL)
+set_target_properties(lenswave_gdal PROPERTIES OUTPUT_NAME lenswave_gdal PREFIX "lib"
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/cli CXX_VISIBILITY_PRESET hidden)
+target_link_options(lenswave_gdal PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/gdal_module.map)
+set_property(TARGET lenswave_gdal APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gdal_module.map)
+target_compile_definitions(lenswave_io PRIVATE LENSWAVE_GDAL_MODULE_BUILD_PATH="$<TARGET_FILE:lenswave_gdal>")
+add_dependencies(lenswave_io lenswave_gdal)
+install(TARGETS lenswave_gdal LIBRARY DESTINATION lib/lenswave)

@@ -13,6 +13,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "io/gdal_slice_source.h"
 #include "io/image_io.h"
 #include "common/atomic_file.h"
 #include "common/io_error.h"
@@ -340,21 +341,26 @@ bool is_nifti(const std::string& p) {
   return ends(".nii") || ends(".nii.gz");
 }
 
-std::unique_ptr<SliceSource> from_files(std::vector<std::string> files) {
+std::unique_ptr<SliceSource> from_files(std::vector<std::string> files, const std::vector<int>& bands) {
   std::sort(files.begin(), files.end(), natural_less);
+  if (!bands.empty() || std::any_of(files.begin(), files.end(), is_gdal_input))
+    return open_gdal_slices(files, bands);
   return std::make_unique<FileListSource>(std::move(files));
 }
 
 }  // namespace
 
-std::unique_ptr<SliceSource> open_slices(const std::vector<std::string>& inputs, const RawSpec* raw) {
+std::unique_ptr<SliceSource> open_slices(const std::vector<std::string>& inputs, const RawSpec* raw,
+                                         const std::vector<int>& bands) {
   if (inputs.empty()) throw IoError("(no input)", "give an image, a folder, a glob, a list, a multi-page TIFF or a NIfTI file");
   if (raw) {
     if (inputs.size() != 1) throw IoError(inputs[1], "--raw reads one file");
+    if (!bands.empty()) throw IoError(inputs[0], "--band is for GDAL datasets, not --raw volumes");
     return std::make_unique<RawSource>(inputs[0], *raw);
   }
-  if (inputs.size() > 1) return from_files(inputs);
+  if (inputs.size() > 1) return from_files(inputs, bands);
   const std::string& in = inputs[0];
+  if (is_gdal_input(in)) return open_gdal_slices(inputs, bands);
   std::error_code ec;
   if (std::filesystem::is_directory(in, ec)) {
     const std::set<std::string> exts = image_extensions();
@@ -364,7 +370,7 @@ std::unique_ptr<SliceSource> open_slices(const std::vector<std::string>& inputs,
       if (e.is_regular_file() && exts.count(lower_extension(e.path().extension().string())))
         files.push_back(e.path().string());
     if (files.empty()) throw IoError(in, "no image files in this folder");
-    return from_files(files);
+    return from_files(files, bands);
   }
   if (in.find_first_of("*?[") != std::string::npos) {
     glob_t g;
@@ -373,8 +379,9 @@ std::unique_ptr<SliceSource> open_slices(const std::vector<std::string>& inputs,
       for (size_t i = 0; i < g.gl_pathc; ++i) files.push_back(g.gl_pathv[i]);
     globfree(&g);
     if (files.empty()) throw IoError(in, "no files match this pattern");
-    return from_files(files);
+    return from_files(files, bands);
   }
+  if (!bands.empty()) return open_gdal_slices(inputs, bands);
   if (is_nifti(in)) return std::make_unique<NiftiSource>(in);
   int pages = 1;
   GeoReference geo;

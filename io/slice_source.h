@@ -1,6 +1,6 @@
 // Where a dataset's slices come from: one image, a folder, a glob or a list
 // of images (natural order: slice2 before slice10), a multi-page TIFF, a
-// NIfTI volume, or a raw volume. Slices are read a band of rows at a time,
+// NIfTI volume, a raw volume, or GDAL datasets (io/gdal_slice_source.h). Slices are read a band of rows at a time,
 // so a slice never has to be whole in memory.
 #pragma once
 #include <array>
@@ -50,8 +50,11 @@ struct RawSpec {
 };
 RawSpec parse_raw_spec(const std::string& spec);  // throws std::invalid_argument
 
-// Picks the source for the command line's inputs. Throws IoError.
-std::unique_ptr<SliceSource> open_slices(const std::vector<std::string>& inputs, const RawSpec* raw = nullptr);
+// Picks the source for the command line's inputs. GDAL reads the inputs
+// is_gdal_input (io/gdal_slice_source.h) names, and every input when `bands`
+// (1-based, --band) chooses some. Throws IoError.
+std::unique_ptr<SliceSource> open_slices(const std::vector<std::string>& inputs, const RawSpec* raw = nullptr,
+                                         const std::vector<int>& bands = {});
 
 // One channel of one slice, whole (width x height, row-major). Throws
 // IoError naming the slice's file when it has no such channel.

@@ -33,7 +33,7 @@ add_executable(common_tests common/atomic_file_test.cpp common/georef_test.cpp)
 target_link_libraries(common_tests PRIVATE lenswave_store GTest::gtest_main)
 gtest_discover_tests(common_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(io_tests io/image_io_test.cpp io/slice_source_test.cpp)
+add_executable(io_tests io/image_io_test.cpp io/slice_source_test.cpp io/gdal_slice_source_test.cpp)
 target_link_libraries(io_tests PRIVATE lenswave_io GTest::gtest_main)
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60)
 
@@ -49,7 +49,7 @@ gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
 
 # The real command, run as a user would.
 add_executable(cli_tests cli/lenswave_cli_test.cpp cli/lenswave_images_test.cpp cli/cmd_tile_test.cpp
-  cli/bounded_memory_test.cpp)
+  cli/bounded_memory_test.cpp cli/cmd_export_test.cpp cli/gdal_build_test.cpp)
 target_link_libraries(cli_tests PRIVATE lenswave_pipeline lenswave_curve_files GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE LENSWAVE_BIN="$<TARGET_FILE:lenswave>" LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests lenswave)
