@@ -32,9 +32,10 @@ install(TARGETS lenswave_oiio LIBRARY DESTINATION lib/lenswave)
 
 # The GDAL backend (Debian libgdal-dev), loaded on first use as the OIIO one.
 find_package(GDAL CONFIG REQUIRED)
-add_library(lenswave_gdal MODULE gdal_backend.cpp)
+# libtiff (which libgdal links too) for the GeoTIFF keys (io/geotiff_tags.h).
+add_library(lenswave_gdal MODULE gdal_backend.cpp geotiff_tags.cpp)
 target_include_directories(lenswave_gdal PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(lenswave_gdal PRIVATE GDAL::GDAL)
+target_link_libraries(lenswave_gdal PRIVATE GDAL::GDAL TIFF::TIFF)
 set_target_properties(lenswave_gdal PROPERTIES OUTPUT_NAME lenswave_gdal PREFIX "lib"
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/cli CXX_VISIBILITY_PRESET hidden)
 target_link_options(lenswave_gdal PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/gdal_module.map)

@@ -11,12 +11,15 @@
 #include <cpl_string.h>
 #include <unistd.h>
 
+#include <cstdlib>
+
 #include <algorithm>
 #include <cmath>
 #include <mutex>
 
 #include "common/io_error.h"
 #include "io/gdal_io.h"
+#include "io/geotiff_tags.h"
 
 namespace lw {
 namespace {
@@ -65,45 +68,64 @@ std::string band_name(GDALRasterBand* b, int n) {
   return d && *d ? d : "B" + std::to_string(n);
 }
 
-GeoKey key(int id, const char* name, GeoKey::Kind kind, std::string value) {
-  GeoKey k;
-  k.id = id;
-  k.name = name;
-  k.kind = kind;
-  k.value = std::move(value);
-  return k;
-}
-
-// The CRS as the GeoTIFF keys Lenswave keeps (common/georef.h).
-std::vector<GeoKey> crs_keys(const OGRSpatialReference& in) {
-  std::vector<GeoKey> keys;
-  OGRSpatialReference srs(in);
-  const bool projected = srs.IsProjected();
-  if (!projected && !srs.IsGeographic()) return keys;
-  const char* node = projected ? "PROJCS" : "GEOGCS";
-  const char* auth = srs.GetAuthorityName(node);
-  if (!auth || !EQUAL(auth, "EPSG")) {
-    srs.AutoIdentifyEPSG();
-    auth = srs.GetAuthorityName(node);
+// A scratch TIFF of one pixel in $TMPDIR, removed when done: GeoKeys are
+// translated to and from a CRS by GDAL's own GeoTIFF code (libgeotiff)
+// through it, so a dataset's CRS becomes exactly the keys gdal_translate
+// would write, and a store's keys exactly the CRS GDAL reads from them.
+class ScratchTiff {
+ public:
+  ScratchTiff() {
+    const char* tmp = std::getenv("TMPDIR");
+    path_ = std::string(tmp && *tmp ? tmp : "/tmp") + "/lenswave-geokeys-XXXXXX.tif";
+    const int fd = mkstemps(path_.data(), 4);
+    if (fd < 0) {
+      path_.clear();
+      return;
+    }
+    ::close(fd);
   }
-  const char* code = auth && EQUAL(auth, "EPSG") ? srs.GetAuthorityCode(node) : nullptr;
-  keys.push_back(key(1024, "GTModelTypeGeoKey", GeoKey::kShort, projected ? "1" : "2"));
-  keys.push_back(key(1025, "GTRasterTypeGeoKey", GeoKey::kShort, "1"));  // PixelIsArea: GDAL's corner convention
-  if (const char* name = srs.GetName(); name && *name) keys.push_back(key(1026, "GTCitationGeoKey", GeoKey::kAscii, name));
-  if (projected) keys.push_back(key(3072, "ProjectedCSTypeGeoKey", GeoKey::kShort, code ? code : "32767"));
-  else keys.push_back(key(2048, "GeographicTypeGeoKey", GeoKey::kShort, code ? code : "32767"));
-  return keys;
+  ~ScratchTiff() {
+    if (!path_.empty()) ::unlink(path_.c_str());
+  }
+  // A 1x1 GeoTIFF, georeferenced by `t` and `srs` when given.
+  bool create(const double* t, const OGRSpatialReference* srs) const {
+    GDALDriver* gtiff = GetGDALDriverManager()->GetDriverByName("GTiff");
+    if (path_.empty() || !gtiff) return false;
+    GDALDataset* ds = gtiff->Create(path_.c_str(), 1, 1, 1, GDT_Byte, nullptr);
+    if (!ds) return false;
+    if (t) ds->SetGeoTransform(const_cast<double*>(t));
+    if (srs) ds->SetSpatialRef(srs);
+    GDALClose(ds);
+    return true;
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+std::vector<GeoKey> keys_of(const OGRSpatialReference& srs, const double* t) {
+  const ScratchTiff tiff;
+  if (!tiff.create(t, &srs)) return {};
+  return read_geotiff_tags(tiff.path()).keys;
 }
 
-// The EPSG code of the projected (3072) or geographic (2048) CRS key, 0 when none.
-int epsg_of(const GeoReference& g) {
-  for (int id : {3072, 2048})
-    for (const GeoKey& k : g.keys)
-      if (k.id == id) {
-        const int v = std::atoi(k.value.c_str());
-        if (v > 0 && v != 32767) return v;
-      }
-  return 0;
+// The CRS the keys describe; empty when they describe none.
+OGRSpatialReference crs_of(const GeoReference& g) {
+  OGRSpatialReference srs;
+  if (g.keys.empty()) return srs;
+  const ScratchTiff tiff;
+  if (!tiff.create(nullptr, nullptr)) return srs;
+  try {
+    write_geotiff_tags(tiff.path(), tiff.path(), g);
+  } catch (const IoError&) {
+    return srs;  // keys libtiff cannot write: the COG gets the transform only
+  }
+  GDALDataset* ds = GDALDataset::Open(tiff.path().c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY);
+  if (!ds) return srs;
+  if (const OGRSpatialReference* s = ds->GetSpatialRef()) srs = *s;
+  GDALClose(ds);
+  return srs;
 }
 
 class Dataset : public GdalDataset {
@@ -149,7 +171,7 @@ class Dataset : public GdalDataset {
     if (ds_->GetGeoTransform(t) != CE_None) return g;
     g.valid = true;
     std::copy(t, t + 6, g.transform.begin());
-    if (const OGRSpatialReference* srs = ds_->GetSpatialRef()) g.keys = crs_keys(*srs);
+    if (const OGRSpatialReference* srs = ds_->GetSpatialRef()) g.keys = keys_of(*srs, t);
     return g;
   }
 
@@ -196,10 +218,8 @@ class Cog : public CogWriter {
       double t[6];
       std::copy(spec.geo->transform.begin(), spec.geo->transform.end(), t);
       ds_->SetGeoTransform(t);
-      if (const int epsg = epsg_of(*spec.geo)) {
-        OGRSpatialReference srs;
-        if (srs.importFromEPSG(epsg) == OGRERR_NONE) ds_->SetSpatialRef(&srs);
-      }
+      const OGRSpatialReference srs = crs_of(*spec.geo);
+      if (!srs.IsEmpty()) ds_->SetSpatialRef(&srs);
     }
     if (spec.overviews > 0) {
       std::vector<int> factors;

@@ -30,9 +30,8 @@ class GdalDataset {
   virtual ~GdalDataset() = default;
   virtual const GdalDatasetInfo& info() const = 0;
   // Geotransform and CRS: valid when the dataset has a geotransform. The
-  // CRS becomes GeoTIFF keys: GTModelTypeGeoKey, GTRasterTypeGeoKey (area),
-  // the EPSG code of the projected or geographic CRS (32767 without one)
-  // and GTCitationGeoKey with the CRS's name.
+  // CRS becomes the GeoTIFF keys GDAL writes for it (as gdal_translate to a
+  // GeoTIFF would), so a store of a VRT and of its mosaicked GeoTIFF agree.
   virtual GeoReference georef() const = 0;
   // The window [x0, x0+w) x [y0, y0+h) of `bands` (1-based), as `type`
   // (uint8, uint16, int16, or float for half and float), band after band:
@@ -49,7 +48,7 @@ struct CogSpec {
   int overviews = 0;                  // overview k (1..) is ceil(width / 2^k) x ceil(height / 2^k)
   int tile_size = 256;
   std::string compression = "DEFLATE";  // the COG driver's COMPRESS
-  const GeoReference* geo = nullptr;    // written when valid
+  const GeoReference* geo = nullptr;    // written when valid: the transform, and the CRS its keys describe
   std::string scratch;  // the intermediate tiled GeoTIFF's path (removed by finish and by the destructor)
 };
 class CogWriter {

@@ -76,10 +76,11 @@ std::vector<float> cog_level(const std::string& path, int level, int* w, int* h)
   return out;
 }
 
-// The store's level `level` as the COG holds it: reconstruct --level, and
-// for an integer type rounded and clamped to it.
+// The store's level `level` as the COG holds it: reconstruct --level (level
+// 0 in the input's type, the others float32), and for an integer type
+// rounded and clamped to it.
 std::vector<float> store_level(const std::string& store, int level, PixelType type) {
-  const std::string exr = dir() + "/level" + std::to_string(level) + ".exr";
+  const std::string exr = dir() + "/level" + std::to_string(level) + ".tif";
   const auto r = run("reconstruct " + store + " --level " + std::to_string(level) + " -o " + exr);
   EXPECT_EQ(r.first, 0) << r.second;
   Image img = read_image(exr);
@@ -217,14 +218,17 @@ TEST(CliExport, HelpExplainsAndOnlyGdalCommandsLoadGdal) {
   const std::string png = dir() + "/startup.png", s = dir() + "/startup.lws";
   write_image(png, noise(40, 30, {"Y"}, PixelType::kUInt8, 1), PixelType::kUInt8);
   ASSERT_EQ(run("build " + png + " -o " + s + " --quiet").first, 0);
-  const auto maps_gdal = [](const std::string& args) {
+  // The dynamic loader lists every library it loads (dlopen included).
+  const auto maps = [](const std::string& lib, const std::string& args) {
     const auto r = test::run_command("LD_DEBUG=files " + std::string(LENSWAVE_BIN) + " " + args);
-    return r.second.find("libgdal.so") != std::string::npos;
+    return r.second.find(lib) != std::string::npos;
   };
-  EXPECT_FALSE(maps_gdal("info " + s));
-  EXPECT_FALSE(maps_gdal("build " + png + " -o " + dir() + "/again.lws --quiet"));
-  EXPECT_FALSE(maps_gdal("reconstruct " + s + " --level 1 -o " + dir() + "/l1.exr"));
-  EXPECT_TRUE(maps_gdal("export " + s + " -o " + dir() + "/startup.tif --quiet"));
+  EXPECT_FALSE(maps("libgdal.so", "info " + s));
+  EXPECT_FALSE(maps("libgdal.so", "reconstruct " + s + " --level 1 -o " + dir() + "/l1.exr"));
+  // Debian's OpenImageIO loads libgdal itself (through OpenCV): a PNG
+  // build does not load Lenswave's GDAL module, all the same.
+  EXPECT_FALSE(maps("liblenswave_gdal.so", "build " + png + " -o " + dir() + "/again.lws --quiet"));
+  EXPECT_TRUE(maps("liblenswave_gdal.so", "export " + s + " -o " + dir() + "/startup.tif --quiet"));
 }
 
 }  // namespace
