@@ -23,7 +23,8 @@ void add_export(CLI::App& app) {
       "  out.tif   a Cloud Optimized GeoTIFF (QGIS, GDAL, rasterio): the full image in the input's sample type, the\n"
       "            store's levels 1..L (its own approximations, not resampled) as the overviews, georeferenced as the\n"
       "            store is. Overview k's sample i stands for base pixels [i*2^k, (i+1)*2^k); the filter's sample\n"
-      "            phase (bior2.2: up to 1.5 base pixels) is not carried, as GeoTIFF overviews have no transform.\n"
+      "            phase (bior2.2: +0.5, -0.5, +1.5 base pixels at levels 1-3) is not carried: GeoTIFF overviews\n"
+      "            have no transform of their own. Integer stores round and clamp the overviews to their type.\n"
       "  out.zarr  OME-Zarr (napari, QuPath, Neuroglancer): the levels as its multiscales.");
   auto in = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();

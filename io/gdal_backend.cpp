@@ -133,7 +133,11 @@ class Dataset : public GdalDataset {
   explicit Dataset(const std::string& name) : name_(name) {
     CPLErrorReset();
     ds_ = GDALDataset::Open(name.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY);
-    if (!ds_) throw IoError(name, "GDAL cannot open it: " + last_error("not a raster GDAL reads"));
+    if (!ds_) {
+      VSIStatBufL st;
+      if (name.find(':') == std::string::npos && VSIStatL(name.c_str(), &st) != 0) throw IoError(name, "no such file");
+      throw IoError(name, "GDAL cannot open it: " + last_error("not a raster GDAL reads"));
+    }
     info_.width = ds_->GetRasterXSize();
     info_.height = ds_->GetRasterYSize();
     if (char** sub = ds_->GetMetadata("SUBDATASETS"))
