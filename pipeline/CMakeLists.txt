@@ -7,6 +7,7 @@ add_library(lenswave_pipeline STATIC
   store_merge.cpp
   transform_file.cpp
   reconstruct.cpp
+  reconstruct_bands.cpp
   transform_build.cpp)
 target_include_directories(lenswave_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lenswave_pipeline PUBLIC lenswave_store lenswave_io lenswave_wavelet)

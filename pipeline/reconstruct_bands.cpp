@@ -1,0 +1,123 @@
+#include "pipeline/reconstruct_bands.h"
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "common/io_error.h"
+#include "pipeline/reconstruct.h"
+#include "pipeline/source_errors.h"
+#include "wavelet/color_transform.h"
+#include "wavelet/roi.h"
+
+namespace lw {
+namespace {
+
+bool streams(const PartHeader& h) { return h.layout == Layout::kBalanced && h.fit == Fit::kPad; }
+
+// The whole-image path, handed out by bands (layouts and fits that the
+// query windows do not cover).
+void whole_then_bands(const StoreReader& store, int part, int level, int band_rows, const BandSink& sink) {
+  const Image all = reconstruct_level(store, part, level);
+  Image band;
+  band.channel_names = all.channel_names;
+  band.pixel_type = all.pixel_type;
+  band.width = all.width;
+  for (int y0 = 0; y0 < all.height; y0 += band_rows) {
+    band.height = std::min(band_rows, all.height - y0);
+    band.planes.resize(static_cast<size_t>(band.width) * band.height * all.channels());
+    for (int c = 0; c < all.channels(); ++c)
+      std::copy_n(all.plane(c) + static_cast<size_t>(y0) * all.width, static_cast<size_t>(band.width) * band.height,
+                  band.plane(c));
+    sink(y0, band);
+  }
+}
+
+// Band after band through one query-window reconstructor: T = int32_t for
+// integer-transform parts (exact, then the colour transform undone), float
+// otherwise. Mirrors pipeline/reconstruct.cpp's windows, so that the
+// samples are the very ones the whole level gives.
+template <class T, class Source>
+void stream_bands(const StoreReader& store, int part, int level, int band_rows, const BandSink& sink) {
+  const PartHeader& h = store.header(part);
+  const BalancedScheme& scheme = BalancedScheme::of(h.filter);
+  RoiReconstructor<T> roi(scheme, h.padded_width, h.padded_height, h.levels);
+  const LevelExtent size = original_extent(h, level);
+  const int C = static_cast<int>(h.channels.size());
+  std::vector<int> channels(C);
+  for (int c = 0; c < C; ++c) channels[c] = c;
+  std::vector<Source> sources;
+  for (int c = 0; c < C; ++c) sources.emplace_back(store, part, c);
+  Image band;
+  band.channel_names = h.channels;
+  band.pixel_type = h.pixel_type;
+  band.width = size.width;
+  std::vector<int32_t> ints;  // integer parts: the band before the colour transform
+  for (int y0 = 0; y0 < size.height; y0 += band_rows) {
+    const RoiRequest req{level, 0, y0, size.width, std::min(band_rows, size.height - y0), 0};
+    band.height = req.height;
+    const size_t n = static_cast<size_t>(band.width) * band.height;
+    band.planes.resize(n * C);
+    store.prefetch(part, channels, roi.footprint(req, false));
+    if constexpr (std::is_same_v<T, int32_t>) {
+      ints.resize(n * C);
+      for (int c = 0; c < C; ++c)
+        roi.reconstruct(sources[c], req, PlaneView<int32_t>{ints.data() + c * n, band.width, band.width, band.height});
+      if (h.color != ColorTransform::kNone) inverse_color(h.color, ints.data(), ints.data() + n, ints.data() + 2 * n, n);
+      std::copy(ints.begin(), ints.end(), band.planes.begin());
+    } else {
+      for (int c = 0; c < C; ++c)
+        roi.reconstruct(sources[c], req, PlaneView<float>{band.plane(c), band.width, band.width, band.height});
+    }
+    sink(y0, band);
+  }
+}
+
+}  // namespace
+
+LevelExtent reconstructed_extent(const PartHeader& h, int level) {
+  if (h.fit == Fit::kResample && level == 0) return {h.original_width, h.original_height};
+  return original_extent(h, level);
+}
+
+int default_band_rows(const PartHeader& h, int level, size_t band_bytes) {
+  const LevelExtent size = reconstructed_extent(h, level);
+  const double row_bytes = static_cast<double>(std::max(1, size.width)) * h.channels.size() * sizeof(float);
+  const int tile = std::max(1, h.tile_size);
+  const int rows = static_cast<int>(static_cast<double>(band_bytes) / row_bytes) / tile * tile;
+  return std::max(tile, rows);
+}
+
+size_t band_cache_bytes(const PartHeader& h, int level, int band_rows) {
+  // A band's footprint at level K is about its own rows plus a tile row
+  // above and below for the margins; the coarser levels add a third.
+  const LevelExtent size = reconstructed_extent(h, level);
+  const double tile_rows = band_rows + 2.0 * std::max(1, h.tile_size);
+  const double one = tile_rows * (static_cast<double>(size.width) + h.tile_size) * h.channels.size() * 4 * 4 / 3;
+  return std::max<size_t>(8u << 20, static_cast<size_t>(2 * one));
+}
+
+double whole_level_bytes(const PartHeader& h, int level) {
+  // The whole padded level as float and as the window's working copies
+  // (reconstructor buffers, int32 result, float image, cropped copy): about
+  // 24 bytes a sample, measured.
+  const double samples = static_cast<double>(h.padded_width >> level) * (h.padded_height >> level) * h.channels.size();
+  return 24 * samples;
+}
+
+void reconstruct_level_bands(const StoreReader& store, int part, int level, int band_rows, const BandSink& sink) {
+  const PartHeader& h = store.header(part);
+  if (level < 0 || level > h.levels)
+    throw IoError(store.name(), "level " + std::to_string(level) + " is outside 0.." + std::to_string(h.levels));
+  if (band_rows <= 0) band_rows = default_band_rows(h, level);
+  if (!streams(h)) return whole_then_bands(store, part, level, band_rows, sink);
+  with_source(store.name(), [&] {
+    if (h.transform == TransformKind::kInteger)
+      stream_bands<int32_t, IntegerStoreSource>(store, part, level, band_rows, sink);
+    else
+      stream_bands<float, StoreSource>(store, part, level, band_rows, sink);
+    return 0;
+  });
+}
+
+}  // namespace lw

@@ -1,0 +1,55 @@
+// A level's approximation from a store, band of rows after band of rows, in
+// memory that does not grow with the image. The inverse transform is local
+// (finite filters), so the rows [y0, y1) of level K need only a band of
+// coefficients at each coarser level, plus the filters' margins: each band
+// is a full-width query window (wavelet/roi.h) reconstructed by the same
+// kernels as the whole image, so the bands, stacked, are bit-identical to
+// reconstruct_level(store, part, level) (pipeline/reconstruct.h).
+//
+// Cost: the margins are recomputed per band, about 1 + 1.5 m / B of the
+// whole-image work for B-row bands and filter margin m (a few rows).
+// Memory: a few band-sized buffers per channel, plus the store's tile cache;
+// open the store with band_cache_bytes() to keep that bounded too.
+#pragma once
+#include <cstddef>
+#include <functional>
+
+#include "common/image.h"
+#include "store/store.h"
+
+namespace lw {
+
+// Receives band after band, top to bottom: rows [y0, y0 + band.height) of the
+// result, every channel (band.width is the result's width). The band's
+// storage is reused for the next one: copy what must outlive the call.
+using BandSink = std::function<void(int y0, const Image& band)>;
+
+// The size of reconstruct_level(store, part, level) (crop = true): the
+// level's samples covering the original image (the original size for a
+// resampled build's level 0).
+LevelExtent reconstructed_extent(const PartHeader& h, int level);
+
+// Rows per band that keep one band of every channel, as float, near
+// `band_bytes` (a multiple of the tile size, at least one tile row).
+int default_band_rows(const PartHeader& h, int level, size_t band_bytes = 8u << 20);
+
+// A tile-cache budget for reading `part` band by band: the tiles of about
+// two bands' footprints, every channel (so the coarse tiles the next band
+// shares stay decoded), at least 8 MiB.
+size_t band_cache_bytes(const PartHeader& h, int level, int band_rows);
+
+// reconstruct_level(store, part, level), cropped to the original image, as
+// bands of `band_rows` rows (the last one shorter); band_rows <= 0 picks
+// default_band_rows. Values in the input's units; band.pixel_type is the
+// part's input type. Parts that are not balanced-layout padded builds
+// (other layouts, --fit resample) are reconstructed whole, then handed out
+// by bands. Throws IoError / WaveletError as reconstruct_level does, and
+// whatever `sink` throws (which stops the reconstruction).
+void reconstruct_level_bands(const StoreReader& store, int part, int level, int band_rows, const BandSink& sink);
+
+// Bytes the whole-image path (reconstruct_level) needs for this part and
+// level, roughly: for the one-line "needs about N MiB" of a command that
+// runs out of memory.
+double whole_level_bytes(const PartHeader& h, int level);
+
+}  // namespace lw
