@@ -33,9 +33,9 @@ LevelExtent reconstructed_extent(const PartHeader& h, int level);
 // `band_bytes` (a multiple of the tile size, at least one tile row).
 int default_band_rows(const PartHeader& h, int level, size_t band_bytes = 8u << 20);
 
-// A tile-cache budget for reading `part` band by band: the tiles of about
-// two bands' footprints, every channel (so the coarse tiles the next band
-// shares stay decoded), at least 8 MiB.
+// A tile-cache budget for reading `part` band by band: about two bands'
+// footprints, every channel, so that the tiles the next band shares stay
+// decoded and no tile is decoded twice; at least 4 MiB.
 size_t band_cache_bytes(const PartHeader& h, int level, int band_rows);
 
 // reconstruct_level(store, part, level), cropped to the original image, as

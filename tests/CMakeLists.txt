@@ -43,7 +43,7 @@ target_link_libraries(store_tests PRIVATE lenswave_pipeline GTest::gtest_main)
 gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(pipeline_tests pipeline/store_build_test.cpp pipeline/transform_file_test.cpp
-  pipeline/reconstruct_test.cpp)
+  pipeline/reconstruct_test.cpp pipeline/reconstruct_bands_test.cpp)
 target_link_libraries(pipeline_tests PRIVATE lenswave_pipeline GTest::gtest_main)
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
 

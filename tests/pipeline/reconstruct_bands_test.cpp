@@ -1,0 +1,160 @@
+#include "pipeline/reconstruct_bands.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <random>
+
+#include "common/io_error.h"
+#include "io/slice_source.h"
+#include "pipeline/reconstruct.h"
+#include "pipeline/store_build.h"
+#include "tests/io/io_test_util.h"
+#include "wavelet/filter_set.h"
+
+namespace lw {
+namespace {
+
+// The bands of `level`, stacked, next to the whole-image path's result:
+// the same size, and every sample the same float, bit for bit.
+void expect_bands_equal_whole(const StoreReader& store, int part, int level, int band_rows, const std::string& what) {
+  const Image whole = reconstruct_level(store, part, level);
+  const LevelExtent size = reconstructed_extent(store.header(part), level);
+  ASSERT_EQ(whole.width, size.width) << what;
+  ASSERT_EQ(whole.height, size.height) << what;
+  int next = 0;
+  reconstruct_level_bands(store, part, level, band_rows, [&](int y0, const Image& band) {
+    ASSERT_EQ(y0, next) << what;
+    ASSERT_EQ(band.width, whole.width) << what;
+    ASSERT_GT(band.height, 0) << what;
+    ASSERT_EQ(band.channel_names, whole.channel_names) << what;
+    ASSERT_EQ(band.pixel_type, whole.pixel_type) << what;
+    for (int c = 0; c < band.channels(); ++c)
+      for (int y = 0; y < band.height; ++y)
+        ASSERT_EQ(0, std::memcmp(band.plane(c) + static_cast<size_t>(y) * band.width,
+                                 whole.plane(c) + static_cast<size_t>(y0 + y) * whole.width, sizeof(float) * band.width))
+            << what << ": channel " << c << " row " << y0 + y;
+    next = y0 + band.height;
+  });
+  EXPECT_EQ(next, whole.height) << what;
+}
+
+// Random sizes, depths, filter sets, integer and float transforms, both
+// store formats, gray volumes and RGB images of 8/16-bit and float samples,
+// random band heights (one row up to more than the image): the bands are
+// the whole level, bit for bit, at every level.
+TEST(ReconstructBands, StackedBandsEqualTheWholeLevel) {
+  const std::string dir = test::temp_dir("bands");
+  std::mt19937 rng(20);
+  const std::vector<FilterSet>& sets = filter_sets();
+  const PixelType types[] = {PixelType::kUInt8, PixelType::kUInt16, PixelType::kFloat};
+  int built = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const PixelType t = types[trial % 3];
+    const bool rgb = rng() % 2;
+    const bool lws = rng() % 3 != 0;
+    const bool integer = lws && is_integer(t) && rng() % 2;
+    const int w = 20 + static_cast<int>(rng() % 140), h = 20 + static_cast<int>(rng() % 140);
+    const int depth = rgb ? 1 : 1 + static_cast<int>(rng() % 3);
+    std::vector<std::string> inputs;
+    for (int z = 0; z < depth; ++z) {
+      const std::string in = dir + "/in" + std::to_string(trial) + "_" + std::to_string(z) + ".tif";
+      write_image(in, test::noise_image(w, h, rgb ? std::vector<std::string>{"R", "G", "B"} : std::vector<std::string>{"Y"},
+                                        t, rng()),
+                  t);
+      inputs.push_back(in);
+    }
+    StoreBuildOptions o;
+    o.build.filter = sets[rng() % sets.size()].name;
+    o.build.levels = 1 + static_cast<int>(rng() % 3);
+    o.build.tile_size = 16 << (rng() % 3);
+    o.codec = lws ? StoreCodec::kCompact : StoreCodec::kExr;
+    o.transform = integer ? TransformKind::kInteger : TransformKind::kFloat;
+    if (!integer) o.color = ColorTransform::kNone;
+    const std::string out = dir + "/s" + std::to_string(trial) + (lws ? ".lws" : ".exr");
+    const std::string what = "trial " + std::to_string(trial) + " " + o.build.filter + " " + std::to_string(w) + "x" +
+                             std::to_string(h) + "x" + std::to_string(depth) + (rgb ? " rgb " : " gray ") +
+                             pixel_type_name(t) + (integer ? " integer" : " float") + (lws ? " lws" : " exr");
+    try {
+      build_store(*open_slices(inputs), out, o);
+    } catch (const IoError& e) {  // a depth this size or type cannot take
+      continue;
+    }
+    ++built;
+    const auto store = open_store(out);
+    for (int p = 0; p < store->parts(); ++p)
+      for (int level = 0; level <= store->header(p).levels; ++level) {
+        const int rows = 1 + static_cast<int>(rng() % 70);
+        expect_bands_equal_whole(*store, p, level, rows, what + " part " + std::to_string(p) + " level " +
+                                                             std::to_string(level) + " bands of " + std::to_string(rows));
+        if (HasFatalFailure()) return;
+      }
+  }
+  EXPECT_GE(built, 20);
+}
+
+// Layouts and fits the query windows do not cover go whole, then by bands.
+TEST(ReconstructBands, OtherLayoutsAndResampledBuildsToo) {
+  const std::string dir = test::temp_dir("bands_other");
+  const std::string in = dir + "/in.tif";
+  write_image(in, test::noise_image(78, 46, {"Y"}, PixelType::kUInt8, 4), PixelType::kUInt8);
+  for (int variant = 0; variant < 2; ++variant) {
+    StoreBuildOptions o;
+    o.build.levels = 2;
+    o.codec = StoreCodec::kExr;
+    if (variant == 0) o.build.layout = Layout::kStandard;
+    else o.build.fit = Fit::kResample;
+    const std::string out = dir + "/s" + std::to_string(variant) + ".exr";
+    build_store(*open_slices({in}), out, o);
+    const auto store = open_store(out);
+    for (int level = 0; level <= 2; ++level) expect_bands_equal_whole(*store, 0, level, 7, "variant " + std::to_string(variant));
+  }
+}
+
+TEST(ReconstructBands, BandRowsFollowTheBudget) {
+  PartHeader h;
+  h.original_width = 32768;
+  h.original_height = 32768;
+  h.padded_width = h.padded_height = 32768;
+  h.channels = {"Y"};
+  h.tile_size = 64;
+  // 8 MiB of float rows: 64 rows of 32768 samples.
+  EXPECT_EQ(default_band_rows(h, 0), 64);
+  EXPECT_EQ(default_band_rows(h, 2), 256);
+  h.channels = {"R", "G", "B"};
+  EXPECT_EQ(default_band_rows(h, 0), 64);  // never less than a tile row
+  EXPECT_LT(band_cache_bytes(h, 0, 64), size_t{128} << 20);
+}
+
+// With band_cache_bytes, the bands decode each tile about once: no more
+// tiles than the whole level read through an unbounded cache.
+TEST(ReconstructBands, TheBoundedCacheDecodesEachTileOnce) {
+  const std::string dir = test::temp_dir("bands_cache");
+  const std::string in = dir + "/in.tif";
+  write_image(in, test::noise_image(900, 600, {"R", "G", "B"}, PixelType::kUInt8, 4), PixelType::kUInt8);
+  StoreBuildOptions o;
+  build_store(*open_slices({in}), dir + "/s.lws", o);
+  const auto whole = open_store(dir + "/s.lws", size_t{1} << 30);
+  reconstruct_level(*whole, 0, 0);
+  const PartHeader& h = whole->header(0);
+  const int rows = default_band_rows(h, 0, 1u << 20);
+  ASSERT_LT(rows, 200);  // several bands
+  const auto banded = open_store(dir + "/s.lws", band_cache_bytes(h, 0, rows));
+  reconstruct_level_bands(*banded, 0, 0, rows, [](int, const Image&) {});
+  EXPECT_LE(banded->tiles_read(), whole->tiles_read() * 11 / 10) << "whole level: " << whole->tiles_read();
+}
+
+TEST(ReconstructBands, LevelOutsideTheStoreIsAnError) {
+  const std::string dir = test::temp_dir("bands_err");
+  const std::string in = dir + "/in.tif";
+  write_image(in, test::noise_image(40, 40, {"Y"}, PixelType::kUInt8, 4), PixelType::kUInt8);
+  StoreBuildOptions o;
+  o.build.levels = 2;
+  build_store(*open_slices({in}), dir + "/s.lws", o);
+  const auto store = open_store(dir + "/s.lws");
+  EXPECT_THROW(reconstruct_level_bands(*store, 0, 3, 0, [](int, const Image&) {}), IoError);
+}
+
+}  // namespace
+}  // namespace lw
