@@ -5,6 +5,7 @@
 # includes store/: what a store is, is store/'s business.
 add_library(lenswave_io STATIC
   image_backend.cpp
+  image_band_writer.cpp
   image_io.cpp
   slice_source.cpp)
 target_include_directories(lenswave_io PUBLIC ${PROJECT_SOURCE_DIR})

@@ -50,6 +50,19 @@ struct ImageFileWrite {
   const GeoReference* geo = nullptr;  // written as GeoTIFF tags (set for TIFF files only)
 };
 
+// An image file being written scanline band by scanline band, top to
+// bottom (see ImageBackend::create).
+class ImageRowSink {
+ public:
+  virtual ~ImageRowSink() = default;
+  // Rows [y0, y1), y0 the first row not yet written: interleaved samples of
+  // the file's type for integers, float otherwise. Throws IoError.
+  virtual void write_rows(int y0, int y1, const void* pixels) = 0;
+  // After the last row: closes the file, then adds the GeoTIFF tags.
+  // Throws IoError.
+  virtual void close() = 0;
+};
+
 class ImageBackend {
  public:
   virtual ~ImageBackend() = default;
@@ -58,6 +71,11 @@ class ImageBackend {
   // Writes `file` (the format chosen by its extension); `shown` names it in
   // errors. Throws IoError.
   virtual void write(const std::string& file, const std::string& shown, const ImageFileWrite& image) const = 0;
+  // Opens `file` for writing rows as `image` describes (image.pixels
+  // unused), with the same metadata write() gives; a TIFF of more than
+  // ~4 GiB of samples is a BigTIFF. Throws IoError.
+  virtual std::unique_ptr<ImageRowSink> create(const std::string& file, const std::string& shown,
+                                               const ImageFileWrite& image) const = 0;
   // Resizes one w x h float plane to nw x nh (OIIO's default filter).
   virtual std::vector<float> resize(const float* src, int w, int h, int nw, int nh) const = 0;
   // File extensions OpenImageIO reads, lower case, without dots.

@@ -2,6 +2,7 @@
 // libtiff for the GeoTIFF tags OIIO does not report). Loaded on first use by
 // io/image_backend.cpp; nothing else in Lenswave includes OIIO.
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 
@@ -110,6 +111,44 @@ class OiioReader : public ImageFileReader {
   int subimage_ = 0;
 };
 
+// The ImageSpec write() and create() open a file with.
+OIIO::ImageSpec spec_of(const std::string& file, const ImageFileWrite& im) {
+  OIIO::ImageSpec spec(im.width, im.height, static_cast<int>(im.channel_names.size()), to_oiio(im.type));
+  spec.channelnames = im.channel_names;
+  // Classic TIFF offsets are 32-bit: past ~4 GiB (compression may not
+  // help), BigTIFF, which libtiff and GDAL read alike.
+  const std::string ext = OIIO::Filesystem::extension(file, false);
+  const double bytes = static_cast<double>(im.width) * im.height * im.channel_names.size() * to_oiio(im.type).size();
+  if ((ext == "tif" || ext == "tiff" || ext == "TIF" || ext == "TIFF") && bytes > 3.5 * (1ull << 30))
+    spec.attribute("tiff:bigtiff", 1);
+  return spec;
+}
+
+class OiioRowSink : public ImageRowSink {
+ public:
+  OiioRowSink(std::unique_ptr<OIIO::ImageOutput> out, std::string file, std::string shown, const ImageFileWrite& im)
+      : out_(std::move(out)), file_(std::move(file)), shown_(std::move(shown)), type_(im.type) {
+    if (im.geo && im.geo->valid) geo_ = *im.geo;
+  }
+  void write_rows(int y0, int y1, const void* pixels) override {
+    const OIIO::TypeDesc t = is_integer(type_) ? to_oiio(type_) : OIIO::TypeDesc::FLOAT;
+    if (!out_->write_scanlines(y0, y1, 0, t, pixels))
+      throw IoError(shown_, "cannot write rows " + std::to_string(y0) + ".." + std::to_string(y1 - 1) + ": " +
+                                reason(out_->geterror(), "write failed"));
+  }
+  void close() override {
+    if (!out_->close()) throw IoError(shown_, "cannot write: " + (reason(out_->geterror(), "write failed")));
+    out_.reset();
+    if (geo_.valid) write_geotiff_tags(file_, shown_, geo_);
+  }
+
+ private:
+  std::unique_ptr<OIIO::ImageOutput> out_;
+  std::string file_, shown_;
+  PixelType type_;
+  GeoReference geo_;
+};
+
 class OiioBackend : public ImageBackend {
  public:
   std::unique_ptr<ImageFileReader> open(const std::string& path) const override {
@@ -121,13 +160,20 @@ class OiioBackend : public ImageBackend {
   void write(const std::string& file, const std::string& shown, const ImageFileWrite& im) const override {
     auto out = OIIO::ImageOutput::create(file);
     if (!out) throw IoError(shown, "no image format for this file name: " + (reason(OIIO::geterror(), "unknown extension")));
-    OIIO::ImageSpec spec(im.width, im.height, static_cast<int>(im.channel_names.size()), to_oiio(im.type));
-    spec.channelnames = im.channel_names;
+    const OIIO::ImageSpec spec = spec_of(file, im);
     if (!out->open(file, spec)) throw IoError(shown, (reason(out->geterror(), "cannot create the file")));
     const bool ok = out->write_image(is_integer(im.type) ? to_oiio(im.type) : OIIO::TypeDesc::FLOAT, im.pixels);
     if (!ok || !out->close()) throw IoError(shown, "cannot write: " + (reason(out->geterror(), "write failed")));
     out.reset();
     if (im.geo && im.geo->valid) write_geotiff_tags(file, shown, *im.geo);
+  }
+
+  std::unique_ptr<ImageRowSink> create(const std::string& file, const std::string& shown,
+                                       const ImageFileWrite& im) const override {
+    auto out = OIIO::ImageOutput::create(file);
+    if (!out) throw IoError(shown, "no image format for this file name: " + (reason(OIIO::geterror(), "unknown extension")));
+    if (!out->open(file, spec_of(file, im))) throw IoError(shown, (reason(out->geterror(), "cannot create the file")));
+    return std::make_unique<OiioRowSink>(std::move(out), file, shown, im);
   }
 
   std::vector<float> resize(const float* src, int w, int h, int nw, int nh) const override {

@@ -33,7 +33,7 @@ add_executable(common_tests common/atomic_file_test.cpp common/georef_test.cpp)
 target_link_libraries(common_tests PRIVATE lenswave_store GTest::gtest_main)
 gtest_discover_tests(common_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(io_tests io/image_io_test.cpp io/slice_source_test.cpp)
+add_executable(io_tests io/image_io_test.cpp io/slice_source_test.cpp io/image_band_writer_test.cpp)
 target_link_libraries(io_tests PRIVATE lenswave_io GTest::gtest_main)
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60)
 

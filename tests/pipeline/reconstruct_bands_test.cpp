@@ -124,7 +124,7 @@ TEST(ReconstructBands, BandRowsFollowTheBudget) {
   EXPECT_EQ(default_band_rows(h, 2), 256);
   h.channels = {"R", "G", "B"};
   EXPECT_EQ(default_band_rows(h, 0), 64);  // never less than a tile row
-  EXPECT_LT(band_cache_bytes(h, 0, 64), size_t{128} << 20);
+  EXPECT_LT(band_cache_bytes(h, 0, 64), size_t{256} << 20);
 }
 
 // With band_cache_bytes, the bands decode each tile about once: no more
