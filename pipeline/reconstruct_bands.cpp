@@ -102,12 +102,35 @@ size_t band_cache_bytes(const PartHeader& h, int level, int band_rows) {
   return std::max<size_t>(4u << 20, static_cast<size_t>(2 * bytes));
 }
 
-double whole_level_bytes(const PartHeader& h, int level) {
-  // The whole padded level as float and as the window's working copies
-  // (reconstructor buffers, int32 result, float image, cropped copy): about
-  // 24 bytes a sample, measured.
-  const double samples = static_cast<double>(h.padded_width >> level) * (h.padded_height >> level) * h.channels.size();
-  return 24 * samples;
+double band_reconstruction_bytes(const PartHeader& h, int level, int band_rows) {
+  if (band_rows <= 0) band_rows = default_band_rows(h, level);
+  const double C = static_cast<double>(h.channels.size());
+  if (!streams(h)) {
+    // The whole padded level as the window's working copies: reconstructor
+    // buffers, int32 result, float image, cropped copy (measured: 24 bytes
+    // a sample for 8-bit gray).
+    return 24 * static_cast<double>(h.padded_width >> level) * (h.padded_height >> level) * C;
+  }
+  const LevelExtent size = reconstructed_extent(h, level);
+  // int32 and float copies of every channel, the reconstructor's four
+  // buffers of one channel (with margins), a writer's conversion.
+  const double band = static_cast<double>(size.width) * band_rows * sizeof(float);
+  return (3 * C + 5) * band + static_cast<double>(band_cache_bytes(h, level, band_rows));
+}
+
+std::string out_of_memory_reason(const PartHeader& h, int level, int band_rows) {
+  const auto mib = [](double b) { return std::to_string(static_cast<long long>(b / (1 << 20)) + 1); };
+  const LevelExtent size = reconstructed_extent(h, level);
+  std::string why = "out of memory: level " + std::to_string(level) + " (" + std::to_string(size.width) + "x" +
+                    std::to_string(size.height) + ") needs about " + mib(band_reconstruction_bytes(h, level, band_rows)) +
+                    " MiB";
+  if (!streams(h))
+    why += std::string(" (a ") + (h.fit == Fit::kResample ? "resampled" : layout_name(h.layout)) +
+           " build is reconstructed whole)";
+  if (level < h.levels)
+    why += "; use --level " + std::to_string(level + 1) + " (about " + mib(band_reconstruction_bytes(h, level + 1, 0)) +
+           " MiB) or a window ('lenswave roi')";
+  return why;
 }
 
 void reconstruct_level_bands(const StoreReader& store, int part, int level, int band_rows, const BandSink& sink) {

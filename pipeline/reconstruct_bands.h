@@ -13,6 +13,7 @@
 #pragma once
 #include <cstddef>
 #include <functional>
+#include <string>
 
 #include "common/image.h"
 #include "store/store.h"
@@ -47,9 +48,14 @@ size_t band_cache_bytes(const PartHeader& h, int level, int band_rows);
 // whatever `sink` throws (which stops the reconstruction).
 void reconstruct_level_bands(const StoreReader& store, int part, int level, int band_rows, const BandSink& sink);
 
-// Bytes the whole-image path (reconstruct_level) needs for this part and
-// level, roughly: for the one-line "needs about N MiB" of a command that
-// runs out of memory.
-double whole_level_bytes(const PartHeader& h, int level);
+// Bytes reconstruct_level_bands needs for this part and level, roughly:
+// its band buffers (band_rows <= 0: the default), plus the band cache
+// where it streams; the whole padded level's working copies (about 24
+// bytes a sample) where it does not.
+double band_reconstruction_bytes(const PartHeader& h, int level, int band_rows);
+
+// The one-line reason a command gives when reconstructing this part and
+// level ran out of memory: what it needs, and what to do instead.
+std::string out_of_memory_reason(const PartHeader& h, int level, int band_rows);
 
 }  // namespace lw
