@@ -1,14 +1,18 @@
 // `lenswave verify`: reconstructs every slice of a store and compares it
-// with the input it was built from.
+// with the input it was built from, band of rows by band of rows
+// (pipeline/store_verify.h), stopping at the first slice that differs.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <new>
 
 #include "cli/commands.h"
 #include "common/io_error.h"
 #include "io/slice_source.h"
 #include "store/store.h"
 #include "pipeline/reconstruct.h"
+#include "pipeline/reconstruct_bands.h"
+#include "pipeline/store_verify.h"
 #include "pipeline/transform_build.h"
 
 namespace lw::cli {
@@ -32,10 +36,16 @@ void add_verify(CLI::App& app) {
       }
     }
     const auto source = open_slices(inputs, raw->empty() ? nullptr : &spec);
-    const auto store = open_store(store_path);
+    // Opened once for the header, then with a tile cache sized for bands
+    // (the parts of a store share their geometry).
+    size_t cache = kDefaultTileCacheBytes;
+    {
+      const auto probe = open_store(store_path);
+      if (probe->parts() > 0) cache = band_cache_bytes(probe->header(0), 0, default_band_rows(probe->header(0), 0));
+    }
+    const auto store = open_store(store_path, cache);
     const SliceInfo& info = source->info();
     const PixelType type = info.pixel_type;
-    bool mismatch = false;
     for (int p = 0; p < store->parts(); ++p) {
       const PartHeader& h = store->header(p);
       if (h.slice >= source->count())
@@ -43,39 +53,38 @@ void add_verify(CLI::App& app) {
                                       std::to_string(source->count()) + " slices");
       if (h.original_width != info.width || h.original_height != info.height)
         throw IoError(store_path, "was built from images of another size than " + source->name(h.slice));
-      const Image back = reconstruct_level(*store, p, 0);
       auto rows = source->open(h.slice);
-      const int W = info.width, C = static_cast<int>(info.channels.size());
-      std::vector<float> row(static_cast<size_t>(W) * C);
-      double worst = 0, scale = 0, diff2 = 0, want2 = 0;
-      for (int y = 0; y < info.height; ++y) {
-        rows->next(row.data());
-        for (int c = 0; c < C; ++c)
-          for (int x = 0; x < W; ++x) {
-            const double want = row[static_cast<size_t>(c) * W + x];
-            double got = back.plane(c)[static_cast<size_t>(y) * W + x];
-            if (is_integer(type)) got = std::clamp(std::nearbyint(got), pixel_type_min(type), pixel_type_max(type));
-            if (std::isfinite(want)) {
-              worst = std::max(worst, std::fabs(got - want));
-              scale = std::max(scale, std::fabs(want));
-              diff2 += (got - want) * (got - want);
-              want2 += want * want;
-            }
-          }
+      const bool lossy = !h.lossy.empty();
+      SliceCheck k;
+      try {
+        k = check_slice(*store, p, *rows, type, !lossy);
+      } catch (const std::bad_alloc&) {
+        throw IoError(store_path, out_of_memory_reason(h, 0, 0));
       }
-      const double rel_l2 = want2 > 0 ? std::sqrt(diff2 / want2) : 0;
-      if (!h.lossy.empty()) {  // made by 'compress': report, the loss was asked for
+      const double worst = k.worst, scale = k.scale;
+      const double rel_l2 = k.rel_l2;
+      if (lossy) {  // made by 'compress': report, the loss was asked for
         std::printf("slice %d: relative L2 error %.3f%%, max abs error %g  (lossy store: %s; %s)\n", h.slice,
                     100 * rel_l2, worst, h.lossy.c_str(), source->name(h.slice).c_str());
         continue;
       }
       // Integer data must come back exactly; float data to float32 rounding.
       const bool ok = is_integer(type) ? worst == 0 : worst <= 1e-5 * std::max(1.0, scale);
-      mismatch = mismatch || !ok;
-      std::printf("slice %d: max abs error %g%s  (%s)\n", h.slice, worst, ok ? "" : "  MISMATCH",
-                  source->name(h.slice).c_str());
+      if (ok) {
+        std::printf("slice %d: max abs error %g  (%s)\n", h.slice, worst, source->name(h.slice).c_str());
+        continue;
+      }
+      // The pixel: integer data's first difference (the check stopped
+      // there), float data's largest.
+      char where[200];
+      std::snprintf(where, sizeof where, "pixel (%d, %d) channel %s: %g in the store, %g in the input", k.x, k.y,
+                    h.channels[k.channel].c_str(), k.got, k.want);
+      std::printf("slice %d: %s at %s  MISMATCH  (%s)\n", h.slice, k.stopped ? "first difference" : "max abs error",
+                  where, source->name(h.slice).c_str());
+      std::fflush(stdout);
+      throw IoError(store_path, "does not reproduce its input: slice " + std::to_string(h.slice) + " differs at " +
+                                    where + " (" + source->name(h.slice) + ")");
     }
-    if (mismatch) throw IoError(store_path, "does not reproduce its input (see the slices marked MISMATCH)");
   });
 }
 

@@ -5,6 +5,7 @@ add_library(lenswave_pipeline STATIC
   store_build.cpp
   store_compress.cpp
   store_merge.cpp
+  store_verify.cpp
   transform_file.cpp
   reconstruct.cpp
   reconstruct_bands.cpp
