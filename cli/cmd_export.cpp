@@ -9,6 +9,7 @@
 #include "pipeline/export_cog.h"
 #include "pipeline/export_options.h"
 #include "pipeline/reconstruct.h"
+#include "pipeline/reconstruct_bands.h"
 #include "store/store.h"
 #ifdef LENSWAVE_ZARR_EXPORT
 #include "pipeline/export_zarr.h"
@@ -52,7 +53,14 @@ void add_export(CLI::App& app) {
     if (ext != "tif" && ext != "tiff" && ext != "zarr")
       throw IoError(*out, "the output's extension says what is written: .tif (Cloud Optimized GeoTIFF) or .zarr (OME-Zarr)");
     if (o->tile_size % 16 != 0) throw IoError(*out, "--tile-size must be a multiple of 16, got " + std::to_string(o->tile_size));
-    const auto store = open_store(*in);
+    // Opened once for the header, then with a tile cache sized for the
+    // bands the export reconstructs (bounded memory).
+    size_t cache = kDefaultTileCacheBytes;
+    {
+      const auto probe = open_store(*in);
+      if (probe->parts() > 0 && ext != "zarr") cache = band_cache_bytes(probe->header(0), 0, cog_band_rows(probe->header(0), *o));
+    }
+    const auto store = open_store(*in, cache);
     if (o->slice >= 0) part_of_slice(*store, o->slice);  // a slice the store lacks fails before any work
     ProgressBar bar("export", *quiet);
     const PartHeader& h = store->header(0);

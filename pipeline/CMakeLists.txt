@@ -6,8 +6,10 @@ add_library(lenswave_pipeline STATIC
   store_build.cpp
   store_compress.cpp
   store_merge.cpp
+  store_verify.cpp
   transform_file.cpp
   reconstruct.cpp
+  reconstruct_bands.cpp
   transform_build.cpp
   export_cog.cpp)
 target_include_directories(lenswave_pipeline PUBLIC ${PROJECT_SOURCE_DIR})

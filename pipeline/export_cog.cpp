@@ -9,24 +9,22 @@
 #include "common/io_error.h"
 #include "io/gdal_io.h"
 #include "pipeline/reconstruct.h"
+#include "pipeline/reconstruct_bands.h"
 
 namespace lw {
 namespace {
 
-// Calls `rows(y0, count, planes)` for level `level` of `part`, top to
-// bottom, in bands of rows: planes are the channels, each count x width
-// samples. The one place that reconstructs a level for the export: today
-// reconstruct_level (the whole level at once); a banded reconstruction
-// streams it without changing the callers.
+// Calls `rows(y0, count, width, planes)` for level `level` of `part`, top
+// to bottom, in bands of rows: planes are the channels, each count x width
+// samples. The one place that reconstructs a level for the export:
+// reconstruct_level_bands, in memory that does not grow with the image.
 void for_each_level_band(const StoreReader& store, int part, int level, int band_rows,
                          const std::function<void(int, int, int, const std::vector<const float*>&)>& rows) {
-  const Image img = reconstruct_level(store, part, level);
-  for (int y0 = 0; y0 < img.height; y0 += band_rows) {
-    const int count = std::min(band_rows, img.height - y0);
+  reconstruct_level_bands(store, part, level, band_rows, [&](int y0, const Image& band) {
     std::vector<const float*> planes;
-    for (int c = 0; c < img.channels(); ++c) planes.push_back(img.plane(c) + static_cast<size_t>(y0) * img.width);
-    rows(y0, count, img.width, planes);
-  }
+    for (int c = 0; c < band.channels(); ++c) planes.push_back(band.plane(c));
+    rows(y0, band.height, band.width, planes);
+  });
 }
 
 template <class T>
@@ -40,6 +38,10 @@ void convert(const float* src, size_t n, PixelType type, T* dst) {
 }
 
 }  // namespace
+
+int cog_band_rows(const PartHeader& h, const ExportOptions& o) {
+  return std::max(o.tile_size, default_band_rows(h, 0) / o.tile_size * o.tile_size);
+}
 
 void export_cog(const StoreReader& store, const std::string& out, const ExportOptions& o) {
   int slice = o.slice;
@@ -83,7 +85,7 @@ void export_cog(const StoreReader& store, const std::string& out, const ExportOp
     if (o.progress) o.progress(f);
   };
   report(0);
-  const int band_rows = o.tile_size;
+  const int band_rows = cog_band_rows(h, o);
   std::vector<unsigned char> buffer;
   for (int k = 0; k <= h.levels; ++k) {
     for_each_level_band(store, part, k, band_rows, [&](int y0, int rows, int width, const std::vector<const float*>& planes) {

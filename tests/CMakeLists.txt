@@ -33,7 +33,8 @@ add_executable(common_tests common/atomic_file_test.cpp common/georef_test.cpp)
 target_link_libraries(common_tests PRIVATE lenswave_store GTest::gtest_main)
 gtest_discover_tests(common_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(io_tests io/image_io_test.cpp io/slice_source_test.cpp io/gdal_slice_source_test.cpp)
+add_executable(io_tests io/image_io_test.cpp io/slice_source_test.cpp io/image_band_writer_test.cpp
+  io/gdal_slice_source_test.cpp)
 target_link_libraries(io_tests PRIVATE lenswave_io GTest::gtest_main)
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60)
 
@@ -43,7 +44,7 @@ target_link_libraries(store_tests PRIVATE lenswave_pipeline GTest::gtest_main)
 gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(pipeline_tests pipeline/store_build_test.cpp pipeline/transform_file_test.cpp
-  pipeline/reconstruct_test.cpp)
+  pipeline/reconstruct_test.cpp pipeline/reconstruct_bands_test.cpp)
 target_link_libraries(pipeline_tests PRIVATE lenswave_pipeline GTest::gtest_main)
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
 
