@@ -11,10 +11,8 @@
 #include <cpl_string.h>
 #include <unistd.h>
 
-#include <cstdlib>
-
 #include <algorithm>
-#include <cmath>
+#include <cstdlib>
 #include <mutex>
 
 #include "common/io_error.h"
@@ -205,8 +203,8 @@ class Cog : public CogWriter {
     if (!gtiff) throw IoError(spec.scratch, "GDAL has no GTiff driver");
     const std::string ts = std::to_string(spec.tile_size);
     // The scratch copy: tiled, one band after another (each band's rows are
-    // written once, top to bottom, so every block is whole when flushed),
-    // compressed fast; the COG driver re-codes it as asked.
+    // written once, top to bottom), compressed fast; the COG driver re-codes
+    // it as asked.
     CPLStringList opts;
     opts.SetNameValue("TILED", "YES");
     opts.SetNameValue("BLOCKXSIZE", ts.c_str());
@@ -215,6 +213,12 @@ class Cog : public CogWriter {
     opts.SetNameValue("COMPRESS", "ZSTD");
     opts.SetNameValue("ZSTD_LEVEL", "1");
     opts.SetNameValue("BIGTIFF", "IF_SAFER");
+    // Rows arrive in bands that need not end on a block row: GDAL's block
+    // cache keeps the partly written blocks until they are whole. Two block
+    // rows of every band, of every level, fit (never evicted half-written).
+    const GIntBig block_rows = 2LL * spec.width * spec.tile_size * spec.bands *
+                               static_cast<GIntBig>(sample_bytes(spec.type));
+    if (GDALGetCacheMax64() < block_rows + (16 << 20)) GDALSetCacheMax64(block_rows + (16 << 20));
     CPLErrorReset();
     ds_ = gtiff->Create(spec.scratch.c_str(), spec.width, spec.height, spec.bands, gdal_type(spec.type), opts.List());
     if (!ds_) throw IoError(spec.scratch, "GDAL cannot create it: " + last_error("create failed"));

@@ -39,9 +39,7 @@ void convert(const float* src, size_t n, PixelType type, T* dst) {
 
 }  // namespace
 
-int cog_band_rows(const PartHeader& h, const ExportOptions& o) {
-  return std::max(o.tile_size, default_band_rows(h, 0) / o.tile_size * o.tile_size);
-}
+int cog_band_rows(const PartHeader& h, const ExportOptions&) { return default_band_rows(h, 0); }
 
 void export_cog(const StoreReader& store, const std::string& out, const ExportOptions& o) {
   int slice = o.slice;

@@ -24,10 +24,10 @@ namespace lw {
 // slice to write; -1 (all) is accepted for a one-slice store. Throws IoError.
 void export_cog(const StoreReader& store, const std::string& out, const ExportOptions& o);
 
-// Rows per band the export reconstructs at a time: whole COG tile rows (so
-// each block of the scratch file is complete when written), near
-// reconstruct_bands' default band size. Open the store with
-// band_cache_bytes(h, 0, cog_band_rows(h, o)) to bound its tile cache too.
+// Rows per band the export reconstructs at a time: reconstruct_bands'
+// default (GDAL's block cache holds the COG tiles a band leaves partly
+// written). Open the store with band_cache_bytes(h, 0, cog_band_rows(h, o))
+// to bound its tile cache too.
 int cog_band_rows(const PartHeader& h, const ExportOptions& o);
 
 }  // namespace lw
