@@ -57,7 +57,10 @@ class CogWriter {
   // Sizes of level `level` (0: the full image), as GDAL made it.
   virtual void level_size(int level, int* width, int* height) const = 0;
   // Rows [y0, y0 + rows) of band `band` (0-based) of level `level`, as the
-  // spec's type (float for half and float), rows x width samples.
+  // spec's type (float for half and float), rows x width samples. Each band
+  // of each level comes top to bottom, in runs that need not end on a tile
+  // row: GDAL's block cache, sized here for two tile rows of every band,
+  // holds the partly written tiles.
   virtual void write(int level, int band, int y0, int rows, const void* samples) = 0;
   // Writes the COG to `path` (a temporary the caller renames) with the
   // levels as its overviews, calling `progress` (if set) with the fraction
