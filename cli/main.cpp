@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   lw::cli::add_plan(app);
   lw::cli::add_build_task(app);
   lw::cli::add_compress(app);
+  lw::cli::add_export(app);
   lw::cli::add_contours(app);
   lw::cli::add_tile(app);
   lw::cli::add_curve(app);

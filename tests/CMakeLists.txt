@@ -33,7 +33,8 @@ add_executable(common_tests common/atomic_file_test.cpp common/georef_test.cpp)
 target_link_libraries(common_tests PRIVATE lenswave_store GTest::gtest_main)
 gtest_discover_tests(common_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(io_tests io/image_io_test.cpp io/slice_source_test.cpp)
+add_executable(io_tests io/image_io_test.cpp io/slice_source_test.cpp io/image_band_writer_test.cpp
+  io/gdal_slice_source_test.cpp)
 target_link_libraries(io_tests PRIVATE lenswave_io GTest::gtest_main)
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60)
 
@@ -44,7 +45,7 @@ target_compile_definitions(store_tests PRIVATE LENSWAVE_SOURCE_DIR="${PROJECT_SO
 gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(pipeline_tests pipeline/store_build_test.cpp pipeline/transform_file_test.cpp
-  pipeline/reconstruct_test.cpp pipeline/context_tiles_test.cpp)
+  pipeline/reconstruct_test.cpp pipeline/context_tiles_test.cpp pipeline/reconstruct_bands_test.cpp)
 target_link_libraries(pipeline_tests PRIVATE lenswave_pipeline GTest::gtest_main)
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
 
@@ -54,7 +55,8 @@ gtest_discover_tests(build_plan_tests DISCOVERY_TIMEOUT 60)
 
 # The real command, run as a user would.
 add_executable(cli_tests cli/lenswave_cli_test.cpp cli/lenswave_images_test.cpp cli/cmd_tile_test.cpp
-  cli/bounded_memory_test.cpp cli/deterministic_store_test.cpp cli/cmd_plan_test.cpp)
+  cli/bounded_memory_test.cpp cli/deterministic_store_test.cpp cli/cmd_plan_test.cpp cli/cmd_export_test.cpp
+  cli/gdal_build_test.cpp)
 find_package(nlohmann_json CONFIG REQUIRED)
 target_link_libraries(cli_tests PRIVATE lenswave_pipeline lenswave_curve_files GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE LENSWAVE_BIN="$<TARGET_FILE:lenswave>" LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
