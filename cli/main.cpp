@@ -26,6 +26,13 @@ int main(int argc, char** argv) {
   lw::cli::add_curve(app);
   lw::cli::add_view(app);
   lw::cli::add_bench(app);
+  if (argc > 1) {
+    const std::string unknown = lw::cli::unknown_command_error(app, argv[1]);
+    if (!unknown.empty()) {
+      std::fprintf(stderr, "%s\n", unknown.c_str());
+      return static_cast<int>(CLI::ExitCodes::ExtrasError);
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,6 +7,9 @@ add_library(lenswave_pipeline STATIC
   store_merge.cpp
   transform_file.cpp
   reconstruct.cpp
-  transform_build.cpp)
+  transform_build.cpp
+  export_zarr.cpp)
 target_include_directories(lenswave_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lenswave_pipeline PUBLIC lenswave_store lenswave_io lenswave_wavelet)
+find_package(nlohmann_json CONFIG REQUIRED)
+target_link_libraries(lenswave_pipeline PUBLIC lenswave_store lenswave_io lenswave_wavelet
+                      PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)

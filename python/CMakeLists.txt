@@ -18,6 +18,12 @@ pybind11_add_module(lenswave_python MODULE
 set_target_properties(lenswave_python PROPERTIES OUTPUT_NAME lenswave LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(lenswave_python PRIVATE LENSWAVE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(lenswave_python PRIVATE lenswave_pipeline)
+# lenswave.Coefficients is written in Python (coefficients.py) and embedded
+# as text, so the module stays one extension file for install_python.sh.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/coefficients.py LENSWAVE_COEFFICIENTS_PY)
+configure_file(coefficients_source.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/python/coefficients_source.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS coefficients.py)
+target_include_directories(lenswave_python PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 # Where `import lenswave` finds it: the interpreter's own site directory for
 # local installs (Debian: /usr/local/lib/python3.X/dist-packages, not dpkg's).

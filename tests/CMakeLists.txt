@@ -43,8 +43,11 @@ target_link_libraries(store_tests PRIVATE lenswave_pipeline GTest::gtest_main)
 gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(pipeline_tests pipeline/store_build_test.cpp pipeline/transform_file_test.cpp
-  pipeline/reconstruct_test.cpp)
-target_link_libraries(pipeline_tests PRIVATE lenswave_pipeline GTest::gtest_main)
+  pipeline/reconstruct_test.cpp pipeline/export_zarr_test.cpp)
+find_package(nlohmann_json CONFIG REQUIRED)
+target_link_libraries(pipeline_tests PRIVATE lenswave_pipeline nlohmann_json::nlohmann_json GTest::gtest_main)
+# export_zarr_test reads its exports back with tests/pipeline/read_ome_zarr.py.
+target_compile_definitions(pipeline_tests PRIVATE LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
 
 # The real command, run as a user would.

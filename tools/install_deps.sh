@@ -7,7 +7,7 @@ packages=(
   libopenimageio-dev openimageio-tools libopenexr-dev openexr
   libcli11-dev libnifti2-dev libniftiio-dev zlib1g-dev libzstd-dev libgtest-dev libgmock-dev libbenchmark-dev
   libglfw3-dev libglm-dev libimgui-dev nlohmann-json3-dev libgl-dev libgl1-mesa-dri xvfb xauth xdotool
-  python3-numpy python3-pywt python3-pytest pybind11-dev python3-pybind11 time
+  python3-numpy python3-pywt python3-pytest pybind11-dev python3-pybind11 python3-zarr time
   libtiff-dev libpng-dev gdal-bin libopenjp2-tools
   clang libclang-rt-14-dev
 )

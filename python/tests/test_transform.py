@@ -93,5 +93,85 @@ def test_default_levels(lenswave):
     c = lenswave.decompose(a)  # short-quadratic, as deep as keeps the short side >= 16
     assert c.shape == a.shape
     b = smooth_image(256, 512, 0, np.float64)
-    np.testing.assert_allclose(lenswave.reconstruct(lenswave.decompose(b), "short-quadratic", 4), b, atol=1e-9)
-    assert not np.allclose(lenswave.reconstruct(lenswave.decompose(b), "short-quadratic", 3), b, atol=1e-3)
+    c = lenswave.decompose(b)
+    assert (c.filter, c.levels) == ("short-quadratic", 4)
+    np.testing.assert_allclose(lenswave.reconstruct(c), b, atol=1e-9)
+    # As a plain array, the wrong depth gives another image, not an error.
+    assert not np.allclose(lenswave.reconstruct(np.asarray(c), "short-quadratic", 3), b, atol=1e-3)
+
+
+# Issue 22 item 2: decompose's output knows its filter, levels and kind.
+
+@pytest.mark.parametrize("filter", ["haar", "bior2.2", "d4", "short-cubic"])
+@pytest.mark.parametrize("integer", [False, True])
+@pytest.mark.parametrize("shape,levels", [((64, 96), 3), ((48, 80, 3), 2), ((128, 32), 1)])
+def test_coefficients_reconstruct_with_nothing_repeated(lenswave, filter, integer, shape, levels):
+    a = smooth_image(shape[0], shape[1], shape[2] if len(shape) == 3 else 0, np.uint8, seed=levels)
+    c = lenswave.decompose(a, filter, levels, integer=integer)
+    assert isinstance(c, lenswave.Coefficients) and isinstance(c, np.ndarray)
+    assert (c.filter, c.levels, c.kind, c.integer, c.layout) == (
+        filter, levels, "integer" if integer else "float", integer, "balanced")
+    assert c.dtype == (np.int32 if integer else np.float32) and c.shape == a.shape
+    back = lenswave.reconstruct(c)
+    if integer:
+        np.testing.assert_array_equal(back, a)
+    else:
+        np.testing.assert_array_equal(np.rint(back).astype(np.uint8), a)
+    # The same as passing everything, and as the plain array with everything.
+    np.testing.assert_array_equal(lenswave.reconstruct(c, filter, levels), back)
+    np.testing.assert_array_equal(lenswave.reconstruct(np.asarray(c), filter, levels), back)
+    for k in range(levels + 1):
+        np.testing.assert_array_equal(lenswave.reconstruct(c, to_level=k),
+                                      lenswave.reconstruct(np.asarray(c), filter, levels, to_level=k))
+
+
+def test_the_issue_case_is_exact_or_an_error(lenswave):
+    # decompose(x, 'haar', 3) then reconstruct(c, levels=3) used
+    # short-quadratic and came back 274 off on 8-bit data, silently.
+    x = smooth_image(64, 64, 0, np.uint8)
+    c = lenswave.decompose(x, "haar", 3)
+    np.testing.assert_array_equal(np.rint(lenswave.reconstruct(c, levels=3)).astype(np.uint8), x)
+    with pytest.raises(lenswave.Error, match=r"^reconstruct: filter 'short-quadratic' disagrees with the "
+                                             r"coefficients' filter 'haar'"):
+        lenswave.reconstruct(c, "short-quadratic", 3)
+    with pytest.raises(lenswave.Error, match=r"^reconstruct: levels 2 disagrees with the coefficients' 3"):
+        lenswave.reconstruct(c, levels=2)
+    with pytest.raises(lenswave.Error, match=r"^reconstruct: levels 4 disagrees"):
+        lenswave.reconstruct(c, "haar", 4)
+    # A plain array must say both: no silent default filter any more.
+    with pytest.raises(ValueError, match="filter and levels"):
+        lenswave.reconstruct(np.asarray(c), levels=3)
+    with pytest.raises(ValueError, match="filter and levels"):
+        lenswave.reconstruct(np.asarray(c), "haar")
+
+
+def test_coefficients_through_numpy_operations(lenswave):
+    import pickle
+    a = smooth_image(64, 96, 3, np.uint8)
+    c = lenswave.decompose(a, "bior2.2", 3)
+    fields = ("bior2.2", 3, "float")
+    # Same-size results keep the fields: arithmetic, copies, in-place edits,
+    # a channel (each channel is its own transform), pickling.
+    for same in (c * 0.5, c + c, -c, c.copy(), np.abs(c), c.astype(np.float64), c[..., 1], c[:, :, :2],
+                 pickle.loads(pickle.dumps(c))):
+        assert isinstance(same, lenswave.Coefficients), type(same)
+        assert (same.filter, same.levels, same.kind) == fields
+    np.testing.assert_array_equal(lenswave.reconstruct(c * 2), lenswave.reconstruct(c) * 2)
+    np.testing.assert_array_equal(lenswave.reconstruct(c[..., 1]),
+                                  lenswave.reconstruct(np.ascontiguousarray(np.asarray(c)[..., 1]), "bior2.2", 3))
+    t = c.copy()
+    t[np.abs(t) < 4] = 0  # thresholding, as compression does
+    assert isinstance(t, lenswave.Coefficients) and t.levels == 3
+    assert lenswave.reconstruct(t).shape == a.shape
+    # Anything else loses the fields: a crop is no longer a transform.
+    for other in (c[:8, :12], c[0], c.sum(axis=0), c.reshape(-1), np.asarray(c), c.sum()):
+        assert getattr(other, "filter", None) is None and getattr(other, "levels", None) is None, type(other)
+    with pytest.raises(ValueError, match="filter and levels"):
+        lenswave.reconstruct(c[:32, :48])
+    # astype to int32 keeps the fields but is not the integer transform.
+    with pytest.raises(lenswave.Error, match="float transform are float32 or float64"):
+        lenswave.reconstruct(c.astype(np.int32))
+    ci = lenswave.decompose(a, "haar", 2, integer=True)
+    with pytest.raises(lenswave.Error, match="integer transform are int32"):
+        lenswave.reconstruct(ci.astype(np.float32))
+    assert "filter='bior2.2', levels=3, kind='float'" in repr(c)

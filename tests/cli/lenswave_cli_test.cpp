@@ -633,6 +633,29 @@ TEST(Cli, NumbersOutOfRangeAreOneLineErrors) {
   EXPECT_GT(lines(help.out), 5);
 }
 
+// Issue 22 item 5: a mistyped command is named, with the closest command;
+// a word close to none lists them. Never CLI11's "A subcommand is required".
+TEST(Cli, UnknownCommandNamesItselfAndTheClosest) {
+  CommandResult r = run("recontruct x.lws -o y.tif");
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(r.out, "lenswave: unknown command 'recontruct'; did you mean 'reconstruct'?\n");
+  r = run("biuld in.png -o out.lws");  // a transposition is one edit
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(r.out, "lenswave: unknown command 'biuld'; did you mean 'build'?\n");
+  r = run("recon x.lws");  // a prefix
+  EXPECT_EQ(r.out, "lenswave: unknown command 'recon'; did you mean 'reconstruct'?\n");
+  r = run("foo x");
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(lines(r.out), 1) << r.out;
+  EXPECT_EQ(r.out.rfind("lenswave: unknown command 'foo'; the commands are ", 0), 0u) << r.out;
+  for (const char* cmd : {"build", "reconstruct", "info", "view"})
+    EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd << ": " << r.out;
+  EXPECT_EQ(r.out.find("did you mean"), std::string::npos) << r.out;
+  // Real commands and options are left to the parser.
+  EXPECT_EQ(run("filters").code, 0);
+  EXPECT_EQ(run("--help").code, 0);
+}
+
 // Defects 5 and 9: an output that is an input, or an extension that does
 // not say what is written, is refused and the input is left as it was.
 TEST(Cli, OutputsNeverReplaceInputsAndMatchTheirExtension) {
