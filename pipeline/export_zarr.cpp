@@ -19,10 +19,12 @@
 // the scales overlay where the viewer shows them; z's translation is the
 // first slice's index.
 //
-// Streaming: each level is produced as bands of 256 rows (level_bands), each
-// band's chunks compressed and written before the next band is made, so
-// memory holds one band's chunks plus what the level source holds. The
-// folder is written as a temporary beside `out` and renamed into place.
+// Streaming: each level is reconstructed as bands of 256 rows
+// (reconstruct_level_bands), each band's chunks compressed and written
+// before the next band is made, so memory holds about one band of every
+// channel (256 x width floats each) plus the store's tile cache, whatever
+// the image's height. The folder is written as a temporary beside `out` and
+// renamed into place.
 #include "pipeline/export_zarr.h"
 
 #include <zlib.h>
@@ -43,6 +45,7 @@
 #include "common/io_error.h"
 #include "pipeline/export_options.h"
 #include "pipeline/reconstruct.h"
+#include "pipeline/reconstruct_bands.h"
 
 namespace lw {
 namespace {
@@ -55,24 +58,12 @@ constexpr int kZlibLevel = 1;      // fast: an export is read far more than writ
 
 // Where level K of a part comes from, in bands of rows: calls `band(img,
 // y0)` with rows y0.. of the level (every channel, as wide as the level)
-// until the level is done. The ONE place that reconstructs; today it makes
-// the whole level with reconstruct_level and hands it out a band at a time,
-// a row-band reconstruction can replace it without touching the writer.
+// until the level is done. The one place that reconstructs:
+// reconstruct_level_bands (pipeline/reconstruct_bands.h), bit-identical to
+// reconstruct_level stacked, in memory bounded by the band.
 void level_bands(const StoreReader& store, int part, int level, int rows,
                  const std::function<void(const Image& band, int y0)>& band) {
-  const Image whole = reconstruct_level(store, part, level);
-  Image b;
-  b.width = whole.width;
-  b.channel_names = whole.channel_names;
-  b.pixel_type = whole.pixel_type;
-  for (int y0 = 0; y0 < whole.height; y0 += rows) {
-    b.height = std::min(rows, whole.height - y0);
-    b.planes.resize(static_cast<size_t>(b.width) * b.height * b.channels());
-    for (int c = 0; c < b.channels(); ++c)
-      std::copy_n(whole.plane(c) + static_cast<size_t>(y0) * whole.width, static_cast<size_t>(b.width) * b.height,
-                  b.plane(c));
-    band(b, y0);
-  }
+  reconstruct_level_bands(store, part, level, rows, [&](int y0, const Image& b) { band(b, y0); });
 }
 
 // A level's samples on disk: zarr's dtype and how one float becomes it (as
@@ -302,8 +293,9 @@ void export_ome_zarr(const StoreReader& store, const std::string& out, const Exp
     LevelArray a;
     a.level = k;
     a.type = sample_type(h.pixel_type, k);
-    if (k == 0 && h.fit == Fit::kResample) a.width = h.original_width, a.height = h.original_height;
-    else a.width = original_extent(h, k).width, a.height = original_extent(h, k).height;
+    const LevelExtent e = reconstructed_extent(h, k);
+    a.width = e.width;
+    a.height = e.height;
     arrays.push_back(a);
     total += static_cast<double>(a.width) * a.height * l.depth;
   }
