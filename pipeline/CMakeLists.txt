@@ -1,5 +1,7 @@
 # Pipelines: slice sources (io/) through the transform (wavelet/) into stores
-# (store/) and back: build, reconstruct, compress, merge.
+# (store/) and back: build, reconstruct, compress, merge; exports other tools
+# read (export_cog: Cloud Optimized GeoTIFF through io/gdal_io.h; export_zarr:
+# OME-Zarr).
 add_library(lenswave_pipeline STATIC
   slice_build.cpp
   store_build.cpp
@@ -9,8 +11,12 @@ add_library(lenswave_pipeline STATIC
   reconstruct.cpp
   reconstruct_bands.cpp
   transform_build.cpp
+  export_cog.cpp
   export_zarr.cpp)
 target_include_directories(lenswave_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(nlohmann_json CONFIG REQUIRED)
 target_link_libraries(lenswave_pipeline PUBLIC lenswave_store lenswave_io lenswave_wavelet
                       PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
+# cli/cmd_export.cpp offers .zarr where this is defined (the gdal branch
+# built it without pipeline/export_zarr.cpp).
+target_compile_definitions(lenswave_pipeline PUBLIC LENSWAVE_ZARR_EXPORT=1)
