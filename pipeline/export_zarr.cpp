@@ -276,7 +276,11 @@ class TempFolder {
 
 }  // namespace
 
-void export_ome_zarr(const StoreReader& store, const std::string& out, const ExportOptions& o) {
+void export_ome_zarr(const StoreReader& store, const std::string& out_arg, const ExportOptions& o) {
+  fs::path out_path(out_arg);
+  while (!out_path.has_filename() && out_path.has_parent_path() && out_path != out_path.parent_path())
+    out_path = out_path.parent_path();  // "out.zarr/" names the folder out.zarr
+  const std::string out = out_path.string();
   if (fs::exists(out) && !(fs::is_directory(out) && fs::exists(fs::path(out) / ".zgroup")))
     throw IoError(out, "exists and is not an OME-Zarr folder; remove it or choose another name");
   const std::vector<int> parts = exported_parts(store, o.slice);

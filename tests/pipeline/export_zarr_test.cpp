@@ -178,7 +178,7 @@ TEST(ExportZarr, OutputIsReplacedWholeOrNotAtAll) {
   const std::string out = dir + "/a.zarr";
   export_ome_zarr(*store, out, {});
   std::ofstream(fs::path(out) / "stale") << "x";
-  export_ome_zarr(*store, out, {});
+  export_ome_zarr(*store, out + "/", {});  // the folder's name with a slash is the same folder
   EXPECT_FALSE(fs::exists(fs::path(out) / "stale"));
   EXPECT_TRUE(fs::exists(fs::path(out) / "2" / ".zarray"));
 
