@@ -10,10 +10,8 @@
 #include "pipeline/export_options.h"
 #include "pipeline/reconstruct.h"
 #include "pipeline/reconstruct_bands.h"
-#include "store/store.h"
-#ifdef LENSWAVE_ZARR_EXPORT
 #include "pipeline/export_zarr.h"
-#endif
+#include "store/store.h"
 
 namespace lw::cli {
 
@@ -69,11 +67,7 @@ void add_export(CLI::App& app) {
     ExportOptions opts = *o;
     opts.progress = [&](double f) { bar.update(std::llround(f * total), total); };
     if (ext == "zarr") {
-#ifdef LENSWAVE_ZARR_EXPORT
       export_ome_zarr(*store, target, opts);
-#else
-      throw IoError(*out, "OME-Zarr export is not built in this branch");
-#endif
     } else {
       export_cog(*store, *out, opts);
     }

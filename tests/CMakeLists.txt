@@ -45,8 +45,12 @@ target_compile_definitions(store_tests PRIVATE LENSWAVE_SOURCE_DIR="${PROJECT_SO
 gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(pipeline_tests pipeline/store_build_test.cpp pipeline/transform_file_test.cpp
-  pipeline/reconstruct_test.cpp pipeline/context_tiles_test.cpp pipeline/reconstruct_bands_test.cpp)
-target_link_libraries(pipeline_tests PRIVATE lenswave_pipeline GTest::gtest_main)
+  pipeline/reconstruct_test.cpp pipeline/context_tiles_test.cpp pipeline/reconstruct_bands_test.cpp
+  pipeline/export_zarr_test.cpp)
+find_package(nlohmann_json CONFIG REQUIRED)
+target_link_libraries(pipeline_tests PRIVATE lenswave_pipeline nlohmann_json::nlohmann_json GTest::gtest_main)
+# export_zarr_test reads its exports back with tests/pipeline/read_ome_zarr.py.
+target_compile_definitions(pipeline_tests PRIVATE LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(build_plan_tests pipeline/build_plan_test.cpp)

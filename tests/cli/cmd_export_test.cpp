@@ -195,9 +195,6 @@ TEST(CliExport, RefusalsAreOneLineAndLeaveNothing) {
   expect_one_line(run("export " + dir() + "/missing.lws -o " + dir() + "/x.tif"), "missing.lws");
   expect_one_line(run("export " + s + " -o " + dir() + "/x.tif --slice 3"), "plain.lws");
   expect_one_line(run("export " + s + " -o " + s), "plain.lws");
-#ifndef LENSWAVE_ZARR_EXPORT
-  expect_one_line(run("export " + s + " -o " + dir() + "/x.zarr"), "not built in this branch");
-#endif
   // Two slices, and a GeoTIFF holds one: --slice says which.
   write_image(dir() + "/s1.png", noise(40, 30, {"Y"}, PixelType::kUInt8, 2), PixelType::kUInt8);
   ASSERT_EQ(run("build " + png + " " + dir() + "/s1.png -o " + dir() + "/two.lws --quiet").first, 0);
