@@ -32,7 +32,7 @@ LevelExtent reconstructed_extent(const PartHeader& h, int level);
 
 // Rows per band that keep one band of every channel, as float, near
 // `band_bytes` (a multiple of the tile size, at least one tile row).
-int default_band_rows(const PartHeader& h, int level, size_t band_bytes = 8u << 20);
+int default_band_rows(const PartHeader& h, int level, size_t band_bytes = 2u << 20);
 
 // A tile-cache budget for reading `part` band by band: about two bands'
 // footprints, every channel, so that the tiles the next band shares stay

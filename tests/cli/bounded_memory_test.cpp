@@ -2,18 +2,24 @@
 // `lenswave build` of an image several times larger than the memory it is
 // given, in a child whose address space is capped (RLIMIT_AS).
 //
-// Only the build streams today; reconstruct and verify hold a whole slice
-// and get a test like this one when they stream.
+// The build streams, and so do reconstruct and verify (band by band): each
+// gets the same limit with an image whose whole-slice path would need
+// several times more; a command that cannot stream (a standard-layout
+// store is reconstructed whole) says in one line how much it needs.
 //
 // RLIMIT_AS cannot bound an ASan process (its shadow reserves terabytes), so
 // these tests skip in sanitizer builds.
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "io/image_io.h"
 #include "tests/test_util.h"
 
 namespace lw {
@@ -38,16 +44,23 @@ const std::vector<std::string> kEnv = {"GLIBC_TUNABLES=glibc.malloc.hugetlb=0:gl
 
 // A kSide x kSide raw uint8 file with structure in every row (not constant,
 // so the transform has details to code).
-std::string raw_image(const std::string& dir) {
-  const std::string path = dir + "/big.raw";
+std::string raw_image(const std::string& dir, int side = kSide) {
+  const std::string path = dir + "/big" + std::to_string(side) + ".raw";
   FILE* f = std::fopen(path.c_str(), "wb");
-  std::vector<uint8_t> row(kSide);
-  for (int y = 0; y < kSide; ++y) {
-    for (int x = 0; x < kSide; ++x) row[x] = static_cast<uint8_t>((x * 7 + y * 13) ^ ((x >> 5) * (y >> 5)));
+  std::vector<uint8_t> row(side);
+  for (int y = 0; y < side; ++y) {
+    for (int x = 0; x < side; ++x) row[x] = static_cast<uint8_t>((x * 7 + y * 13) ^ ((x >> 5) * (y >> 5)));
     std::fwrite(row.data(), 1, row.size(), f);
   }
   std::fclose(f);
   return path;
+}
+
+test::ChildResult run_limited(const std::vector<std::string>& argv, long long limit) {
+  test::ChildLimits limits;
+  limits.address_space_bytes = limit;
+  limits.seconds = 120;
+  return test::run_program(argv, limits, kEnv);
 }
 
 test::ChildResult build(const std::string& in, const std::string& out, long long limit,
@@ -80,6 +93,69 @@ TEST(BoundedMemory, BuildOfAnImageLargerThanItsMemory) {
     EXPECT_NE(info.find("8192"), std::string::npos) << info;
     std::remove(out.c_str());
   }
+}
+
+// 4096 x 4096: the whole-slice path took 24 bytes a pixel (400 MB) for
+// either command; by bands they stay under the build's limit.
+constexpr int kReconstructSide = 4096;
+
+TEST(BoundedMemory, ReconstructAndVerifyOfAStoreLargerThanTheirMemory) {
+  if (test::kSanitized) GTEST_SKIP() << "RLIMIT_AS does not bound an ASan process";
+  const std::string dir = test::temp_dir("bounded_memory_reconstruct");
+  const std::string in = raw_image(dir, kReconstructSide);
+  const std::string raw = std::to_string(kReconstructSide) + "x" + std::to_string(kReconstructSide) + "x1:uint8";
+  const std::string store = dir + "/big.lws";
+  ASSERT_EQ(test::run_command(std::string(LENSWAVE_BIN) + " build " + in + " --raw " + raw + " -o " + store + " --quiet").first, 0);
+  // .exr outputs: written with OpenEXR, which fits the limit (OpenImageIO's
+  // ~260 libraries alone take more address space than it).
+  for (const char* level : {"0", "1"}) {
+    SCOPED_TRACE(level);
+    const std::string out = dir + "/level" + level + ".exr";
+    const test::ChildResult r = run_limited({LENSWAVE_BIN, "reconstruct", store, "--level", level, "-o", out}, kLimit);
+    ASSERT_TRUE(r.ok()) << "reconstruct under a " << (kLimit >> 20) << " MiB address-space limit: " << r.describe();
+    EXPECT_LT(r.max_rss_kib * 1024, kLimit) << r.describe();
+    // Every pixel of level 0 (uint8 as half / 255, as write_image writes
+    // it), the size of level 1.
+    const Image back = read_image(out);
+    ASSERT_EQ(back.width, kReconstructSide >> std::stoi(level));
+    ASSERT_EQ(back.height, kReconstructSide >> std::stoi(level));
+    if (level != std::string("0")) continue;
+    FILE* f = std::fopen(in.c_str(), "rb");
+    std::vector<uint8_t> want(static_cast<size_t>(kReconstructSide) * kReconstructSide);
+    ASSERT_EQ(std::fread(want.data(), 1, want.size(), f), want.size());
+    std::fclose(f);
+    for (size_t i = 0; i < want.size(); ++i) ASSERT_EQ(std::lrint(back.planes[i] * 255), want[i]) << "pixel " << i;
+  }
+  const test::ChildResult v = run_limited({LENSWAVE_BIN, "verify", in, store, "--raw", raw}, kLimit);
+  ASSERT_TRUE(v.ok()) << "verify under a " << (kLimit >> 20) << " MiB address-space limit: " << v.describe();
+  EXPECT_LT(v.max_rss_kib * 1024, kLimit) << v.describe();
+  EXPECT_NE(v.out.find("slice 0: max abs error 0"), std::string::npos) << v.out;
+}
+
+// A standard-layout store is reconstructed whole: under the limit that
+// fails, with one line saying what it needs and what to use instead (not
+// "std::bad_alloc"), and no output left behind.
+TEST(BoundedMemory, RunningOutOfMemorySaysWhatItNeeds) {
+  if (test::kSanitized) GTEST_SKIP() << "RLIMIT_AS does not bound an ASan process";
+  const std::string dir = test::temp_dir("bounded_memory_oom");
+  const std::string in = raw_image(dir, kReconstructSide);
+  const std::string raw = std::to_string(kReconstructSide) + "x" + std::to_string(kReconstructSide) + "x1:uint8";
+  const std::string store = dir + "/standard.exr";
+  ASSERT_EQ(test::run_command(std::string(LENSWAVE_BIN) + " build " + in + " --raw " + raw + " --layout standard -o " +
+                              store + " --compression none --quiet")
+                .first,
+            0);
+  const std::string out = dir + "/out.exr";
+  const test::ChildResult r = run_limited({LENSWAVE_BIN, "reconstruct", store, "-o", out}, kLimit);
+  EXPECT_EQ(r.code, 1) << r.describe();
+  EXPECT_NE(r.out.find("lenswave: reconstruct: " + store + ": out of memory: level 0 (4096x4096) needs about "),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("MiB"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("use --level 1"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("bad_alloc"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 }  // namespace

@@ -119,9 +119,10 @@ TEST(ReconstructBands, BandRowsFollowTheBudget) {
   h.padded_width = h.padded_height = 32768;
   h.channels = {"Y"};
   h.tile_size = 64;
-  // 8 MiB of float rows: 64 rows of 32768 samples.
+  // 2 MiB of float rows, a multiple of the tile size: 64 rows of 8192.
   EXPECT_EQ(default_band_rows(h, 0), 64);
-  EXPECT_EQ(default_band_rows(h, 2), 256);
+  EXPECT_EQ(default_band_rows(h, 2), 64);
+  EXPECT_EQ(default_band_rows(h, 4), 256);
   h.channels = {"R", "G", "B"};
   EXPECT_EQ(default_band_rows(h, 0), 64);  // never less than a tile row
   EXPECT_LT(band_cache_bytes(h, 0, 64), size_t{256} << 20);
