@@ -102,15 +102,14 @@ size_t band_cache_bytes(const PartHeader& h, int level, int band_rows) {
   return std::max<size_t>(4u << 20, static_cast<size_t>(2 * bytes));
 }
 
+double whole_level_bytes(const PartHeader& h, int level) {
+  return 24 * static_cast<double>(h.padded_width >> level) * (h.padded_height >> level) * h.channels.size();
+}
+
 double band_reconstruction_bytes(const PartHeader& h, int level, int band_rows) {
   if (band_rows <= 0) band_rows = default_band_rows(h, level);
   const double C = static_cast<double>(h.channels.size());
-  if (!streams(h)) {
-    // The whole padded level as the window's working copies: reconstructor
-    // buffers, int32 result, float image, cropped copy (measured: 24 bytes
-    // a sample for 8-bit gray).
-    return 24 * static_cast<double>(h.padded_width >> level) * (h.padded_height >> level) * C;
-  }
+  if (!streams(h)) return whole_level_bytes(h, level);
   const LevelExtent size = reconstructed_extent(h, level);
   // int32 and float copies of every channel, the reconstructor's four
   // buffers of one channel (with margins), a writer's conversion.

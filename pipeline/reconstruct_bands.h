@@ -48,10 +48,15 @@ size_t band_cache_bytes(const PartHeader& h, int level, int band_rows);
 // whatever `sink` throws (which stops the reconstruction).
 void reconstruct_level_bands(const StoreReader& store, int part, int level, int band_rows, const BandSink& sink);
 
+// Bytes the whole-image path (reconstruct_level, crop or not) needs for
+// this part and level, roughly: the whole padded level's working copies
+// (reconstructor buffers, int32 result, float image, cropped copy; about 24
+// bytes a sample, measured).
+double whole_level_bytes(const PartHeader& h, int level);
+
 // Bytes reconstruct_level_bands needs for this part and level, roughly:
 // its band buffers (band_rows <= 0: the default), plus the band cache
-// where it streams; the whole padded level's working copies (about 24
-// bytes a sample) where it does not.
+// where it streams; whole_level_bytes where it does not.
 double band_reconstruction_bytes(const PartHeader& h, int level, int band_rows);
 
 // The one-line reason a command gives when reconstructing this part and

@@ -4,6 +4,10 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -13,6 +17,7 @@
 #include "pipeline/store_build.h"
 #include "store/store.h"
 #include "pipeline/reconstruct.h"
+#include "pipeline/reconstruct_bands.h"
 #include "pipeline/transform_build.h"
 #include "python/array_slice_source.h"
 #include "python/bindings.h"
@@ -23,6 +28,56 @@ namespace pb = pybind11;
 using namespace pybind11::literals;
 
 namespace {
+
+// The memory this process may take: the smaller of physical memory and
+// its address-space limit.
+double memory_available() {
+  double bytes = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * sysconf(_SC_PAGESIZE);
+  rlimit r{};
+  if (getrlimit(RLIMIT_AS, &r) == 0 && r.rlim_cur != RLIM_INFINITY) bytes = std::min(bytes, static_cast<double>(r.rlim_cur));
+  return bytes;
+}
+
+// A whole level as one numpy array needs the whole reconstruction in
+// memory (pipeline/reconstruct.h) plus the array. Where that cannot fit, or
+// did not (std::bad_alloc), one line says how much it needs and what to use
+// instead: MemoryError. Called with the GIL held.
+double whole_array_bytes(const PartHeader& h, int level) {
+  const LevelExtent e = reconstructed_extent(h, level);
+  return whole_level_bytes(h, level) + static_cast<double>(e.width) * e.height * h.channels.size() * sizeof(float);
+}
+
+[[noreturn]] void whole_array_memory_error(const std::string& call, const StoreReader& store, int part, int level) {
+  const PartHeader& h = store.header(part);
+  const auto mib = [](double b) { return std::to_string(static_cast<long long>(b / (1 << 20)) + 1); };
+  const LevelExtent e = reconstructed_extent(h, level);
+  std::string m = call + "(level=" + std::to_string(level) + "): the " + std::to_string(e.width) + "x" +
+                  std::to_string(e.height) + " array needs about " + mib(whole_array_bytes(h, level)) +
+                  " MiB, more than this process can take (" + mib(memory_available()) + " MiB); use ";
+  int coarser = level + 1;
+  while (coarser < h.levels && whole_array_bytes(h, coarser) > memory_available() / 2) ++coarser;
+  if (coarser <= h.levels)
+    m += call + "(level=" + std::to_string(coarser) + ") (about " + mib(whole_array_bytes(h, coarser)) + " MiB), ";
+  m += "roi() for a window, or `lenswave reconstruct " + store.name() + " --level " + std::to_string(level) +
+       " -o out.tif`, which writes by bands in bounded memory";
+  PyErr_SetString(PyExc_MemoryError, m.c_str());
+  throw pb::error_already_set();
+}
+
+// Runs `reconstruct` (a whole level of `part`, GIL released) unless it
+// cannot fit; a std::bad_alloc becomes the same MemoryError.
+template <class F>
+Image whole_level(const std::string& call, const StoreReader& store, int part, int level, F&& reconstruct) {
+  const PartHeader& h = store.header(part);
+  if (level >= 0 && level <= h.levels && whole_array_bytes(h, level) > memory_available())
+    whole_array_memory_error(call, store, part, level);
+  try {
+    pb::gil_scoped_release nogil;
+    return reconstruct();
+  } catch (const std::bad_alloc&) {
+  }
+  whole_array_memory_error(call, store, part, level);
+}
 
 // An open store. Reads are thread-safe, so Python threads may share one.
 class Store {
@@ -37,11 +92,9 @@ class Store {
   // The whole padded level-d image, where roi()'s x, y live; its top-left
   // ceil(H / 2^d) x ceil(W / 2^d) is reconstruct(d).
   pb::array context(int level, int slice) const {
-    Image img;
-    {
-      pb::gil_scoped_release nogil;
-      img = reconstruct_level(*reader_, part_of_slice(*reader_, slice), level, false);
-    }
+    const int part = part_of_slice(*reader_, slice);
+    const Image img = whole_level("context", *reader_, part, level,
+                                  [&] { return reconstruct_level(*reader_, part, level, false); });
     return image_to_array(img, PixelType::kFloat);
   }
 
@@ -59,11 +112,9 @@ class Store {
   // As `lenswave reconstruct STORE --level K --slice S -o OUT`: level 0 in
   // the input's pixel type, other levels float32 (what the CLI writes).
   pb::array reconstruct(int level, int slice) const {
-    Image img;
-    {
-      pb::gil_scoped_release nogil;
-      img = reconstruct_level(*reader_, part_of_slice(*reader_, slice), level);
-    }
+    const int part = part_of_slice(*reader_, slice);
+    const Image img =
+        whole_level("reconstruct", *reader_, part, level, [&] { return reconstruct_level(*reader_, part, level); });
     return image_to_array(img, level == 0 ? img.pixel_type : PixelType::kFloat);
   }
 
