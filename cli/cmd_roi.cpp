@@ -1,12 +1,15 @@
 #include <cstdio>
+#include <memory>
 
 #include "cli/commands.h"
 #include "common/atomic_file.h"
 #include "common/georef.h"
+#include "io/image_band_writer.h"
 #include "io/image_io.h"
 #include "common/io_error.h"
 #include "store/store.h"
 #include "pipeline/reconstruct.h"
+#include "pipeline/reconstruct_bands.h"
 #include "pipeline/transform_build.h"
 
 namespace lw::cli {
@@ -38,13 +41,26 @@ void add_roi(CLI::App& app) {
     if (!parse_pair(*at, &r.x, &r.y)) throw IoError(*in, "--at wants X,Y (two integers), got '" + *at + "'");
     const auto store = open_store(*in);
     const int part = part_of_slice(*store, *slice);
-    Image img = reconstruct_roi(*store, part, r, *keep);
     const PartHeader& h = store->header(part);
     // The window's top-left sample of level D - R is (x, y) * 2^R.
     const GeoReference geo = level_window_georef(h.geo, level_sampling(h, r.level - r.levels_up),
                                                  static_cast<long long>(r.x) << r.levels_up,
                                                  static_cast<long long>(r.y) << r.levels_up);
-    write_image(*out, img, format_holds_float(*out) ? PixelType::kFloat : h.pixel_type, h.geo.valid ? &geo : nullptr);
+    const PixelType type = format_holds_float(*out) ? PixelType::kFloat : h.pixel_type;
+    if (*keep < 1) {
+      // The kept fraction is of the whole window's coefficients: one piece.
+      write_image(*out, reconstruct_roi(*store, part, r, *keep), type, h.geo.valid ? &geo : nullptr);
+      return;
+    }
+    // Band by band, so that a large window stays in bounded memory.
+    std::unique_ptr<ImageBandWriter> writer;
+    reconstruct_roi_bands(*store, part, r, 0, [&](int, const Image& band) {
+      if (!writer)
+        writer = std::make_unique<ImageBandWriter>(*out, band.width, r.height << r.levels_up, band.channel_names, type,
+                                                   h.geo.valid ? &geo : nullptr);
+      writer->write(band);
+    });
+    writer->commit();
   });
 }
 

@@ -147,4 +147,26 @@ void reconstruct_level_bands(const StoreReader& store, int part, int level, int 
   });
 }
 
+void reconstruct_roi_bands(const StoreReader& store, int part, const RoiRequest& req, int band_rows,
+                           const BandSink& sink) {
+  if (band_rows <= 0) {
+    const double row_bytes = static_cast<double>(static_cast<long long>(req.width) << req.levels_up) *
+                             store.header(part).channels.size() * sizeof(float) * (1 << req.levels_up);
+    band_rows = std::max(1, static_cast<int>((2u << 20) / row_bytes));
+  }
+  const PartHeader& h = store.header(part);
+  const bool inside = req.level >= 0 && req.level <= h.levels && req.levels_up >= 0 && req.levels_up <= req.level &&
+                      req.width > 0 && req.height > 0 && req.x >= 0 && req.y >= 0 &&
+                      req.x <= (h.padded_width >> req.level) - req.width &&
+                      req.y <= (h.padded_height >> req.level) - req.height;
+  // The whole window: its own error for a request outside the store.
+  if (!inside || band_rows >= req.height) return sink(0, reconstruct_roi(store, part, req, 1));
+  for (int y = 0; y < req.height; y += band_rows) {
+    RoiRequest sub = req;
+    sub.y = req.y + y;
+    sub.height = std::min(band_rows, req.height - y);
+    sink(y << req.levels_up, reconstruct_roi(store, part, sub, 1));
+  }
+}
+
 }  // namespace lw

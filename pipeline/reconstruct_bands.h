@@ -17,6 +17,7 @@
 
 #include "common/image.h"
 #include "store/store.h"
+#include "wavelet/roi.h"
 
 namespace lw {
 
@@ -47,6 +48,16 @@ size_t band_cache_bytes(const PartHeader& h, int level, int band_rows);
 // by bands. Throws IoError / WaveletError as reconstruct_level does, and
 // whatever `sink` throws (which stops the reconstruction).
 void reconstruct_level_bands(const StoreReader& store, int part, int level, int band_rows, const BandSink& sink);
+
+// reconstruct_roi(store, part, req) (keep = 1), as bands of the result's
+// rows: sub-windows of `band_rows` level-d rows each (the last one
+// shorter), so each band holds band_rows << req.levels_up rows of the
+// result; band_rows <= 0 picks about 2 MiB of float samples a band. A
+// window equals the crop of the whole level (wavelet/roi.h), so the bands
+// are bit-identical to the whole window. y0 counts the result's rows;
+// band.pixel_type is float, as reconstruct_roi's. Throws as it does.
+void reconstruct_roi_bands(const StoreReader& store, int part, const RoiRequest& req, int band_rows,
+                           const BandSink& sink);
 
 // Bytes the whole-image path (reconstruct_level, crop or not) needs for
 // this part and level, roughly: the whole padded level's working copies

@@ -146,6 +146,47 @@ TEST(ReconstructBands, TheBoundedCacheDecodesEachTileOnce) {
   EXPECT_LE(banded->tiles_read(), whole->tiles_read() * 11 / 10) << "whole level: " << whole->tiles_read();
 }
 
+// Query windows by bands of rows: the whole window, bit for bit, for
+// random windows, depths and band heights, integer and float transforms.
+TEST(ReconstructBands, RoiBandsEqualTheWholeWindow) {
+  const std::string dir = test::temp_dir("bands_roi");
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 4; ++trial) {
+    const std::string in = dir + "/in" + std::to_string(trial) + ".tif";
+    const PixelType t = trial % 2 ? PixelType::kUInt16 : PixelType::kFloat;
+    write_image(in, test::noise_image(120, 100, {"R", "G", "B"}, t, rng()), t);
+    StoreBuildOptions o;
+    o.build.levels = 3;
+    o.build.filter = filter_sets()[rng() % filter_sets().size()].name;
+    build_store(*open_slices({in}), dir + "/s" + std::to_string(trial) + ".lws", o);
+    const auto store = open_store(dir + "/s" + std::to_string(trial) + ".lws");
+    const PartHeader& h = store->header(0);
+    for (int q = 0; q < 4; ++q) {
+      RoiRequest req;
+      req.level = static_cast<int>(rng() % 4);
+      req.levels_up = static_cast<int>(rng() % (req.level + 1));
+      const int w = h.padded_width >> req.level, ht = h.padded_height >> req.level;
+      req.width = 1 + static_cast<int>(rng() % w);
+      req.height = 1 + static_cast<int>(rng() % ht);
+      req.x = static_cast<int>(rng() % (w - req.width + 1));
+      req.y = static_cast<int>(rng() % (ht - req.height + 1));
+      const Image whole = reconstruct_roi(*store, 0, req);
+      const int rows = 1 + static_cast<int>(rng() % 9);
+      int next = 0;
+      reconstruct_roi_bands(*store, 0, req, rows, [&](int y0, const Image& band) {
+        ASSERT_EQ(y0, next);
+        ASSERT_EQ(band.width, whole.width);
+        for (int c = 0; c < 3; ++c)
+          ASSERT_EQ(0, std::memcmp(band.plane(c), whole.plane(c) + static_cast<size_t>(y0) * whole.width,
+                                   sizeof(float) * band.width * band.height))
+              << "trial " << trial << " request " << q << " channel " << c << " band at " << y0;
+        next = y0 + band.height;
+      });
+      EXPECT_EQ(next, whole.height);
+    }
+  }
+}
+
 TEST(ReconstructBands, LevelOutsideTheStoreIsAnError) {
   const std::string dir = test::temp_dir("bands_err");
   const std::string in = dir + "/in.tif";
