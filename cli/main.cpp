@@ -2,6 +2,7 @@
 // every error is one line "lenswave: <command>: <file>: <reason>".
 #include <cstdio>
 #include <exception>
+#include <new>
 
 #include "cli/commands.h"
 #include "cli/huge_page_heap.h"
@@ -34,6 +35,12 @@ int main(int argc, char** argv) {
     const std::string cmd = app.get_subcommands().empty() ? "" : app.get_subcommands()[0]->get_name();
     std::fprintf(stderr, "%s\n", lw::cli::one_line_usage_error(cmd, e).c_str());
     return e.get_exit_code();
+  } catch (const std::bad_alloc&) {
+    // Commands that stream say what they need (reconstruct, verify); the
+    // rest still hold a whole slice of the store (compress, contours).
+    const char* cmd = app.get_subcommands().empty() ? "" : app.get_subcommands()[0]->get_name().c_str();
+    std::fprintf(stderr, "lenswave: %s: out of memory (this command holds a whole slice: try a smaller store, or 'lenswave roi' for a window)\n", cmd);
+    return 1;
   } catch (const std::exception& e) {
     const char* cmd = app.get_subcommands().empty() ? "" : app.get_subcommands()[0]->get_name().c_str();
     std::fprintf(stderr, "lenswave: %s: %s\n", cmd, e.what());
