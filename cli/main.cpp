@@ -39,7 +39,10 @@ int main(int argc, char** argv) {
     // Commands that stream say what they need (reconstruct, verify); the
     // rest still hold a whole slice of the store (compress, contours).
     const char* cmd = app.get_subcommands().empty() ? "" : app.get_subcommands()[0]->get_name().c_str();
-    std::fprintf(stderr, "lenswave: %s: out of memory (this command holds a whole slice: try a smaller store, or 'lenswave roi' for a window)\n", cmd);
+    std::fprintf(stderr,
+                 "lenswave: %s: out of memory (this command holds a whole slice: try a smaller store, or 'lenswave "
+                 "roi' for a window)\n",
+                 cmd);
     return 1;
   } catch (const std::exception& e) {
     const char* cmd = app.get_subcommands().empty() ? "" : app.get_subcommands()[0]->get_name().c_str();

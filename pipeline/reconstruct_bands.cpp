@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "common/io_error.h"
@@ -94,7 +95,7 @@ size_t band_cache_bytes(const PartHeader& h, int level, int band_rows) {
   // level (about three tile rows in all); twice that keeps what the next
   // band shares (the last tile row of each level's details, the coarse
   // levels) through the cache's LRU shards (measured: 1x decodes the level's
-  // tiles 2.9 times, 2x 1.02 times).
+  // tiles 2.9 times, 2x 1.05 times).
   const LevelExtent size = reconstructed_extent(h, level);
   const int tile = std::max(1, h.tile_size);
   const double rows = band_rows + 3.0 * tile;
