@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "common/io_error.h"
@@ -94,7 +95,7 @@ size_t band_cache_bytes(const PartHeader& h, int level, int band_rows) {
   // level (about three tile rows in all); twice that keeps what the next
   // band shares (the last tile row of each level's details, the coarse
   // levels) through the cache's LRU shards (measured: 1x decodes the level's
-  // tiles 2.9 times, 2x 1.02 times).
+  // tiles 2.9 times, 2x 1.05 times).
   const LevelExtent size = reconstructed_extent(h, level);
   const int tile = std::max(1, h.tile_size);
   const double rows = band_rows + 3.0 * tile;
@@ -102,15 +103,14 @@ size_t band_cache_bytes(const PartHeader& h, int level, int band_rows) {
   return std::max<size_t>(4u << 20, static_cast<size_t>(2 * bytes));
 }
 
+double whole_level_bytes(const PartHeader& h, int level) {
+  return 24 * static_cast<double>(h.padded_width >> level) * (h.padded_height >> level) * h.channels.size();
+}
+
 double band_reconstruction_bytes(const PartHeader& h, int level, int band_rows) {
   if (band_rows <= 0) band_rows = default_band_rows(h, level);
   const double C = static_cast<double>(h.channels.size());
-  if (!streams(h)) {
-    // The whole padded level as the window's working copies: reconstructor
-    // buffers, int32 result, float image, cropped copy (measured: 24 bytes
-    // a sample for 8-bit gray).
-    return 24 * static_cast<double>(h.padded_width >> level) * (h.padded_height >> level) * C;
-  }
+  if (!streams(h)) return whole_level_bytes(h, level);
   const LevelExtent size = reconstructed_extent(h, level);
   // int32 and float copies of every channel, the reconstructor's four
   // buffers of one channel (with margins), a writer's conversion.
@@ -146,6 +146,28 @@ void reconstruct_level_bands(const StoreReader& store, int part, int level, int 
       stream_bands<float, StoreSource>(store, part, level, band_rows, sink);
     return 0;
   });
+}
+
+void reconstruct_roi_bands(const StoreReader& store, int part, const RoiRequest& req, int band_rows,
+                           const BandSink& sink) {
+  if (band_rows <= 0) {
+    const double row_bytes = static_cast<double>(static_cast<long long>(req.width) << req.levels_up) *
+                             store.header(part).channels.size() * sizeof(float) * (1 << req.levels_up);
+    band_rows = std::max(1, static_cast<int>((2u << 20) / row_bytes));
+  }
+  const PartHeader& h = store.header(part);
+  const bool inside = req.level >= 0 && req.level <= h.levels && req.levels_up >= 0 && req.levels_up <= req.level &&
+                      req.width > 0 && req.height > 0 && req.x >= 0 && req.y >= 0 &&
+                      req.x <= (h.padded_width >> req.level) - req.width &&
+                      req.y <= (h.padded_height >> req.level) - req.height;
+  // The whole window: its own error for a request outside the store.
+  if (!inside || band_rows >= req.height) return sink(0, reconstruct_roi(store, part, req, 1));
+  for (int y = 0; y < req.height; y += band_rows) {
+    RoiRequest sub = req;
+    sub.y = req.y + y;
+    sub.height = std::min(band_rows, req.height - y);
+    sink(y << req.levels_up, reconstruct_roi(store, part, sub, 1));
+  }
 }
 
 }  // namespace lw

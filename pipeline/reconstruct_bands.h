@@ -17,6 +17,7 @@
 
 #include "common/image.h"
 #include "store/store.h"
+#include "wavelet/roi.h"
 
 namespace lw {
 
@@ -32,7 +33,7 @@ LevelExtent reconstructed_extent(const PartHeader& h, int level);
 
 // Rows per band that keep one band of every channel, as float, near
 // `band_bytes` (a multiple of the tile size, at least one tile row).
-int default_band_rows(const PartHeader& h, int level, size_t band_bytes = 8u << 20);
+int default_band_rows(const PartHeader& h, int level, size_t band_bytes = 2u << 20);
 
 // A tile-cache budget for reading `part` band by band: about two bands'
 // footprints, every channel, so that the tiles the next band shares stay
@@ -48,10 +49,25 @@ size_t band_cache_bytes(const PartHeader& h, int level, int band_rows);
 // whatever `sink` throws (which stops the reconstruction).
 void reconstruct_level_bands(const StoreReader& store, int part, int level, int band_rows, const BandSink& sink);
 
+// reconstruct_roi(store, part, req) (keep = 1), as bands of the result's
+// rows: sub-windows of `band_rows` level-d rows each (the last one
+// shorter), so each band holds band_rows << req.levels_up rows of the
+// result; band_rows <= 0 picks about 2 MiB of float samples a band. A
+// window equals the crop of the whole level (wavelet/roi.h), so the bands
+// are bit-identical to the whole window. y0 counts the result's rows;
+// band.pixel_type is float, as reconstruct_roi's. Throws as it does.
+void reconstruct_roi_bands(const StoreReader& store, int part, const RoiRequest& req, int band_rows,
+                           const BandSink& sink);
+
+// Bytes the whole-image path (reconstruct_level, crop or not) needs for
+// this part and level, roughly: the whole padded level's working copies
+// (reconstructor buffers, int32 result, float image, cropped copy; about 24
+// bytes a sample, measured).
+double whole_level_bytes(const PartHeader& h, int level);
+
 // Bytes reconstruct_level_bands needs for this part and level, roughly:
 // its band buffers (band_rows <= 0: the default), plus the band cache
-// where it streams; the whole padded level's working copies (about 24
-// bytes a sample) where it does not.
+// where it streams; whole_level_bytes where it does not.
 double band_reconstruction_bytes(const PartHeader& h, int level, int band_rows);
 
 // The one-line reason a command gives when reconstructing this part and
