@@ -6,10 +6,8 @@ Asserts: the store equals the input exactly and has the one-machine build's
 header; a worker killed (SIGKILL) while a task runs on it takes the task's
 process with it and the build still completes, correctly, on the other; a
 task failing once is retried (retries=2); a task that always fails raises
-lenswave.Error with the command's message and writes no store. Byte identity
-with the one-machine build (SHA-256) waits for the format3 branch's
-deterministic commit order: until then that test xfails
-(LENSWAVE_EXPECT_IDENTICAL=1 makes it a plain assertion).
+lenswave.Error with the command's message and writes no store; the store is
+byte-identical (SHA-256) to the one-machine build.
 """
 import hashlib
 import json
@@ -152,10 +150,7 @@ def test_build_equals_the_input_and_the_one_machine_build(lenswave, tmp_path, cl
                                        cli=cli, **OPTIONS)
     assert store.slices == D  # returned opened
     check_store(lenswave, tmp_path / "store.lws", volume)
-    if sha256(tmp_path / "store.lws") != sha256(volume[2]):
-        if os.environ.get("LENSWAVE_EXPECT_IDENTICAL") == "1":
-            pytest.fail("store.lws differs from the one-machine build (SHA-256)")
-        pytest.xfail("byte identity with the one-machine build waits for format3's commit order")
+    assert sha256(tmp_path / "store.lws") == sha256(volume[2]), "differs from the one-machine build (SHA-256)"
 
 
 def test_a_task_failing_once_is_retried(lenswave, tmp_path, cluster, cli, volume):

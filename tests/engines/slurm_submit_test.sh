@@ -8,9 +8,8 @@
 # and the merge comes last; every job completes; the store equals the input
 # pixel for pixel (lenswave verify) and has the one-machine build's header
 # (info --json); a failing task leaves the later stages and the merge
-# cancelled and no store. Byte identity with the one-machine build
-# (SHA-256) waits for the format3 branch's deterministic commit order: until
-# then it is reported, not asserted (LENSWAVE_EXPECT_IDENTICAL=1 asserts it).
+# cancelled and no store; the store is byte-identical to the one-machine
+# build.
 #
 # Usage: slurm_submit_test.sh LENSWAVE_BIN
 set -euo pipefail
@@ -187,13 +186,8 @@ done
 [ "$(grep -c 'max abs error 0 ' verify.txt)" = 2 ] || fail "not exact: $(cat verify.txt)"
 info() { "$real_cli" info --json "$1" | python3 -c 'import json, sys; d = json.load(sys.stdin); d.pop("file"); print(json.dumps(d, sort_keys=True))'; }
 [ "$(info store.lws)" = "$(info reference.lws)" ] || fail "header differs from the one-machine build: $(info store.lws)"
-if cmp -s store.lws reference.lws; then
-  echo "store.lws is byte-identical to the one-machine build (SHA-256 $(sha256sum < store.lws | cut -c1-16)...)"
-elif [ "${LENSWAVE_EXPECT_IDENTICAL:-0}" = 1 ]; then
+[ "$(sha256sum < store.lws)" = "$(sha256sum < reference.lws)" ] ||
   fail "store.lws differs from the one-machine build (SHA-256)"
-else
-  echo "note: store.lws is not byte-identical to the one-machine build (same decoded content); waits for format3"
-fi
 
 # --- a task that fails: the stages after it and the merge are cancelled, no store.
 cat > failing_cli.sh <<EOF

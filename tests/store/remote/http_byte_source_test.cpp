@@ -103,16 +103,31 @@ TEST_F(Remote, OpenIsOneSuffixRequestAndASmallStoreNeedsNoOther) {
   EXPECT_EQ(log[0].bytes, static_cast<long long>(fs::file_size(small)));
 }
 
-TEST_F(Remote, AFormat2StoreOpensInTwoRequestsAndAWindowInOneWave) {
+TEST_F(Remote, AStoreOpensFromItsTailAndAWindowInOneWave) {
+  // The default tail (256 KiB) holds this store's trailer and root
+  // directory: one request, and never one for the head (format 3).
+  {
+    const auto whole = open_store(source(server_->http("/f/t.lws"), [] {
+      RequestOptions o;
+      o.open_tail_bytes = RequestOptions{}.open_tail_bytes + 1;  // not the fixture's 4096
+      return o;
+    }()));
+    EXPECT_EQ(remote_counters().requests, 1u);
+    reset_remote_counters();
+  }
+  FetchedCache::shared().clear();
+  server_->clear_log();
+  // A 4096-byte tail misses the root directory: one more request, also at
+  // the end of the file, sent with If-Match.
   const auto src = source(server_->http("/f/t.lws"));
   const std::string etag = static_cast<const HttpByteSource&>(*src).etag();
   ASSERT_GE(etag.size(), 2u);
   const auto store = open_store(src);
-  EXPECT_EQ(remote_counters().requests, 2u);  // the tail, then the header at 0 (format 2)
+  EXPECT_EQ(remote_counters().requests, 2u);  // the tail, then the rest of the root directory
   const auto log = server_->access_log();
   ASSERT_EQ(log.size(), 2u);
   EXPECT_EQ(log[0].range, "bytes=-4096");
-  EXPECT_EQ(log[1].range.rfind("bytes=0-", 0), 0u);
+  EXPECT_NE(log[1].range.rfind("bytes=0-", 0), 0u) << log[1].range;
   // nginx logs '"' as \x22.
   EXPECT_EQ(log[1].if_match, "\\x22" + etag.substr(1, etag.size() - 2) + "\\x22");
   reset_remote_counters();
