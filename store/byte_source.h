@@ -9,7 +9,17 @@
 #include <string>
 #include <vector>
 
+#include "common/io_error.h"
+
 namespace lw {
+
+// The bytes behind a source are no longer the ones it opened (a URL
+// replaced on its server: If-Match failed). Nothing of the new file was
+// mixed in; long-lived readers (the viewer) open the store again.
+class SourceChangedError : public IoError {
+ public:
+  using IoError::IoError;
+};
 
 // One piece of a vectored read: `size` bytes from `offset` into `dst`.
 struct ByteRange {

@@ -71,7 +71,8 @@ if(LENSWAVE_VIEWER)
   # The viewer in a real window under xvfb-run (Mesa llvmpipe).
   add_executable(viewer_tests viewer/viewer_test.cpp viewer/session_test.cpp viewer/display_mapping_test.cpp
     viewer/layout_test.cpp viewer/lru_cache_test.cpp viewer/scale_bar_test.cpp viewer/view_mapping_test.cpp
-    viewer/window_ops_test.cpp viewer/context_levels_test.cpp viewer/url_display_test.cpp)
+    viewer/window_ops_test.cpp viewer/context_levels_test.cpp viewer/url_display_test.cpp
+    viewer/reconstruction_service_test.cpp)
   target_link_libraries(viewer_tests PRIVATE lenswave_viewer_core GTest::gtest_main)
   target_compile_definitions(viewer_tests PRIVATE LENSWAVE_BIN="$<TARGET_FILE:lenswave>"
                              LENSWAVE_VIEW_BIN="$<TARGET_FILE:lenswave-view>" LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

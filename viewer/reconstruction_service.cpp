@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <utility>
 
 #include "pipeline/reconstruct.h"
 #include "pipeline/transform_build.h"
+#include "store/byte_source.h"
 
 namespace lw::viewer {
 
@@ -111,6 +113,11 @@ void ReconstructionService::wait_idle() {
   idle_cv_.wait(lock, [&] { return queue_.empty() && busy_ == 0; });
 }
 
+bool ReconstructionService::take_source_changed() {
+  std::lock_guard<std::mutex> lock(mu_);
+  return std::exchange(source_changed_, false);
+}
+
 std::string ReconstructionService::take_error() {
   std::lock_guard<std::mutex> lock(mu_);
   std::string e;
@@ -192,12 +199,17 @@ void ReconstructionService::work() {
     lock.unlock();
     std::shared_ptr<ViewImage> result;
     std::string err;
+    bool changed = false;
     try {
       result = compute(job.key);
+    } catch (const SourceChangedError& e) {
+      err = e.what();
+      changed = true;
     } catch (const std::exception& e) {
       err = e.what();
     }
     lock.lock();
+    source_changed_ |= changed;
     --busy_;
     in_flight_.erase(job.key);
     if (result) {

@@ -71,6 +71,9 @@ class ReconstructionService {
   void wait_idle();
   // The first error a worker hit since the last call ("" if none).
   std::string take_error();
+  // Whether a worker found the store's file replaced (SourceChangedError)
+  // since the last call: the store must be opened again.
+  bool take_source_changed();
 
  private:
   // kind, part, level, x, y, size, r, keep. Context: x = y = size = 0;
@@ -104,6 +107,7 @@ class ReconstructionService {
   int busy_ = 0;
   bool stop_ = false;
   std::string error_;
+  bool source_changed_ = false;
   std::vector<std::thread> threads_;
 };
 

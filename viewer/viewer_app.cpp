@@ -407,6 +407,11 @@ void ViewerApp::request_images() {
     if (next >= 0 && next < parts()) service.prefetch(next, overview, reqs);
   }
   const std::string err = service.take_error();
+  if (service.take_source_changed()) {
+    // Replaced on its server: opened again, in the background (never mixed).
+    open_url(state_.session.store);
+    return;
+  }
   if (!err.empty()) state_.error = err;
 }
 

@@ -26,12 +26,6 @@
 
 namespace lw {
 
-// The file behind a URL is not the one that was opened: open it again.
-class SourceChangedError : public IoError {
- public:
-  using IoError::IoError;
-};
-
 class HttpByteSource : public ByteSource {
  public:
   // Throws IoError naming the (masked) URL: not found, denied, TLS, the
