@@ -70,7 +70,7 @@ MemoryByteSource::MemoryByteSource(const uint8_t* data, size_t size, std::string
 size_t MemoryByteSource::read_at(uint64_t offset, size_t n, void* dst) const {
   if (offset >= bytes_.size()) return 0;
   const size_t got = static_cast<size_t>(std::min<uint64_t>(n, bytes_.size() - offset));
-  std::memcpy(dst, bytes_.data() + offset, got);
+  if (got > 0) std::memcpy(dst, bytes_.data() + offset, got);  // dst may be null for 0 bytes (an empty index)
   return got;
 }
 

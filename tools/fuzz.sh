@@ -33,7 +33,7 @@ for t in "${targets[@]}"; do
       -fork=1 -ignore_timeouts=1 -ignore_ooms=1 -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
       -artifact_prefix="$dir/artifacts/$t/" >"$dir/fuzz_$t.log" 2>&1; then
     failed+=("$t")
-    grep -E -A 30 "ERROR: |runtime error|uncaught exception|deadly signal" "$dir/fuzz_$t.log" | head -n 50 >&2
+    grep -E -A 30 "ERROR: |runtime error|uncaught exception|deadly signal" "$dir/fuzz_$t.log" | head -n 50 >&2 || true  # head may close the pipe early
   fi
   grep -E "^#[0-9]+: cov:" "$dir/fuzz_$t.log" | tail -n 1 >&2 || true
 done
