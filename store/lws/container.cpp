@@ -134,6 +134,19 @@ class IndexCursor {
   const std::string& path_;
 };
 
+// A part's attributes, as both index formats hold them: a count, then key
+// and value with their lengths; keys unique.
+void read_attributes(IndexCursor& in, const std::string& which, ContainerAttributes* out) {
+  const uint32_t attribute_count = in.u32("attribute count");
+  if (attribute_count > in.left() / kMinAttributeSize)
+    in.fail(which + " attribute count " + std::to_string(attribute_count));
+  for (uint32_t a = 0; a < attribute_count; ++a) {
+    std::string key = in.bytes("attribute key");
+    std::string value = in.bytes("attribute value");
+    if (!out->emplace(std::move(key), std::move(value)).second) in.fail(which + " has a duplicate attribute");
+  }
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- writer
@@ -609,14 +622,7 @@ void ContainerReader::Impl::parse_flat_index(const std::vector<uint8_t>& index, 
   for (uint32_t p = 0; p < part_count; ++p) {
     Part& part = parts[p];
     const std::string which = "part " + std::to_string(p);
-    const uint32_t attribute_count = in.u32("attribute count");
-    if (attribute_count > in.left() / kMinAttributeSize)
-      in.fail(which + " attribute count " + std::to_string(attribute_count));
-    for (uint32_t a = 0; a < attribute_count; ++a) {
-      std::string key = in.bytes("attribute key");
-      std::string value = in.bytes("attribute value");
-      if (!part.attributes.emplace(std::move(key), std::move(value)).second) in.fail(which + " has a duplicate attribute");
-    }
+    read_attributes(in, which, &part.attributes);
     const uint32_t tiles_x = in.u32("tile grid"), tiles_y = in.u32("tile grid"), channels = in.u32("tile grid");
     if (tiles_x < 1 || tiles_y < 1 || channels < 1 || tiles_x > INT_MAX || tiles_y > INT_MAX || channels > INT_MAX)
       in.fail(which + " grid " + std::to_string(tiles_x) + "x" + std::to_string(tiles_y) + "x" +
@@ -655,14 +661,7 @@ void ContainerReader::Impl::parse_root(const uint8_t* root, size_t size, uint64_
   for (uint32_t p = 0; p < part_count; ++p) {
     Part& part = parts[p];
     const std::string which = "part " + std::to_string(p);
-    const uint32_t attribute_count = in.u32("attribute count");
-    if (attribute_count > in.left() / kMinAttributeSize)
-      in.fail(which + " attribute count " + std::to_string(attribute_count));
-    for (uint32_t a = 0; a < attribute_count; ++a) {
-      std::string key = in.bytes("attribute key");
-      std::string value = in.bytes("attribute value");
-      if (!part.attributes.emplace(std::move(key), std::move(value)).second) in.fail(which + " has a duplicate attribute");
-    }
+    read_attributes(in, which, &part.attributes);
     const uint32_t tiles_x = in.u32("tile grid"), tiles_y = in.u32("tile grid"), channels = in.u32("tile grid");
     const uint64_t tiles = static_cast<uint64_t>(tiles_x) * tiles_y;
     if (tiles_x < 1 || tiles_y < 1 || channels < 1 || tiles_x > INT_MAX || tiles_y > INT_MAX || channels > INT_MAX ||
