@@ -51,14 +51,10 @@ void add_export(CLI::App& app) {
     if (ext != "tif" && ext != "tiff" && ext != "zarr")
       throw IoError(*out, "the output's extension says what is written: .tif (Cloud Optimized GeoTIFF) or .zarr (OME-Zarr)");
     if (o->tile_size % 16 != 0) throw IoError(*out, "--tile-size must be a multiple of 16, got " + std::to_string(o->tile_size));
-    // Opened once for the header, then with a tile cache sized for the
-    // bands the export reconstructs (bounded memory).
-    size_t cache = kDefaultTileCacheBytes;
-    {
-      const auto probe = open_store(*in);
-      if (probe->parts() > 0 && ext != "zarr") cache = band_cache_bytes(probe->header(0), 0, cog_band_rows(probe->header(0), *o));
-    }
-    const auto store = open_store(*in, cache);
+    const auto store = open_store(*in);
+    // A tile cache sized for the bands the export reconstructs (bounded memory).
+    if (store->parts() > 0 && ext != "zarr")
+      store->cache().set_byte_budget(band_cache_bytes(store->header(0), 0, cog_band_rows(store->header(0), *o)));
     if (o->slice >= 0) part_of_slice(*store, o->slice);  // a slice the store lacks fails before any work
     ProgressBar bar("export", *quiet);
     const PartHeader& h = store->header(0);

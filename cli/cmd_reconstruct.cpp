@@ -35,19 +35,14 @@ void add_reconstruct(CLI::App& app) {
   cmd->add_flag("-q,--quiet", *quiet, "No progress bar (shown for images over 64 Mpx)");
   cmd->callback([=] {
     refuse_output_over_input(*out, {*in});
-    // Opened once for the header, then with a tile cache sized for bands.
-    PartHeader h;
-    int part = 0;
-    {
-      const auto probe = open_store(*in);
-      part = part_of_slice(*probe, *slice);
-      h = probe->header(part);
-    }
+    const auto store = open_store(*in);
+    const int part = part_of_slice(*store, *slice);
+    const PartHeader& h = store->header(part);
     if (*level < 0 || *level > h.levels)
       throw IoError(*in, "level " + std::to_string(*level) + " is outside 0.." + std::to_string(h.levels));
     const int rows = default_band_rows(h, *level);
     try {
-      const auto store = open_store(*in, band_cache_bytes(h, *level, rows));
+      store->cache().set_byte_budget(band_cache_bytes(h, *level, rows));  // a tile cache sized for bands
       const LevelExtent size = reconstructed_extent(h, *level);
       const GeoReference geo = level_window_georef(h.geo, level_sampling(h, *level));
       ImageBandWriter writer(*out, size.width, size.height, h.channels, *level == 0 ? h.pixel_type : PixelType::kFloat,

@@ -49,14 +49,10 @@ void add_verify(CLI::App& app) {
       }
     }
     const auto source = open_slices(inputs, raw->empty() ? nullptr : &spec, bands);
-    // Opened once for the header, then with a tile cache sized for bands
-    // (the parts of a store share their geometry).
-    size_t cache = kDefaultTileCacheBytes;
-    {
-      const auto probe = open_store(store_path);
-      if (probe->parts() > 0) cache = band_cache_bytes(probe->header(0), 0, default_band_rows(probe->header(0), 0));
-    }
-    const auto store = open_store(store_path, cache);
+    const auto store = open_store(store_path);
+    // A tile cache sized for bands (the parts of a store share their geometry).
+    if (store->parts() > 0)
+      store->cache().set_byte_budget(band_cache_bytes(store->header(0), 0, default_band_rows(store->header(0), 0)));
     const SliceInfo& info = source->info();
     const PixelType type = info.pixel_type;
     for (int p = 0; p < store->parts(); ++p) {

@@ -8,6 +8,7 @@
 #include "store/exr/exr_store.h"
 #include "store/lws/container.h"
 #include "store/lws/lws_store.h"
+#include "store/remote/url.h"
 #include "store/tile_part.h"
 
 namespace lw {
@@ -53,6 +54,8 @@ std::unique_ptr<StoreReader> open_store(const std::string& location, size_t cach
 }
 
 std::unique_ptr<StoreReader> open_store_if_store(const std::string& location, size_t cache_bytes) {
+  // Only stores are read from URLs: any failure there is the store's to explain.
+  if (is_remote_location(location)) return open_store(location, cache_bytes);
   std::shared_ptr<const ByteSource> source;
   try {
     source = open_byte_source(location);

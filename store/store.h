@@ -137,7 +137,8 @@ std::unique_ptr<StoreReader> open_store(const std::string& location, size_t cach
 // For commands that take a store or an image: the store at `location`, or
 // nullptr when it is not one (no store's magic number, or an OpenEXR image
 // without the store's header). A file named .lws, or one with a store's
-// magic number, is a store: damage there throws IoError saying why.
+// magic number, is a store: damage there throws IoError saying why; so is
+// anything at a URL (http, https, s3).
 std::unique_ptr<StoreReader> open_store_if_store(const std::string& location,
                                                  size_t cache_bytes = kDefaultTileCacheBytes);
 

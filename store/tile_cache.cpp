@@ -28,7 +28,7 @@ size_t TileKeyHash::operator()(const TileKey& k) const {
 TileCache::TileCache(size_t byte_budget, int shards)
     : budget_(byte_budget),
       shard_count_(std::max(1, shards)),
-      shard_budget_(budget_ / static_cast<size_t>(shard_count_)),
+      shard_budget_(byte_budget / static_cast<size_t>(shard_count_)),
       shards_(std::make_unique<Shard[]>(static_cast<size_t>(shard_count_))) {}
 
 TileCache::Shard& TileCache::shard_of(const TileKey& key) {
@@ -72,6 +72,17 @@ void TileCache::insert_erased(const TileKey& key, std::shared_ptr<const void> va
     s.bytes += bytes;
     bytes_.fetch_add(bytes, std::memory_order_relaxed);
     entries_.fetch_add(1, std::memory_order_relaxed);
+    while (s.bytes > shard_budget_ && s.lru.size() > 1) unlink(s, std::prev(s.lru.end()), &released);
+  }
+}
+
+void TileCache::set_byte_budget(size_t byte_budget) {
+  budget_ = byte_budget;
+  shard_budget_ = byte_budget / static_cast<size_t>(shard_count_);
+  std::list<Entry> released;  // freed outside the locks
+  for (int i = 0; i < shard_count_; ++i) {
+    Shard& s = shards_[i];
+    std::lock_guard<std::mutex> lock(s.mu);
     while (s.bytes > shard_budget_ && s.lru.size() > 1) unlink(s, std::prev(s.lru.end()), &released);
   }
 }

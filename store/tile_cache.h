@@ -53,7 +53,10 @@ class TileCache {
 
   size_t bytes() const { return bytes_.load(std::memory_order_relaxed); }
   size_t entries() const { return entries_.load(std::memory_order_relaxed); }
-  size_t byte_budget() const { return budget_; }
+  size_t byte_budget() const { return budget_.load(std::memory_order_relaxed); }
+  // A new budget (a command that learns from the store's header how much it
+  // needs), evicting down to it now. Safe while other threads use the cache.
+  void set_byte_budget(size_t byte_budget);
   int shards() const { return shard_count_; }
   long long hits() const { return hits_.load(std::memory_order_relaxed); }
   long long misses() const { return misses_.load(std::memory_order_relaxed); }
@@ -79,9 +82,9 @@ class TileCache {
   // Takes `it` out of `shard` (whose lock is held) into *released.
   void unlink(Shard& shard, std::list<Entry>::iterator it, std::list<Entry>* released);
 
-  size_t budget_;
+  std::atomic<size_t> budget_;
   int shard_count_;
-  size_t shard_budget_;
+  std::atomic<size_t> shard_budget_;
   std::unique_ptr<Shard[]> shards_;
   std::atomic<size_t> bytes_{0}, entries_{0};
   std::atomic<long long> hits_{0}, misses_{0};

@@ -130,10 +130,6 @@ ViewerApp::~ViewerApp() {
 void ViewerApp::open(const std::string& path) {
   // A store opens as one; anything else (a plain image, a plain EXR image,
   // a folder of slices) is built on the fly.
-  if (is_url(path)) {  // a remote store (open_store reads URLs); nothing to build
-    show_store(lw::open_store(path), path, nullptr);
-    return;
-  }
   if (std::unique_ptr<StoreReader> store = lw::open_store_if_store(path)) {
     show_store(std::move(store), path, nullptr);
     return;

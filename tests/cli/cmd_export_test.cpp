@@ -14,6 +14,7 @@
 #include "io/image_io.h"
 #include "io/slice_source.h"
 #include "store/store.h"
+#include "tests/io/gdal_test_util.h"
 #include "tests/test_util.h"
 
 namespace lw {
@@ -26,15 +27,6 @@ std::pair<int, std::string> run(const std::string& args) {
 std::string dir() {
   static const std::string d = test::temp_dir("cli_export");
   return d;
-}
-
-void need(const std::string& tool) {
-  ASSERT_EQ(test::run_command("command -v " + tool).first, 0) << tool << " is missing: install gdal-bin (tools/install_deps.sh)";
-}
-
-void sh(const std::string& cmd) {
-  const auto r = test::run_command(cmd);
-  ASSERT_EQ(r.first, 0) << cmd << ": " << r.second;
 }
 
 Image noise(int w, int h, std::vector<std::string> ch, PixelType t, unsigned seed) {
@@ -101,7 +93,7 @@ void geotiff_store(const std::string& name, int w, int h, std::vector<std::strin
                    const std::string& build_flags, std::string* store) {
   const std::string src = dir() + "/" + name + "_plain.tif", tif = dir() + "/" + name + ".tif";
   write_image(src, noise(w, h, ch, t, 3), t);
-  sh("gdal_translate -q -of GTiff -a_srs EPSG:32633 -a_ullr 500000 4650000 " + std::to_string(500000 + 10 * w) + " " +
+  test::run_ok("gdal_translate -q -of GTiff -a_srs EPSG:32633 -a_ullr 500000 4650000 " + std::to_string(500000 + 10 * w) + " " +
      std::to_string(4650000 - 10 * h) + " " + src + " " + tif);
   *store = dir() + "/" + name + (build_flags.find("exr") != std::string::npos ? ".exr" : ".lws");
   const auto r = run("build " + tif + " -o " + *store + " --quiet " + build_flags);
@@ -143,8 +135,8 @@ void expect_cog_of(const std::string& store, const std::string& cog, PixelType t
 }
 
 TEST(CliExport, CogHoldsTheStoreLevelsAsOverviews) {
-  need("gdal_translate");
-  need("gdalinfo");
+  test::need_tool("gdal_translate");
+  test::need_tool("gdalinfo");
   std::string store;
   geotiff_store("rgb", 203, 150, {"R", "G", "B"}, PixelType::kUInt8, "", &store);
   const std::string cog = dir() + "/rgb_cog.tif";
@@ -165,8 +157,8 @@ TEST(CliExport, CogHoldsTheStoreLevelsAsOverviews) {
 }
 
 TEST(CliExport, FloatAndSixteenBitStores) {
-  need("gdal_translate");
-  need("gdalinfo");
+  test::need_tool("gdal_translate");
+  test::need_tool("gdalinfo");
   std::string f, u;
   geotiff_store("float", 77, 130, {"Y"}, PixelType::kFloat, "--codec exr --filter bior2.2", &f);
   ASSERT_EQ(run("export " + f + " -o " + dir() + "/float_cog.tif --quiet --compression zstd --tile-size 64").first, 0);

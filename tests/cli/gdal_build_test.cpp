@@ -9,6 +9,7 @@
 
 #include "io/image_io.h"
 #include "store/store.h"
+#include "tests/io/gdal_test_util.h"
 #include "tests/test_util.h"
 
 namespace lw {
@@ -21,11 +22,6 @@ std::pair<int, std::string> run(const std::string& args) {
 std::string dir() {
   static const std::string d = test::temp_dir("cli_gdal_build");
   return d;
-}
-
-void sh(const std::string& cmd) {
-  const auto r = test::run_command(cmd);
-  ASSERT_EQ(r.first, 0) << cmd << ": " << r.second;
 }
 
 // Every coefficient of every channel of every part, exact.
@@ -74,17 +70,17 @@ TEST(CliGdalBuild, VrtOfFourTilesGivesTheStoreOfTheMosaic) {
   img.planes.resize(static_cast<size_t>(w) * h * 3);
   for (size_t i = 0; i < img.planes.size(); ++i) img.planes[i] = static_cast<float>((i * 7919 + (i / w) * 13) % 256);
   write_image(png, img, PixelType::kUInt8);
-  sh("gdal_translate -q -of GTiff -a_srs EPSG:32633 -a_ullr 500000 4650000 502300 4648300 " + png + " " + tif);
+  test::run_ok("gdal_translate -q -of GTiff -a_srs EPSG:32633 -a_ullr 500000 4650000 502300 4648300 " + png + " " + tif);
   std::string tiles;
   int n = 0;
   for (const auto& [x, y, tw, th] : {std::array<int, 4>{0, 0, sx, sy}, {sx, 0, w - sx, sy}, {0, sy, sx, h - sy},
                                      {sx, sy, w - sx, h - sy}}) {
     const std::string t = dir() + "/tile" + std::to_string(n++) + ".tif";
-    sh("gdal_translate -q -srcwin " + std::to_string(x) + " " + std::to_string(y) + " " + std::to_string(tw) + " " +
+    test::run_ok("gdal_translate -q -srcwin " + std::to_string(x) + " " + std::to_string(y) + " " + std::to_string(tw) + " " +
        std::to_string(th) + " " + tif + " " + t);
     tiles += " " + t;
   }
-  sh("gdalbuildvrt -q " + vrt + tiles);
+  test::run_ok("gdalbuildvrt -q " + vrt + tiles);
   for (const std::string kind : {"lws", "exr"}) {
     const std::string a = dir() + "/mosaic." + kind, b = dir() + "/vrt." + kind;
     ASSERT_EQ(run("build " + tif + " -o " + a + " --quiet").first, 0);

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "common/io_error.h"
+#include "tests/io/gdal_test_util.h"
 #include "tests/io/io_test_util.h"
 
 namespace lw {
@@ -19,15 +20,6 @@ namespace {
 std::string dir() {
   static const std::string d = test::temp_dir("gdal_slices");
   return d;
-}
-
-void need(const std::string& tool) {
-  ASSERT_EQ(test::run_command("command -v " + tool).first, 0) << tool << " is missing: install gdal-bin (tools/install_deps.sh)";
-}
-
-void sh(const std::string& cmd) {
-  const auto r = test::run_command(cmd);
-  ASSERT_EQ(r.first, 0) << cmd << ": " << r.second;
 }
 
 std::vector<float> read_all(const SliceSource& s, int z = 0) {
@@ -50,18 +42,18 @@ Mosaic make_mosaic(const std::string& name, int w, int h, int sx, int sy) {
   Mosaic m{dir() + "/" + name + ".tif", dir() + "/" + name + ".vrt"};
   const std::string png = dir() + "/" + name + ".png";
   write_image(png, test::noise_image(w, h, {"R", "G", "B"}, PixelType::kUInt8, 5), PixelType::kUInt8);
-  sh("gdal_translate -q -of GTiff -a_srs EPSG:32633 -a_ullr 500000 4650000 " + std::to_string(500000 + 10 * w) + " " +
+  test::run_ok("gdal_translate -q -of GTiff -a_srs EPSG:32633 -a_ullr 500000 4650000 " + std::to_string(500000 + 10 * w) + " " +
      std::to_string(4650000 - 10 * h) + " " + png + " " + m.tif);
   std::string tiles;
   int n = 0;
   for (const auto& [x, y, tw, th] : {std::array<int, 4>{0, 0, sx, sy}, {sx, 0, w - sx, sy}, {0, sy, sx, h - sy},
                                      {sx, sy, w - sx, h - sy}}) {
     const std::string t = dir() + "/" + name + "_tile" + std::to_string(n++) + ".tif";
-    sh("gdal_translate -q -srcwin " + std::to_string(x) + " " + std::to_string(y) + " " + std::to_string(tw) + " " +
+    test::run_ok("gdal_translate -q -srcwin " + std::to_string(x) + " " + std::to_string(y) + " " + std::to_string(tw) + " " +
        std::to_string(th) + " " + m.tif + " " + t);
     tiles += " " + t;
   }
-  sh("gdalbuildvrt -q " + m.vrt + tiles);
+  test::run_ok("gdalbuildvrt -q " + m.vrt + tiles);
   return m;
 }
 
@@ -83,8 +75,8 @@ TEST(GdalSliceSource, BandLists) {
 // The issue's test, at the source: the VRT reads as the mosaic, sample for
 // sample, for uneven tile splits, with the VRT's (= the mosaic's) transform.
 TEST(GdalSliceSource, VrtOfFourTilesReadsAsTheMosaic) {
-  need("gdal_translate");
-  need("gdalbuildvrt");
+  test::need_tool("gdal_translate");
+  test::need_tool("gdalbuildvrt");
   for (const auto& [w, h, sx, sy] : {std::array<int, 4>{203, 150, 101, 70}, {64, 97, 13, 50}}) {
     const Mosaic m = make_mosaic("m" + std::to_string(w), w, h, sx, sy);
     const auto vrt = open_slices({m.vrt});
@@ -104,8 +96,8 @@ TEST(GdalSliceSource, VrtOfFourTilesReadsAsTheMosaic) {
 }
 
 TEST(GdalSliceSource, BandsAreChosenAndOrdered) {
-  need("gdal_translate");
-  need("gdalbuildvrt");
+  test::need_tool("gdal_translate");
+  test::need_tool("gdalbuildvrt");
   const Mosaic m = make_mosaic("bands", 40, 30, 20, 10);
   const auto all = open_slices({m.vrt});
   const auto two = open_slices({m.vrt}, nullptr, {3, 1});
@@ -129,30 +121,30 @@ TEST(GdalSliceSource, BandsAreChosenAndOrdered) {
 }
 
 TEST(GdalSliceSource, Jpeg2000NetcdfAndDirectoryNames) {
-  need("gdal_translate");
-  need("gdaladdo");
+  test::need_tool("gdal_translate");
+  test::need_tool("gdaladdo");
   const std::string png = dir() + "/one.png", tif = dir() + "/one.tif";
   write_image(png, test::noise_image(70, 45, {"Y"}, PixelType::kUInt16, 7), PixelType::kUInt16);
-  sh("gdal_translate -q -of GTiff " + png + " " + tif);
+  test::run_ok("gdal_translate -q -of GTiff " + png + " " + tif);
   const std::vector<float> want = read_all(*open_slices({tif}));
   // Lossless JPEG 2000 (the reversible 5/3).
-  sh("gdal_translate -q -of JP2OpenJPEG -co REVERSIBLE=YES -co QUALITY=100 " + tif + " " + dir() + "/one.jp2");
+  test::run_ok("gdal_translate -q -of JP2OpenJPEG -co REVERSIBLE=YES -co QUALITY=100 " + tif + " " + dir() + "/one.jp2");
   EXPECT_EQ(read_all(*open_slices({dir() + "/one.jp2"})), want);
   // NetCDF, as a file and by its variable's name.
-  sh("gdal_translate -q -of netCDF " + tif + " " + dir() + "/one.nc");
+  test::run_ok("gdal_translate -q -of netCDF " + tif + " " + dir() + "/one.nc");
   EXPECT_EQ(read_all(*open_slices({dir() + "/one.nc"})), want);
   EXPECT_EQ(read_all(*open_slices({"NETCDF:\"" + dir() + "/one.nc\":Band1"})), want);
   // GTIFF_DIR:2: the first overview of a GeoTIFF.
   const std::string ov = dir() + "/ov.tif";
-  sh("cp " + tif + " " + ov + " && gdaladdo -q -r nearest " + ov + " 2");
+  test::run_ok("cp " + tif + " " + ov + " && gdaladdo -q -r nearest " + ov + " 2");
   const auto o = open_slices({"GTIFF_DIR:2:" + ov});
   EXPECT_EQ(o->info().width, 35);
   EXPECT_EQ(o->info().height, 23);
 }
 
 TEST(GdalSliceSource, UnreadableDatasetsAreOneReason) {
-  need("gdal_translate");
-  need("gdalbuildvrt");
+  test::need_tool("gdal_translate");
+  test::need_tool("gdalbuildvrt");
   const auto reason = [](const std::vector<std::string>& in) -> std::string {
     try {
       read_all(*open_slices(in));
@@ -171,7 +163,7 @@ TEST(GdalSliceSource, UnreadableDatasetsAreOneReason) {
   EXPECT_NE(r.find("broken.vrt"), std::string::npos) << r;
   EXPECT_EQ(r.find('\n'), std::string::npos) << r;
   // Int32 samples are not among Lenswave's types.
-  sh("gdal_translate -q -ot Int32 " + m.tif + " " + dir() + "/int32.tif");
+  test::run_ok("gdal_translate -q -ot Int32 " + m.tif + " " + dir() + "/int32.tif");
   r = reason({dir() + "/int32.tif"});  // OpenImageIO's refusal
   EXPECT_NE(r.find("int32.tif"), std::string::npos) << r;
   r = reason({"GTIFF_DIR:1:" + dir() + "/int32.tif"});
