@@ -60,6 +60,8 @@ class FileByteSource : public ByteSource {
   const std::string& name() const override { return path_; }
   uint64_t size() const override { return size_; }
   size_t read_at(uint64_t offset, size_t n, void* dst) const override;
+  // The open file (a merge copies from it with copy_file_range); owned here.
+  int fd() const { return fd_; }
 
  private:
   std::string path_;

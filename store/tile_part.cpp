@@ -12,6 +12,7 @@
 #include "common/io_error.h"
 #include "store/lws/container.h"
 #include "store/lws/lws_header.h"
+#include "store/lws/tile_order.h"
 
 namespace lw {
 namespace {
@@ -100,6 +101,18 @@ TilePartWriter::TilePartWriter(const std::string& path, const PartHeader& header
   m.path = path;
   m.header = header;
   m.tiles = std::move(tiles);
+  // In the whole store's file order (Morton, store/lws/tile_order.h): tiles
+  // that follow each other there follow each other here, so the merge
+  // copies them as one run.
+  const int ts = header.tile_size;
+  const uint32_t gx = static_cast<uint32_t>((header.padded_width + ts - 1) / ts);
+  const uint32_t gy = static_cast<uint32_t>((header.padded_height + ts - 1) / ts);
+  for (const TileIndex& t : m.tiles)
+    if (t.first < 0 || t.second < 0 || static_cast<uint32_t>(t.first) >= gx || static_cast<uint32_t>(t.second) >= gy)
+      throw IoError(path, "internal: a tile outside the part's grid");
+  std::sort(m.tiles.begin(), m.tiles.end(), [&](const TileIndex& a, const TileIndex& b) {
+    return morton_rank(a.first, a.second, gx, gy) < morton_rank(b.first, b.second, gx, gy);
+  });
   for (size_t i = 0; i < m.tiles.size(); ++i) m.slot[m.tiles[i]] = static_cast<int>(i);
   std::vector<ContainerPartLayout> layout(1);
   layout[0].attributes = m.attributes();

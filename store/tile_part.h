@@ -27,7 +27,8 @@ using TileIndex = std::pair<int, int>;
 class TilePartWriter {
  public:
   // `header`: the whole part's (compact codec); `tiles`: the tiles this file
-  // holds, distinct. Throws IoError.
+  // holds, distinct, in any order (the file keeps them in the whole
+  // store's order, so a merge copies runs of them). Throws IoError.
   TilePartWriter(const std::string& path, const PartHeader& header, std::vector<TileIndex> tiles);
   ~TilePartWriter();  // without commit(): removes the temporary
 

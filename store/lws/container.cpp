@@ -154,8 +154,9 @@ void read_attributes(IndexCursor& in, const std::string& which, ContainerAttribu
 struct ContainerWriter::Impl {
   struct Slot {
     enum State : uint8_t { kEmpty, kWriting, kDone };
-    uint64_t offset = 0, size = 0;  // in the spill until commit, then in the file
+    uint64_t offset = 0, size = 0;  // in its origin until commit, then in the file
     uint32_t crc = 0;
+    uint32_t origin = 0;  // 0: the spill; k: sources[k - 1] (a copy by reference)
     State state = kEmpty;
   };
 
@@ -166,6 +167,10 @@ struct ContainerWriter::Impl {
   int spill = -1;  // blobs as they are put (unlinked: gone when closed)
   std::vector<ContainerPartLayout> parts;
   std::vector<std::vector<Slot>> slots;  // per part, in grid order
+  // Local files whose blobs are copied by reference (put_copy): kept open
+  // until commit copies the runs straight from them.
+  std::vector<std::shared_ptr<const ByteSource>> sources;
+  std::vector<int> source_fds;
   // Where the next blob goes in the spill: reserved with fetch_add so
   // writes need no lock.
   std::atomic<uint64_t> end{0};
@@ -205,38 +210,40 @@ struct ContainerWriter::Impl {
     if (err != 0) fail_write(err, what);
   }
 
-  // Copies `size` bytes of the spill at `from` to the file at `to`: in the
+  // Copies `size` bytes of file `in` at `from` to the file at `to`: in the
   // kernel where it can (copy_file_range), else through a buffer.
-  void copy_from_spill(uint64_t from, uint64_t to, uint64_t size) {
+  void copy_range(int in, uint64_t from, uint64_t to, uint64_t size) {
     while (size > 0) {
-      loff_t in = static_cast<loff_t>(from), out = static_cast<loff_t>(to);
-      const ssize_t n = ::copy_file_range(spill, &in, fd, &out, size, 0);
+      loff_t src = static_cast<loff_t>(from), dst = static_cast<loff_t>(to);
+      const ssize_t n = ::copy_file_range(in, &src, fd, &dst, size, 0);
       if (n < 0 && errno == EINTR) continue;
-      if (n < 0 && (errno == EXDEV || errno == ENOSYS || errno == EINVAL || errno == EOPNOTSUPP)) {
-        copy_through_buffer(from, to, size);
+      if (n < 0 && (errno == EXDEV || errno == ENOSYS || errno == EINVAL || errno == EOPNOTSUPP || errno == EBADF)) {
+        copy_through_buffer(in, from, to, size);
         return;
       }
       if (n < 0) fail_write(errno, "a tile");
-      if (n == 0) fail_write(EIO, "a tile (the spill file is short)");
+      if (n == 0) fail_write(EIO, "a tile (its source is short)");
       from += static_cast<uint64_t>(n);
       to += static_cast<uint64_t>(n);
       size -= static_cast<uint64_t>(n);
     }
   }
 
-  void copy_through_buffer(uint64_t from, uint64_t to, uint64_t size) {
+  void copy_through_buffer(int in, uint64_t from, uint64_t to, uint64_t size) {
     std::vector<uint8_t> buffer(std::min<uint64_t>(size, 1u << 20));
     while (size > 0) {
       const size_t n = static_cast<size_t>(std::min<uint64_t>(size, buffer.size()));
-      const ssize_t got = ::pread(spill, buffer.data(), n, static_cast<off_t>(from));
+      const ssize_t got = ::pread(in, buffer.data(), n, static_cast<off_t>(from));
       if (got < 0 && errno == EINTR) continue;
-      if (got <= 0) fail_write(got < 0 ? errno : EIO, "a tile (cannot read it back from the spill file)");
+      if (got <= 0) fail_write(got < 0 ? errno : EIO, "a tile (cannot read it back from its source)");
       write_or_fail(fd, buffer.data(), static_cast<size_t>(got), to, "a tile");
       from += static_cast<uint64_t>(got);
       to += static_cast<uint64_t>(got);
       size -= static_cast<uint64_t>(got);
     }
   }
+
+  int origin_fd(uint32_t origin) const { return origin == 0 ? spill : source_fds[origin - 1]; }
 
   // The final order of a part's blobs: format 3 tiles in Morton order
   // (store/lws/tile_order.h), format 2 grid order; a tile's channels together.
@@ -253,19 +260,21 @@ struct ContainerWriter::Impl {
     }
   }
 
-  // Moves every blob from the spill to its place in the file, from offset
-  // kHeaderSize on; adjacent pieces of the spill go in one copy. Returns
-  // the end of the blobs.
+  // Moves every blob from its origin (the spill, or a file copied from) to
+  // its place in the file, from offset kHeaderSize on; blobs adjacent in
+  // their origin go in one copy. Returns the end of the blobs.
   uint64_t place_blobs() {
     uint64_t cursor = kHeaderSize;
     uint64_t run_from = 0, run_to = cursor, run_size = 0;
+    uint32_t run_origin = 0;
     for (size_t p = 0; p < parts.size(); ++p)
       for_each_blob_in_file_order(p, [&](Slot& s) {
-        if (run_size > 0 && s.offset != run_from + run_size) {
-          copy_from_spill(run_from, run_to, run_size);
+        if (run_size > 0 && (s.origin != run_origin || s.offset != run_from + run_size)) {
+          copy_range(origin_fd(run_origin), run_from, run_to, run_size);
           run_size = 0;
         }
         if (run_size == 0) {
+          run_origin = s.origin;
           run_from = s.offset;
           run_to = cursor;
         }
@@ -273,8 +282,32 @@ struct ContainerWriter::Impl {
         s.offset = cursor;
         cursor += s.size;
       });
-    if (run_size > 0) copy_from_spill(run_from, run_to, run_size);
+    if (run_size > 0) copy_range(origin_fd(run_origin), run_from, run_to, run_size);
     return cursor;
+  }
+
+  // The origin number of `source` for copies by reference (registered on
+  // first use), or 0 when it is not a local file (the blob is then read).
+  uint32_t origin_of(const std::shared_ptr<const ByteSource>& source) {
+    const auto* file = dynamic_cast<const FileByteSource*>(source.get());
+    if (!file || file->fd() < 0) return 0;
+    for (size_t i = 0; i < sources.size(); ++i)
+      if (sources[i].get() == source.get()) return static_cast<uint32_t>(i + 1);
+    sources.push_back(source);
+    source_fds.push_back(file->fd());
+    return static_cast<uint32_t>(sources.size());
+  }
+
+  // Claims a slot for a blob that stays where it is until commit.
+  void put_reference(int part, int tx, int ty, int channel, uint32_t origin, uint64_t offset, uint64_t size,
+                     uint32_t crc) {
+    const size_t i = slot_index(part, tx, ty, channel);
+    if (version >= 3 && size > UINT32_MAX)
+      throw IoError(path, "internal: " + tile_name(part, tx, ty, channel) + " is over 4 GiB");
+    Slot& s = slots[part][i];
+    if (committed) throw IoError(path, "internal: put after commit");
+    if (s.state != Slot::kEmpty) throw IoError(path, "internal: " + tile_name(part, tx, ty, channel) + " put twice");
+    s = {offset, size, crc, origin, Slot::kDone};
   }
 
   void append_attributes_and_grid(std::vector<uint8_t>& out, const ContainerPartLayout& l) const {
@@ -402,7 +435,17 @@ void ContainerWriter::put(int part, int tx, int ty, int channel, const uint8_t* 
 
 void ContainerWriter::put_copy(int part, int tx, int ty, int channel, const ContainerReader& source, int source_part,
                                int source_tx, int source_ty, int source_channel) {
-  std::vector<uint8_t> blob;
+  Impl& m = *impl_;
+  {
+    std::lock_guard<std::mutex> lock(m.mu);
+    if (m.failed) throw IoError(m.path, "an earlier write failed");
+    if (const uint32_t origin = m.origin_of(source.shared_source())) {
+      const ContainerReader::BlobEntry b = source.blob_entry(source_part, source_tx, source_ty, source_channel);
+      m.put_reference(part, tx, ty, channel, origin, b.offset, b.size, b.crc);
+      return;
+    }
+  }
+  std::vector<uint8_t> blob;  // not a local file: read (and checked) now
   source.read_blob(source_part, source_tx, source_ty, source_channel, &blob);
   put(part, tx, ty, channel, blob.data(), blob.size());
 }
@@ -415,13 +458,9 @@ void ContainerWriter::put_part_copy(int part, const ContainerReader& source, int
     throw IoError(m.path, "internal: part " + std::to_string(source_part) + " of " + source.path() +
                               " does not match the grid and channels of part " + std::to_string(part));
   // In the source's file order (Morton for format 3), so that reads run
-  // forward through it and the spill fills in the order commit places it.
-  std::vector<uint8_t> blob;  // one buffer for the whole part
+  // forward through it and, copied by reference, the part is one run.
   const auto tile = [&](uint32_t tx, uint32_t ty) {
-    for (int c = 0; c < l.channels; ++c) {
-      source.read_blob(source_part, tx, ty, c, &blob);
-      put(part, tx, ty, c, blob.data(), blob.size());
-    }
+    for (int c = 0; c < l.channels; ++c) put_copy(part, tx, ty, c, source, source_part, tx, ty, c);
   };
   if (source.version() >= 3) {
     for_each_tile_in_morton_order(l.tiles_x, l.tiles_y, tile);
@@ -486,6 +525,8 @@ void ContainerWriter::commit() {
   if (::close(fd) != 0) throw IoError(m.path, std::string("cannot write: ") + std::strerror(errno));
   ::close(m.spill);
   m.spill = -1;
+  m.sources.clear();
+  m.source_fds.clear();
   m.file.commit();
   m.failed = false;
   m.committed = true;
@@ -811,6 +852,11 @@ uint64_t ContainerReader::blob_size(int part, int tx, int ty, int channel) const
 
 uint64_t ContainerReader::blob_offset(int part, int tx, int ty, int channel) const {
   return impl_->blob_at(*source_, part, tx, ty, channel, path_).offset;
+}
+
+ContainerReader::BlobEntry ContainerReader::blob_entry(int part, int tx, int ty, int channel) const {
+  const Impl::BlobEntry& b = impl_->blob_at(*source_, part, tx, ty, channel, path_);
+  return {b.offset, b.size, b.crc};
 }
 
 void ContainerReader::fetch_index(const std::vector<BlobKey>& keys) const {

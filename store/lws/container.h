@@ -113,10 +113,12 @@ class ContainerReader;
 
 // Writes a container to a temporary next to `path`; commit() renames it into
 // place. Blobs go to an unlinked spill file as soon as they are put, so
-// memory holds only the index (24 bytes a blob, 8 more while commit()
+// memory holds only the index (28 bytes a blob, 8 more while commit()
 // writes the index pages); commit() copies them into the file's order
 // (copy_file_range: in the kernel, no buffer). The disk holds the blobs
-// twice until commit() returns.
+// twice until commit() returns. Blobs copied from another container in a
+// local file (a merge) are not spilled: commit() copies them straight from
+// that file, runs of blobs adjacent there in one copy_file_range.
 class ContainerWriter {
  public:
   // Throws IoError: the temporary cannot be created (no such folder, no
@@ -134,8 +136,13 @@ class ContainerWriter {
   // layout, a blob put twice, a put after commit().
   void put(int part, int tx, int ty, int channel, const uint8_t* data, size_t size);
 
-  // Copies a blob from `source` without decoding it; its checksum is
-  // verified on the way (a merge does not spread damage). Thread-safe like put.
+  // Copies a blob from `source` without decoding it. From a local file
+  // (FileByteSource) it is copied by reference: commit() copies the bytes
+  // in the kernel, never reading them, and the checksum of the source's
+  // index goes along, so a damaged blob fails where the result is read
+  // (checking it here would cost a pass over the bytes: crc32 runs at
+  // about the speed of the copy). `source` stays open until commit(). From
+  // other sources the blob is read and checked now. Thread-safe like put.
   void put_copy(int part, int tx, int ty, int channel, const ContainerReader& source, int source_part,
                 int source_tx, int source_ty, int source_channel);
   // Copies every blob of `source_part` into `part`, same tile and channel;
@@ -183,6 +190,13 @@ class ContainerReader {
   // throws IoError for a damaged one).
   uint64_t blob_size(int part, int tx, int ty, int channel) const;
   uint64_t blob_offset(int part, int tx, int ty, int channel) const;  // in the file
+  struct BlobEntry {
+    uint64_t offset = 0, size = 0;  // in the file
+    uint32_t crc = 0;               // crc32 of the bytes, as the index holds it
+  };
+  BlobEntry blob_entry(int part, int tx, int ty, int channel) const;
+  // The bytes read (a writer copying blobs by reference keeps it open).
+  const std::shared_ptr<const ByteSource>& shared_source() const { return source_; }
 
   // The blob's bytes into *out (resized). Thread-safe (the source keeps no
   // position). Throws IoError: read error, checksum mismatch.

@@ -7,6 +7,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -325,6 +326,58 @@ TEST_F(ContainerTest, CopiesBlobsBetweenContainersWithoutDecoding) {
     w.commit();
   }
   expect_contents(file("b.lws"), b);
+}
+
+// A FileByteSource that counts the bytes read through it.
+class CountingFileSource : public FileByteSource {
+ public:
+  using FileByteSource::FileByteSource;
+  size_t read_at(uint64_t offset, size_t n, void* dst) const override {
+    bytes += n;
+    return FileByteSource::read_at(offset, n, dst);
+  }
+  mutable std::atomic<uint64_t> bytes{0};
+};
+
+// Blobs copied from a local file are copied by reference: commit() copies
+// the bytes in the kernel (copy_file_range), nothing reads them; from any
+// other source they are read. Either way the same file, over random
+// layouts, whole parts and single blobs in shuffled order.
+TEST_F(ContainerTest, CopiesFromALocalFileReadOnlyItsIndex) {
+  std::mt19937 rng(17);
+  for (int round = 0; round < 6; ++round) {
+    SCOPED_TRACE(round);
+    const Contents a = random_contents(rng, 3);
+    write_contents(file("src.lws"), a, rng);
+    uint64_t blob_bytes = 0;
+    for (const auto& part : a.blobs)
+      for (const Bytes& b : part) blob_bytes += b.size();
+    const auto counting = std::make_shared<CountingFileSource>(file("src.lws"));
+    const Bytes whole = read_file(file("src.lws"));
+    const auto copy_into = [&](const std::string& out, const std::shared_ptr<const ByteSource>& from) {
+      ContainerReader source(from);
+      counting->bytes = 0;  // from here: the index pages only (by reference)
+      ContainerWriter w(out, a.parts);
+      const int n = static_cast<int>(a.parts.size());
+      for (int p = 1; p < n; ++p) w.put_part_copy(p, source, p);
+      const ContainerPartLayout& l0 = a.parts[0];
+      std::vector<std::array<int, 3>> blobs;
+      for (int ty = 0; ty < l0.tiles_y; ++ty)
+        for (int tx = 0; tx < l0.tiles_x; ++tx)
+          for (int c = 0; c < l0.channels; ++c) blobs.push_back({tx, ty, c});
+      std::shuffle(blobs.begin(), blobs.end(), rng);
+      for (const auto& [tx, ty, c] : blobs) w.put_copy(0, tx, ty, c, source, 0, tx, ty, c);
+      w.commit();
+    };
+    copy_into(file("by_reference.lws"), counting);
+    const uint64_t read_by_reference = counting->bytes;
+    copy_into(file("by_reading.lws"), std::make_shared<MemoryByteSource>(whole, "src in memory"));
+    EXPECT_TRUE(read_file(file("by_reference.lws")) == whole);
+    EXPECT_TRUE(read_file(file("by_reading.lws")) == whole);
+    // The index pages (8 bytes a blob), never the blobs.
+    ASSERT_GT(blob_bytes, 0u);
+    EXPECT_LT(read_by_reference, whole.size() - blob_bytes) << blob_bytes << " blob bytes";
+  }
 }
 
 TEST_F(ContainerTest, CopyOfAMismatchedPartIsRefused) {
