@@ -17,12 +17,18 @@ void add_plan(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto plan_file = std::make_shared<std::string>();
   auto tasks = std::make_shared<int>(1);
+  auto min_samples = std::make_shared<long long>(lw::kDefaultMinTaskSamples);
   auto o = std::make_shared<PlanOptions>();
   cmd->add_option("INPUT", *inputs, "Image(s), folder, glob, multi-page TIFF, NIfTI or raw file (as for build)")->required();
   cmd->add_option("-o,--output", *out, "The store the merge writes (.lws or .exr)")->required();
   cmd->add_option("--tasks", *tasks, "Tasks a stage (at most; an image splits into bands of tile rows)")
       ->required()
       ->check(CLI::Range(1, 1 << 20));
+  cmd->add_option("--min-task-samples", *min_samples,
+                  "The least work a task gets, in samples (pixels times channels): fewer, larger tasks where --tasks\n"
+                  "asks for more than the work justifies (each task process costs ~0.05 s to start). 0: --tasks alone")
+      ->default_val(lw::kDefaultMinTaskSamples)
+      ->check(CLI::Range(0LL, 1LL << 50));
   cmd->add_option("--plan", *plan_file, "Where the plan goes (default: STORE.plan.json)");
   cmd->add_option("--codec", o->codec, "As for build")->check(CLI::IsMember({"lw", "exr"}));
   cmd->add_option("--transform", o->transform, "As for build")->check(CLI::IsMember({"integer", "float"}));
@@ -41,7 +47,7 @@ void add_plan(CLI::App& app) {
   cmd->callback([=] {
     const std::string path = plan_file->empty() ? *out + ".plan.json" : *plan_file;
     refuse_output_over_input(path, *inputs);
-    const BuildPlan plan = make_build_plan(*inputs, *out, *o, *tasks);
+    const BuildPlan plan = make_build_plan(*inputs, *out, *o, *tasks, *min_samples);
     write_build_plan(plan, path);
     std::fprintf(stderr, "%s: %zu task(s) in %d stage(s)\n", path.c_str(), plan.tasks.size(), plan.stages);
   });

@@ -206,8 +206,9 @@ std::unique_ptr<SliceSource> open_plan_inputs(const BuildPlan& plan) {
 }
 
 BuildPlan make_build_plan(const std::vector<std::string>& inputs, const std::string& output, const PlanOptions& o,
-                          int tasks) {
+                          int tasks, long long min_task_samples) {
   if (tasks < 1) throw IoError(output, "--tasks wants at least 1");
+  if (min_task_samples < 0) throw IoError(output, "--min-task-samples wants 0 or more");
   BuildPlan plan;
   char cwd[4096];
   if (!::getcwd(cwd, sizeof cwd)) throw IoError(output, "cannot find the working folder");
@@ -222,9 +223,16 @@ BuildPlan make_build_plan(const std::vector<std::string>& inputs, const std::str
   plan.slices = count;
   const std::string parts = absolute(output, plan.workdir) + ".parts";
   const char* ext = store_extension(rb.kind.codec);
-  const bool bands = rb.streaming && rb.kind.codec == StoreCodec::kCompact && count < tasks && tasks / count >= 2;
+  // No more tasks than the work justifies (min_task_samples each).
+  const long long slice_samples = static_cast<long long>(src->info().width) * src->info().height *
+                                  static_cast<long long>(src->info().channels.size());
+  const auto most = [&](long long samples) {
+    return min_task_samples == 0 ? tasks : static_cast<int>(std::clamp<long long>(samples / min_task_samples, 1, tasks));
+  };
+  const int bands_a_slice = std::min(tasks / count, most(slice_samples));
+  const bool bands = rb.streaming && rb.kind.codec == StoreCodec::kCompact && count < tasks && bands_a_slice >= 2;
   if (!bands) {  // slice ranges
-    const int n = std::min(tasks, count);
+    const int n = std::min({tasks, count, most(slice_samples * count)});
     for (int i = 0; i < n; ++i) {
       PlanTask t;
       t.id = i;
@@ -241,7 +249,7 @@ BuildPlan make_build_plan(const std::vector<std::string>& inputs, const std::str
   const bool integer = rb.kind.transform == TransformKind::kInteger;
   std::vector<StagePlan> stages;
   with_source_wavelet_errors(src->name(0), [&] {
-    stages = plan_stages(scheme, integer, h.padded_width, h.padded_height, h.tile_size, rb.levels, tasks / count);
+    stages = plan_stages(scheme, integer, h.padded_width, h.padded_height, h.tile_size, rb.levels, bands_a_slice);
   });
   plan.stages = static_cast<int>(stages.size());
   // Stage by stage, slice by slice; a band needs the bands of the stage

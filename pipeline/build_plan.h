@@ -74,10 +74,21 @@ StoreBuildOptions store_build_options(const PlanOptions& o, const std::string& o
 // The inputs' slice source (--raw from the options).
 std::unique_ptr<SliceSource> open_plan_inputs(const BuildPlan& plan);
 
-// Plans a build of `inputs` into `output` in at most `tasks` tasks a stage.
+// The least work a task is given by default, in samples (pixels times
+// channels) of its stage's input: a task process costs a fixed ~0.05 s of
+// CPU (loading the program and its libraries, twice: see
+// cli/huge_page_heap.h), and 32 Mi samples (a 5793x5793 gray image) take
+// about 1.5 s, so starting costs at most a few percent.
+constexpr long long kDefaultMinTaskSamples = 1LL << 25;
+
+// Plans a build of `inputs` into `output` in at most `tasks` tasks a stage,
+// and fewer where the work is small: a slice splits into bands only into
+// as many as give each band at least `min_task_samples` samples of the
+// slice (stage 0), and a stack into as many slice ranges as give each at
+// least that many samples (0: no minimum, --tasks alone decides).
 // Reads the inputs' headers only. Throws IoError.
 BuildPlan make_build_plan(const std::vector<std::string>& inputs, const std::string& output, const PlanOptions& o,
-                          int tasks);
+                          int tasks, long long min_task_samples = kDefaultMinTaskSamples);
 
 // Makes the plan's workdir the current folder, so that its relative
 // inputs and output (and the sources the headers name) are the ones plan

@@ -27,7 +27,9 @@ from distributed import Client  # python3-distributed (tools/install_deps.sh); m
 
 W, H, D = 512, 512, 2  # with tasks=4 `lenswave plan` cuts each slice into bands, in two stages
 RAW = f"{W}x{H}x{D}:uint8"
-OPTIONS = dict(raw=RAW, threads=1)
+# min_task_samples=0: a small volume still splits into bands (plan's default
+# gives small work one task).
+OPTIONS = dict(raw=RAW, threads=1, min_task_samples=0)
 
 
 @pytest.fixture(scope="module")

@@ -24,7 +24,7 @@ TEST(PlanCommands, PlanTasksMergeFromAnotherFolder) {
     std::ofstream f(d + "/in.raw", std::ios::binary);  // raw: no OpenImageIO to load in every task
     for (int i = 0; i < 320 * 256; ++i) f.put(static_cast<char>(rng() % 256));
   }
-  auto r = test::run_command("cd " + d + " && " + LENSWAVE_BIN + " plan in.raw --raw 320x256x1:uint8 -o out.lws --tasks 3 --tile-size 16");
+  auto r = test::run_command("cd " + d + " && " + LENSWAVE_BIN + " plan in.raw --raw 320x256x1:uint8 -o out.lws --tasks 3 --tile-size 16 --min-task-samples 0");
   ASSERT_EQ(r.first, 0) << r.second;
   std::ifstream in(d + "/out.lws.plan.json");
   const nlohmann::json plan = nlohmann::json::parse(in);
@@ -65,7 +65,7 @@ TEST(PlanCommands, TiledBigTiffBands) {
                              "-co BIGTIFF=YES in.pgm in.tif");
   ASSERT_EQ(r.first, 0) << "gdal_translate (gdal-bin, tools/install_deps.sh) is needed: " << r.second;
   const std::string cd = "cd " + d + " && " + LENSWAVE_BIN;
-  r = test::run_command(cd + " plan in.tif -o out.lws --tasks 3 --tile-size 16");
+  r = test::run_command(cd + " plan in.tif -o out.lws --tasks 3 --tile-size 16 --min-task-samples 0");
   ASSERT_EQ(r.first, 0) << r.second;
   std::ifstream in(d + "/out.lws.plan.json");
   const nlohmann::json plan = nlohmann::json::parse(in);

@@ -123,8 +123,9 @@ b = bytearray(int(127 + 100 * math.sin(x / 7 + z) * math.cos(y / 11)) + (x * y *
               for z in range(D) for y in range(H) for x in range(W))
 open("volume.raw", "wb").write(b)'
 raw=512x512x2:uint8
-opts=(--raw $raw --threads 1)
-"$real_cli" build volume.raw "${opts[@]}" --quiet -o reference.lws
+"$real_cli" build volume.raw --raw $raw --threads 1 --quiet -o reference.lws
+# --min-task-samples 0: a small volume still splits into bands and stages.
+opts=(--raw $raw --threads 1 --min-task-samples 0)
 
 # Waits until none of the given jobs is queued or running (60 s at most).
 wait_jobs() {

@@ -84,7 +84,7 @@ std::string one_machine(const std::vector<std::string>& inputs, const Case& c, c
 BuildPlan plan_of(const std::vector<std::string>& inputs, const Case& c, const std::string& dir, int tasks) {
   const std::string out = dir + "/planned" + std::to_string(tasks) + ".lws";
   std::filesystem::remove_all(out + ".parts");
-  return make_build_plan(inputs, out, with_raw(c), tasks);
+  return make_build_plan(inputs, out, with_raw(c), tasks, 0);  // no minimum: small images split too
 }
 
 std::string bytes_of(const std::string& path) {
@@ -283,6 +283,39 @@ TEST(BuildPlan, MissingInputsAreNamed) {
     EXPECT_NE(std::string(e.what()).find("cannot merge: task 0 is not done yet"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(plan.output));
+}
+
+// --tasks is the most: no task gets less than min_task_samples of work
+// (samples of the slice for bands, of the stack for slice ranges), except
+// a plan of one task; and a minimum of 0 leaves --tasks alone.
+TEST(BuildPlan, NoMoreTasksThanTheWorkJustifies) {
+  std::mt19937 rng(31);
+  const std::string dir = test::temp_dir("build_plan_min_work");
+  for (int round = 0; round < 12; ++round) {
+    Case c;
+    c.width = 64 + static_cast<int>(rng() % 500);
+    c.height = 64 + static_cast<int>(rng() % 500);
+    c.depth = round % 3 == 2 ? 2 + static_cast<int>(rng() % 6) : 1;
+    c.options.tile_size = 8;
+    const auto inputs = write_input(c, dir, rng);
+    const long long slice = static_cast<long long>(c.width) * c.height;
+    const long long min = 1 + static_cast<long long>(rng() % (slice * c.depth));
+    const int tasks = 2 + static_cast<int>(rng() % 40);
+    const BuildPlan plan = make_build_plan(inputs, dir + "/min.lws", with_raw(c), tasks, min);
+    SCOPED_TRACE(c.describe() + ", min " + std::to_string(min) + ", tasks " + std::to_string(tasks));
+    int first_stage = 0;
+    for (const PlanTask& t : plan.tasks) first_stage += t.stage == 0;
+    const long long work = slice * c.depth;
+    EXPECT_LE(first_stage, tasks);
+    if (first_stage > 1) EXPECT_LE(min * first_stage, work) << first_stage << " tasks in stage 0";
+    if (plan.tasks[0].kind == "band") EXPECT_LE(min * (first_stage / c.depth), slice);
+    // Without a minimum, the same input splits as --tasks asks.
+    const BuildPlan all = make_build_plan(inputs, dir + "/min.lws", with_raw(c), tasks, 0);
+    int all_first = 0;
+    for (const PlanTask& t : all.tasks) all_first += t.stage == 0;
+    EXPECT_GE(all_first, first_stage);
+    if (min > slice * c.depth / 2) EXPECT_EQ(plan.tasks.size(), 1u) << "work for under two tasks";
+  }
 }
 
 // The plan survives its JSON.
