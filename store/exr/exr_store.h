@@ -50,7 +50,10 @@ class ExrStoreReader : public StoreReader {
 
 // Tiles are gathered until all their samples are in, then written in runs
 // (OpenEXR compresses a run on its thread pool). Headers go first: a value
-// range found while streaming cannot be set.
+// range found while streaming cannot be set. A store of several parts
+// writes each part into an unlinked file of its own and copies them in
+// order at commit, so that parts built side by side give the same bytes
+// as parts built one after another.
 class ExrStoreWriter : public StoreWriter {
  public:
   ExrStoreWriter(const std::string& path, const std::vector<PartHeader>& parts);

@@ -2,11 +2,16 @@
 #include <ImfMultiPartInputFile.h>
 #include <ImfMultiPartOutputFile.h>
 #include <ImfTiledInputPart.h>
+#include <ImfStdIO.h>
+#include <ImfTiledInputFile.h>
+#include <ImfTiledOutputFile.h>
 #include <ImfTiledOutputPart.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <csignal>
 #include <exception>
+#include <fstream>
 #include <mutex>
 #include <unordered_map>
 
@@ -23,6 +28,29 @@ struct Tile {
   std::vector<float> data;  // channel after channel, h rows of w samples
   long long filled = 0;
 };
+
+// One part of a multi-part store while it is built: a single-part OpenEXR
+// file of its own, unlinked as soon as it is open (nothing is left behind
+// however the process ends), read back through the stream opened before.
+// Parts built side by side would otherwise interleave their tiles in the
+// order they finish; commit() copies the parts in order (copyPixels: the
+// coded tiles as they are), so the file does not depend on the threads.
+struct PartFile {
+  std::string name;
+  std::ofstream write;
+  std::ifstream read;  // the same file, opened before its name goes
+  std::unique_ptr<Imf::StdOFStream> out_stream;
+  std::unique_ptr<Imf::TiledOutputFile> out;
+
+  PartFile(const std::string& path, const Imf::Header& header) : name(path) {
+    write.open(path, std::ios::out | std::ios::trunc | std::ios::binary);
+    if (write) read.open(path, std::ios::in | std::ios::binary);
+    ::unlink(path.c_str());
+    if (!write || !read) throw IoError(path, "cannot create a temporary part file");
+    out_stream = std::make_unique<Imf::StdOFStream>(write, path.c_str());
+    out = std::make_unique<Imf::TiledOutputFile>(*out_stream, header);
+  }
+};
 }  // namespace
 
 struct ExrStoreWriter::Impl {
@@ -32,6 +60,7 @@ struct ExrStoreWriter::Impl {
   std::unique_ptr<Imf::MultiPartOutputFile> exr;
   std::vector<std::unordered_map<long long, Tile>> pending;  // per part, by tile index
   std::vector<long long> written;
+  std::vector<std::unique_ptr<PartFile>> part_files;  // multi-part stores: per part, made on its first tile
   mutable std::mutex mu;
 
   explicit Impl(const std::string& p) : path(p), file(p) {}
@@ -58,10 +87,33 @@ struct ExrStoreWriter::Impl {
     for (int c = 0; c < C; ++c)
       fb.insert(h.channels[c], Imf::Slice::Make(Imf::FLOAT, band.data() + static_cast<size_t>(c) * bw * th,
                                                 Imath::V2i(x0, y0), bw, th, sizeof(float), sizeof(float) * bw));
-    Imf::TiledOutputPart out(*exr, part);
-    out.setFrameBuffer(fb);
-    out.writeTiles(tx0, tx1, ty, ty);
+    if (parts.size() > 1) {
+      std::unique_ptr<PartFile>& f = part_files[part];
+      if (!f) f = std::make_unique<PartFile>(file.temp_path() + ".part" + std::to_string(part), exr->header(part));
+      f->out->setFrameBuffer(fb);
+      f->out->writeTiles(tx0, tx1, ty, ty);
+    } else {
+      Imf::TiledOutputPart out(*exr, part);
+      out.setFrameBuffer(fb);
+      out.writeTiles(tx0, tx1, ty, ty);
+    }
     written[part] += tx1 - tx0 + 1;
+  }
+
+  // The parts built in their own files, copied into the store in order.
+  void copy_part_files() {
+    for (size_t p = 0; p < part_files.size(); ++p) {
+      std::unique_ptr<PartFile>& f = part_files[p];
+      if (!f) continue;
+      f->out.reset();  // writes its offset table
+      f->write.flush();
+      if (!f->write) throw IoError(path, "cannot write a temporary part file (disk full?)");
+      Imf::StdIFStream in(f->read, f->name.c_str());
+      Imf::TiledInputFile src(in);
+      Imf::TiledOutputPart dst(*exr, static_cast<int>(p));
+      dst.copyPixels(src);
+      f.reset();
+    }
   }
 };
 
@@ -77,6 +129,7 @@ ExrStoreWriter::ExrStoreWriter(const std::string& path, const std::vector<PartHe
   impl_->parts = parts;
   impl_->pending.resize(parts.size());
   impl_->written.assign(parts.size(), 0);
+  impl_->part_files.resize(parts.size());
   try {
     std::vector<Imf::Header> headers;
     for (const PartHeader& p : parts) headers.push_back(to_exr_header(p));
@@ -172,6 +225,13 @@ void ExrStoreWriter::commit() {
     if (m.written[p] != want)
       throw IoError(m.path, "internal: part " + std::to_string(p) + " has " + std::to_string(m.written[p]) + " of " +
                                 std::to_string(want) + " tiles");
+  }
+  try {
+    m.copy_part_files();
+  } catch (const IoError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw IoError(m.path, std::string("cannot copy the parts into the store: ") + e.what());
   }
   m.exr.reset();  // writes the tile offset tables
   // The destructor cannot report a full disk: read the file back instead.

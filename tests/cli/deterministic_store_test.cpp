@@ -52,6 +52,9 @@ TEST(DeterministicStore, SameInputSameBytesWhateverTheThreads) {
       {"slice stack, slices side by side", stack, "lws", {"--threads", "1"}, {"--threads", "4"}},
       // One OpenEXR part: tiles go out row by row as the build streams them.
       {"photograph, OpenEXR", samples + "/astronaut.png", "exr", {}, {}},
+      // Several OpenEXR parts built side by side: each in its own file until
+      // commit copies them in order (else their tiles interleave as they finish).
+      {"slice stack, OpenEXR, slices side by side", stack, "exr", {"--threads", "1"}, {"--threads", "4"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
