@@ -13,6 +13,7 @@
 #include <functional>
 #include <cstring>
 #include <mutex>
+#include <unordered_map>
 
 #include "common/atomic_file.h"
 #include "common/io_error.h"
@@ -171,6 +172,7 @@ struct ContainerWriter::Impl {
   // until commit copies the runs straight from them.
   std::vector<std::shared_ptr<const ByteSource>> sources;
   std::vector<int> source_fds;
+  std::unordered_map<const ByteSource*, uint32_t> origins;  // a source -> its origin number
   // Where the next blob goes in the spill: reserved with fetch_add so
   // writes need no lock.
   std::atomic<uint64_t> end{0};
@@ -289,13 +291,13 @@ struct ContainerWriter::Impl {
   // The origin number of `source` for copies by reference (registered on
   // first use), or 0 when it is not a local file (the blob is then read).
   uint32_t origin_of(const std::shared_ptr<const ByteSource>& source) {
+    const auto known = origins.find(source.get());
+    if (known != origins.end()) return known->second;
     const auto* file = dynamic_cast<const FileByteSource*>(source.get());
     if (!file || file->fd() < 0) return 0;
-    for (size_t i = 0; i < sources.size(); ++i)
-      if (sources[i].get() == source.get()) return static_cast<uint32_t>(i + 1);
     sources.push_back(source);
     source_fds.push_back(file->fd());
-    return static_cast<uint32_t>(sources.size());
+    return origins[source.get()] = static_cast<uint32_t>(sources.size());
   }
 
   // Claims a slot for a blob that stays where it is until commit.
@@ -527,6 +529,7 @@ void ContainerWriter::commit() {
   m.spill = -1;
   m.sources.clear();
   m.source_fds.clear();
+  m.origins.clear();
   m.file.commit();
   m.failed = false;
   m.committed = true;
