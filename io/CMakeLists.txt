@@ -11,14 +11,21 @@ add_library(lenswave_io STATIC
   image_band_writer.cpp
   image_io.cpp
   module_loader.cpp
-  slice_source.cpp)
+  pnm_reader.cpp
+  slice_source.cpp
+  tiff_row_sink.cpp
+  geotiff_tags.cpp)
 target_include_directories(lenswave_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lenswave_io PUBLIC lenswave_common PkgConfig::OPENEXR ${NIFTI_LIBRARIES} PRIVATE ${CMAKE_DL_LIBS})
+# libtiff directly for .tif band writes (io/tiff_row_sink.h): no OIIO start-up.
+# libnetpbm (Debian libnetpbm-dev) for PGM/PPM inputs (io/pnm_reader.h).
+find_package(TIFF REQUIRED)
+find_library(NETPBM_LIBRARY netpbm REQUIRED)
+target_link_libraries(lenswave_io PUBLIC lenswave_common PkgConfig::OPENEXR ${NIFTI_LIBRARIES}
+                      PRIVATE TIFF::TIFF ${NETPBM_LIBRARY} ${CMAKE_DL_LIBS})
 
 # The OpenImageIO backend (and libtiff for GeoTIFF tags). Built beside the
 # lenswave program (cli/) so that it is found next to the executable; the
 # build-tree path is the fallback for tests and the viewer.
-find_package(TIFF REQUIRED)
 add_library(lenswave_oiio MODULE oiio_backend.cpp geotiff_tags.cpp quiet_png.cpp ${PROJECT_SOURCE_DIR}/common/image.cpp)
 target_include_directories(lenswave_oiio PRIVATE ${PROJECT_SOURCE_DIR})
 find_package(PNG REQUIRED)

@@ -9,10 +9,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "common/exr_threads.h"
 #include "common/io_error.h"
 #include "io/image_io.h"
+#include "io/tiff_row_sink.h"
 
 namespace lw {
 
@@ -25,8 +27,12 @@ class ImageBandWriter::Sink {
 
 namespace {
 
-double clamp_round(float v, PixelType type) {
-  return std::clamp(std::nearbyint(static_cast<double>(v)), pixel_type_min(type), pixel_type_max(type));
+// Rounded to the nearest integer (ties to even, as write_image) within
+// [lo, hi]; NaN gives lo. In float: every integer of the 16-bit types is
+// exact there, and it is the bands' hot loop.
+inline float clamp_round(float v, float lo, float hi) {
+  const float r = std::nearbyint(v);
+  return r >= lo ? (r <= hi ? r : hi) : lo;
 }
 
 // OpenEXR scanlines: the header write_image gives (PIZ; integer types as
@@ -57,6 +63,12 @@ class ExrSink : public ImageBandWriter::Sink {
         return reinterpret_cast<char*>(const_cast<void*>(p)) - static_cast<std::ptrdiff_t>(y0) * band.width * sample;
       };
       if (type_ != PixelType::kFloat) halves_.resize(n * band.channels());
+      if (is_integer(type_) && table_.empty()) {
+        // Every value an integer type can take, as the half it is written as.
+        const int lo = static_cast<int>(pixel_type_min(type_)), hi = static_cast<int>(pixel_type_max(type_));
+        table_.resize(static_cast<size_t>(hi - lo) + 1);
+        for (int v = lo; v <= hi; ++v) table_[v - lo] = half(static_cast<float>(v) * scale);
+      }
       for (int c = 0; c < band.channels(); ++c) {
         const float* src = band.plane(c);
         if (type_ == PixelType::kFloat) {
@@ -64,8 +76,12 @@ class ExrSink : public ImageBandWriter::Sink {
           continue;
         }
         half* dst = halves_.data() + c * n;
-        for (size_t i = 0; i < n; ++i)
-          dst[i] = is_integer(type_) ? half(static_cast<float>(clamp_round(src[i], type_)) * scale) : half(src[i]);
+        if (is_integer(type_)) {
+          const float lo = static_cast<float>(pixel_type_min(type_)), hi = static_cast<float>(pixel_type_max(type_));
+          for (size_t i = 0; i < n; ++i) dst[i] = table_[static_cast<int>(clamp_round(src[i], lo, hi) - lo)];
+        } else {
+          for (size_t i = 0; i < n; ++i) dst[i] = half(src[i]);
+        }
         fb.insert(channels_[c], Imf::Slice(Imf::HALF, origin(dst, sizeof(half)), sizeof(half), sizeof(half) * band.width));
       }
       out_->setFrameBuffer(fb);
@@ -88,13 +104,15 @@ class ExrSink : public ImageBandWriter::Sink {
   PixelType type_;
   std::unique_ptr<Imf::OutputFile> out_;
   std::vector<half> halves_;
+  std::vector<half> table_;  // integer types: half of (value - min), built on the first band
 };
 
-// OpenImageIO scanlines: interleaved samples of the file's type (integers
+// Scanlines to an ImageRowSink (OpenImageIO, or libtiff for TIFF):
+// interleaved samples of the file's type (integers
 // converted here: OIIO would treat floats as 0..1).
-class OiioSink : public ImageBandWriter::Sink {
+class InterleavedSink : public ImageBandWriter::Sink {
  public:
-  OiioSink(std::unique_ptr<ImageRowSink> rows, PixelType type) : rows_(std::move(rows)), type_(type) {}
+  InterleavedSink(std::unique_ptr<ImageRowSink> rows, PixelType type) : rows_(std::move(rows)), type_(type) {}
   void write(int y0, const Image& band) override {
     switch (type_) {
       case PixelType::kUInt8: put<uint8_t>(y0, band); break;
@@ -112,10 +130,18 @@ class OiioSink : public ImageBandWriter::Sink {
     const int C = band.channels();
     std::vector<S>& buf = buffer<S>();
     buf.resize(n * C);
-    for (int c = 0; c < C; ++c) {
-      const float* src = band.plane(c);
-      for (size_t i = 0; i < n; ++i)
-        buf[i * C + c] = is_integer(type_) ? static_cast<S>(clamp_round(src[i], type_)) : static_cast<S>(src[i]);
+    S* dst = buf.data();
+    if constexpr (std::is_integral_v<S>) {
+      const float lo = static_cast<float>(pixel_type_min(type_)), hi = static_cast<float>(pixel_type_max(type_));
+      for (int c = 0; c < C; ++c) {
+        const float* src = band.plane(c);
+        for (size_t i = 0; i < n; ++i) dst[i * C + c] = static_cast<S>(clamp_round(src[i], lo, hi));
+      }
+    } else {
+      for (int c = 0; c < C; ++c) {
+        const float* src = band.plane(c);
+        for (size_t i = 0; i < n; ++i) dst[i * C + c] = src[i];
+      }
     }
     rows_->write_rows(y0, y0 + band.height, buf.data());
   }
@@ -156,7 +182,11 @@ ImageBandWriter::ImageBandWriter(const std::string& path, int width, int height,
   w.channel_names = channels_;
   w.type = type;
   w.geo = ext == "tif" || ext == "tiff" ? geo : nullptr;
-  sink_ = std::make_unique<OiioSink>(image_backend().create(file_.temp_path(), path, w), type);
+  // TIFF through libtiff where it writes what OIIO would: no OIIO start-up.
+  if ((ext == "tif" || ext == "tiff") && tiff_row_sink_takes(w))
+    sink_ = std::make_unique<InterleavedSink>(create_tiff_row_sink(file_.temp_path(), path, w), type);
+  else
+    sink_ = std::make_unique<InterleavedSink>(image_backend().create(file_.temp_path(), path, w), type);
 }
 
 ImageBandWriter::~ImageBandWriter() = default;

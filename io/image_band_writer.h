@@ -1,9 +1,11 @@
 // Image files written band of rows by band of rows, so that an image larger
 // than memory can be written: OpenEXR directly for .exr (scanline blocks,
-// PIZ, as write_image), every other format through OpenImageIO's scanline
-// writes (TIFF strips, BigTIFF past ~4 GiB; PNG row by row through libpng).
-// The file holds what write_image(path, whole, type, geo) would: same
-// samples, channel names, compression and GeoTIFF tags.
+// PIZ, as write_image), grey and RGB TIFF with libtiff directly
+// (io/tiff_row_sink.h: strips, BigTIFF past ~3.5 GiB, no OpenImageIO
+// start-up), every other format through OpenImageIO's scanline writes (PNG
+// row by row through libpng). The file holds what write_image(path, whole,
+// type, geo) would: same samples, channel names, compression and GeoTIFF
+// tags.
 #pragma once
 #include <memory>
 #include <string>
