@@ -18,6 +18,7 @@
 #include "common/exr_threads.h"
 #include "common/io_error.h"
 #include "io/pnm_reader.h"
+#include "io/tiff_row_sink.h"
 
 namespace lw {
 namespace {
@@ -173,7 +174,6 @@ void write_image(const std::string& path, const Image& img, PixelType type, cons
     file.commit();
     return;
   }
-  const ImageBackend& backend = image_backend();
   const std::vector<float> inter = interleave(img, type);
   ImageFileWrite w;
   w.width = img.width;
@@ -181,12 +181,23 @@ void write_image(const std::string& path, const Image& img, PixelType type, cons
   w.channel_names = img.channel_names;
   w.type = type;
   w.geo = ext == "tif" || ext == "tiff" ? geo : nullptr;  // the one format here with georeferencing
+  // Grey and RGB TIFF with libtiff directly, as ImageBandWriter writes them
+  // (the same bytes); the rest through OpenImageIO.
+  const auto write_file = [&] {
+    if ((ext == "tif" || ext == "tiff") && tiff_row_sink_takes(w)) {
+      const std::unique_ptr<ImageRowSink> rows = create_tiff_row_sink(file.temp_path(), path, w);
+      rows->write_rows(0, w.height, w.pixels);
+      rows->close();
+    } else {
+      image_backend().write(file.temp_path(), path, w);
+    }
+  };
   // Exact integers: converted here, OIIO would treat floats as 0..1.
   const auto put = [&](auto sample) {
     std::vector<decltype(sample)> b(inter.size());
     for (size_t i = 0; i < b.size(); ++i) b[i] = static_cast<decltype(sample)>(inter[i]);
     w.pixels = b.data();
-    backend.write(file.temp_path(), path, w);
+    write_file();
   };
   switch (type) {
     case PixelType::kUInt8: put(uint8_t{}); break;
@@ -195,7 +206,7 @@ void write_image(const std::string& path, const Image& img, PixelType type, cons
     case PixelType::kHalf:
     case PixelType::kFloat:  // already float
       w.pixels = inter.data();
-      backend.write(file.temp_path(), path, w);
+      write_file();
       break;
   }
   file.commit();

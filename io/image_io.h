@@ -10,7 +10,8 @@
 
 namespace lw {
 
-// Opens an image file for reading, after the checks that give a one-line
+// Opens an image file for reading (PGM/PPM with libnetpbm where it reads
+// what OIIO would, io/pnm_reader.h), after the checks that give a one-line
 // reason: no such file, a folder, unreadable, empty (0 bytes), not an image
 // OpenImageIO can read, an unsupported sample type, or a file whose data
 // cannot hold the pixels it declares (see plausible_size). Throws IoError.
@@ -32,8 +33,9 @@ Image read_image(const std::string& path);
 // range), atomically: a temporary file in the same folder renamed at the end.
 // Float types need a format that holds them (EXR, TIFF). `.exr` is written
 // with OpenEXR (zip; integer types as half scaled to 0..1, as OpenImageIO
-// writes them), everything else through OpenImageIO; `geo` is written as
-// GeoTIFF tags into .tif/.tiff outputs. Throws IoError.
+// writes them), grey and RGB TIFF with libtiff (io/tiff_row_sink.h),
+// everything else through OpenImageIO; `geo` is written as GeoTIFF tags
+// into .tif/.tiff outputs. Throws IoError.
 void write_image(const std::string& path, const Image& img, PixelType type, const GeoReference* geo = nullptr);
 
 // True when the file name's format can store 32-bit float samples.

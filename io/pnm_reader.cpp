@@ -3,6 +3,7 @@
 // Netpbm's headers are C; its errors leave by longjmp (below).
 #include <netpbm/pam.h>
 
+#include <climits>
 #include <csetjmp>
 #include <cstdint>
 #include <cstdio>
@@ -64,8 +65,7 @@ struct RowsCall {
   const struct pam* pam;
   tuple* row;
   int rows;
-  void* out;  // rows x width x depth samples of `bytes` (1 or 2), or nullptr to skip
-  int bytes;
+  uint8_t* out;  // rows x width x depth samples, or nullptr to skip the rows
 };
 void read_rows_into(void* p) {
   auto* c = static_cast<RowsCall*>(p);
@@ -73,16 +73,9 @@ void read_rows_into(void* p) {
   for (int y = 0; y < c->rows; ++y) {
     pnm_readpamrow(c->pam, c->row);
     if (!c->out) continue;
-    const size_t base = static_cast<size_t>(y) * w * d;
-    if (c->bytes == 1) {
-      uint8_t* o = static_cast<uint8_t*>(c->out) + base;
-      for (int x = 0; x < w; ++x)
-        for (int k = 0; k < d; ++k) o[static_cast<size_t>(x) * d + k] = static_cast<uint8_t>(c->row[x][k]);
-    } else {
-      uint16_t* o = static_cast<uint16_t*>(c->out) + base;
-      for (int x = 0; x < w; ++x)
-        for (int k = 0; k < d; ++k) o[static_cast<size_t>(x) * d + k] = static_cast<uint16_t>(c->row[x][k]);
-    }
+    uint8_t* o = c->out + static_cast<size_t>(y) * w * d;
+    for (int x = 0; x < w; ++x)
+      for (int k = 0; k < d; ++k) o[static_cast<size_t>(x) * d + k] = static_cast<uint8_t>(c->row[x][k]);
   }
 }
 
@@ -99,8 +92,8 @@ class PnmReader : public ImageFileReader {
     info_.width = pam.width;
     info_.height = pam.height;
     info_.channel_names = pam.depth == 1 ? std::vector<std::string>{"Y"} : std::vector<std::string>{"R", "G", "B"};
-    info_.pixel_type = pam.maxval == 255 ? PixelType::kUInt8 : PixelType::kUInt16;
-    info_.declared_bytes = static_cast<double>(pam.width) * pam.height * pam.depth * (pam.maxval == 255 ? 1 : 2);
+    info_.pixel_type = PixelType::kUInt8;  // maxval 255 (open_pnm_file)
+    info_.declared_bytes = static_cast<double>(pam.width) * pam.height * pam.depth;
   }
   ~PnmReader() override {
     if (row_) pnm_freepamrow(row_);
@@ -116,28 +109,27 @@ class PnmReader : public ImageFileReader {
   void read_rows(int y0, int y1, PixelType type, void* out) override {
     if (y0 < 0 || y1 > info_.height || y0 > y1)
       throw IoError(path_, "internal: rows " + std::to_string(y0) + ".." + std::to_string(y1) + " outside the image");
-    const int bytes = info_.pixel_type == PixelType::kUInt8 ? 1 : 2;
     const size_t n = static_cast<size_t>(y1 - y0) * info_.width * pam_.depth;
-    const bool direct = type == info_.pixel_type;
-    if (!direct) scratch_.resize(n * bytes);
+    const bool direct = type == PixelType::kUInt8;
+    if (!direct) scratch_.resize(n);
     std::lock_guard<std::mutex> lock(g_netpbm);
     // The row is allocated on the first read: after open_image_file has
     // checked that the file can hold what its header declares.
     if (!row_ && !guarded(alloc_row, this)) throw IoError(path_, std::string("cannot read its pixels: ") + g_why);
     if (y0 < next_row_) restart();  // rows come top to bottom; going back reads from the start again
-    RowsCall skip{&pam_, row_, y0 - next_row_, nullptr, bytes};
-    RowsCall read{&pam_, row_, y1 - y0, direct ? out : scratch_.data(), bytes};
-    if (!guarded(read_rows_into, &skip) || !guarded(read_rows_into, &read))
+    RowsCall skip{&pam_, row_, y0 - next_row_, nullptr};
+    RowsCall read{&pam_, row_, y1 - y0, direct ? static_cast<uint8_t*>(out) : scratch_.data()};
+    if (!guarded(read_rows_into, &skip) || !guarded(read_rows_into, &read)) {
+      next_row_ = INT_MAX;  // somewhere in the file: a later read starts over
       throw IoError(path_, std::string("cannot read its pixels: ") + g_why);
+    }
     next_row_ = y1;
     if (direct) return;
     const auto convert = [&](auto* dst) {
       using S = std::remove_pointer_t<decltype(dst)>;
-      for (size_t i = 0; i < n; ++i)
-        dst[i] = static_cast<S>(bytes == 1 ? scratch_[i] : reinterpret_cast<const uint16_t*>(scratch_.data())[i]);
+      for (size_t i = 0; i < n; ++i) dst[i] = static_cast<S>(scratch_[i]);
     };
     switch (type) {
-      case PixelType::kUInt8: convert(static_cast<uint8_t*>(out)); break;
       case PixelType::kUInt16: convert(static_cast<uint16_t*>(out)); break;
       case PixelType::kInt16: convert(static_cast<int16_t*>(out)); break;
       default: convert(static_cast<float*>(out)); break;
@@ -163,7 +155,7 @@ class PnmReader : public ImageFileReader {
   ImageFileInfo info_;
   tuple* row_ = nullptr;
   int next_row_ = 0;
-  std::vector<unsigned char> scratch_;  // rows asked for in another type
+  std::vector<uint8_t> scratch_;  // rows asked for in another type
 };
 
 }  // namespace
@@ -185,11 +177,10 @@ std::unique_ptr<ImageFileReader> open_pnm_file(const std::string& path) {
       throw IoError(path, "not a PGM/PPM Netpbm can read: " + why);
     }
   }
-  const bool ours = (pam.depth == 1 || pam.depth == 3) && (pam.maxval == 255 || pam.maxval == 65535) &&
-                    pam.width > 0 && pam.height > 0;
+  const bool ours = (pam.depth == 1 || pam.depth == 3) && pam.maxval == 255 && pam.width > 0 && pam.height > 0;
   if (!ours) {
     std::fclose(f);
-    return nullptr;  // OpenImageIO rescales other maxvals: its reading stays the reference
+    return nullptr;  // OpenImageIO's reading (rescaled, 16-bit off by one) stays the reference there
   }
   return std::make_unique<PnmReader>(path, f, pam);
 }
