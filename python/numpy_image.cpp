@@ -21,6 +21,13 @@ void fill_interleaved(const Image& img, S* dst, double bottom, double top, bool 
 }
 
 template <class S>
+pb::array_t<S> empty_array(int width, int height, int channels) {
+  std::vector<pb::ssize_t> shape = {height, width};
+  if (channels > 1) shape.push_back(channels);
+  return pb::array_t<S>(shape);
+}
+
+template <class S>
 pb::array typed_array(const Image& img, double bottom, double top, bool round) {
   std::vector<pb::ssize_t> shape = {img.height, img.width};
   if (img.channels() > 1) shape.push_back(img.channels());
@@ -55,6 +62,30 @@ PixelType pixel_type_of(const pb::dtype& dt, const std::string& what) {
   if (dtype_is(dt, 'f', 4) || dtype_is(dt, 'f', 8)) return PixelType::kFloat;
   throw pb::type_error(what + ": dtype " + dtype_name(dt) +
                        " is not a pixel type Lenswave stores (uint8, uint16, int16, float16, float32, float64)");
+}
+
+pb::array new_image_array(int width, int height, int channels, PixelType type) {
+  switch (type) {
+    case PixelType::kUInt8: return empty_array<uint8_t>(width, height, channels);
+    case PixelType::kUInt16: return empty_array<uint16_t>(width, height, channels);
+    case PixelType::kInt16: return empty_array<int16_t>(width, height, channels);
+    case PixelType::kHalf:
+    case PixelType::kFloat: break;
+  }
+  return empty_array<float>(width, height, channels);
+}
+
+void write_band(const Image& band, PixelType type, int y0, void* array_data) {
+  const size_t at = static_cast<size_t>(y0) * band.width * band.channels();
+  const double lo = is_integer(type) ? pixel_type_min(type) : 0, hi = is_integer(type) ? pixel_type_max(type) : 0;
+  switch (type) {
+    case PixelType::kUInt8: return fill_interleaved(band, static_cast<uint8_t*>(array_data) + at, lo, hi, true);
+    case PixelType::kUInt16: return fill_interleaved(band, static_cast<uint16_t*>(array_data) + at, lo, hi, true);
+    case PixelType::kInt16: return fill_interleaved(band, static_cast<int16_t*>(array_data) + at, lo, hi, true);
+    case PixelType::kHalf:
+    case PixelType::kFloat: break;
+  }
+  fill_interleaved(band, static_cast<float*>(array_data) + at, 0, 0, false);
 }
 
 pb::array image_to_array(const Image& img, PixelType type) {

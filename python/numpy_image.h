@@ -28,6 +28,14 @@ PixelType pixel_type_of(const pb::dtype& dt, const std::string& what);
 // (io/image_io.cpp); half comes back as float16, float as float32.
 pb::array image_to_array(const Image& img, PixelType type);
 
+// A new C-contiguous (H, W) or (H, W, C) array for an image of `type`
+// (half as float32: convert the filled array), not filled.
+pb::array new_image_array(int width, int height, int channels, PixelType type);
+// Writes `band` (rows y0 .. y0 + band.height of the image) into `array`'s
+// data (`new_image_array(width, height, band.channels(), type)`), rounded
+// and clamped as image_to_array. Needs no GIL.
+void write_band(const Image& band, PixelType type, int y0, void* array_data);
+
 // Planes (channel after channel, row-major) of an (H, W) or (H, W, C)
 // array as a new (C, H, W) array of T. numpy allocates it (large arrays on
 // huge pages: fresh small pages cost more than a transform here) and it is

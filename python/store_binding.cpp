@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "common/atomic_file.h"
+#include "common/io_error.h"
 #include "io/image_io.h"
 #include "pipeline/store_build.h"
 #include "store/remote/http_byte_source.h"
@@ -50,17 +51,27 @@ double whole_array_bytes(const PartHeader& h, int level) {
   return whole_level_bytes(h, level) + static_cast<double>(e.width) * e.height * h.channels.size() * sizeof(float);
 }
 
-[[noreturn]] void whole_array_memory_error(const std::string& call, const StoreReader& store, int part, int level) {
+// reconstruct()'s: the array (float for half, converted after) and the
+// band buffers (pipeline/reconstruct_bands.h).
+double banded_array_bytes(const PartHeader& h, int level) {
+  const LevelExtent e = reconstructed_extent(h, level);
+  const double sample = level == 0 && is_integer(h.pixel_type) ? pixel_type_bits(h.pixel_type) / 8 : sizeof(float);
+  return static_cast<double>(e.width) * e.height * h.channels.size() * sample +
+         band_reconstruction_bytes(h, level, 0);
+}
+
+[[noreturn]] void whole_array_memory_error(const std::string& call, const StoreReader& store, int part, int level,
+                                           double (*bytes_of)(const PartHeader&, int) = whole_array_bytes) {
   const PartHeader& h = store.header(part);
   const auto mib = [](double b) { return std::to_string(static_cast<long long>(b / (1 << 20)) + 1); };
   const LevelExtent e = reconstructed_extent(h, level);
   std::string m = call + "(level=" + std::to_string(level) + "): the " + std::to_string(e.width) + "x" +
-                  std::to_string(e.height) + " array needs about " + mib(whole_array_bytes(h, level)) +
+                  std::to_string(e.height) + " array needs about " + mib(bytes_of(h, level)) +
                   " MiB, more than this process can take (" + mib(memory_available()) + " MiB); use ";
   int coarser = level + 1;
-  while (coarser < h.levels && whole_array_bytes(h, coarser) > memory_available() / 2) ++coarser;
+  while (coarser < h.levels && bytes_of(h, coarser) > memory_available() / 2) ++coarser;
   if (coarser <= h.levels)
-    m += call + "(level=" + std::to_string(coarser) + ") (about " + mib(whole_array_bytes(h, coarser)) + " MiB), ";
+    m += call + "(level=" + std::to_string(coarser) + ") (about " + mib(bytes_of(h, coarser)) + " MiB), ";
   m += "roi() for a window, or `lenswave reconstruct " + store.name() + " --level " + std::to_string(level) +
        " -o out.tif`, which writes by bands in bounded memory";
   PyErr_SetString(PyExc_MemoryError, m.c_str());
@@ -119,11 +130,47 @@ class Store {
 
   // As `lenswave reconstruct STORE --level K --slice S -o OUT`: level 0 in
   // the input's pixel type, other levels float32 (what the CLI writes).
+  // Band by band as the command line writes its file (reconstruct_bands.h),
+  // each band written straight into the array: memory is the array plus a
+  // few bands, whatever the level's size, and reused from band to band
+  // (fresh pages cost more than the transform here).
   pb::array reconstruct(int level, int slice) const {
     const int part = part_of_slice(*reader_, slice);
-    const Image img =
-        whole_level("reconstruct", *reader_, part, level, [&] { return reconstruct_level(*reader_, part, level); });
-    return image_to_array(img, level == 0 ? img.pixel_type : PixelType::kFloat);
+    const PartHeader& h = reader_->header(part);
+    if (level < 0 || level > h.levels)
+      throw IoError(reader_->name(), "level " + std::to_string(level) + " is outside 0.." + std::to_string(h.levels));
+    if (banded_array_bytes(h, level) > memory_available())
+      whole_array_memory_error("reconstruct", *reader_, part, level, banded_array_bytes);
+    const PixelType type = level == 0 ? h.pixel_type : PixelType::kFloat;
+    const LevelExtent e = reconstructed_extent(h, level);
+    pb::array out;
+    try {
+      out = new_image_array(e.width, e.height, static_cast<int>(h.channels.size()), type);
+    } catch (pb::error_already_set& err) {
+      if (!err.matches(PyExc_MemoryError)) throw;
+      whole_array_memory_error("reconstruct", *reader_, part, level, banded_array_bytes);  // the one-line reason
+    }
+    void* data = out.mutable_data();
+    try {
+      pb::gil_scoped_release nogil;
+      const int rows = default_band_rows(h, level);
+      // The store's tile cache held to the bands' share for the call (as
+      // the command line sizes it), never raised: the level's whole
+      // coefficients would otherwise stay decoded beside the array.
+      TileCache& cache = reader_->cache();
+      const size_t budget = cache.byte_budget(), bands = band_cache_bytes(h, level, rows);
+      if (bands < budget) cache.set_byte_budget(bands);
+      struct Restore {
+        TileCache& cache;
+        size_t budget;
+        ~Restore() { cache.set_byte_budget(budget); }
+      } restore{cache, budget};
+      reconstruct_level_bands(*reader_, part, level, rows,
+                              [&](int y0, const Image& band) { write_band(band, type, y0, data); });
+    } catch (const std::bad_alloc&) {
+      whole_array_memory_error("reconstruct", *reader_, part, level, banded_array_bytes);
+    }
+    return type == PixelType::kHalf ? out.attr("astype")("float16") : out;
   }
 
  private:

@@ -179,13 +179,15 @@ def test_whole_array_beyond_memory_says_what_it_needs(tmp_path):
     """A level too large for the process's memory as one array: a one-line
     MemoryError with what it needs and what to use instead (a coarser
     level, roi(), the command line's banded reconstruct), in a child whose
-    address space leaves 64 MiB above what it holds."""
+    address space leaves 64 MiB above what it holds: a float32 level of
+    128 MiB (reconstruct() needs the array and a few bands: smaller levels
+    fit)."""
     import os
     import subprocess
     import sys
     script = f"""
 import resource, numpy as np, lenswave
-s = lenswave.build(np.zeros((4096, 4096), np.uint8), {str(tmp_path / 'big.lws')!r})
+s = lenswave.build(np.zeros((4096, 8192), np.float32), {str(tmp_path / 'big.lws')!r})
 vm = int(open('/proc/self/statm').read().split()[0]) * resource.getpagesize()
 resource.setrlimit(resource.RLIMIT_AS, (vm + (64 << 20), resource.RLIM_INFINITY))
 try:
@@ -199,6 +201,6 @@ print(s.reconstruct(3).shape)
     assert p.returncode == 0, p.stderr
     lines = p.stdout.splitlines()
     assert len(lines) == 2, p.stdout
-    assert lines[0].startswith("MemoryError: reconstruct(level=0): the 4096x4096 array needs about "), lines[0]
+    assert lines[0].startswith("MemoryError: reconstruct(level=0): the 8192x4096 array needs about "), lines[0]
     assert "MiB" in lines[0] and "roi()" in lines[0] and "lenswave reconstruct" in lines[0], lines[0]
-    assert lines[1] == "(512, 512)", p.stdout
+    assert lines[1] == "(512, 1024)", p.stdout

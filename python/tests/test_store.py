@@ -151,3 +151,40 @@ def test_threads_share_one_store(lenswave, tmp_path):
         together = list(pool.map(lambda p: s.roi(4, p[0], p[1], size=4, levels_up=3), spots))
     for one, other in zip(alone, together):
         np.testing.assert_array_equal(one, other)
+
+
+@pytest.mark.parametrize("shape", [(1000, 3000, 3), (333, 517), (70, 4100, 3)])
+def test_reconstruct_of_many_bands_is_every_pixel(lenswave, tmp_path, shape):
+    """reconstruct() goes band by band into the array (wide images make many
+    bands): every pixel of a random image comes back, at level 0 in its own
+    type, and a coarser level equals the store's context crop."""
+    rng = np.random.default_rng(sum(shape))
+    a = rng.integers(0, 256, size=shape, dtype=np.uint8)
+    s = lenswave.build(a, str(tmp_path / "bands.lws"), axes="yxc" if a.ndim == 3 else None)
+    back = s.reconstruct()
+    assert back.dtype == np.uint8 and back.flags.c_contiguous
+    np.testing.assert_array_equal(back, a)
+    coarse = s.reconstruct(1)
+    np.testing.assert_array_equal(coarse, s.context(1)[:coarse.shape[0], :coarse.shape[1]])
+
+
+def test_reconstruct_needs_the_array_and_a_few_bands(tmp_path):
+    """A 4096x4096 uint8 level (16 MiB) in a child whose address space leaves
+    64 MiB above what it holds once the store is open: the array and a few
+    bands fit (the whole-level path needed about 24 bytes a sample)."""
+    import os
+    import subprocess
+    import sys
+    script = f"""
+import resource, numpy as np, lenswave
+a = np.add.outer(np.arange(4096), np.arange(4096)).astype(np.uint8)
+lenswave.build(a, {str(tmp_path / 'big.lws')!r})
+s = lenswave.open({str(tmp_path / 'big.lws')!r})
+vm = int(open('/proc/self/statm').read().split()[0]) * resource.getpagesize()
+resource.setrlimit(resource.RLIMIT_AS, (vm + (64 << 20), resource.RLIM_INFINITY))
+back = s.reconstruct(0)
+print(back.shape, bool((back == a).all()))
+"""
+    p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=os.environ)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip() == "(4096, 4096) True", p.stdout + p.stderr
