@@ -16,6 +16,11 @@ namespace lw {
 namespace {
 
 constexpr int kRowsPerStrip = 32;  // as OpenImageIO's TIFF writer
+// Deflate level 1: on the 4096x2048 RGB mosaic libdeflate's level 6 was 64%
+// of `reconstruct -o x.tif` (writing 7.38 MB; level 3: 7.81 MB, level 1:
+// 8.31 MB at about a tenth of level 6's time, bench/throughput_vs_htj2k.sh).
+// An output image is written to be read on: speed over the last 12%.
+constexpr int kDeflateLevel = 1;
 
 size_t sample_bytes(PixelType t) { return is_integer(t) ? pixel_type_bits(t) / 8 : sizeof(float); }
 
@@ -59,6 +64,7 @@ class TiffRowSink : public ImageRowSink {
     ok &= TIFFSetField(tif_, TIFFTAG_COMPRESSION, static_cast<uint16_t>(COMPRESSION_ADOBE_DEFLATE)) == 1;
     ok &= TIFFSetField(tif_, TIFFTAG_PREDICTOR,
                        static_cast<uint16_t>(is_integer(type_) ? PREDICTOR_HORIZONTAL : PREDICTOR_FLOATINGPOINT)) == 1;
+    ok &= TIFFSetField(tif_, TIFFTAG_ZIPQUALITY, kDeflateLevel) == 1;
     ok &= TIFFSetField(tif_, TIFFTAG_ROWSPERSTRIP, static_cast<uint32_t>(kRowsPerStrip)) == 1;
     char date[20];  // "YYYY:MM:DD HH:MM:SS", as OIIO stamps its files
     const std::time_t now = std::time(nullptr);

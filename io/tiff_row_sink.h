@@ -3,7 +3,8 @@
 // makes (io/oiio_backend.cpp) in layout and samples — deflate with the
 // horizontal predictor (floating-point predictor for floats), 32 rows per
 // strip, interleaved samples, BigTIFF past ~3.5 GiB, GeoTIFF tags — with
-// each whole strip compressed at once (libtiff then uses libdeflate).
+// each whole strip compressed at once (libtiff then uses libdeflate), at
+// deflate level 1 (OIIO: zlib's 6; ~10% larger files, a tenth of the time).
 #pragma once
 #include <memory>
 #include <string>
