@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <utility>
 
 #include "cli/commands.h"
 #include "common/atomic_file.h"
@@ -12,16 +13,16 @@
 #include "pipeline/store_build.h"
 #include "store/store.h"
 #include "pipeline/reconstruct.h"
+#include "pipeline/reconstruct_bands.h"
 #include "pipeline/transform_build.h"
 #include "tiling/iso_contour.h"
 
 namespace lw::cli {
 namespace {
 
-// One channel of one slice, whole, with its pixel size and height.
-struct SliceField {
-  int width = 0, height = 0;
-  std::vector<float> values;
+// One channel of one slice: its contours, with its pixel size and height.
+struct SliceContours {
+  std::vector<tiling::Contour> all;
   double scale_x = 1, scale_y = 1, z = 0;
 };
 
@@ -70,31 +71,43 @@ void add_contours(CLI::App& app) {
     std::vector<tiling::Contour> contours;
     std::vector<int> skipped;
     for (int s = first; s <= last; ++s) {
-      SliceField f;
+      SliceContours f;
       if (store) {
         int part = -1;
         for (int i = 0; i < store->parts(); ++i)
           if (store->header(i).slice == s) part = i;
         if (part < 0) continue;  // a partial store (built with --slices) lacks this slice
         const PartHeader& h = store->header(part);
-        const Image img = reconstruct_level(*store, part, *level);
-        if (*channel >= img.channels()) throw IoError(store->name(), "no channel " + std::to_string(*channel));
-        f.width = img.width;
-        f.height = img.height;
-        f.values.assign(img.plane(*channel), img.plane(*channel) + static_cast<size_t>(img.width) * img.height);
-        f.scale_x = h.spacing[0] * static_cast<double>(h.original_width) / img.width;
-        f.scale_y = h.spacing[1] * static_cast<double>(h.original_height) / img.height;
+        if (*channel >= static_cast<int>(h.channels.size()))
+          throw IoError(store->name(), "no channel " + std::to_string(*channel));
+        if (*level < 0 || *level > h.levels)
+          throw IoError(store->name(), "level " + std::to_string(*level) + " is outside 0.." + std::to_string(h.levels));
+        // Band by band into the tracer: the level is never whole in memory.
+        const LevelExtent size = reconstructed_extent(h, *level);
+        const int rows = default_band_rows(h, *level);
+        store->cache().set_byte_budget(band_cache_bytes(h, *level, rows));
+        tiling::IsoContourTracer tracer(size.width, size.height, *iso);
+        try {
+          reconstruct_level_bands(*store, part, *level, rows, [&](int, const Image& band) {
+            for (int y = 0; y < band.height; ++y) tracer.add_row(band.plane(*channel) + static_cast<size_t>(y) * band.width);
+          });
+        } catch (const std::bad_alloc&) {
+          throw IoError(store->name(), out_of_memory_reason(h, *level, rows));
+        }
+        f.all = tracer.finish();
+        f.scale_x = h.spacing[0] * static_cast<double>(h.original_width) / size.width;
+        f.scale_y = h.spacing[1] * static_cast<double>(h.original_height) / size.height;
         f.z = h.slice * static_cast<double>(h.spacing[2]);
       } else {
-        f.width = source->info().width;
-        f.height = source->info().height;
-        f.values = read_slice_channel(*source, s, *channel);
+        const int w = source->info().width, ht = source->info().height;
+        const std::vector<float> values = read_slice_channel(*source, s, *channel);
+        f.all = tiling::iso_contours(values.data(), w, ht, *iso);
         f.scale_x = source->spacing[0];
         f.scale_y = source->spacing[1];
         f.z = s * static_cast<double>(source->spacing[2]);
       }
       try {
-        tiling::Contour c = tiling::largest_iso_contour(f.values.data(), f.width, f.height, *iso, f.z);
+        tiling::Contour c = tiling::largest_contour(std::move(f.all), f.z);
         for (tiling::Point2& p : c.points) {
           p.x *= f.scale_x;
           p.y *= f.scale_y;

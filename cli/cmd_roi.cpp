@@ -11,6 +11,7 @@
 #include "store/store.h"
 #include "pipeline/reconstruct.h"
 #include "pipeline/reconstruct_bands.h"
+#include "pipeline/roi_keep_bands.h"
 #include "pipeline/transform_build.h"
 
 namespace lw::cli {
@@ -49,14 +50,10 @@ void add_roi(CLI::App& app) {
                                                  static_cast<long long>(r.x) << r.levels_up,
                                                  static_cast<long long>(r.y) << r.levels_up);
     const PixelType type = format_holds_float(*out) ? PixelType::kFloat : h.pixel_type;
-    if (*keep < 1) {
-      // The kept fraction is of the whole window's coefficients: one piece.
-      write_image(*out, reconstruct_roi(*store, part, r, *keep), type, h.geo.valid ? &geo : nullptr);
-      return;
-    }
-    // Band by band, so that a large window stays in bounded memory.
+    // Band by band, so that a large window stays in bounded memory (with
+    // --keep, the whole window's threshold is found first, in passes).
     std::unique_ptr<ImageBandWriter> writer;
-    reconstruct_roi_bands(*store, part, r, 0, [&](int, const Image& band) {
+    reconstruct_roi_keep_bands(*store, part, r, *keep, 0, [&](int, const Image& band) {
       if (!writer)
         writer = std::make_unique<ImageBandWriter>(*out, band.width, r.height << r.levels_up, band.channel_names, type,
                                                    h.geo.valid ? &geo : nullptr);

@@ -13,6 +13,7 @@ add_library(lenswave_pipeline STATIC
   transform_file.cpp
   reconstruct.cpp
   reconstruct_bands.cpp
+  roi_keep_bands.cpp
   context_tiles.cpp
   transform_build.cpp
   export_cog.cpp

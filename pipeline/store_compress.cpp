@@ -3,16 +3,23 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #include "common/atomic_file.h"
 #include "common/io_error.h"
+#include "pipeline/reconstruct_bands.h"
+#include "pipeline/source_errors.h"
 #include "store/store.h"
 #include "wavelet/balanced_scheme.h"
+#include "wavelet/band_norm_rows.h"
 #include "wavelet/band_norms.h"
 #include "wavelet/balanced_transform.h"
 #include "wavelet/compression.h"
+#include "wavelet/kth_largest.h"
+#include "wavelet/roi.h"
 
 namespace lw {
 namespace {
@@ -57,6 +64,161 @@ double distance(const std::vector<float>& a, const std::vector<float>& b) {
   return std::sqrt(s);
 }
 
+// --keep, streaming. A coefficient's weighted magnitude, as the whole-slice
+// selection has always computed it: |c| x its band's norm, a float product.
+// The coarse image (infinite weight) is infinite, zero coefficients
+// included (0 x inf would be NaN, which has no place in the order).
+inline float weighted(float c, float w) { return std::isinf(w) ? w : std::fabs(c) * w; }
+
+BandNorms norms_of(const BalancedScheme& scheme, const PartHeader& h) {
+  const double gains[2] = {h.detail_gain[0], h.detail_gain[1]};
+  return h.transform == TransformKind::kInteger ? BandNorms(scheme, h.padded_width, h.padded_height, h.levels, gains)
+                                                : BandNorms(scheme, h.padded_width, h.padded_height, h.levels);
+}
+
+// Every strip of `rows` transform rows (full width) of every channel, as
+// float (integer parts exactly: |c| < 2^24): f(y0, height, channel, samples),
+// samples row-major, padded_width a row. Each strip's tiles are decoded at
+// once on all cores.
+template <class F>
+void for_each_strip(const StoreReader& store, int part, int rows, std::vector<float>& buf, const F& f) {
+  const PartHeader& h = store.header(part);
+  const int W = h.padded_width, H = h.padded_height, C = static_cast<int>(h.channels.size());
+  std::vector<int> channels(C);
+  std::iota(channels.begin(), channels.end(), 0);
+  buf.resize(static_cast<size_t>(W) * rows);
+  for (int y0 = 0; y0 < H; y0 += rows) {
+    const Rect r{0, y0, W, std::min(rows, H - y0)};
+    store.prefetch(part, channels, {r});
+    for (int c = 0; c < C; ++c) {
+      store.read(part, c, r, buf.data(), W);
+      f(y0, r.height, c, buf.data());
+    }
+  }
+}
+
+// `base` with the coefficients compress drops (weighted magnitude < tau) zero.
+template <class T>
+class KeptSource : public CoefficientSource<T> {
+ public:
+  KeptSource(const CoefficientSource<T>& base, const BandNormRows<float>& weights, double tau)
+      : base_(base), weights_(weights), tau_(tau) {}
+  void read(const Rect& r, T* dst, std::ptrdiff_t stride) const override {
+    base_.read(r, dst, stride);
+    for (int y = 0; y < r.height; ++y) {
+      T* row = dst + y * stride;
+      const float* w = weights_.row(r.y + y) + r.x;
+      for (int x = 0; x < r.width; ++x)
+        if (weighted(static_cast<float>(row[x]), w[x]) < tau_) row[x] = 0;
+    }
+  }
+
+ private:
+  const CoefficientSource<T>& base_;
+  const BandNormRows<float>& weights_;
+  double tau_;
+};
+
+// The relative L2 error of the kept coefficients' reconstruction against the
+// lossless one, over the padded slice and every channel (as the whole-slice
+// code measured it), band of rows by band: T = int32_t for integer parts
+// (exact, colour transform undone), float otherwise.
+template <class T, class Source>
+double kept_error(const StoreReader& store, int part, const BandNormRows<float>& weights, double tau, int band_rows) {
+  const PartHeader& h = store.header(part);
+  const int W = h.padded_width, H = h.padded_height, C = static_cast<int>(h.channels.size());
+  RoiReconstructor<T> roi(BalancedScheme::of(h.filter), W, H, h.levels);
+  std::vector<Source> all;
+  std::vector<KeptSource<T>> kept;
+  all.reserve(C);
+  kept.reserve(C);
+  for (int c = 0; c < C; ++c) all.emplace_back(store, part, c);
+  for (int c = 0; c < C; ++c) kept.emplace_back(all[c], weights, tau);
+  std::vector<int> channels(C);
+  std::iota(channels.begin(), channels.end(), 0);
+  std::vector<T> a, b;  // lossless, lossy: every channel of a band
+  double norm = 0, diff = 0;
+  for (int y0 = 0; y0 < H; y0 += band_rows) {
+    const RoiRequest req{0, 0, y0, W, std::min(band_rows, H - y0), 0};
+    const size_t n = static_cast<size_t>(W) * req.height;
+    a.resize(n * C);
+    b.resize(n * C);
+    store.prefetch(part, channels, roi.footprint(req, false));
+    for (int c = 0; c < C; ++c) {
+      roi.reconstruct(all[c], req, PlaneView<T>{a.data() + c * n, W, W, req.height});
+      roi.reconstruct(kept[c], req, PlaneView<T>{b.data() + c * n, W, W, req.height});
+    }
+    if constexpr (std::is_same_v<T, int32_t>) {
+      if (h.color != ColorTransform::kNone) {
+        inverse_color(h.color, a.data(), a.data() + n, a.data() + 2 * n, n);
+        inverse_color(h.color, b.data(), b.data() + n, b.data() + 2 * n, n);
+      }
+    }
+    for (size_t i = 0; i < a.size(); ++i) {
+      const double o = static_cast<float>(a[i]), k = static_cast<float>(b[i]);
+      norm += o * o;
+      diff += (k - o) * (k - o);
+    }
+  }
+  return norm > 0 ? std::sqrt(diff) / std::sqrt(norm) : 0;
+}
+
+// One part by --keep, streaming (see store_compress.h): the selection's
+// passes, then the thresholded strips into `writer`, then the error.
+CompressedSlice keep_part(const StoreReader& store, int p, const PartHeader& h, const CompressOptions& o,
+                          StoreWriter& writer) {
+  const BalancedScheme& scheme = BalancedScheme::of(h.filter);
+  const BandNorms norms = norms_of(scheme, h);
+  const BandNormRows<float> weights(norms, h.padded_width, h.padded_height, h.levels);
+  const int W = h.padded_width;
+  const int tile = std::max(1, h.tile_size);
+  const int band_rows = o.band_rows > 0 ? o.band_rows : default_band_rows(h, 0);
+  const int strip_rows = (band_rows + tile - 1) / tile * tile;
+  CompressedSlice st;
+  st.slice = h.slice;
+  st.total = static_cast<long long>(W) * h.padded_height * static_cast<long long>(h.channels.size());
+  // keep_fraction_threshold's rank: the ceil(fraction x count)-th largest.
+  const long long k = static_cast<long long>(std::ceil(o.keep * static_cast<double>(static_cast<size_t>(st.total))));
+  std::vector<float> buf;
+  KthLargest select(st.total, std::clamp(k, 1LL, st.total), o.collect_limit > 0 ? o.collect_limit : size_t{1} << 22);
+  while (!select.done()) {
+    select.begin_pass();
+    for_each_strip(store, p, strip_rows, buf, [&](int y0, int rows, int, const float* v) {
+      for (int y = 0; y < rows; ++y) {
+        const float* w = weights.row(y0 + y);
+        const float* row = v + static_cast<size_t>(y) * W;
+        for (int x = 0; x < W; ++x) select.add(weighted(row[x], w[x]));
+      }
+    });
+    select.end_pass();
+  }
+  const double tau = select.value();  // magnitudes >= tau are kept
+  std::vector<int32_t> ints(h.transform == TransformKind::kInteger ? W : 0);
+  std::vector<float> kept_row(W);
+  for_each_strip(store, p, strip_rows, buf, [&](int y0, int rows, int c, const float* v) {
+    for (int y = 0; y < rows; ++y) {
+      const float* w = weights.row(y0 + y);
+      const float* row = v + static_cast<size_t>(y) * W;
+      for (int x = 0; x < W; ++x) {
+        kept_row[x] = weighted(row[x], w[x]) < tau ? 0.0f : row[x];
+        st.kept += kept_row[x] != 0;
+      }
+      if (h.transform == TransformKind::kInteger) {
+        for (int x = 0; x < W; ++x) ints[x] = static_cast<int32_t>(kept_row[x]);  // integers, |v| < 2^24
+        writer.put(p, c, y0 + y, 0, W, ints.data());
+      } else {
+        writer.put(p, c, y0 + y, 0, W, kept_row.data());
+      }
+    }
+  });
+  st.relative_l2_error = with_source(store.name(), [&] {
+    return h.transform == TransformKind::kInteger
+               ? kept_error<int32_t, IntegerStoreSource>(store, p, weights, tau, band_rows)
+               : kept_error<float, StoreSource>(store, p, weights, tau, band_rows);
+  });
+  return st;
+}
+
 }  // namespace
 
 std::vector<CompressedSlice> compress_store(const std::string& in, const std::string& out, const CompressOptions& o) {
@@ -84,6 +246,17 @@ std::vector<CompressedSlice> compress_store(const std::string& in, const std::st
   std::vector<float> wt;
   int wt_w = -1, wt_h = -1, wt_l = -1;
   std::string wt_filter;
+  if (by_keep && !o.whole_slice) {
+    // About two bands' tiles (strips and bands share what they overlap),
+    // not the default 256 MiB.
+    size_t cache = 0;
+    for (const PartHeader& h : headers)
+      cache = std::max(cache, band_cache_bytes(h, 0, o.band_rows > 0 ? o.band_rows : default_band_rows(h, 0)));
+    store->cache().set_byte_budget(cache);
+    for (int p = 0; p < store->parts(); ++p) stats.push_back(keep_part(*store, p, headers[p], o, *writer));
+    writer->commit();
+    return stats;
+  }
   for (int p = 0; p < store->parts(); ++p) {
     const PartHeader& h = headers[p];
     const BalancedScheme& scheme = BalancedScheme::of(h.filter);
@@ -100,7 +273,7 @@ std::vector<CompressedSlice> compress_store(const std::string& in, const std::st
     }
     const size_t plane = static_cast<size_t>(s.w) * s.h;
     std::vector<double> mag(s.coeffs.size());
-    for (size_t i = 0; i < mag.size(); ++i) mag[i] = std::fabs(s.coeffs[i]) * wt[i % plane];
+    for (size_t i = 0; i < mag.size(); ++i) mag[i] = weighted(s.coeffs[i], wt[i % plane]);
     const std::vector<float> original = reconstruct(s, scheme, h.levels, h);
     double norm = 0;
     for (float v : original) norm += static_cast<double>(v) * v;
@@ -110,7 +283,7 @@ std::vector<CompressedSlice> compress_store(const std::string& in, const std::st
       long long kept = 0;
       for (size_t i = 0; i < mag.size(); ++i) {
         if (mag[i] < tau) dst->coeffs[i] = 0;
-        else kept += dst->coeffs[i] != 0 || std::isinf(mag[i]);
+        else kept += dst->coeffs[i] != 0;
       }
       return kept;
     };

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <algorithm>
 #include <stdexcept>
 #include <unordered_map>
 #include <utility>
@@ -15,26 +16,48 @@ constexpr int kCornerDx[4] = {0, 1, 1, 0}, kCornerDy[4] = {0, 0, 1, 1};
 
 }  // namespace
 
-std::vector<Contour> iso_contours(const float* v, int w, int h, double level) {
-  if (w <= 0 || h <= 0) return {};
+struct IsoContourTracer::Crossings {
+  // start edge -> (end edge, start point)
+  std::unordered_map<long long, std::pair<long long, Point2>> next;
+};
+
+IsoContourTracer::IsoContourTracer(int width, int height, double level)
+    : width_(width), height_(height), level_(level), crossings_(new Crossings) {}
+
+IsoContourTracer::~IsoContourTracer() { delete crossings_; }
+
+void IsoContourTracer::add_row(const float* row) {
+  if (rows_ >= height_) throw std::logic_error("iso contour: more rows than the height");
+  above_.swap(below_);
+  below_.assign(row, row + width_);
+  cell_row(rows_ - 1);
+  ++rows_;
+}
+
+void IsoContourTracer::cell_row(int cy) {
+  const int w = width_, h = height_;
+  const double level = level_;
   // Padded grid: one sample of "outside" around the image.
+  const float* above = cy >= 0 ? above_.data() : nullptr;
+  const float* below = cy + 1 < h ? below_.data() : nullptr;
   const auto value = [&](int x, int y) -> double {
-    if (x < 0 || y < 0 || x >= w || y >= h) return -INFINITY;
-    const float f = v[static_cast<size_t>(y) * w + x];
+    const float* row = y == cy ? above : below;
+    if (x < 0 || x >= w || !row) return -INFINITY;
+    const float f = row[x];
     return std::isnan(f) ? -INFINITY : f;
   };
   const auto inside = [&](int x, int y) { return value(x, y) >= level; };
   // An edge crossing is named by the lower-left-most sample of its edge and
   // its direction (horizontal / vertical): id = 2 * (y' * W' + x') + dir.
   const long long gw = w + 2;
-  const auto edge_id = [&](int cx, int cy, int e) -> long long {
+  const auto edge_id = [&](int cx, int e) -> long long {
     int x = cx + kCornerDx[e], y = cy + kCornerDy[e];
     const int x2 = cx + kCornerDx[(e + 1) % 4], y2 = cy + kCornerDy[(e + 1) % 4];
     x = std::min(x, x2);
     y = std::min(y, y2);
     return 2 * ((y + 1) * gw + (x + 1)) + (e % 2);  // top/bottom horizontal, right/left vertical
   };
-  const auto edge_point = [&](int cx, int cy, int e) {
+  const auto edge_point = [&](int cx, int e) {
     const int x0 = cx + kCornerDx[e], y0 = cy + kCornerDy[e];
     const int x1 = cx + kCornerDx[(e + 1) % 4], y1 = cy + kCornerDy[(e + 1) % 4];
     const double a = value(x0, y0), b = value(x1, y1);
@@ -48,37 +71,45 @@ std::vector<Contour> iso_contours(const float* v, int w, int h, double level) {
   // Segments run from a "leaving" edge (inside -> outside along the cell
   // boundary) to the "entering" edge of the next inside run, so the chains
   // of neighbouring cells join head to tail.
-  std::unordered_map<long long, std::pair<long long, Point2>> next;  // start edge -> (end edge, start point)
-  for (int cy = -1; cy < h; ++cy)
-    for (int cx = -1; cx < w; ++cx) {
-      bool in[4];
-      int count = 0;
-      for (int k = 0; k < 4; ++k) count += in[k] = inside(cx + kCornerDx[k], cy + kCornerDy[k]);
-      if (count == 0 || count == 4) continue;
-      int leaving[2], entering[2], nl = 0, ne = 0;
-      for (int e = 0; e < 4; ++e) {
-        if (in[e] && !in[(e + 1) % 4]) leaving[nl++] = e;
-        if (!in[e] && in[(e + 1) % 4]) entering[ne++] = e;
-      }
-      const int runs = nl;
-      int pair_with[2] = {0, 1};  // leaving[i] joins entering[pair_with[i]]
-      if (runs == 2) {
-        // Saddle: two inside runs. Kept apart (mean below the level) each
-        // leaving edge joins its own run's entering edge, the nearest one
-        // before it; joined through the centre it takes the other run's.
-        double mean = 0;
-        for (int k = 0; k < 4; ++k) mean += value(cx + kCornerDx[k], cy + kCornerDy[k]);
-        const bool connected = mean / 4 >= level;
-        for (int i = 0; i < 2; ++i) {
-          const int own = ((leaving[i] - entering[0] + 4) % 4) < ((leaving[i] - entering[1] + 4) % 4) ? 0 : 1;
-          pair_with[i] = connected ? 1 - own : own;
-        }
-      }
-      for (int i = 0; i < runs; ++i) {
-        const long long from = edge_id(cx, cy, leaving[i]), to = edge_id(cx, cy, entering[pair_with[i]]);
-        next[from] = {to, edge_point(cx, cy, leaving[i])};
+  auto& next = crossings_->next;
+  for (int cx = -1; cx < w; ++cx) {
+    bool in[4];
+    int count = 0;
+    for (int k = 0; k < 4; ++k) count += in[k] = inside(cx + kCornerDx[k], cy + kCornerDy[k]);
+    if (count == 0 || count == 4) continue;
+    int leaving[2], entering[2], nl = 0, ne = 0;
+    for (int e = 0; e < 4; ++e) {
+      if (in[e] && !in[(e + 1) % 4]) leaving[nl++] = e;
+      if (!in[e] && in[(e + 1) % 4]) entering[ne++] = e;
+    }
+    const int runs = nl;
+    int pair_with[2] = {0, 1};  // leaving[i] joins entering[pair_with[i]]
+    if (runs == 2) {
+      // Saddle: two inside runs. Kept apart (mean below the level) each
+      // leaving edge joins its own run's entering edge, the nearest one
+      // before it; joined through the centre it takes the other run's.
+      double mean = 0;
+      for (int k = 0; k < 4; ++k) mean += value(cx + kCornerDx[k], cy + kCornerDy[k]);
+      const bool connected = mean / 4 >= level;
+      for (int i = 0; i < 2; ++i) {
+        const int own = ((leaving[i] - entering[0] + 4) % 4) < ((leaving[i] - entering[1] + 4) % 4) ? 0 : 1;
+        pair_with[i] = connected ? 1 - own : own;
       }
     }
+    for (int i = 0; i < runs; ++i) {
+      const long long from = edge_id(cx, leaving[i]), to = edge_id(cx, entering[pair_with[i]]);
+      next[from] = {to, edge_point(cx, leaving[i])};
+    }
+  }
+}
+
+std::vector<Contour> IsoContourTracer::finish() {
+  if (rows_ != height_) throw std::logic_error("iso contour: finished before the last row");
+  if (width_ <= 0 || height_ <= 0) return {};
+  above_.swap(below_);  // the last row, outside below it
+  cell_row(height_ - 1);
+  rows_ = height_ + 1;  // finished
+  auto& next = crossings_->next;
   std::vector<Contour> out;
   while (!next.empty()) {
     Contour c;
@@ -95,8 +126,18 @@ std::vector<Contour> iso_contours(const float* v, int w, int h, double level) {
   return out;
 }
 
+std::vector<Contour> iso_contours(const float* v, int w, int h, double level) {
+  if (w <= 0 || h <= 0) return {};
+  IsoContourTracer tracer(w, h, level);
+  for (int y = 0; y < h; ++y) tracer.add_row(v + static_cast<size_t>(y) * w);
+  return tracer.finish();
+}
+
 Contour largest_iso_contour(const float* v, int w, int h, double level, double z) {
-  std::vector<Contour> all = iso_contours(v, w, h, level);
+  return largest_contour(iso_contours(v, w, h, level), z);
+}
+
+Contour largest_contour(std::vector<Contour> all, double z) {
   int best = -1;
   double best_area = 0;
   for (size_t i = 0; i < all.size(); ++i) {

@@ -14,6 +14,36 @@ namespace lw::tiling {
 // below the level.
 std::vector<Contour> iso_contours(const float* values, int width, int height, double level);
 
+// The same, fed a row at a time (top to bottom), so a field larger than
+// memory need never be whole: only two rows and the crossings found so far
+// (their number grows with the contours' length, not the image's area) are
+// held. finish() after the height-th row gives iso_contours' result, the
+// very same contours in the same order.
+class IsoContourTracer {
+ public:
+  IsoContourTracer(int width, int height, double level);
+  ~IsoContourTracer();
+  IsoContourTracer(const IsoContourTracer&) = delete;
+  IsoContourTracer& operator=(const IsoContourTracer&) = delete;
+  // The next row, `width` samples. Throws std::logic_error past the height.
+  void add_row(const float* row);
+  // Throws std::logic_error before every row was added.
+  std::vector<Contour> finish();
+
+ private:
+  struct Crossings;
+  void cell_row(int cy);  // cells between rows cy (above_) and cy + 1 (below_)
+  int width_, height_, rows_ = 0;
+  double level_;
+  std::vector<float> above_, below_;
+  Crossings* crossings_;
+};
+
+// The component enclosing the largest area among `all` (normalized:
+// counter-clockwise, consecutive duplicates removed), at height z. Throws
+// std::invalid_argument when there is none.
+Contour largest_contour(std::vector<Contour> all, double z = 0);
+
 // The component enclosing the largest area (counter-clockwise, consecutive
 // duplicates removed), at height z. Throws std::invalid_argument when the
 // level crosses nothing.

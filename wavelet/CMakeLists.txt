@@ -10,6 +10,7 @@ add_library(lenswave_wavelet STATIC
   filter_tables.cpp
   haar.cpp
   integer_exactness.cpp
+  kth_largest.cpp
   laurent.cpp
   layouts.cpp
   lifting_kernels.cpp

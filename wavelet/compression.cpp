@@ -139,10 +139,14 @@ double window_threshold(const CoefficientSource<T>& src, const std::vector<Rect>
   for (const Rect& r : footprint) {
     buf.resize(static_cast<size_t>(r.width) * r.height);
     src.read(r, buf.data(), r.width);
+    // The coarse image (infinite weight) is infinite, zero coefficients
+    // included: 0 x inf would be NaN, which has no place in the selection.
     for (int y = 0; y < r.height; ++y)
-      for (int x = 0; x < r.width; ++x)
-        magnitudes.push_back(std::fabs(static_cast<double>(buf[static_cast<size_t>(y) * r.width + x])) *
-                             norms.weight(r.x + x, r.y + y));
+      for (int x = 0; x < r.width; ++x) {
+        const double w = norms.weight(r.x + x, r.y + y);
+        magnitudes.push_back(std::isinf(w) ? w
+                                           : std::fabs(static_cast<double>(buf[static_cast<size_t>(y) * r.width + x])) * w);
+      }
   }
   return keep_fraction_threshold(magnitudes, fraction);
 }

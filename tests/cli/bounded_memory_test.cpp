@@ -2,7 +2,8 @@
 // `lenswave build` of an image several times larger than the memory it is
 // given, in a child whose address space is capped (RLIMIT_AS).
 //
-// The build streams, and so do reconstruct and verify (band by band): each
+// The build streams, and so do reconstruct and verify (band by band),
+// compress --keep and roi --keep (passes, then strips or bands): each
 // gets the same limit with an image whose whole-slice path would need
 // several times more; a command that cannot stream (a standard-layout
 // store is reconstructed whole) says in one line how much it needs.
@@ -130,6 +131,43 @@ TEST(BoundedMemory, ReconstructAndVerifyOfAStoreLargerThanTheirMemory) {
   ASSERT_TRUE(v.ok()) << "verify under a " << (kLimit >> 20) << " MiB address-space limit: " << v.describe();
   EXPECT_LT(v.max_rss_kib * 1024, kLimit) << v.describe();
   EXPECT_NE(v.out.find("slice 0: max abs error 0"), std::string::npos) << v.out;
+}
+
+// compress --keep (passes over the store's strips, then the thresholded
+// strips written) and roi --keep of the whole level-0 window (the threshold
+// streamed over the footprint, then bands): the whole-slice paths needed
+// about 40 bytes a coefficient (640 MiB) and 24 bytes a pixel; both now
+// stay under the build's limit.
+TEST(BoundedMemory, CompressAndRoiKeepOfAStoreLargerThanTheirMemory) {
+  if (test::kSanitized) GTEST_SKIP() << "RLIMIT_AS does not bound an ASan process";
+  const std::string dir = test::temp_dir("bounded_memory_keep");
+  const std::string in = raw_image(dir, kReconstructSide);
+  const std::string raw = std::to_string(kReconstructSide) + "x" + std::to_string(kReconstructSide) + "x1:uint8";
+  const std::string store = dir + "/big.lws";
+  ASSERT_EQ(test::run_command(std::string(LENSWAVE_BIN) + " build " + in + " --raw " + raw + " --levels 3 -o " + store +
+                              " --quiet")
+                .first,
+            0);
+  const std::string lossy = dir + "/lossy.lws";
+  const test::ChildResult c = run_limited({LENSWAVE_BIN, "compress", store, "--keep", "0.1", "-o", lossy}, kLimit);
+  ASSERT_TRUE(c.ok()) << "compress under a " << (kLimit >> 20) << " MiB address-space limit: " << c.describe();
+  EXPECT_LT(c.max_rss_kib * 1024, kLimit) << c.describe();
+  EXPECT_NE(c.out.find("\"kept_fraction\": 0.1"), std::string::npos) << c.out;
+  const auto [code, info] = test::run_command(std::string(LENSWAVE_BIN) + " info " + lossy);
+  EXPECT_EQ(code, 0) << info;
+  EXPECT_NE(info.find("keep 0.1"), std::string::npos) << info;
+  // The whole level 0 as one window of level 3, 3 levels up, from a tenth
+  // of its coefficients.
+  const std::string window = dir + "/window.exr";
+  const test::ChildResult r = run_limited({LENSWAVE_BIN, "roi", store, "--context-level", "3", "--at", "0,0", "--size",
+                                           std::to_string(kReconstructSide >> 3), "--levels", "3", "--keep", "0.1", "-o",
+                                           window},
+                                          kLimit);
+  ASSERT_TRUE(r.ok()) << "roi --keep under a " << (kLimit >> 20) << " MiB address-space limit: " << r.describe();
+  EXPECT_LT(r.max_rss_kib * 1024, kLimit) << r.describe();
+  const Image back = read_image(window);
+  EXPECT_EQ(back.width, kReconstructSide);
+  EXPECT_EQ(back.height, kReconstructSide);
 }
 
 // A standard-layout store is reconstructed whole: under the limit that

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <random>
 #include <sstream>
 
 #include "curves/curve_io.h"
@@ -47,6 +48,11 @@ std::string make_png(const std::string& name, int w, int h, unsigned seed = 0) {
   const std::string path = dir() + "/" + name;
   write_image(path, img, PixelType::kUInt8);
   return path;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
 int lines(const std::string& s) {
@@ -237,6 +243,38 @@ TEST(Cli, TileContours) {
   expect_one_line_error(run("tile " + dir() + "/one.txt -o " + dir() + "/x.obj"), "at least two contours");
   std::ofstream(dir() + "/bow.txt") << "0 0\n1 1\n1 0\n0 1\n";
   expect_one_line_error(run("tile " + dir() + "/a.txt " + dir() + "/bow.txt -o " + dir() + "/x.obj"), "intersects itself");
+}
+
+// contours of a store goes band by band through the row-streaming tracer;
+// a lossless store's level 0 is its image, so the contours are the ones the
+// whole image gives, byte for byte (random smooth fields, several sizes).
+TEST(Cli, ContoursOfALosslessStoreAreThoseOfItsImage) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 3; ++trial) {
+    Image img;
+    img.width = 60 + static_cast<int>(rng() % 200);
+    img.height = 60 + static_cast<int>(rng() % 200);
+    img.channel_names = {"R", "G", "B"};
+    img.pixel_type = PixelType::kUInt8;
+    img.planes.resize(static_cast<size_t>(img.width) * img.height * 3);
+    const double fx = 0.02 + 0.01 * (rng() % 5), fy = 0.03 + 0.01 * (rng() % 5);
+    for (int c = 0; c < 3; ++c)
+      for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x)
+          img.plane(c)[static_cast<size_t>(y) * img.width + x] =
+              static_cast<float>(std::lrint(127.5 + 120 * std::sin(x * fx + c) * std::cos(y * fy) + (rng() % 9) - 4.0));
+    const std::string in = dir() + "/field" + std::to_string(trial) + ".png";
+    write_image(in, img, PixelType::kUInt8);
+    const std::string store = dir() + "/field" + std::to_string(trial) + ".lws";
+    ASSERT_EQ(run("build " + in + " -o " + store + " --tile-size 16 -q").code, 0);
+    const std::string channel = std::to_string(trial);
+    ASSERT_EQ(run("contours " + in + " --channel " + channel + " --iso 140 -o " + dir() + "/from_image.json").code, 0);
+    const CommandResult c = run("contours " + store + " --channel " + channel + " --iso 140 -o " + dir() + "/from_store.json");
+    ASSERT_EQ(c.code, 0) << c.out;
+    EXPECT_EQ(slurp(dir() + "/from_image.json"), slurp(dir() + "/from_store.json")) << "trial " << trial;
+  }
+  expect_one_line_error(run("contours " + dir() + "/field0.lws --channel 3 --iso 140 -o " + dir() + "/x.json"), "no channel 3");
+  expect_one_line_error(run("contours " + dir() + "/field0.lws --level 9 --iso 140 -o " + dir() + "/x.json"), "outside 0..");
 }
 
 // Masks of a growing and shrinking disc -> contours (from the slices and
