@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -50,6 +51,13 @@ void add_roi(CLI::App& app) {
                                                  static_cast<long long>(r.x) << r.levels_up,
                                                  static_cast<long long>(r.y) << r.levels_up);
     const PixelType type = format_holds_float(*out) ? PixelType::kFloat : h.pixel_type;
+    // A tile cache for bands of about 2 MiB of the result (as the bands
+    // are cut), not the default 256 MiB.
+    const long long out_width = static_cast<long long>(r.width) << r.levels_up;
+    const int out_rows =
+        static_cast<int>(std::max<long long>(1, (2ll << 20) / (out_width * static_cast<long long>(h.channels.size()) * 4)));
+    if (r.level - r.levels_up >= 0 && r.level <= h.levels)
+      store->cache().set_byte_budget(band_cache_bytes(h, r.level - r.levels_up, out_rows));
     // Band by band, so that a large window stays in bounded memory (with
     // --keep, the whole window's threshold is found first, in passes).
     std::unique_ptr<ImageBandWriter> writer;

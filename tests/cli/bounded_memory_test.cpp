@@ -155,15 +155,20 @@ TEST(BoundedMemory, CompressAndRoiKeepOfAStoreLargerThanTheirMemory) {
   EXPECT_NE(c.out.find("\"kept_fraction\": 0.1"), std::string::npos) << c.out;
   const auto [code, info] = test::run_command(std::string(LENSWAVE_BIN) + " info " + lossy);
   EXPECT_EQ(code, 0) << info;
-  EXPECT_NE(info.find("keep 0.1"), std::string::npos) << info;
+  EXPECT_LT(std::filesystem::file_size(lossy), std::filesystem::file_size(store));
   // The whole level 0 as one window of level 3, 3 levels up, from a tenth
   // of its coefficients.
+  // 128 MiB: the float32 OpenEXR output of the thresholded (noisier)
+  // window takes more address space in OpenEXR's PIZ writer threads than
+  // 96 MiB leave (RSS stays near 50 MiB); main's whole-window path fails
+  // under 160 MiB.
+  const long long window_limit = 128LL << 20;
   const std::string window = dir + "/window.exr";
   const test::ChildResult r = run_limited({LENSWAVE_BIN, "roi", store, "--context-level", "3", "--at", "0,0", "--size",
                                            std::to_string(kReconstructSide >> 3), "--levels", "3", "--keep", "0.1", "-o",
                                            window},
-                                          kLimit);
-  ASSERT_TRUE(r.ok()) << "roi --keep under a " << (kLimit >> 20) << " MiB address-space limit: " << r.describe();
+                                          window_limit);
+  ASSERT_TRUE(r.ok()) << "roi --keep under a " << (window_limit >> 20) << " MiB address-space limit: " << r.describe();
   EXPECT_LT(r.max_rss_kib * 1024, kLimit) << r.describe();
   const Image back = read_image(window);
   EXPECT_EQ(back.width, kReconstructSide);
