@@ -107,12 +107,35 @@ class Store {
   }
 
   // As `lenswave roi STORE --context-level D --at X,Y --size N --levels R --keep F -o x.tif`.
+  // A window too large for the process as one array: the same one-line
+  // MemoryError as whole_level's, pointing at the banded command.
   pb::array roi(int level, int x, int y, int size, int levels_up, int slice, double keep) const {
+    const int part = part_of_slice(*reader_, slice);
+    // The window's working copies and the array, about 12 bytes a sample;
+    // keep < 1 adds its footprint's magnitudes (8 bytes a sample).
+    const double side = std::ldexp(static_cast<double>(size), std::clamp(levels_up, 0, 62));
+    const double bytes = side * side * reader_->header(part).channels.size() * (keep < 1 ? 20 : 12);
+    const auto too_big = [&] {
+      const auto mib = [](double b) { return std::to_string(static_cast<long long>(b / (1 << 20)) + 1); };
+      const std::string n = std::to_string(static_cast<long long>(side));
+      const std::string m = "roi(size=" + std::to_string(size) + ", levels_up=" + std::to_string(levels_up) + "): the " +
+                            n + "x" + n + " array needs about " + mib(bytes) + " MiB, more than this process can take (" +
+                            mib(memory_available()) + " MiB); use a smaller size or levels_up, or `lenswave roi " +
+                            reader_->name() + " --context-level " + std::to_string(level) + " --at " +
+                            std::to_string(x) + "," + std::to_string(y) + " --size " + std::to_string(size) +
+                            " --levels " + std::to_string(levels_up) + (keep < 1 ? " --keep " + pb::str(pb::float_(keep)).cast<std::string>() : "") +
+                            " -o out.tif`, which writes by bands in bounded memory";
+      PyErr_SetString(PyExc_MemoryError, m.c_str());
+      throw pb::error_already_set();
+    };
+    if (bytes > memory_available()) too_big();
     Image img;
-    {
+    try {
       pb::gil_scoped_release nogil;
       const RoiRequest r{level, x, y, size, size, levels_up};
-      img = reconstruct_roi(*reader_, part_of_slice(*reader_, slice), r, keep);
+      img = reconstruct_roi(*reader_, part, r, keep);
+    } catch (const std::bad_alloc&) {
+      too_big();
     }
     return image_to_array(img, PixelType::kFloat);
   }

@@ -202,3 +202,33 @@ print(s.reconstruct(3).shape)
     assert lines[0].startswith("MemoryError: reconstruct(level=0): the 4096x4096 array needs about "), lines[0]
     assert "MiB" in lines[0] and "roi()" in lines[0] and "lenswave reconstruct" in lines[0], lines[0]
     assert lines[1] == "(512, 512)", p.stdout
+
+
+def test_roi_beyond_memory_says_what_it_needs(tmp_path):
+    """A window too large for the process's memory as one array: the same
+    one-line MemoryError, pointing at the command line's banded roi."""
+    import os
+    import subprocess
+    import sys
+    script = f"""
+import resource, numpy as np, lenswave
+s = lenswave.build(np.zeros((4096, 4096), np.uint8), {str(tmp_path / 'big.lws')!r})
+vm = int(open('/proc/self/statm').read().split()[0]) * resource.getpagesize()
+resource.setrlimit(resource.RLIMIT_AS, (vm + (64 << 20), resource.RLIM_INFINITY))
+for keep in (1.0, 0.5):
+    try:
+        s.roi(3, 0, 0, size=512, levels_up=3, keep=keep)
+        print("NO ERROR")
+    except MemoryError as e:
+        print("MemoryError:", e)
+print(s.roi(3, 0, 0, size=32, levels_up=1).shape)
+"""
+    p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=os.environ)
+    assert p.returncode == 0, p.stderr
+    lines = p.stdout.splitlines()
+    assert len(lines) == 3, p.stdout
+    for line in lines[:2]:
+        assert line.startswith("MemoryError: roi(size=512, levels_up=3): the 4096x4096 array needs about "), line
+        assert "MiB" in line and "lenswave roi" in line and "--levels 3" in line, line
+    assert "--keep 0.5" in lines[1], lines[1]
+    assert lines[2] == "(64, 64)", p.stdout
