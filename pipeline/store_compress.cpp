@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <numeric>
 #include <stdexcept>
 #include <type_traits>
@@ -257,77 +258,87 @@ std::vector<CompressedSlice> compress_store(const std::string& in, const std::st
     writer->commit();
     return stats;
   }
-  for (int p = 0; p < store->parts(); ++p) {
-    const PartHeader& h = headers[p];
-    const BalancedScheme& scheme = BalancedScheme::of(h.filter);
-    Slice s;
-    s.w = h.padded_width;
-    s.h = h.padded_height;
-    s.channels = static_cast<int>(h.channels.size());
-    s.coeffs.resize(static_cast<size_t>(s.w) * s.h * s.channels);
-    for (int c = 0; c < s.channels; ++c)
-      store->read(p, c, Rect{0, 0, s.w, s.h}, s.coeffs.data() + static_cast<size_t>(c) * s.w * s.h, s.w);
-    if (s.w != wt_w || s.h != wt_h || h.levels != wt_l || h.filter != wt_filter) {
-      wt = weights(s.w, s.h, h.levels, scheme, h);
-      wt_w = s.w, wt_h = s.h, wt_l = h.levels, wt_filter = h.filter;
-    }
-    const size_t plane = static_cast<size_t>(s.w) * s.h;
-    std::vector<double> mag(s.coeffs.size());
-    for (size_t i = 0; i < mag.size(); ++i) mag[i] = weighted(s.coeffs[i], wt[i % plane]);
-    const std::vector<float> original = reconstruct(s, scheme, h.levels, h);
-    double norm = 0;
-    for (float v : original) norm += static_cast<double>(v) * v;
-    norm = std::sqrt(norm);
-    // Zeroes the coefficients of `dst` (a copy of s) under tau; counts the rest.
-    const auto apply = [&](double tau, Slice* dst) {
-      long long kept = 0;
-      for (size_t i = 0; i < mag.size(); ++i) {
-        if (mag[i] < tau) dst->coeffs[i] = 0;
-        else kept += dst->coeffs[i] != 0;
+  // The whole-slice path (--l2-error): about 32 bytes a coefficient.
+  try {
+    for (int p = 0; p < store->parts(); ++p) {
+      const PartHeader& h = headers[p];
+      const BalancedScheme& scheme = BalancedScheme::of(h.filter);
+      Slice s;
+      s.w = h.padded_width;
+      s.h = h.padded_height;
+      s.channels = static_cast<int>(h.channels.size());
+      s.coeffs.resize(static_cast<size_t>(s.w) * s.h * s.channels);
+      for (int c = 0; c < s.channels; ++c)
+        store->read(p, c, Rect{0, 0, s.w, s.h}, s.coeffs.data() + static_cast<size_t>(c) * s.w * s.h, s.w);
+      if (s.w != wt_w || s.h != wt_h || h.levels != wt_l || h.filter != wt_filter) {
+        wt = weights(s.w, s.h, h.levels, scheme, h);
+        wt_w = s.w, wt_h = s.h, wt_l = h.levels, wt_filter = h.filter;
       }
-      return kept;
-    };
-    Slice best = s;
-    CompressedSlice st;
-    st.slice = h.slice;
-    st.total = static_cast<long long>(mag.size());
-    if (by_keep) {
-      st.kept = apply(keep_fraction_threshold(mag, o.keep), &best);
-      st.relative_l2_error = norm > 0 ? distance(reconstruct(best, scheme, h.levels, h), original) / norm : 0;
-    } else {
-      // The weighted sum of squares estimates the error (exact only for an
-      // orthonormal basis): search with it, measure the real error, correct
-      // the target and search again, keeping the sparsest result within it.
-      const double target = o.l2_error * norm;
-      double estimate = target;
-      bool found = false;
-      for (int round = 0; round < 6; ++round) {
-        Slice trial = s;
-        const long long kept = apply(l2_threshold(mag, estimate), &trial);
-        const double err = distance(reconstruct(trial, scheme, h.levels, h), original);
-        if (err <= target && (!found || kept < st.kept)) {
-          found = true;
-          best = std::move(trial);
-          st.kept = kept;
-          st.relative_l2_error = norm > 0 ? err / norm : 0;
+      const size_t plane = static_cast<size_t>(s.w) * s.h;
+      std::vector<double> mag(s.coeffs.size());
+      for (size_t i = 0; i < mag.size(); ++i) mag[i] = weighted(s.coeffs[i], wt[i % plane]);
+      const std::vector<float> original = reconstruct(s, scheme, h.levels, h);
+      double norm = 0;
+      for (float v : original) norm += static_cast<double>(v) * v;
+      norm = std::sqrt(norm);
+      // Zeroes the coefficients of `dst` (a copy of s) under tau; counts the rest.
+      const auto apply = [&](double tau, Slice* dst) {
+        long long kept = 0;
+        for (size_t i = 0; i < mag.size(); ++i) {
+          if (mag[i] < tau) dst->coeffs[i] = 0;
+          else kept += dst->coeffs[i] != 0;
         }
-        if (err <= 0 || std::fabs(err - target) <= 0.01 * target) break;
-        estimate *= target / err;
-      }
-      if (!found) st.kept = apply(0, &best);  // nothing can go: keep all
-    }
-    std::vector<int32_t> row(s.w);
-    for (int c = 0; c < s.channels; ++c)
-      for (int y = 0; y < s.h; ++y) {
-        const float* v = best.coeffs.data() + c * plane + static_cast<size_t>(y) * s.w;
-        if (h.transform == TransformKind::kInteger) {
-          for (int x = 0; x < s.w; ++x) row[x] = static_cast<int32_t>(v[x]);  // integers, |v| < 2^24
-          writer->put(p, c, y, 0, s.w, row.data());
-        } else {
-          writer->put(p, c, y, 0, s.w, v);
+        return kept;
+      };
+      Slice best = s;
+      CompressedSlice st;
+      st.slice = h.slice;
+      st.total = static_cast<long long>(mag.size());
+      if (by_keep) {
+        st.kept = apply(keep_fraction_threshold(mag, o.keep), &best);
+        st.relative_l2_error = norm > 0 ? distance(reconstruct(best, scheme, h.levels, h), original) / norm : 0;
+      } else {
+        // The weighted sum of squares estimates the error (exact only for an
+        // orthonormal basis): search with it, measure the real error, correct
+        // the target and search again, keeping the sparsest result within it.
+        const double target = o.l2_error * norm;
+        double estimate = target;
+        bool found = false;
+        for (int round = 0; round < 6; ++round) {
+          Slice trial = s;
+          const long long kept = apply(l2_threshold(mag, estimate), &trial);
+          const double err = distance(reconstruct(trial, scheme, h.levels, h), original);
+          if (err <= target && (!found || kept < st.kept)) {
+            found = true;
+            best = std::move(trial);
+            st.kept = kept;
+            st.relative_l2_error = norm > 0 ? err / norm : 0;
+          }
+          if (err <= 0 || std::fabs(err - target) <= 0.01 * target) break;
+          estimate *= target / err;
         }
+        if (!found) st.kept = apply(0, &best);  // nothing can go: keep all
       }
-    stats.push_back(st);
+      std::vector<int32_t> row(s.w);
+      for (int c = 0; c < s.channels; ++c)
+        for (int y = 0; y < s.h; ++y) {
+          const float* v = best.coeffs.data() + c * plane + static_cast<size_t>(y) * s.w;
+          if (h.transform == TransformKind::kInteger) {
+            for (int x = 0; x < s.w; ++x) row[x] = static_cast<int32_t>(v[x]);  // integers, |v| < 2^24
+            writer->put(p, c, y, 0, s.w, row.data());
+          } else {
+            writer->put(p, c, y, 0, s.w, v);
+          }
+        }
+      stats.push_back(st);
+    }
+  } catch (const std::bad_alloc&) {
+    const PartHeader& h = headers[stats.size()];
+    const double need = 32.0 * h.padded_width * h.padded_height * h.channels.size();
+    throw IoError(in, "out of memory: --l2-error holds each slice whole (" + std::to_string(h.padded_width) + "x" +
+                          std::to_string(h.padded_height) + " needs about " +
+                          std::to_string(static_cast<long long>(need / (1 << 20)) + 1) +
+                          " MiB); use --keep FRACTION, which streams in bounded memory");
   }
   writer->commit();
   return stats;
