@@ -4,6 +4,7 @@
 # one's peak RSS and wall time (/usr/bin/time -v): reconstruct to a TIFF,
 # verify against the input, compress --keep 0.1, roi --keep 0.1 of a
 # (SIDE/2)^2 window (two levels up from level 2), contours at level 0.
+# height=H channels=3 make it SIDE x H RGB (65536x32768 RGB: ~25 GiB of disk).
 # Target: peak RSS <= 1.5 GiB at 32768 for each. Needs ~8 GiB of disk in
 # $WORK. lw=PATH picks another lenswave binary; old=PATH also runs that one
 # (e.g. main's) before each step, on the same store, for a side-by-side
@@ -19,11 +20,15 @@ mkdir -p "$work"
 lw=${lw:-build/cli/lenswave}
 old=${old:-}
 steps=${steps:-reconstruct verify compress roi contours}
-store="$work/big_$side.${ext:-lws}"
-[ -f "$work/big_$side.tif" ] || build/bench/make_big_image "$work/big_$side.tif" "$side"
-ls -l "$work/big_$side.tif"
+height=${height:-$side}
+channels=${channels:-1}
+name=big_$side
+[ "$height" = "$side" ] && [ "$channels" = 1 ] || name=big_${side}x${height}x$channels
+store="$work/$name.${ext:-lws}"
+[ -f "$work/$name.tif" ] || build/bench/make_big_image "$work/$name.tif" "$side" "$height" "$channels"
+ls -l "$work/$name.tif"
 if [ ! -f "$store" ]; then
-  /usr/bin/time -v $lw build "$work/big_$side.tif" -o "$store" --stats --quiet 2>"$work/time.txt" || { cat "$work/time.txt"; exit 1; }
+  /usr/bin/time -v $lw build "$work/$name.tif" -o "$store" --stats --quiet 2>"$work/time.txt" || { cat "$work/time.txt"; exit 1; }
   grep -E "MPix/s" "$work/time.txt" || true
   rss_kb=$(grep "Maximum resident set size" "$work/time.txt" | awk '{print $NF}')
   wall=$(grep "Elapsed (wall clock)" "$work/time.txt" | awk '{print $NF}')
@@ -42,17 +47,17 @@ measure() {
     printf '%-22s failed: %s\n' "$name:" "$(grep -m1 lenswave "$out" || tail -1 "$out")"
   fi
 }
-half=$((side / 8))  # level-2 samples of a (SIDE/2)^2 level-0 window
+half=$(( (side < height ? side : height) / 8 ))  # level-2 samples of a (SIDE/2)^2 level-0 window
 for step in $steps; do
   case $step in
-    reconstruct) args=(reconstruct "$store" -o "$work/back_$side.tif" --quiet) ;;
-    verify) args=(verify "$work/big_$side.tif" "$store") ;;
-    compress) args=(compress "$store" --keep 0.1 -o "$work/lossy_$side.${ext:-lws}") ;;
-    roi) args=(roi "$store" --context-level 2 --at 0,0 --size "$half" --levels 2 --keep 0.1 -o "$work/window_$side.exr") ;;
-    contours) args=(contours "$store" --iso 128 -o "$work/contours_$side.json") ;;
+    reconstruct) args=(reconstruct "$store" -o "$work/back_$name.tif" --quiet) ;;
+    verify) args=(verify "$work/$name.tif" "$store") ;;
+    compress) args=(compress "$store" --keep 0.1 -o "$work/lossy_$name.${ext:-lws}") ;;
+    roi) args=(roi "$store" --context-level 2 --at 0,0 --size "$half" --levels 2 --keep 0.1 -o "$work/window_$name.exr") ;;
+    contours) args=(contours "$store" --iso 128 -o "$work/contours_$name.json") ;;
     *) echo "unknown step $step"; exit 2 ;;
   esac
   [ -z "$old" ] || measure "$step (old)" "$old" $(( ${old_limit_gib:-12} << 20 )) "${args[@]}"
   measure "$step" "$lw" unlimited "${args[@]}"
-  rm -f "$work/back_$side.tif" "$work/window_$side.exr"
+  rm -f "$work/back_$name.tif" "$work/window_$name.exr"
 done

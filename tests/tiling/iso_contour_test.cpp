@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -70,6 +71,47 @@ TEST(IsoContour, SaddlesFollowTheCellMean) {
   const float apart[4] = {1, 0, 0, 1}, joined[4] = {1, 0.4f, 0.4f, 1};
   EXPECT_EQ(iso_contours(apart, w, h, 0.6).size(), 2u);   // mean 0.5 < 0.6: two regions
   EXPECT_EQ(iso_contours(joined, w, h, 0.6).size(), 1u);  // mean 0.7 >= 0.6: one
+}
+
+// The tracer fed a row at a time from one reused buffer (as `lenswave
+// contours` feeds it bands) gives the contours of the whole field: every
+// contour closes (each crossing is used once) and the same ones come out,
+// in the same order, over random fields, sizes and levels, 1-row and
+// 1-column fields included.
+TEST(IsoContour, RowByRowTracerGivesTheWholeFieldsContours) {
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int w = 1 + static_cast<int>(rng() % 40), h = 1 + static_cast<int>(rng() % 40);
+    std::vector<float> v(static_cast<size_t>(w) * h);
+    const double fx = 0.1 + 0.05 * (rng() % 7), fy = 0.1 + 0.05 * (rng() % 7);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) v[static_cast<size_t>(y) * w + x] = static_cast<float>(std::sin(x * fx) * std::cos(y * fy) + (rng() % 5) * 0.1);
+    const double level = (rng() % 11) * 0.1 - 0.3;
+    const std::vector<Contour> whole = iso_contours(v.data(), w, h, level);
+    IsoContourTracer tracer(w, h, level);
+    std::vector<float> row(w);
+    for (int y = 0; y < h; ++y) {
+      std::copy_n(v.data() + static_cast<size_t>(y) * w, w, row.begin());
+      tracer.add_row(row.data());
+      std::fill(row.begin(), row.end(), NAN);  // the tracer keeps its own copy
+    }
+    const std::vector<Contour> rows = tracer.finish();
+    ASSERT_EQ(rows.size(), whole.size()) << "trial " << trial;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      ASSERT_EQ(rows[i].points.size(), whole[i].points.size()) << "trial " << trial;
+      for (size_t k = 0; k < rows[i].points.size(); ++k) {
+        EXPECT_EQ(rows[i].points[k].x, whole[i].points[k].x);
+        EXPECT_EQ(rows[i].points[k].y, whole[i].points[k].y);
+      }
+    }
+  }
+  IsoContourTracer t(3, 2, 0.5);
+  const float r[3] = {1, 1, 1};
+  EXPECT_THROW(t.finish(), std::logic_error);  // rows missing
+  t.add_row(r);
+  t.add_row(r);
+  EXPECT_THROW(t.add_row(r), std::logic_error);  // past the height
+  EXPECT_EQ(t.finish().size(), 1u);
 }
 
 }  // namespace
