@@ -82,11 +82,12 @@ void add_contours(CLI::App& app) {
           throw IoError(store->name(), "no channel " + std::to_string(*channel));
         if (*level < 0 || *level > h.levels)
           throw IoError(store->name(), "level " + std::to_string(*level) + " is outside 0.." + std::to_string(h.levels));
-        // Band by band into the tracer: the level is never whole in memory.
+        // Band by band into the tracer, which keeps only the largest loop:
+        // neither the level nor all its crossings are ever whole in memory.
         const LevelExtent size = reconstructed_extent(h, *level);
         const int rows = default_band_rows(h, *level);
         store->cache().set_byte_budget(band_cache_bytes(h, *level, rows));
-        tiling::IsoContourTracer tracer(size.width, size.height, *iso);
+        tiling::IsoContourTracer tracer(size.width, size.height, *iso, tiling::IsoContourTracer::Keep::kLargest);
         try {
           reconstruct_level_bands(*store, part, *level, rows, [&](int, const Image& band) {
             for (int y = 0; y < band.height; ++y) tracer.add_row(band.plane(*channel) + static_cast<size_t>(y) * band.width);
@@ -101,7 +102,9 @@ void add_contours(CLI::App& app) {
       } else {
         const int w = source->info().width, ht = source->info().height;
         const std::vector<float> values = read_slice_channel(*source, s, *channel);
-        f.all = tiling::iso_contours(values.data(), w, ht, *iso);
+        tiling::IsoContourTracer tracer(w, ht, *iso, tiling::IsoContourTracer::Keep::kLargest);
+        for (int y = 0; y < ht; ++y) tracer.add_row(values.data() + static_cast<size_t>(y) * w);
+        f.all = tracer.finish();
         f.scale_x = source->spacing[0];
         f.scale_y = source->spacing[1];
         f.z = s * static_cast<double>(source->spacing[2]);

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
     return e.get_exit_code();
   } catch (const std::bad_alloc&) {
     // Commands that stream say what they need (reconstruct, verify); the
-    // rest still hold a whole slice of the store (compress, contours).
+    // rest still hold a whole slice (compress --l2-error says so itself).
     const char* cmd = app.get_subcommands().empty() ? "" : app.get_subcommands()[0]->get_name().c_str();
     std::fprintf(stderr,
                  "lenswave: %s: out of memory (this command holds a whole slice: try a smaller store, or 'lenswave "

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <algorithm>
 #include <stdexcept>
 #include <unordered_map>
@@ -17,12 +18,105 @@ constexpr int kCornerDx[4] = {0, 1, 1, 0}, kCornerDy[4] = {0, 0, 1, 1};
 }  // namespace
 
 struct IsoContourTracer::Crossings {
-  // start edge -> (end edge, start point)
+  // kAll: start edge -> (end edge, start point)
   std::unordered_map<long long, std::pair<long long, Point2>> next;
+  // kLargest: open chains of segments, each from the start edge of its
+  // first to the end edge of its last; a chain's points are its segments'
+  // start points in order.
+  struct Chain {
+    long long head = 0, tail = 0;
+    std::deque<Point2> points;
+  };
+  std::vector<Chain> chains;
+  std::vector<int> free_chains;
+  std::unordered_map<long long, int> by_head, by_tail;
+  Contour best;
+  double best_area = 0;
+  bool found = false;
 };
 
-IsoContourTracer::IsoContourTracer(int width, int height, double level)
-    : width_(width), height_(height), level_(level), crossings_(new Crossings) {}
+IsoContourTracer::IsoContourTracer(int width, int height, double level, Keep keep)
+    : width_(width), height_(height), keep_(keep), level_(level), crossings_(new Crossings) {}
+
+void IsoContourTracer::segment(long long from, long long to, const Point2& start) {
+  Crossings& x = *crossings_;
+  if (keep_ == Keep::kAll) {
+    x.next[from] = {to, start};
+    return;
+  }
+  // A loop as it closes: the largest so far is kept, normalized.
+  const auto closed = [&](int id) {
+    Contour c;
+    c.points.assign(x.chains[id].points.begin(), x.chains[id].points.end());
+    std::deque<Point2>().swap(x.chains[id].points);
+    x.free_chains.push_back(id);
+    if (c.points.size() < 3) return;
+    try {
+      normalize_contour(&c);
+    } catch (const std::invalid_argument&) {
+      return;  // a degenerate sliver
+    }
+    const double a = signed_area(c.points);
+    if (a > x.best_area) {
+      x.best_area = a;
+      x.best = std::move(c);
+      x.found = true;
+    }
+  };
+  const auto before = x.by_tail.find(from);  // a chain this segment continues
+  const auto after = x.by_head.find(to);     // a chain that continues this segment
+  if (before != x.by_tail.end()) {
+    const int a = before->second;
+    x.by_tail.erase(before);
+    x.chains[a].points.push_back(start);
+    if (after != x.by_head.end()) {
+      const int b = after->second;
+      x.by_head.erase(after);
+      if (b == a) return closed(a);
+      // a's points, then b's: the smaller one moves.
+      auto& pa = x.chains[a].points;
+      auto& pb = x.chains[b].points;
+      if (pa.size() >= pb.size()) {
+        pa.insert(pa.end(), pb.begin(), pb.end());
+        x.chains[a].tail = x.chains[b].tail;
+        x.by_tail[x.chains[a].tail] = a;
+        std::deque<Point2>().swap(pb);
+        x.free_chains.push_back(b);
+      } else {
+        pb.insert(pb.begin(), pa.begin(), pa.end());
+        x.chains[b].head = x.chains[a].head;
+        x.by_head[x.chains[b].head] = b;
+        std::deque<Point2>().swap(pa);
+        x.free_chains.push_back(a);
+      }
+      return;
+    }
+    x.chains[a].tail = to;
+    x.by_tail[to] = a;
+    return;
+  }
+  if (after != x.by_head.end()) {
+    const int b = after->second;
+    x.by_head.erase(after);
+    x.chains[b].points.push_front(start);
+    x.chains[b].head = from;
+    x.by_head[from] = b;
+    return;
+  }
+  int id;
+  if (!x.free_chains.empty()) {
+    id = x.free_chains.back();
+    x.free_chains.pop_back();
+  } else {
+    id = static_cast<int>(x.chains.size());
+    x.chains.emplace_back();
+  }
+  x.chains[id].head = from;
+  x.chains[id].tail = to;
+  x.chains[id].points.assign(1, start);
+  x.by_head[from] = id;
+  x.by_tail[to] = id;
+}
 
 IsoContourTracer::~IsoContourTracer() { delete crossings_; }
 
@@ -71,7 +165,6 @@ void IsoContourTracer::cell_row(int cy) {
   // Segments run from a "leaving" edge (inside -> outside along the cell
   // boundary) to the "entering" edge of the next inside run, so the chains
   // of neighbouring cells join head to tail.
-  auto& next = crossings_->next;
   for (int cx = -1; cx < w; ++cx) {
     bool in[4];
     int count = 0;
@@ -98,7 +191,7 @@ void IsoContourTracer::cell_row(int cy) {
     }
     for (int i = 0; i < runs; ++i) {
       const long long from = edge_id(cx, leaving[i]), to = edge_id(cx, entering[pair_with[i]]);
-      next[from] = {to, edge_point(cx, leaving[i])};
+      segment(from, to, edge_point(cx, leaving[i]));
     }
   }
 }
@@ -109,6 +202,11 @@ std::vector<Contour> IsoContourTracer::finish() {
   above_.swap(below_);  // the last row, outside below it
   cell_row(height_ - 1);
   rows_ = height_ + 1;  // finished
+  if (keep_ == Keep::kLargest) {
+    // Every loop closes (outside counts as below the level).
+    if (!crossings_->found) return {};
+    return {std::move(crossings_->best)};
+  }
   auto& next = crossings_->next;
   std::vector<Contour> out;
   while (!next.empty()) {

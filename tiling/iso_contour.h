@@ -15,13 +15,19 @@ namespace lw::tiling {
 std::vector<Contour> iso_contours(const float* values, int width, int height, double level);
 
 // The same, fed a row at a time (top to bottom), so a field larger than
-// memory need never be whole: only two rows and the crossings found so far
-// (their number grows with the contours' length, not the image's area) are
-// held. finish() after the height-th row gives iso_contours' result, the
-// very same contours in the same order.
+// memory need never be whole. kAll holds two rows and every crossing found
+// so far; finish() after the height-th row gives iso_contours' result, the
+// very same contours in the same order. kLargest stitches the crossings
+// into chains as the rows come and keeps, of each loop as it closes, only
+// the largest so far (normalized): it holds the chains open across the
+// current row and that one loop, not every crossing of the image (a noisy
+// field has some in most cells), and finish() gives that loop alone, which
+// largest_contour takes as it is; among loops of exactly equal area the
+// first to close wins (iso_contours' order differs there).
 class IsoContourTracer {
  public:
-  IsoContourTracer(int width, int height, double level);
+  enum class Keep { kAll, kLargest };
+  IsoContourTracer(int width, int height, double level, Keep keep = Keep::kAll);
   ~IsoContourTracer();
   IsoContourTracer(const IsoContourTracer&) = delete;
   IsoContourTracer& operator=(const IsoContourTracer&) = delete;
@@ -33,7 +39,9 @@ class IsoContourTracer {
  private:
   struct Crossings;
   void cell_row(int cy);  // cells between rows cy (above_) and cy + 1 (below_)
+  void segment(long long from, long long to, const Point2& start);
   int width_, height_, rows_ = 0;
+  Keep keep_;
   double level_;
   std::vector<float> above_, below_;
   Crossings* crossings_;

@@ -105,6 +105,35 @@ TEST(IsoContour, RowByRowTracerGivesTheWholeFieldsContours) {
       }
     }
   }
+  // kLargest: the loop largest_contour picks from all of them.
+  for (int trial = 0; trial < 200; ++trial) {
+    const int w = 1 + static_cast<int>(rng() % 50), h = 1 + static_cast<int>(rng() % 50);
+    std::vector<float> v(static_cast<size_t>(w) * h);
+    const double fx = 0.1 + 0.07 * (rng() % 9), fy = 0.1 + 0.07 * (rng() % 9);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        v[static_cast<size_t>(y) * w + x] =
+            static_cast<float>(std::sin(x * fx) * std::cos(y * fy) + (rng() % 5) * 0.15 + (trial % 3 == 0 ? (rng() % 2) * 0.5f : 0));
+    const double level = (rng() % 11) * 0.1 - 0.3;
+    IsoContourTracer tracer(w, h, level, IsoContourTracer::Keep::kLargest);
+    for (int y = 0; y < h; ++y) tracer.add_row(v.data() + static_cast<size_t>(y) * w);
+    std::vector<Contour> one = tracer.finish();
+    bool any = true;
+    Contour want;
+    try {
+      want = largest_iso_contour(v.data(), w, h, level);
+    } catch (const std::invalid_argument&) {
+      any = false;
+    }
+    ASSERT_EQ(one.size(), any ? 1u : 0u) << "trial " << trial;
+    if (!any) continue;
+    const Contour got = largest_contour(one);
+    ASSERT_EQ(got.points.size(), want.points.size()) << "trial " << trial;
+    for (size_t k = 0; k < got.points.size(); ++k) {
+      ASSERT_EQ(got.points[k].x, want.points[k].x) << "trial " << trial << " point " << k;
+      ASSERT_EQ(got.points[k].y, want.points[k].y) << "trial " << trial << " point " << k;
+    }
+  }
   IsoContourTracer t(3, 2, 0.5);
   const float r[3] = {1, 1, 1};
   EXPECT_THROW(t.finish(), std::logic_error);  // rows missing
