@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(wavelet_tests
   wavelet/balanced_scheme_test.cpp
   wavelet/balanced_transform_test.cpp
+  wavelet/band_norm_rows_test.cpp
   wavelet/color_transform_test.cpp
   wavelet/compression_test.cpp
   wavelet/extension_test.cpp
