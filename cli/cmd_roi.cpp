@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -11,6 +12,7 @@
 #include "store/store.h"
 #include "pipeline/reconstruct.h"
 #include "pipeline/reconstruct_bands.h"
+#include "pipeline/roi_keep_bands.h"
 #include "pipeline/transform_build.h"
 
 namespace lw::cli {
@@ -49,14 +51,17 @@ void add_roi(CLI::App& app) {
                                                  static_cast<long long>(r.x) << r.levels_up,
                                                  static_cast<long long>(r.y) << r.levels_up);
     const PixelType type = format_holds_float(*out) ? PixelType::kFloat : h.pixel_type;
-    if (*keep < 1) {
-      // The kept fraction is of the whole window's coefficients: one piece.
-      write_image(*out, reconstruct_roi(*store, part, r, *keep), type, h.geo.valid ? &geo : nullptr);
-      return;
-    }
-    // Band by band, so that a large window stays in bounded memory.
+    // A tile cache for bands of about 2 MiB of the result (as the bands
+    // are cut), not the default 256 MiB.
+    const long long out_width = static_cast<long long>(r.width) << r.levels_up;
+    const int out_rows =
+        static_cast<int>(std::max<long long>(1, (2ll << 20) / (out_width * static_cast<long long>(h.channels.size()) * 4)));
+    if (r.level - r.levels_up >= 0 && r.level <= h.levels)
+      store->cache().set_byte_budget(band_cache_bytes(h, r.level - r.levels_up, out_rows));
+    // Band by band, so that a large window stays in bounded memory (with
+    // --keep, the whole window's threshold is found first, in passes).
     std::unique_ptr<ImageBandWriter> writer;
-    reconstruct_roi_bands(*store, part, r, 0, [&](int, const Image& band) {
+    reconstruct_roi_keep_bands(*store, part, r, *keep, 0, [&](int, const Image& band) {
       if (!writer)
         writer = std::make_unique<ImageBandWriter>(*out, band.width, r.height << r.levels_up, band.channel_names, type,
                                                    h.geo.valid ? &geo : nullptr);
