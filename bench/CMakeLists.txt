@@ -31,3 +31,7 @@ endif()
 # codec_train_priors IMAGE... > counts.txt; then codec/tools/make_token_priors.py counts.txt.
 add_executable(codec_train_priors ${PROJECT_SOURCE_DIR}/codec/tools/train_priors.cpp)
 target_link_libraries(codec_train_priors PRIVATE lenswave_codec PkgConfig::OIIO)
+
+# codec_store_bench STORE.lws...: the codec re-coding the tiles a store holds.
+add_executable(codec_store_bench codec_store_bench.cpp)
+target_link_libraries(codec_store_bench PRIVATE lenswave_codec lenswave_store)

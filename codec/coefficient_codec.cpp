@@ -28,7 +28,14 @@ enum IntMode : uint8_t {
   kRowLifted = 5,  // 1 level; 6 and 7: 2 and 3 levels
   kRowLifted2 = 6,
   kRowLifted3 = 7,
+  // Modes 1, 2, 4-7 plus kFineTokens: the same with half-octave tokens.
+  kFineTokens = 8,
 };
+
+// The token set a coded mode's plane uses.
+inline codec::TokenSet token_set_of(uint8_t mode) {
+  return mode & kFineTokens ? codec::TokenSet::kHalfOctaves : codec::TokenSet::kOctaves;
+}
 
 // Row-lifted tiles (modes 5, 6, 7): 1, 2 or 3 levels of the 5/3 lifting
 // along each row (see lift_row()). Measured on the balanced store of
@@ -217,17 +224,19 @@ void store_raw(const int32_t* v, int w, int h, std::ptrdiff_t stride, std::vecto
     }
 }
 
-// Appends a blob of modes 1, 2, 4-7: the mode, the stream sizes, the
-// streams of the coded plane v.
+// Appends a blob of modes 1, 2, 4-7 (or those + kFineTokens, where the
+// half-octave tokens suit v): the mode, the stream sizes, the streams of the
+// coded plane v.
 void append_coded(Scratch& s, const int32_t* v, int w, int h, std::ptrdiff_t stride, IntMode mode,
                   std::vector<uint8_t>* out) {
+  const codec::TokenSet set = codec::choose_token_set(v, w, h, stride);
   const size_t n = static_cast<size_t>(w) * h;
   s.left_rans.clear();
   s.right_rans.clear();
   s.raw_bits.clear();
   BitWriter bits(&s.raw_bits);
   bits.reserve(16 * n);  // typical; it grows if needed
-  codec::encode_plane(v, w, h, stride, &s.left_rans, &s.right_rans, &bits);
+  codec::encode_plane(v, w, h, stride, set, &s.left_rans, &s.right_rans, &bits);
   bits.flush();
   s.left_bytes.clear();
   s.right_bytes.clear();
@@ -236,7 +245,7 @@ void append_coded(Scratch& s, const int32_t* v, int w, int h, std::ptrdiff_t str
   else
     s.left_rans.finish(&s.left_bytes);
 
-  out->push_back(mode);
+  out->push_back(static_cast<uint8_t>(set == codec::TokenSet::kHalfOctaves ? mode | kFineTokens : mode));
   put_varint(static_cast<uint32_t>(s.left_bytes.size()), out);
   if (w > 1) put_varint(static_cast<uint32_t>(s.right_bytes.size()), out);
   out->insert(out->end(), s.left_bytes.begin(), s.left_bytes.end());
@@ -340,7 +349,13 @@ void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* ou
     case kPlanar:
     case kRowLifted:
     case kRowLifted2:
-    case kRowLifted3: {
+    case kRowLifted3:
+    case kDirect | kFineTokens:
+    case kMed | kFineTokens:
+    case kPlanar | kFineTokens:
+    case kRowLifted | kFineTokens:
+    case kRowLifted2 | kFineTokens:
+    case kRowLifted3 | kFineTokens: {
       const uint8_t* p = data + 1;
       const size_t left_size = get_varint(&p, end);
       const size_t right_size = w > 1 ? get_varint(&p, end) : 0;
@@ -364,13 +379,14 @@ void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* ou
       RansDecoder left(left_begin, left_begin + left_size);
       RansDecoder right(right_begin, right_begin + right_size);
       BitReader bits(bits_begin, bits_begin + bits_size);
-      const bool valid = codec::decode_plane(&left, &right, &bits, w, h, out, stride);
+      const bool valid = codec::decode_plane(token_set_of(mode), &left, &right, &bits, w, h, out, stride);
       if (!valid) throw CodecError("invalid or truncated tile data");
       if (!left.finished() || (w > 1 && !right.finished())) throw CodecError("corrupt entropy stream");
       if (!bits.finished()) throw CodecError("corrupt raw bits");
-      if (mode == kMed) reconstruct<Predictor::kMed>(out, w, h, stride);
-      if (mode == kPlanar) reconstruct<Predictor::kPlanar>(out, w, h, stride);
-      if (mode >= kRowLifted) unlift_rows(out, w, h, stride, mode - kRowLifted + 1, scratch().lift_tmp);
+      const int base = mode & ~kFineTokens;
+      if (base == kMed) reconstruct<Predictor::kMed>(out, w, h, stride);
+      if (base == kPlanar) reconstruct<Predictor::kPlanar>(out, w, h, stride);
+      if (base >= kRowLifted) unlift_rows(out, w, h, stride, base - kRowLifted + 1, scratch().lift_tmp);
       return;
     }
     default:

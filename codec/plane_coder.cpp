@@ -49,6 +49,7 @@
 #include <vector>
 
 #include "codec/adaptive_cdf.h"
+#include "codec/fine_token_priors.h"
 #include "codec/token_priors.h"
 
 namespace lw::codec {
@@ -101,33 +102,71 @@ inline int adaptation_rate(int values_before_row) {
 // For tokens 0..14: raw bits after the token (the magnitude's low bits and
 // the sign; none for zero), and the smallest magnitude of the token; for
 // tokens 0..15 the magnitude that stands for the token as a left neighbour
-// (3 for 3-4, 6 for 5-8, ...).
+// (octaves: 3 for 3-4, 6 for 5-8, ...; half-octaves: 5 for 5-6, 7 for 7-8,
+// 10 for 9-12, ..., 192 for the escape).
 struct TokenTables {
   uint8_t raw_bits[kEscapeToken];
   uint32_t base[kEscapeToken];
   uint32_t neighbour[kEscapeToken + 1];
-  constexpr TokenTables() : raw_bits(), base(), neighbour() {
-    for (int t = 0; t < kEscapeToken; ++t) {
-      raw_bits[t] = static_cast<uint8_t>(t == 0 ? 0 : t < 2 ? 1 : t - 1);
-      base[t] = t < 2 ? t : 1 + (1u << (t - 2));
+  constexpr explicit TokenTables(TokenSet set) : raw_bits(), base(), neighbour() {
+    if (set == TokenSet::kOctaves) {
+      for (int t = 0; t < kEscapeToken; ++t) {
+        raw_bits[t] = static_cast<uint8_t>(t == 0 ? 0 : t < 2 ? 1 : t - 1);
+        base[t] = t < 2 ? t : 1 + (1u << (t - 2));
+      }
+      for (int t = 0; t <= kEscapeToken; ++t) neighbour[t] = t <= 2 ? t : 3u << (t - 3);
+      return;
     }
-    for (int t = 0; t <= kEscapeToken; ++t) neighbour[t] = t <= 2 ? t : 3u << (t - 3);
+    // 0..4 alone, then halves of octaves: tokens 5 + 2j and 6 + 2j cover
+    // 2^(j+2) + 1 ... + 2^(j+1) and the 2^(j+1) above, with j + 1 low bits.
+    for (int t = 0; t < kEscapeToken; ++t) {
+      if (t <= 4) {
+        base[t] = static_cast<uint32_t>(t);
+        raw_bits[t] = static_cast<uint8_t>(t == 0 ? 0 : 1);
+      } else {
+        const int j = (t - 5) / 2;
+        base[t] = (1u << (j + 2)) + 1 + ((t - 5) % 2 ? 1u << (j + 1) : 0);
+        raw_bits[t] = static_cast<uint8_t>(j + 2);
+      }
+      neighbour[t] = t <= 4 ? base[t] : base[t] + (1u << (raw_bits[t] - 1)) / 2;
+    }
+    neighbour[kEscapeToken] = 192;
   }
 };
-constexpr TokenTables kToken;
+constexpr TokenTables kToken(TokenSet::kOctaves);
+constexpr TokenTables kFineToken(TokenSet::kHalfOctaves);
+// The escape threshold of the half-octaves: magnitudes above code m - 128.
+constexpr uint32_t kFineEscape = 128;
+
+// The half-octave token of each magnitude up to 129 (the escape).
+struct FineSymbols {
+  uint8_t of[kFineEscape + 2];
+  constexpr FineSymbols() : of() {
+    for (uint32_t m = 0; m <= kFineEscape + 1; ++m) {
+      int t = kEscapeToken;
+      for (int s = 0; s < kEscapeToken; ++s)
+        if (m >= kFineToken.base[s] && m < kFineToken.base[s] + (s == 0 ? 1u : 1u << (kFineToken.raw_bits[s] - 1)))
+          t = s;
+      of[m] = static_cast<uint8_t>(t);
+    }
+  }
+};
+constexpr FineSymbols kFineSymbol;
 
 // The coder's state for one plane. It holds copies of the small tables as
 // well: on the stack they are addressed without a register of their own.
 struct Models {
   AdaptiveCdf tokens[kClasses];
-  AdaptiveCdf escape;  // token - 15, for the rare huge magnitudes
-  TokenTables token = kToken;
+  AdaptiveCdf escape;  // the rare huge magnitudes (see encode_value())
+  TokenTables token;
   CdfTargets targets = kTargets;
+  bool fine;  // TokenSet::kHalfOctaves
 
   AdaptiveCdf& model(uint32_t activity) { return tokens[activity_class(activity)]; }
 
-  Models() {
-    for (int k = 0; k < kClasses; ++k) tokens[k].set(kTokenPriors[k]);
+  explicit Models(TokenSet set)
+      : token(set == TokenSet::kOctaves ? kToken : kFineToken), fine(set == TokenSet::kHalfOctaves) {
+    for (int k = 0; k < kClasses; ++k) tokens[k].set(fine ? kFineTokenPriors[k] : kTokenPriors[k]);
     int16_t uniform[AdaptiveCdf::kSymbols];
     for (int i = 0; i < AdaptiveCdf::kSymbols; ++i) uniform[i] = static_cast<int16_t>(i * (kProbScale / 16));
     escape.set(uniform);
@@ -193,15 +232,39 @@ struct SymbolOut {
   void put(uint32_t start, uint32_t freq) { *p++ = start << 16 | freq; }
 };
 
+// Escapes: octaves code token - 15 (0..17; 15 and above as 15 and 2 raw
+// bits), then m's bits below its top one; half-octaves code m - 128 the
+// same way, as its octave token - 1 (0..31; 15 and above as 15 and 5 raw
+// bits).
+void encode_fine_escape(uint32_t m, uint32_t sign, Models& models, SymbolOut* rans, BitWriter* bits) {
+  const uint32_t r = m - kFineEscape;  // >= 1
+  const int t = token_of(r);           // 1..32
+  const int e = t - 1;
+  const int esym = std::min(e, AdaptiveCdf::kSymbols - 1);
+  rans->put(models.escape.start(esym), models.escape.freq(esym));
+  models.escape.update(esym, kEscapeRate);
+  if (esym == AdaptiveCdf::kSymbols - 1) bits->put(static_cast<uint32_t>(e - esym), 5);
+  if (t == 1) {
+    bits->put(sign, 1);
+    return;
+  }
+  const int n = t - 2;
+  bits->put(((r - 1) - (uint32_t{1} << n)) << 1 | sign, n + 1);
+}
+
 inline int encode_value(int32_t v, const AdaptiveCdf& model, Models& models, SymbolOut* rans, BitWriter* bits) {
   const uint32_t m = magnitude(v);
-  const int t = token_of(m);
+  const int t = models.fine ? kFineSymbol.of[std::min(m, kFineEscape + 1)] : token_of(m);
   const int symbol = std::min(t, kEscapeToken);
   uint32_t start, freq;
   model.interval(static_cast<uint32_t>(symbol), &start, &freq);
   rans->put(start, freq);
   const uint32_t sign = v < 0 ? 1u : 0u;
   if (__builtin_expect(t >= kEscapeToken, 0)) {
+    if (models.fine) {
+      encode_fine_escape(m, sign, models, rans, bits);
+      return symbol;
+    }
     const int e = t - kEscapeToken;  // 0..17
     const int esym = std::min(e, AdaptiveCdf::kSymbols - 1);
     rans->put(models.escape.start(esym), models.escape.freq(esym));
@@ -227,6 +290,25 @@ bool decode_escape(Models& models, RansDecoder& rans, BitReader& bits, int32_t* 
   uint32_t e = model.find(rans.slot());
   rans.advance(model.start(e), model.freq(e));
   model.update(e, kEscapeRate);
+  if (models.fine) {  // m - 128 as its octave token - 1 (see encode_fine_escape())
+    if (e == AdaptiveCdf::kSymbols - 1) e += bits.get(5);
+    const int t = static_cast<int>(e) + 1;
+    if (t > 32) return false;
+    uint32_t r = 1, b;
+    if (t == 1) {
+      b = bits.get(1);
+    } else {
+      const int n = t - 2;
+      b = bits.get(n + 1);
+      r = 1u + (uint32_t{1} << n) + (b >> 1);
+    }
+    if (r > 0x80000000u - kFineEscape) return false;
+    const uint32_t m = r + kFineEscape;
+    if (m == 0x80000000u && !(b & 1)) return false;
+    *value = static_cast<int32_t>(b & 1 ? 0u - m : m);
+    *magnitude = m;
+    return true;
+  }
   if (e == AdaptiveCdf::kSymbols - 1) e += bits.get(2);
   const int t = kEscapeToken + static_cast<int>(e);
   if (t > 32) return false;
@@ -303,10 +385,17 @@ void count_contexts(const int32_t* v, int w, int h, std::ptrdiff_t stride, uint6
   }
 }
 
-void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, RansEncoder* left_rans,
+TokenSet choose_token_set(const int32_t* v, int w, int h, std::ptrdiff_t stride) {
+  size_t escapes = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) escapes += magnitude(v[y * stride + x]) > kFineEscape;
+  return escapes * kFineEscapeShare <= static_cast<size_t>(w) * h ? TokenSet::kHalfOctaves : TokenSet::kOctaves;
+}
+
+void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, TokenSet set, RansEncoder* left_rans,
                   RansEncoder* right_rans, BitWriter* bits_io) {
   const int w_left = (w + 1) / 2, w_right = w - w_left;
-  Models models;
+  Models models(set);
   MagnitudeRows rows(w);
   BitWriter bits = *bits_io;  // a local, so that its state can stay in registers
   for (int y = 0; y < h; ++y, rows.next_row()) {
@@ -325,12 +414,12 @@ void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, RansEnc
       const int sa = encode_value(row[xa], ma, models, &out_a, &bits);
       cur[xa] = capped(magnitude(row[xa]));
       la2 = la;
-      la = token_magnitude(static_cast<uint32_t>(sa));
+      la = models.token.neighbour[sa];
       AdaptiveCdf& mb = models.model(above[xb] + 2 * lb + lb2);
       const int sb = encode_value(row[xb], mb, models, &out_b, &bits);
       cur[xb] = capped(magnitude(row[xb]));
       lb2 = lb;
-      lb = token_magnitude(static_cast<uint32_t>(sb));
+      lb = models.token.neighbour[sb];
       ma.update(sa, rate, models.targets);  // after both searches, as the decoder
       mb.update(sb, rate, models.targets);
     }
@@ -347,15 +436,15 @@ void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, RansEnc
   *bits_io = bits;
 }
 
-bool decode_plane(RansDecoder* left_io, RansDecoder* right_io, BitReader* bits_io, int w, int h, int32_t* out,
-                  std::ptrdiff_t stride) {
+bool decode_plane(TokenSet set, RansDecoder* left_io, RansDecoder* right_io, BitReader* bits_io, int w, int h,
+                  int32_t* out, std::ptrdiff_t stride) {
   const int w_left = (w + 1) / 2, w_right = w - w_left;
   // Plain locals throughout, so that the compiler keeps the loop's state in
   // registers (it cannot for objects behind pointers that `out` might alias).
   RansDecoder left_rans = *left_io;
   RansDecoder right_rans = w_right > 0 ? *right_io : *left_io;
   BitReader bits = *bits_io;
-  Models models;
+  Models models(set);
   MagnitudeRows rows(w);
   bool valid = true;
   for (int y = 0; y < h; ++y, rows.next_row()) {
