@@ -10,6 +10,9 @@
 // MPix/s (thread CPU time, best of 3 passes; decode interleaved with a
 // re-decode of the store's own blobs, so old and new decoding are timed in
 // the same run).
+//   --save DIR: also writes each store's tiles to DIR/NAME.tiles, which later
+//   runs take in place of the store (to try coder changes that cannot read
+//   the store any more): int32 w, h, then w*h int32, per tile.
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
@@ -50,10 +53,26 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: codec_store_bench STORE.lws...\n");
     return 2;
   }
+  std::string save;
   for (int a = 1; a < argc; ++a) {
-    auto store = lw::open_store(argv[a]);
+    if (std::string(argv[a]) == "--save" && a + 1 < argc) {
+      save = argv[++a];
+      continue;
+    }
+    const std::string path = argv[a];
     std::vector<Tile> tiles;
-    for (int p = 0; p < store->parts(); ++p) {
+    if (path.size() > 6 && path.substr(path.size() - 6) == ".tiles") {
+      FILE* in = std::fopen(path.c_str(), "rb");
+      int32_t wh[2];
+      while (in && std::fread(wh, 4, 2, in) == 2) {
+        Tile t{wh[0], wh[1], std::vector<int32_t>(static_cast<size_t>(wh[0]) * wh[1]), {}};
+        if (std::fread(t.v.data(), 4, t.v.size(), in) != t.v.size()) break;
+        tiles.push_back(std::move(t));
+      }
+      if (in) std::fclose(in);
+    }
+    auto store = tiles.empty() ? lw::open_store(path) : nullptr;
+    for (int p = 0; store && p < store->parts(); ++p) {
       const lw::PartHeader& h = store->header(p);
       if (h.transform != lw::TransformKind::kInteger) continue;
       const int W = h.padded_width, H = h.padded_height, ts = h.tile_size;
@@ -72,6 +91,16 @@ int main(int argc, char** argv) {
     }
     // The store's own blobs are not exposed; their size is the file's, less
     // its index and headers (a few KiB), so report the file size.
+    if (!save.empty() && store) {
+      const std::string base = path.substr(path.find_last_of('/') + 1);
+      FILE* o = std::fopen((save + "/" + base.substr(0, base.find_last_of('.')) + ".tiles").c_str(), "wb");
+      for (const Tile& t : tiles) {
+        const int32_t wh[2] = {t.w, t.h};
+        std::fwrite(wh, 4, 2, o);
+        std::fwrite(t.v.data(), 4, t.v.size(), o);
+      }
+      std::fclose(o);
+    }
     FILE* f = std::fopen(argv[a], "rb");
     std::fseek(f, 0, SEEK_END);
     const long file_bytes = std::ftell(f);
@@ -92,14 +121,21 @@ int main(int argc, char** argv) {
     std::vector<int32_t> out(4096 * 4096);
     for (int pass = 0; pass < 3; ++pass) {
       const double t0 = thread_seconds();
-      for (const Tile& t : tiles) lw::decode_int_tile(t.coded.data(), t.coded.size(), t.w, t.h, out.data(), t.w);
+      for (const Tile& t : tiles) try {
+          lw::decode_int_tile(t.coded.data(), t.coded.size(), t.w, t.h, out.data(), t.w);
+        } catch (const lw::CodecError&) {  // counted as a mismatch below
+        }
       dec = std::min(dec, thread_seconds() - t0);
     }
     size_t bytes = 0, bad = 0;
     struct Split { size_t tiles = 0, rans = 0, raw = 0, other = 0; };
     std::map<int, Split> by_mode;
     for (const Tile& t : tiles) {
-      lw::decode_int_tile(t.coded.data(), t.coded.size(), t.w, t.h, out.data(), t.w);
+      try {
+        lw::decode_int_tile(t.coded.data(), t.coded.size(), t.w, t.h, out.data(), t.w);
+      } catch (const lw::CodecError&) {
+        out[0] = ~t.v[0];
+      }
       if (!std::equal(t.v.begin(), t.v.end(), out.begin())) ++bad;
       bytes += t.coded.size();
       Split& s = by_mode[t.coded[0]];
