@@ -22,6 +22,7 @@ gtest_discover_tests(wavelet_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(codec_tests codec/coefficient_codec_test.cpp)
 target_link_libraries(codec_tests PRIVATE lenswave_codec GTest::gtest_main)
+target_compile_definitions(codec_tests PRIVATE LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(tiling_tests tiling/contour_io_test.cpp tiling/contour_wavelets_test.cpp tiling/iso_contour_test.cpp

@@ -7,13 +7,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "codec/coefficient_codec.h"
 #include "codec/testing/lifting53.h"
+#include "tests/codec/fixtures/fixture_tiles.h"
 
 namespace lw {
 namespace {
@@ -280,7 +284,7 @@ TEST(CoefficientCodec, RandomBytesThrowOrDecode) {
   for (int iter = 0; iter < 3000; ++iter) {
     std::vector<uint8_t> junk(rng() % 300);
     for (uint8_t& b : junk) b = static_cast<uint8_t>(rng());
-    if (!junk.empty()) junk[0] = static_cast<uint8_t>(rng() % 8);  // mostly known modes
+    if (!junk.empty()) junk[0] = static_cast<uint8_t>(rng() % 48);  // mostly known modes
     if (junk.size() > 1 && iter % 2) junk[1] = static_cast<uint8_t>(rng() % 64);  // short first stream
     const int w = 1 + static_cast<int>(rng() % 40), h = 1 + static_cast<int>(rng() % 40);
     expect_safe_decode(junk, w, h);
@@ -299,7 +303,7 @@ TEST(CoefficientCodec, RowLiftedModeOnSmoothRows) {
       const std::vector<uint8_t> blob = encode_strided(v, w, h, w + 2);
       ASSERT_FALSE(blob.empty());
       ++tried;
-      const bool row_lifted = blob[0] >= 5 && blob[0] <= 7;
+      const bool row_lifted = (blob[0] & 7) >= 5;  // modes 5-7, + 8 and/or 32
       if (row_lifted) ++lifted;
       ASSERT_EQ(decode_guarded(blob, w, h, w + 5), v) << w << "x" << h;
     }
@@ -322,7 +326,7 @@ TEST(CoefficientCodec, RowLiftedModeOnSmoothRows) {
     alt[i] = (i + i / 64) % 2 ? std::numeric_limits<int32_t>::min() : std::numeric_limits<int32_t>::max();
   const std::vector<uint8_t> alt_blob = encode_strided(alt, 64, 64, 64);
   ASSERT_EQ(decode_guarded(alt_blob, 64, 64, 64), alt);
-  EXPECT_LT(alt_blob[0], 5) << "mode " << int{alt_blob[0]};
+  EXPECT_LT(alt_blob[0] & 7, 5) << "mode " << int{alt_blob[0]};
 }
 
 // Damaged row-lifted blobs throw CodecError or decode to something; a valid
@@ -331,7 +335,7 @@ TEST(CoefficientCodec, RowLiftedDamageAndForgedBlobs) {
   std::mt19937 rng(32);
   const std::vector<int32_t> v = make_tile(Dist::kHeightDetail, 64, 64, rng);
   const std::vector<uint8_t> blob = encode_strided(v, 64, 64, 64);
-  ASSERT_TRUE(blob[0] >= 5 && blob[0] <= 7) << int{blob[0]};
+  ASSERT_TRUE((blob[0] & 7) >= 5) << int{blob[0]};
   for (size_t len = 0; len < blob.size(); len += 7) {
     std::vector<uint8_t> cut(blob.begin(), blob.begin() + len);
     EXPECT_THROW(decode_guarded(cut, 64, 64, 67), CodecError) << len;
@@ -347,12 +351,136 @@ TEST(CoefficientCodec, RowLiftedDamageAndForgedBlobs) {
     for (size_t i = 0; i < ext.size(); ++i)
       ext[i] = i % 3 == 0 ? std::numeric_limits<int32_t>::max() : i % 3 == 1 ? std::numeric_limits<int32_t>::min() : -1;
     std::vector<uint8_t> forged = encode_strided(ext, w, 9, w);
-    if (forged[0] != 1 && !(forged[0] >= 5 && forged[0] <= 7)) continue;
+    if ((forged[0] & 7) != 1 && (forged[0] & 7) < 5) continue;
     for (uint8_t mode : {5, 6, 7}) {
-      forged[0] = mode;
+      forged[0] = static_cast<uint8_t>((forged[0] & ~7) | mode);
       expect_safe_decode(forged, w, 9);
     }
   }
+}
+
+// --- half-octave tokens (+8) and coded signs (+32) ---------------------------
+
+// A detail-like tile whose signs come in runs along rows and columns (what
+// bands of photographs that went through JPEG hold), or random signs from
+// the same magnitudes.
+std::vector<int32_t> signed_runs_tile(int w, int h, double scale, bool random_signs, std::mt19937& rng) {
+  std::geometric_distribution<int> g(1.0 / (1.0 + scale));
+  std::vector<int32_t> v(static_cast<size_t>(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int32_t m = g(rng);
+      bool negative = rng() & 1;
+      if (!random_signs) negative = ((x / 16 + y / 8) % 2 == 0) != (rng() % 16 == 0);
+      v[static_cast<size_t>(y) * w + x] = negative ? -m : m;
+    }
+  return v;
+}
+
+// Property: over many random sizes and scales, tiles take the new modes
+// (half-octave tokens where magnitudes are mostly small, coded signs where
+// signs run) and round-trip exactly with any stride, also with rare escapes
+// of every size up to the int32 extremes among them.
+TEST(CoefficientCodec, FineTokensAndCodedSignsRoundTrip) {
+  std::mt19937 rng(41);
+  int fine = 0, signs = 0, tiles = 0;
+  for (int iter = 0; iter < 300; ++iter) {
+    const int w = 1 + static_cast<int>(rng() % 130), h = 1 + static_cast<int>(rng() % 70);
+    const double scale = std::exp(std::uniform_real_distribution<double>(-1, 4.5)(rng));
+    std::vector<int32_t> v = signed_runs_tile(w, h, scale, iter % 3 == 0, rng);
+    if (iter % 4 == 1)  // rare escapes: 129 .. 2^31 - 1 and -2^31 + 1
+      for (int k = 0; k < 3; ++k) {
+        const int bits = 8 + static_cast<int>(rng() % 24);
+        const int32_t m = static_cast<int32_t>(std::min<uint64_t>((uint64_t{1} << bits) + rng() % 977, 0x7fffffffu));
+        v[rng() % v.size()] = rng() & 1 ? -m : m;
+      }
+    if (iter % 7 == 2) v[rng() % v.size()] = std::numeric_limits<int32_t>::min();  // never with coded signs
+    const std::vector<uint8_t> blob = encode_strided(v, w, h, w + static_cast<int>(rng() % 3));
+    ++tiles;
+    fine += (blob[0] & 8) != 0 && blob[0] != 16;
+    signs += (blob[0] & 32) != 0;
+    if (iter % 7 == 2) {
+      EXPECT_EQ(blob[0] & 32, 0) << "-2^31 with coded signs";
+    }
+    ASSERT_EQ(decode_guarded(blob, w, h, w + 1 + static_cast<int>(rng() % 4)), v)
+        << w << "x" << h << " mode " << int{blob[0]};
+  }
+  EXPECT_GE(fine, tiles / 2) << fine << " of " << tiles;
+  EXPECT_GE(signs, tiles / 4) << signs << " of " << tiles;
+}
+
+// Coded signs save what the sign runs hold: the same magnitudes with runs of
+// one sign code at least 1/8 of a bit a nonzero value smaller than with
+// random signs (the tokens and low bits are the same).
+TEST(CoefficientCodec, CodedSignsPayForRuns) {
+  std::mt19937 rng(42);
+  for (auto [w, h] : {std::pair{64, 64}, std::pair{37, 50}, std::pair{128, 16}}) {
+    const uint32_t seed = static_cast<uint32_t>(rng());
+    std::mt19937 a(seed), b(seed);
+    const std::vector<int32_t> runs = signed_runs_tile(w, h, 6.0, false, a);
+    const std::vector<int32_t> random = signed_runs_tile(w, h, 6.0, true, b);
+    size_t nonzero = 0;
+    for (int32_t x : runs) nonzero += x != 0;
+    const std::vector<uint8_t> coded = encode_strided(runs, w, h, w), raw = encode_strided(random, w, h, w);
+    EXPECT_NE(coded[0] & 32, 0) << int{coded[0]};
+    EXPECT_LE(8 * coded.size() + nonzero / 8, 8 * raw.size()) << w << "x" << h;
+  }
+}
+
+// Damaged blobs of the new modes, and valid ones relabelled with the flags
+// flipped (another model reading the same bytes), throw CodecError or decode.
+TEST(CoefficientCodec, NewModesDamagedAndForgedBlobs) {
+  std::mt19937 rng(43);
+  int checked = 0;
+  for (int iter = 0; iter < 12; ++iter) {
+    const int w = 1 + static_cast<int>(rng() % 70), h = 1 + static_cast<int>(rng() % 40);
+    const std::vector<int32_t> v = signed_runs_tile(w, h, 3.0 + iter, false, rng);
+    const std::vector<uint8_t> blob = encode_strided(v, w, h, w);
+    if (!(blob[0] & 40)) continue;
+    ++checked;
+    for (size_t len = 0; len < blob.size(); len += 1 + blob.size() / 40) {
+      std::vector<uint8_t> cut(blob.begin(), blob.begin() + len);
+      EXPECT_THROW(decode_guarded(cut, w, h, w + 3), CodecError) << len;
+    }
+    for (int k = 0; k < 100; ++k) {
+      std::vector<uint8_t> bad = blob;
+      bad[rng() % bad.size()] ^= static_cast<uint8_t>(1 + rng() % 255);
+      expect_safe_decode(bad, w, h);
+    }
+    for (uint8_t flip : {8, 32, 40, 1, 3, 16}) {
+      std::vector<uint8_t> forged = blob;
+      forged[0] ^= flip;
+      expect_safe_decode(forged, w, h);
+    }
+  }
+  EXPECT_GE(checked, 8);
+}
+
+// Blobs coded by main's codec (modes 0-4, 6, 7, before the new modes) decode
+// to exactly the tiles they were made from: old stores stay readable.
+TEST(CoefficientCodec, DecodesMainsBlobsExactly) {
+  const std::string path = std::string(LENSWAVE_SOURCE_DIR) + "/tests/codec/fixtures/main_blobs.bin";
+  FILE* f = std::fopen(path.c_str(), "rb");
+  ASSERT_NE(f, nullptr) << path;
+  std::vector<uint8_t> bytes;
+  for (int c; (c = std::fgetc(f)) != EOF;) bytes.push_back(static_cast<uint8_t>(c));
+  std::fclose(f);
+  std::set<int> modes;
+  int records = 0;
+  for (size_t at = 0; at + 10 <= bytes.size();) {
+    const uint8_t* r = bytes.data() + at;
+    const int kind = r[0], seed = r[1], w = r[2] | r[3] << 8, h = r[4] | r[5] << 8;
+    const size_t n = r[6] | r[7] << 8 | r[8] << 16 | static_cast<size_t>(r[9]) << 24;
+    ASSERT_LE(at + 10 + n, bytes.size());
+    const std::vector<uint8_t> blob(r + 10, r + 10 + n);
+    modes.insert(blob[0]);
+    EXPECT_EQ(decode_guarded(blob, w, h, w + 2), fixtures::fixture_tile(kind, w, h, static_cast<uint32_t>(seed)))
+        << "kind " << kind << " seed " << seed << " " << w << "x" << h << " mode " << int{blob[0]};
+    at += 10 + n;
+    ++records;
+  }
+  EXPECT_EQ(records, fixtures::kKinds * 2 * 6);
+  EXPECT_EQ(modes, (std::set<int>{0, 1, 2, 3, 4, 6, 7}));
 }
 
 // --- float tiles --------------------------------------------------------------
