@@ -456,31 +456,42 @@ TEST(CoefficientCodec, NewModesDamagedAndForgedBlobs) {
   EXPECT_GE(checked, 8);
 }
 
-// Blobs coded by main's codec (modes 0-4, 6, 7, before the new modes) decode
-// to exactly the tiles they were made from: old stores stay readable.
-TEST(CoefficientCodec, DecodesMainsBlobsExactly) {
-  const std::string path = std::string(LENSWAVE_SOURCE_DIR) + "/tests/codec/fixtures/main_blobs.bin";
+// Decodes every record of a fixture file (make_main_blobs.cpp) and checks
+// it against the tile it was made from; returns the modes seen.
+std::set<int> check_fixture_blobs(const std::string& name) {
+  const std::string path = std::string(LENSWAVE_SOURCE_DIR) + "/tests/codec/fixtures/" + name;
+  std::set<int> modes;
   FILE* f = std::fopen(path.c_str(), "rb");
-  ASSERT_NE(f, nullptr) << path;
+  EXPECT_NE(f, nullptr) << path;
+  if (!f) return modes;
   std::vector<uint8_t> bytes;
   for (int c; (c = std::fgetc(f)) != EOF;) bytes.push_back(static_cast<uint8_t>(c));
   std::fclose(f);
-  std::set<int> modes;
   int records = 0;
   for (size_t at = 0; at + 10 <= bytes.size();) {
     const uint8_t* r = bytes.data() + at;
     const int kind = r[0], seed = r[1], w = r[2] | r[3] << 8, h = r[4] | r[5] << 8;
     const size_t n = r[6] | r[7] << 8 | r[8] << 16 | static_cast<size_t>(r[9]) << 24;
-    ASSERT_LE(at + 10 + n, bytes.size());
+    if (at + 10 + n > bytes.size()) break;
     const std::vector<uint8_t> blob(r + 10, r + 10 + n);
     modes.insert(blob[0]);
     EXPECT_EQ(decode_guarded(blob, w, h, w + 2), fixtures::fixture_tile(kind, w, h, static_cast<uint32_t>(seed)))
-        << "kind " << kind << " seed " << seed << " " << w << "x" << h << " mode " << int{blob[0]};
+        << name << ": kind " << kind << " seed " << seed << " " << w << "x" << h << " mode " << int{blob[0]};
     at += 10 + n;
     ++records;
   }
-  EXPECT_EQ(records, fixtures::kKinds * 2 * 6);
-  EXPECT_EQ(modes, (std::set<int>{0, 1, 2, 3, 4, 6, 7}));
+  EXPECT_EQ(records, fixtures::kKinds * 2 * 6) << name;
+  return modes;
+}
+
+// Blobs coded by main's codec (modes 0-4, 6, 7, before the new modes) decode
+// to exactly the tiles they were made from: old stores stay readable. And
+// so do blobs of the first codec with the new modes: a change to their
+// model (priors, tables, contexts) that round trips alone still fails here.
+TEST(CoefficientCodec, DecodesOlderCodecsBlobsExactly) {
+  EXPECT_EQ(check_fixture_blobs("main_blobs.bin"), (std::set<int>{0, 1, 2, 3, 4, 6, 7}));
+  const std::set<int> modes = check_fixture_blobs("fine_sign_blobs.bin");
+  EXPECT_TRUE(modes.count(1 | 8) && modes.count(1 | 8 | 32) && modes.count(2 | 8 | 32) && modes.count(4 | 32));
 }
 
 // --- float tiles --------------------------------------------------------------
