@@ -249,10 +249,14 @@ void append_coded(Scratch& s, const int32_t* v, int w, int h, std::ptrdiff_t str
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) extreme |= v[y * stride + x] == INT32_MIN;
   if (!extreme) {
-    const uint64_t cost = codec::encode_signs(v, w, h, stride, &s.sign_rans);  // 1/256 bits
-    const uint64_t raw = 256 * static_cast<uint64_t>(s.sign_rans.size());
+    size_t nonzero = 0;
+    const uint64_t cost = codec::estimate_signs(v, w, h, stride, &nonzero);  // 1/256 bits
+    const uint64_t raw = 256 * static_cast<uint64_t>(nonzero);
     signs_apart = cost + raw / kSignGainShare + 256 * 48 < raw;
-    if (signs_apart) s.sign_rans.finish(&s.sign_bytes);
+    if (signs_apart) {
+      codec::encode_signs(v, w, h, stride, &s.sign_rans);
+      s.sign_rans.finish(&s.sign_bytes);
+    }
   }
   const size_t n = static_cast<size_t>(w) * h;
   s.left_rans.clear();

@@ -17,10 +17,14 @@
 
 namespace lw::codec {
 
-// Codes the signs of v's nonzero values into *rans and returns an estimate
-// of the bits that takes (in 1/256 bit units), to weigh against raw signs
-// (one bit each). v must not hold -2^31 (a magnitude no coded-sign plane has).
-uint64_t encode_signs(const int32_t* v, int w, int h, std::ptrdiff_t stride, RansEncoder* rans);
+// An estimate of the bits (in 1/256 bit units) that coding the signs of v's
+// nonzero values takes, to weigh against raw signs (one bit each), and how
+// many values are nonzero.
+uint64_t estimate_signs(const int32_t* v, int w, int h, std::ptrdiff_t stride, size_t* nonzero);
+
+// Codes the signs of v's nonzero values into *rans. v must not hold -2^31
+// (a magnitude no coded-sign plane has).
+void encode_signs(const int32_t* v, int w, int h, std::ptrdiff_t stride, RansEncoder* rans);
 
 // Negates the values of `out` (the magnitudes, 0 .. 2^31 - 1) whose signs
 // *rans holds. The stream must have kRansReadAhead(w) readable bytes behind
