@@ -6,7 +6,6 @@ add_library(lenswave_codec STATIC
   coefficient_codec.cpp
   float_codec.cpp
   plane_coder.cpp
-  sign_coder.cpp
   rans.cpp)
 target_include_directories(lenswave_codec PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lenswave_codec PRIVATE PkgConfig::ZSTD)

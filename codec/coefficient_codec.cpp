@@ -5,12 +5,10 @@
 #include <algorithm>
 #include <cstring>
 #include <string>
-#include <tuple>
 
 #include "codec/bit_io.h"
 #include "codec/plane_coder.h"
 #include "codec/rans.h"
-#include "codec/sign_coder.h"
 #include "codec/tile_checks.h"
 
 namespace lw {
@@ -30,17 +28,9 @@ enum IntMode : uint8_t {
   kRowLifted = 5,  // 1 level; 6 and 7: 2 and 3 levels
   kRowLifted2 = 6,
   kRowLifted3 = 7,
-  // Modes 1, 2, 4-7 plus kFineTokens: the same with half-octave tokens;
-  // plus kCodedSigns: with the signs context-coded in a stream of their own.
+  // Modes 1, 2, 4-7 plus kFineTokens: the same with half-octave tokens.
   kFineTokens = 8,
-  kCodedSigns = 32,
 };
-
-// Coded signs are kept where they save at least 1/kSignGainShare of the raw
-// sign bits (and the new stream's few bytes): the sign pass costs the
-// decoder a few cycles a nonzero value, worth it only where signs are far
-// from random.
-constexpr uint64_t kSignGainShare = 16;
 
 // The token set a coded mode's plane uses.
 inline codec::TokenSet token_set_of(uint8_t mode) {
@@ -55,8 +45,8 @@ constexpr int kMaxRowLevels = 3;
 
 // Per-thread buffers, so that coding a tile allocates nothing once warm.
 struct Scratch {
-  RansEncoder left_rans, right_rans, sign_rans;
-  std::vector<uint8_t> left_bytes, right_bytes, sign_bytes;
+  RansEncoder left_rans, right_rans;
+  std::vector<uint8_t> left_bytes, right_bytes;
   std::vector<uint8_t> raw_bits;
   std::vector<int32_t> residuals, planar;
   std::vector<int32_t> lifted, lift_tmp;
@@ -240,31 +230,13 @@ void store_raw(const int32_t* v, int w, int h, std::ptrdiff_t stride, std::vecto
 void append_coded(Scratch& s, const int32_t* v, int w, int h, std::ptrdiff_t stride, IntMode mode,
                   std::vector<uint8_t>* out) {
   const codec::TokenSet set = codec::choose_token_set(v, w, h, stride);
-  // Coded signs, where they pay (never with -2^31, whose magnitude the
-  // sign-apart plane cannot hold).
-  bool signs_apart = false;
-  s.sign_rans.clear();
-  s.sign_bytes.clear();
-  bool extreme = false;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) extreme |= v[y * stride + x] == INT32_MIN;
-  if (!extreme) {
-    size_t nonzero = 0;
-    const uint64_t cost = codec::estimate_signs(v, w, h, stride, &nonzero);  // 1/256 bits
-    const uint64_t raw = 256 * static_cast<uint64_t>(nonzero);
-    signs_apart = cost + raw / kSignGainShare + 256 * 48 < raw;
-    if (signs_apart) {
-      codec::encode_signs(v, w, h, stride, &s.sign_rans);
-      s.sign_rans.finish(&s.sign_bytes);
-    }
-  }
   const size_t n = static_cast<size_t>(w) * h;
   s.left_rans.clear();
   s.right_rans.clear();
   s.raw_bits.clear();
   BitWriter bits(&s.raw_bits);
   bits.reserve(16 * n);  // typical; it grows if needed
-  codec::encode_plane(v, w, h, stride, set, signs_apart, &s.left_rans, &s.right_rans, &bits);
+  codec::encode_plane(v, w, h, stride, set, &s.left_rans, &s.right_rans, &bits);
   bits.flush();
   s.left_bytes.clear();
   s.right_bytes.clear();
@@ -273,14 +245,11 @@ void append_coded(Scratch& s, const int32_t* v, int w, int h, std::ptrdiff_t str
   else
     s.left_rans.finish(&s.left_bytes);
 
-  out->push_back(static_cast<uint8_t>(mode | (set == codec::TokenSet::kHalfOctaves ? kFineTokens : 0) |
-                                       (signs_apart ? kCodedSigns : 0)));
+  out->push_back(static_cast<uint8_t>(set == codec::TokenSet::kHalfOctaves ? mode | kFineTokens : mode));
   put_varint(static_cast<uint32_t>(s.left_bytes.size()), out);
   if (w > 1) put_varint(static_cast<uint32_t>(s.right_bytes.size()), out);
-  if (signs_apart) put_varint(static_cast<uint32_t>(s.sign_bytes.size()), out);
   out->insert(out->end(), s.left_bytes.begin(), s.left_bytes.end());
   out->insert(out->end(), s.right_bytes.begin(), s.right_bytes.end());
-  out->insert(out->end(), s.sign_bytes.begin(), s.sign_bytes.end());
   out->insert(out->end(), s.raw_bits.begin(), s.raw_bits.end());
 }
 
@@ -375,55 +344,53 @@ void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* ou
                                        uint32_t{p[3]} << 24);
       return;
     }
-    default: {
-      // Modes 1, 2, 4-7, each + kFineTokens and/or + kCodedSigns.
-      const int base = mode & ~(kFineTokens | kCodedSigns);
-      if (mode > (kRowLifted3 | kFineTokens | kCodedSigns) || (mode & 16) || base == kZero || base == kStored)
-        throw CodecError("unknown tile mode " + std::to_string(mode));
-      const bool signs_apart = (mode & kCodedSigns) != 0;
+    case kDirect:
+    case kMed:
+    case kPlanar:
+    case kRowLifted:
+    case kRowLifted2:
+    case kRowLifted3:
+    case kDirect | kFineTokens:
+    case kMed | kFineTokens:
+    case kPlanar | kFineTokens:
+    case kRowLifted | kFineTokens:
+    case kRowLifted2 | kFineTokens:
+    case kRowLifted3 | kFineTokens: {
       const uint8_t* p = data + 1;
       const size_t left_size = get_varint(&p, end);
       const size_t right_size = w > 1 ? get_varint(&p, end) : 0;
-      const size_t sign_size = signs_apart ? get_varint(&p, end) : 0;
-      if (left_size > static_cast<size_t>(end - p) || right_size > static_cast<size_t>(end - p) - left_size ||
-          sign_size > static_cast<size_t>(end - p) - left_size - right_size)
+      if (left_size > static_cast<size_t>(end - p) || right_size > static_cast<size_t>(end - p) - left_size)
         throw CodecError("truncated tile");
       // The decoders read ahead of their data unchecked (see rans.h, bit_io.h):
       // give each stream zeros behind it for what one row of values may read.
-      const size_t bits_size = static_cast<size_t>(end - p) - left_size - right_size - sign_size;
+      const size_t bits_size = static_cast<size_t>(end - p) - left_size - right_size;
       const size_t rans_pad = codec::kRansReadAhead(w), bits_pad = codec::kBitReadAhead(codec::kMaxRowRawBits(w));
       std::vector<uint8_t>& buf = scratch().padded;
-      buf.resize(left_size + right_size + sign_size + bits_size + 3 * rans_pad + bits_pad);  // no need to clear it all
+      buf.resize(left_size + right_size + bits_size + 2 * rans_pad + bits_pad);  // no need to clear it all
       uint8_t* const left_begin = buf.data();
       uint8_t* const right_begin = left_begin + left_size + rans_pad;
-      uint8_t* const sign_begin = right_begin + right_size + rans_pad;
-      uint8_t* const bits_begin = sign_begin + sign_size + rans_pad;
-      const uint8_t* q = p;
-      for (const auto& [dst, n, pad] : {std::tuple{left_begin, left_size, rans_pad},
-                                        std::tuple{right_begin, right_size, rans_pad},
-                                        std::tuple{sign_begin, sign_size, rans_pad},
-                                        std::tuple{bits_begin, bits_size, bits_pad}}) {
-        if (n > 0) std::memcpy(dst, q, n);
-        std::memset(dst + n, 0, pad);
-        q += n;
-      }
+      uint8_t* const bits_begin = right_begin + right_size + rans_pad;
+      std::memcpy(left_begin, p, left_size);
+      std::memset(left_begin + left_size, 0, rans_pad);
+      std::memcpy(right_begin, p + left_size, right_size);
+      std::memset(right_begin + right_size, 0, rans_pad);
+      std::memcpy(bits_begin, p + left_size + right_size, bits_size);
+      std::memset(bits_begin + bits_size, 0, bits_pad);
       RansDecoder left(left_begin, left_begin + left_size);
       RansDecoder right(right_begin, right_begin + right_size);
       BitReader bits(bits_begin, bits_begin + bits_size);
-      if (!codec::decode_plane(token_set_of(mode), signs_apart, &left, &right, &bits, w, h, out, stride))
-        throw CodecError("invalid or truncated tile data");
+      const bool valid = codec::decode_plane(token_set_of(mode), &left, &right, &bits, w, h, out, stride);
+      if (!valid) throw CodecError("invalid or truncated tile data");
       if (!left.finished() || (w > 1 && !right.finished())) throw CodecError("corrupt entropy stream");
       if (!bits.finished()) throw CodecError("corrupt raw bits");
-      if (signs_apart) {
-        RansDecoder signs(sign_begin, sign_begin + sign_size);
-        if (!codec::decode_signs(&signs, w, h, out, stride) || !signs.finished())
-          throw CodecError("corrupt sign stream");
-      }
+      const int base = mode & ~kFineTokens;
       if (base == kMed) reconstruct<Predictor::kMed>(out, w, h, stride);
       if (base == kPlanar) reconstruct<Predictor::kPlanar>(out, w, h, stride);
       if (base >= kRowLifted) unlift_rows(out, w, h, stride, base - kRowLifted + 1, scratch().lift_tmp);
       return;
     }
+    default:
+      throw CodecError("unknown tile mode " + std::to_string(mode));
   }
 }
 

@@ -160,16 +160,12 @@ struct Models {
   AdaptiveCdf escape;  // the rare huge magnitudes (see encode_value())
   TokenTables token;
   CdfTargets targets = kTargets;
-  bool fine;      // TokenSet::kHalfOctaves
-  int sign_shift;  // 1 where the signs are coded apart: the raw bits hold none
+  bool fine;  // TokenSet::kHalfOctaves
 
   AdaptiveCdf& model(uint32_t activity) { return tokens[activity_class(activity)]; }
 
-  Models(TokenSet set, bool signs_apart)
-      : token(set == TokenSet::kOctaves ? kToken : kFineToken),
-        fine(set == TokenSet::kHalfOctaves),
-        sign_shift(signs_apart ? 1 : 0) {
-    for (int t = 1; t < kEscapeToken; ++t) token.raw_bits[t] = static_cast<uint8_t>(token.raw_bits[t] - sign_shift);
+  explicit Models(TokenSet set)
+      : token(set == TokenSet::kOctaves ? kToken : kFineToken), fine(set == TokenSet::kHalfOctaves) {
     for (int k = 0; k < kClasses; ++k) tokens[k].set(fine ? kFineTokenPriors[k] : kTokenPriors[k]);
     int16_t uniform[AdaptiveCdf::kSymbols];
     for (int i = 0; i < AdaptiveCdf::kSymbols; ++i) uniform[i] = static_cast<int16_t>(i * (kProbScale / 16));
@@ -248,13 +244,12 @@ void encode_fine_escape(uint32_t m, uint32_t sign, Models& models, SymbolOut* ra
   rans->put(models.escape.start(esym), models.escape.freq(esym));
   models.escape.update(esym, kEscapeRate);
   if (esym == AdaptiveCdf::kSymbols - 1) bits->put(static_cast<uint32_t>(e - esym), 5);
-  const int s = models.sign_shift;
   if (t == 1) {
-    bits->put(sign >> s, 1 - s);
+    bits->put(sign, 1);
     return;
   }
   const int n = t - 2;
-  bits->put((((r - 1) - (uint32_t{1} << n)) << 1 | sign) >> s, n + 1 - s);
+  bits->put(((r - 1) - (uint32_t{1} << n)) << 1 | sign, n + 1);
 }
 
 inline int encode_value(int32_t v, const AdaptiveCdf& model, Models& models, SymbolOut* rans, BitWriter* bits) {
@@ -277,12 +272,12 @@ inline int encode_value(int32_t v, const AdaptiveCdf& model, Models& models, Sym
     if (esym == AdaptiveCdf::kSymbols - 1) bits->put(static_cast<uint32_t>(e - esym), 2);
     // The bits of m - 1 below its top bit, then the sign.
     const int n = t - 2;
-    bits->put((((m - 1) - (uint32_t{1} << n)) << 1 | sign) >> models.sign_shift, n + 1 - models.sign_shift);
+    bits->put(((m - 1) - (uint32_t{1} << n)) << 1 | sign, n + 1);
     return symbol;
   }
   // Branch-free: the bits of m - 1 below its top bit (none for tokens 1 and
-  // 2), then the sign (unless coded apart); nothing for zero.
-  bits->put(((m - models.token.base[symbol]) << 1 | sign) >> models.sign_shift, models.token.raw_bits[symbol]);
+  // 2), then the sign; nothing for zero.
+  bits->put((m - models.token.base[symbol]) << 1 | sign, models.token.raw_bits[symbol]);
   return symbol;
 }
 
@@ -299,13 +294,12 @@ bool decode_escape(Models& models, RansDecoder& rans, BitReader& bits, int32_t* 
     if (e == AdaptiveCdf::kSymbols - 1) e += bits.get(5);
     const int t = static_cast<int>(e) + 1;
     if (t > 32) return false;
-    const int s = models.sign_shift;
     uint32_t r = 1, b;
     if (t == 1) {
-      b = bits.get(1 - s) << s;
+      b = bits.get(1);
     } else {
       const int n = t - 2;
-      b = bits.get(n + 1 - s) << s;
+      b = bits.get(n + 1);
       r = 1u + (uint32_t{1} << n) + (b >> 1);
     }
     if (r > 0x80000000u - kFineEscape) return false;
@@ -319,7 +313,7 @@ bool decode_escape(Models& models, RansDecoder& rans, BitReader& bits, int32_t* 
   const int t = kEscapeToken + static_cast<int>(e);
   if (t > 32) return false;
   const int n = t - 2;
-  const uint32_t b = bits.get(n + 1 - models.sign_shift) << models.sign_shift;
+  const uint32_t b = bits.get(n + 1);
   const uint32_t m = 1u + (uint32_t{1} << n) + (b >> 1);
   if (m == 0x80000000u && !(b & 1)) return false;  // +2^31 is no int32; -2^31 is
   *value = static_cast<int32_t>(b & 1 ? 0u - m : m);
@@ -353,9 +347,8 @@ __attribute__((always_inline)) inline Decoded decode_value(const AdaptiveCdf& mo
     bits = b;
     return {symbol, capped(m)};
   }
-  // Branch-free: zero reads no bits and gives 0; the low bit read is the
-  // sign (a 0 put there where the signs are coded apart).
-  const uint32_t b = bits.get_held(models.token.raw_bits[symbol]) << models.sign_shift;
+  // Branch-free: zero reads no bits and gives 0; the low bit read is the sign.
+  const uint32_t b = bits.get_held(models.token.raw_bits[symbol]);
   const uint32_t m = models.token.base[symbol] + (b >> 1);
   const uint32_t negate = 0u - (b & 1);
   *value = static_cast<int32_t>((m ^ negate) - negate);
@@ -399,10 +392,10 @@ TokenSet choose_token_set(const int32_t* v, int w, int h, std::ptrdiff_t stride)
   return escapes * kFineEscapeShare <= static_cast<size_t>(w) * h ? TokenSet::kHalfOctaves : TokenSet::kOctaves;
 }
 
-void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, TokenSet set, bool signs_apart,
-                  RansEncoder* left_rans, RansEncoder* right_rans, BitWriter* bits_io) {
+void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, TokenSet set, RansEncoder* left_rans,
+                  RansEncoder* right_rans, BitWriter* bits_io) {
   const int w_left = (w + 1) / 2, w_right = w - w_left;
-  Models models(set, signs_apart);
+  Models models(set);
   MagnitudeRows rows(w);
   BitWriter bits = *bits_io;  // a local, so that its state can stay in registers
   for (int y = 0; y < h; ++y, rows.next_row()) {
@@ -443,15 +436,15 @@ void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, TokenSe
   *bits_io = bits;
 }
 
-bool decode_plane(TokenSet set, bool signs_apart, RansDecoder* left_io, RansDecoder* right_io, BitReader* bits_io,
-                  int w, int h, int32_t* out, std::ptrdiff_t stride) {
+bool decode_plane(TokenSet set, RansDecoder* left_io, RansDecoder* right_io, BitReader* bits_io, int w, int h,
+                  int32_t* out, std::ptrdiff_t stride) {
   const int w_left = (w + 1) / 2, w_right = w - w_left;
   // Plain locals throughout, so that the compiler keeps the loop's state in
   // registers (it cannot for objects behind pointers that `out` might alias).
   RansDecoder left_rans = *left_io;
   RansDecoder right_rans = w_right > 0 ? *right_io : *left_io;
   BitReader bits = *bits_io;
-  Models models(set, signs_apart);
+  Models models(set);
   MagnitudeRows rows(w);
   bool valid = true;
   for (int y = 0; y < h; ++y, rows.next_row()) {

@@ -30,17 +30,15 @@ enum class TokenSet { kOctaves, kHalfOctaves };
 // Codes the w x h values (row stride `stride`): one adaptive token per value,
 // into `left_rans` for the columns [0, ceil(w/2)) and into `right_rans` for
 // the others (unused when w == 1); the sign and the low bits of each
-// magnitude into `bits`, or only the low bits if `signs_apart` (then
-// sign_coder.h codes the signs).
-void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, TokenSet set, bool signs_apart,
-                  RansEncoder* left_rans, RansEncoder* right_rans, BitWriter* bits);
+// magnitude into `bits`.
+void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, TokenSet set, RansEncoder* left_rans,
+                  RansEncoder* right_rans, BitWriter* bits);
 
-// Decodes what encode_plane coded (right_rans is not used when w == 1);
-// with `signs_apart`, the magnitudes (decode_signs() adds the signs). The
+// Decodes what encode_plane coded (right_rans is not used when w == 1). The
 // streams must have kRansReadAhead(w) and kBitReadAhead(kMaxRowRawBits(w))
 // readable bytes behind them. Returns false on a token sequence no encoder
 // makes or data running out; the caller must also check the decoders finished().
-bool decode_plane(TokenSet set, bool signs_apart, RansDecoder* left_rans, RansDecoder* right_rans, BitReader* bits, int w, int h,
+bool decode_plane(TokenSet set, RansDecoder* left_rans, RansDecoder* right_rans, BitReader* bits, int w, int h,
                   int32_t* out, std::ptrdiff_t stride);
 
 // The token set that codes the plane smaller, judged cheaply (half-octaves

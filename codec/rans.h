@@ -20,7 +20,6 @@ class RansEncoder {
  public:
   void clear() { symbols_.clear(); }
   void reserve(size_t n) { symbols_.reserve(n); }
-  size_t size() const { return symbols_.size(); }  // symbols put
 
   // One symbol occupying [start, start + freq) of kProbScale; freq >= 1.
   void put(uint32_t start, uint32_t freq) { symbols_.push_back(start << 16 | freq); }

@@ -359,11 +359,11 @@ TEST(CoefficientCodec, RowLiftedDamageAndForgedBlobs) {
   }
 }
 
-// --- half-octave tokens (+8) and coded signs (+32) ---------------------------
+// --- half-octave tokens (modes 1, 2, 4-7 + 8) ---------------------------------
 
-// A detail-like tile whose signs come in runs along rows and columns (what
-// bands of photographs that went through JPEG hold), or random signs from
-// the same magnitudes.
+// A detail-like tile of geometric magnitudes whose signs come in runs along
+// rows and columns (what bands of photographs that went through JPEG hold),
+// or random signs.
 std::vector<int32_t> signed_runs_tile(int w, int h, double scale, bool random_signs, std::mt19937& rng) {
   std::geometric_distribution<int> g(1.0 / (1.0 + scale));
   std::vector<int32_t> v(static_cast<size_t>(w) * h);
@@ -377,13 +377,13 @@ std::vector<int32_t> signed_runs_tile(int w, int h, double scale, bool random_si
   return v;
 }
 
-// Property: over many random sizes and scales, tiles take the new modes
-// (half-octave tokens where magnitudes are mostly small, coded signs where
-// signs run) and round-trip exactly with any stride, also with rare escapes
-// of every size up to the int32 extremes among them.
-TEST(CoefficientCodec, FineTokensAndCodedSignsRoundTrip) {
+// Property: over many random sizes and scales, tiles whose magnitudes are
+// mostly small take the half-octave tokens and round-trip exactly with any
+// stride, also with rare escapes of every size up to the int32 extremes
+// among them; tiles with many large values keep the octaves.
+TEST(CoefficientCodec, FineTokensRoundTrip) {
   std::mt19937 rng(41);
-  int fine = 0, signs = 0, tiles = 0;
+  int fine = 0, tiles = 0;
   for (int iter = 0; iter < 300; ++iter) {
     const int w = 1 + static_cast<int>(rng() % 130), h = 1 + static_cast<int>(rng() % 70);
     const double scale = std::exp(std::uniform_real_distribution<double>(-1, 4.5)(rng));
@@ -394,36 +394,21 @@ TEST(CoefficientCodec, FineTokensAndCodedSignsRoundTrip) {
         const int32_t m = static_cast<int32_t>(std::min<uint64_t>((uint64_t{1} << bits) + rng() % 977, 0x7fffffffu));
         v[rng() % v.size()] = rng() & 1 ? -m : m;
       }
-    if (iter % 7 == 2) v[rng() % v.size()] = std::numeric_limits<int32_t>::min();  // never with coded signs
+    if (iter % 7 == 2) v[rng() % v.size()] = std::numeric_limits<int32_t>::min();
     const std::vector<uint8_t> blob = encode_strided(v, w, h, w + static_cast<int>(rng() % 3));
     ++tiles;
-    fine += (blob[0] & 8) != 0 && blob[0] != 16;
-    signs += (blob[0] & 32) != 0;
-    if (iter % 7 == 2) {
-      EXPECT_EQ(blob[0] & 32, 0) << "-2^31 with coded signs";
-    }
+    fine += (blob[0] & 8) != 0;
     ASSERT_EQ(decode_guarded(blob, w, h, w + 1 + static_cast<int>(rng() % 4)), v)
         << w << "x" << h << " mode " << int{blob[0]};
   }
-  EXPECT_GE(fine, tiles / 2) << fine << " of " << tiles;
-  EXPECT_GE(signs, tiles / 4) << signs << " of " << tiles;
-}
-
-// Coded signs save what the sign runs hold: the same magnitudes with runs of
-// one sign code at least 1/8 of a bit a nonzero value smaller than with
-// random signs (the tokens and low bits are the same).
-TEST(CoefficientCodec, CodedSignsPayForRuns) {
-  std::mt19937 rng(42);
-  for (auto [w, h] : {std::pair{64, 64}, std::pair{37, 50}, std::pair{128, 16}}) {
-    const uint32_t seed = static_cast<uint32_t>(rng());
-    std::mt19937 a(seed), b(seed);
-    const std::vector<int32_t> runs = signed_runs_tile(w, h, 6.0, false, a);
-    const std::vector<int32_t> random = signed_runs_tile(w, h, 6.0, true, b);
-    size_t nonzero = 0;
-    for (int32_t x : runs) nonzero += x != 0;
-    const std::vector<uint8_t> coded = encode_strided(runs, w, h, w), raw = encode_strided(random, w, h, w);
-    EXPECT_NE(coded[0] & 32, 0) << int{coded[0]};
-    EXPECT_LE(8 * coded.size() + nonzero / 8, 8 * raw.size()) << w << "x" << h;
+  EXPECT_GE(fine, tiles * 3 / 4) << fine << " of " << tiles;
+  // Many large values: the octaves, whose escapes are rarer.
+  for (int iter = 0; iter < 20; ++iter) {
+    const int w = 8 + static_cast<int>(rng() % 60), h = 8 + static_cast<int>(rng() % 60);
+    const std::vector<int32_t> v = signed_runs_tile(w, h, 2000.0, true, rng);
+    const std::vector<uint8_t> blob = encode_strided(v, w, h, w);
+    EXPECT_EQ(blob[0] & 8, 0) << int{blob[0]};
+    ASSERT_EQ(decode_guarded(blob, w, h, w), v);
   }
 }
 
@@ -436,7 +421,7 @@ TEST(CoefficientCodec, NewModesDamagedAndForgedBlobs) {
     const int w = 1 + static_cast<int>(rng() % 70), h = 1 + static_cast<int>(rng() % 40);
     const std::vector<int32_t> v = signed_runs_tile(w, h, 3.0 + iter, false, rng);
     const std::vector<uint8_t> blob = encode_strided(v, w, h, w);
-    if (!(blob[0] & 40)) continue;
+    if (!(blob[0] & 8)) continue;
     ++checked;
     for (size_t len = 0; len < blob.size(); len += 1 + blob.size() / 40) {
       std::vector<uint8_t> cut(blob.begin(), blob.begin() + len);
@@ -447,7 +432,7 @@ TEST(CoefficientCodec, NewModesDamagedAndForgedBlobs) {
       bad[rng() % bad.size()] ^= static_cast<uint8_t>(1 + rng() % 255);
       expect_safe_decode(bad, w, h);
     }
-    for (uint8_t flip : {8, 32, 40, 1, 3, 16}) {
+    for (uint8_t flip : {8, 1, 3, 16, 32}) {
       std::vector<uint8_t> forged = blob;
       forged[0] ^= flip;
       expect_safe_decode(forged, w, h);
@@ -486,12 +471,12 @@ std::set<int> check_fixture_blobs(const std::string& name) {
 
 // Blobs coded by main's codec (modes 0-4, 6, 7, before the new modes) decode
 // to exactly the tiles they were made from: old stores stay readable. And
-// so do blobs of the first codec with the new modes: a change to their
-// model (priors, tables, contexts) that round trips alone still fails here.
+// so do blobs of the first codec with the half-octave modes: a change to
+// their model (priors, tables, contexts) that round trips alone fails here.
 TEST(CoefficientCodec, DecodesOlderCodecsBlobsExactly) {
   EXPECT_EQ(check_fixture_blobs("main_blobs.bin"), (std::set<int>{0, 1, 2, 3, 4, 6, 7}));
-  const std::set<int> modes = check_fixture_blobs("fine_sign_blobs.bin");
-  EXPECT_TRUE(modes.count(1 | 8) && modes.count(1 | 8 | 32) && modes.count(2 | 8 | 32) && modes.count(4 | 32));
+  const std::set<int> modes = check_fixture_blobs("fine_blobs.bin");
+  EXPECT_TRUE(modes.count(1 | 8) && modes.count(2 | 8)) << modes.size();
 }
 
 // --- float tiles --------------------------------------------------------------
