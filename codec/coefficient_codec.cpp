@@ -325,7 +325,14 @@ void encode_int_tile(const int32_t* v, int w, int h, std::ptrdiff_t stride, std:
 }
 
 void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* out, std::ptrdiff_t stride) {
+  decode_int_tile_rows(data, size, w, h, h, out, stride);
+}
+
+void decode_int_tile_rows(const uint8_t* data, size_t size, int w, int h, int rows, int32_t* out,
+                          std::ptrdiff_t stride) {
   codec::check_tile_args("decode_int_tile", out, w, h, stride);
+  if (rows < 1 || rows > h) throw CodecError("rows outside the tile");
+  const bool whole = rows == h;
   if (data == nullptr || size == 0) throw CodecError("empty tile blob");
   const uint8_t* const end = data + size;
   const uint8_t mode = data[0];
@@ -333,12 +340,12 @@ void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* ou
   switch (mode) {
     case kZero:
       if (size != 1) throw CodecError("zero tile with payload");
-      for (int y = 0; y < h; ++y) std::fill(out + y * stride, out + y * stride + w, 0);
+      for (int y = 0; y < rows; ++y) std::fill(out + y * stride, out + y * stride + w, 0);
       return;
     case kStored: {
       if (size != 1 + 4 * n) throw CodecError("stored tile of wrong size");
       const uint8_t* p = data + 1;
-      for (int y = 0; y < h; ++y)
+      for (int y = 0; y < rows; ++y)
         for (int x = 0; x < w; ++x, p += 4)
           out[y * stride + x] = to_i32(uint32_t{p[0]} | uint32_t{p[1]} << 8 | uint32_t{p[2]} << 16 |
                                        uint32_t{p[3]} << 24);
@@ -379,14 +386,17 @@ void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* ou
       RansDecoder left(left_begin, left_begin + left_size);
       RansDecoder right(right_begin, right_begin + right_size);
       BitReader bits(bits_begin, bits_begin + bits_size);
-      const bool valid = codec::decode_plane(token_set_of(mode), &left, &right, &bits, w, h, out, stride);
+      const bool valid = codec::decode_plane(token_set_of(mode), &left, &right, &bits, w, h, rows, out, stride);
       if (!valid) throw CodecError("invalid or truncated tile data");
-      if (!left.finished() || (w > 1 && !right.finished())) throw CodecError("corrupt entropy stream");
-      if (!bits.finished()) throw CodecError("corrupt raw bits");
+      // The streams end where the last row leaves them; a part decode stops before.
+      if (left.overrun() || (w > 1 && right.overrun()) || bits.overrun()) throw CodecError("truncated tile data");
+      if (whole && (!left.finished() || (w > 1 && !right.finished()))) throw CodecError("corrupt entropy stream");
+      if (whole && !bits.finished()) throw CodecError("corrupt raw bits");
+      // Each predictor and the row lifting reach only rows above and the row itself.
       const int base = mode & ~kFineTokens;
-      if (base == kMed) reconstruct<Predictor::kMed>(out, w, h, stride);
-      if (base == kPlanar) reconstruct<Predictor::kPlanar>(out, w, h, stride);
-      if (base >= kRowLifted) unlift_rows(out, w, h, stride, base - kRowLifted + 1, scratch().lift_tmp);
+      if (base == kMed) reconstruct<Predictor::kMed>(out, w, rows, stride);
+      if (base == kPlanar) reconstruct<Predictor::kPlanar>(out, w, rows, stride);
+      if (base >= kRowLifted) unlift_rows(out, w, rows, stride, base - kRowLifted + 1, scratch().lift_tmp);
       return;
     }
     default:

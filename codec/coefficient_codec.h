@@ -17,7 +17,11 @@
 //                   modulo 2^32), each row stored as [low | high | ...],
 //                   context-coded (bands split only heightwise, whose rows
 //                   are still smooth)
-//   modes 1, 2, 4-7: LEB128 varints a and (if w > 1) b, then a bytes of rANS
+//   8 + modes 1, 2, 4-7 (9, 10, 12-15)  the same with half-octave tokens
+//                   (the bit below a magnitude's top one in its token, in
+//                   context, not raw; for tiles whose values are mostly
+//                   below 129: detail bands). See plane_coder.h.
+//   modes 1, 2, 4-7, 9, 10, 12-15: LEB128 varints a and (if w > 1) b, then a bytes of rANS
 //   stream for the left columns [0, ceil(w/2)), b bytes for the others, then
 //   the raw bit stream to the end of the blob. See plane_coder.cpp.
 // A coded tile is never larger than 1 + 4*w*h bytes.
@@ -57,6 +61,15 @@ void encode_int_tile(const int32_t* v, int w, int h, std::ptrdiff_t stride, std:
 // (a short reason) on any corrupt, truncated or inconsistent input. On a
 // throw, the tile in `out` holds unspecified values.
 void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* out, std::ptrdiff_t stride);
+
+// Decodes only the first `rows` rows (1..h) of the w x h tile into out:
+// exactly what decode_int_tile() gives there, for about rows/h of its
+// work (the streams run row by row; the halves of a row do not, so there
+// is no such cut by columns). For the tiles a window covers only the top
+// of. Rows at and below `rows` are not written. Throws CodecError on what
+// it reads that is corrupt; damage below those rows may go unnoticed.
+void decode_int_tile_rows(const uint8_t* data, size_t size, int w, int h, int rows, int32_t* out,
+                          std::ptrdiff_t stride);
 
 // Float32 tiles: lossless, bit-exact (NaN payloads, -0.0, denormals too).
 void encode_float_tile(const float* v, int w, int h, std::ptrdiff_t stride, std::vector<uint8_t>* out);

@@ -437,7 +437,8 @@ void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, TokenSe
 }
 
 bool decode_plane(TokenSet set, RansDecoder* left_io, RansDecoder* right_io, BitReader* bits_io, int w, int h,
-                  int32_t* out, std::ptrdiff_t stride) {
+                  int rows_wanted, int32_t* out, std::ptrdiff_t stride) {
+  h = std::min(h, rows_wanted);
   const int w_left = (w + 1) / 2, w_right = w - w_left;
   // Plain locals throughout, so that the compiler keeps the loop's state in
   // registers (it cannot for objects behind pointers that `out` might alias).

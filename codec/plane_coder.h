@@ -38,8 +38,10 @@ void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, TokenSe
 // streams must have kRansReadAhead(w) and kBitReadAhead(kMaxRowRawBits(w))
 // readable bytes behind them. Returns false on a token sequence no encoder
 // makes or data running out; the caller must also check the decoders finished().
+// Only the first `rows` rows (1..h) are decoded; the decoders are then
+// where that row leaves them.
 bool decode_plane(TokenSet set, RansDecoder* left_rans, RansDecoder* right_rans, BitReader* bits, int w, int h,
-                  int32_t* out, std::ptrdiff_t stride);
+                  int rows, int32_t* out, std::ptrdiff_t stride);
 
 // The token set that codes the plane smaller, judged cheaply (half-octaves
 // unless more than 1/kFineEscapeShare of the values would escape).

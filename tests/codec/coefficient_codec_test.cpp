@@ -441,6 +441,42 @@ TEST(CoefficientCodec, NewModesDamagedAndForgedBlobs) {
   EXPECT_GE(checked, 8);
 }
 
+// Property: decoding the first k rows of a tile gives exactly those rows
+// of the whole decode, for every mode, many sizes and every k, and writes
+// nothing below them; damaged blobs still throw CodecError or decode.
+TEST(CoefficientCodec, DecodesTheFirstRowsOnly) {
+  std::mt19937 rng(44);
+  std::set<int> modes;
+  for (int iter = 0; iter < 120; ++iter) {
+    const int w = 1 + static_cast<int>(rng() % 90), h = 1 + static_cast<int>(rng() % 70);
+    const std::vector<int32_t> v = make_tile(kAllDists[iter % 7], w, h, rng);
+    const std::vector<uint8_t> blob = encode_strided(v, w, h, w);
+    modes.insert(blob[0]);
+    const int stride = w + 2;
+    for (int rows : {1, 1 + static_cast<int>(rng() % h), h}) {
+      std::vector<int32_t> out(static_cast<size_t>(stride) * h + 3, kGuard);
+      decode_int_tile_rows(blob.data(), blob.size(), w, h, rows, out.data(), stride);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < stride; ++x) {
+          const int32_t want = y < rows && x < w ? v[static_cast<size_t>(y) * w + x] : kGuard;
+          ASSERT_EQ(out[static_cast<size_t>(y) * stride + x], want)
+              << w << "x" << h << " rows " << rows << " at " << x << "," << y << " mode " << int{blob[0]};
+        }
+      std::vector<uint8_t> bad = blob;
+      bad[rng() % bad.size()] ^= static_cast<uint8_t>(1 + rng() % 255);
+      try {
+        decode_int_tile_rows(bad.data(), bad.size(), w, h, rows, out.data(), stride);
+      } catch (const CodecError&) {
+      }
+      for (size_t i = static_cast<size_t>(rows) * stride; i < out.size(); ++i) ASSERT_EQ(out[i], kGuard);
+    }
+    std::vector<int32_t> out(static_cast<size_t>(w) * h);
+    EXPECT_THROW(decode_int_tile_rows(blob.data(), blob.size(), w, h, 0, out.data(), w), CodecError);
+    EXPECT_THROW(decode_int_tile_rows(blob.data(), blob.size(), w, h, h + 1, out.data(), w), CodecError);
+  }
+  EXPECT_GE(modes.size(), 6u);
+}
+
 // Decodes every record of a fixture file (make_main_blobs.cpp) and checks
 // it against the tile it was made from; returns the modes seen.
 std::set<int> check_fixture_blobs(const std::string& name) {
