@@ -6,7 +6,7 @@
 # one run: size (and the exact round trip of each), encode and decode time
 # of each as a whole process, build time, a 512x512 window read from disk
 # with an empty tile cache, the level-4 context.
-#   usage: bench/store_vs_jpeg2000.sh [WORK folder]     (default bench/out/store)
+#   usage: [lw=LENSWAVE] bench/store_vs_jpeg2000.sh [WORK folder]     (default bench/out/store)
 # Photographs: Debian's plasma-workspace-wallpapers (downloaded with
 # apt-get download and unpacked here, not installed): four 2560x1600 photos,
 # and a 4096x2048 mosaic of 2048x1024 crops of them (real content at the
@@ -18,7 +18,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-bench/out/store}
 mkdir -p "$work"
-lw=build/cli/lenswave
+lw=${lw:-build/cli/lenswave}  # lw=PATH: another binary (e.g. main's, for before/after)
 command -v opj_compress >/dev/null || apt-get install -y -qq --no-install-recommends libopenjp2-tools >/dev/null
 command -v ojph_compress >/dev/null || apt-get install -y -qq --no-install-recommends openjph-tools >/dev/null
 command -v cjxl >/dev/null || apt-get install -y -qq --no-install-recommends libjxl-tools >/dev/null

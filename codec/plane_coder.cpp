@@ -10,7 +10,11 @@
 //     UL U  UR         activity = 2 L + 2 U + UL + UR + LL + UU
 //  LL L  v
 //
-// in half-octave classes. In a wavelet detail band the magnitudes cluster
+// in half-octave classes. Tiles whose magnitudes are mostly below 129 use
+// half-octave tokens instead (0, 1, 2, 3, 4, 5-6, 7-8, 9-12, ... 97-128,
+// escape): the bit below the top one is then in the token, in context,
+// which it is not as a raw bit (0.3-0.7% smaller on the balanced store of
+// photographs; see plane_coder.h). In a wavelet detail band the magnitudes cluster
 // (edges, texture) while their signs and low bits are nearly random, so this
 // is where the information is; it is what EBCOT's significance contexts
 // capture, here in a single pass. L and LL count as a magnitude typical of
@@ -102,8 +106,8 @@ inline int adaptation_rate(int values_before_row) {
 // For tokens 0..14: raw bits after the token (the magnitude's low bits and
 // the sign; none for zero), and the smallest magnitude of the token; for
 // tokens 0..15 the magnitude that stands for the token as a left neighbour
-// (octaves: 3 for 3-4, 6 for 5-8, ...; half-octaves: 5 for 5-6, 7 for 7-8,
-// 10 for 9-12, ..., 192 for the escape).
+// (octaves: 3 for 3-4, 6 for 5-8, ...; half-octaves: 6 for 5-6, 8 for 7-8,
+// 11 for 9-12, ..., 192 for the escape).
 struct TokenTables {
   uint8_t raw_bits[kEscapeToken];
   uint32_t base[kEscapeToken];
