@@ -81,17 +81,17 @@ printf "%-22s %6s | %27s | %27s\n" "" "" "encode (lws: build)" "decode (to PPM)"
 printf "%s\n" "${times[@]}"
 
 echo "== 16-bit volume: samples/head_phantom (32 slices of 256x256, synthetic), others = sum over slices"
-echo "   (16-bit gray PNG is read right by opj_compress; oiiotool's 16-bit PGM is not, but ojph_compress reads it)"
+echo "   (16-bit gray PNG is read right by opj_compress, and a 16-bit TIFF by ojph_compress; oiiotool's 16-bit PGM is neither)"
 j2k=0; ojph=0; jxl=0
 jok=y; hok=y; xok=y
 for s in samples/head_phantom/*.png; do
   opj_compress -i "$s" -o "$work/slice.j2k" -n 6 >/dev/null 2>&1
   opj_decompress -i "$work/slice.j2k" -o "$work/slice.back.png" >/dev/null 2>&1
   [ "$(same "$s" "$work/slice.back.png")" = y ] || jok=n
-  oiiotool "$s" -o "$work/slice.pgm"
-  ojph_compress -i "$work/slice.pgm" -o "$work/slice.j2c" -reversible true >/dev/null 2>&1
-  ojph_expand -i "$work/slice.j2c" -o "$work/slice.ojph.pgm" >/dev/null 2>&1
-  cmp -s "$work/slice.pgm" "$work/slice.ojph.pgm" || hok=n
+  oiiotool "$s" -d uint16 -o "$work/slice16.tif"
+  ojph_compress -i "$work/slice16.tif" -o "$work/slice.j2c" -reversible true >/dev/null 2>&1
+  ojph_expand -i "$work/slice.j2c" -o "$work/slice.ojph.tif" >/dev/null 2>&1
+  [ "$(same "$s" "$work/slice.ojph.tif")" = y ] || hok=n
   cjxl "$s" "$work/slice.jxl" -d 0 -e 7 >/dev/null 2>&1
   djxl "$work/slice.jxl" "$work/slice.jxl.png" >/dev/null 2>&1
   [ "$(same "$s" "$work/slice.jxl.png")" = y ] || xok=n
