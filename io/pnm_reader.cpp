@@ -65,18 +65,25 @@ struct RowsCall {
   const struct pam* pam;
   tuple* row;
   int rows;
-  uint8_t* out;  // rows x width x depth samples, or nullptr to skip the rows
+  void* out;  // rows x width x depth samples (uint8, or uint16 for maxval 65535), or nullptr to skip the rows
 };
-void read_rows_into(void* p) {
-  auto* c = static_cast<RowsCall*>(p);
+template <class S>
+void copy_rows(RowsCall* c) {
   const int w = c->pam->width, d = c->pam->depth;
   for (int y = 0; y < c->rows; ++y) {
     pnm_readpamrow(c->pam, c->row);
     if (!c->out) continue;
-    uint8_t* o = c->out + static_cast<size_t>(y) * w * d;
+    S* o = static_cast<S*>(c->out) + static_cast<size_t>(y) * w * d;
     for (int x = 0; x < w; ++x)
-      for (int k = 0; k < d; ++k) o[static_cast<size_t>(x) * d + k] = static_cast<uint8_t>(c->row[x][k]);
+      for (int k = 0; k < d; ++k) o[static_cast<size_t>(x) * d + k] = static_cast<S>(c->row[x][k]);
   }
+}
+void read_rows_into(void* p) {
+  auto* c = static_cast<RowsCall*>(p);
+  if (c->pam->maxval == 65535)
+    copy_rows<uint16_t>(c);
+  else
+    copy_rows<uint8_t>(c);
 }
 
 bool pnm_magic(FILE* f) {
@@ -92,8 +99,9 @@ class PnmReader : public ImageFileReader {
     info_.width = pam.width;
     info_.height = pam.height;
     info_.channel_names = pam.depth == 1 ? std::vector<std::string>{"Y"} : std::vector<std::string>{"R", "G", "B"};
-    info_.pixel_type = PixelType::kUInt8;  // maxval 255 (open_pnm_file)
-    info_.declared_bytes = static_cast<double>(pam.width) * pam.height * pam.depth;
+    // maxval 255 or 65535 (open_pnm_file): the samples as they are.
+    info_.pixel_type = pam.maxval == 65535 ? PixelType::kUInt16 : PixelType::kUInt8;
+    info_.declared_bytes = static_cast<double>(pam.width) * pam.height * pam.depth * (pam.maxval == 65535 ? 2 : 1);
   }
   ~PnmReader() override {
     if (row_) pnm_freepamrow(row_);
@@ -110,15 +118,16 @@ class PnmReader : public ImageFileReader {
     if (y0 < 0 || y1 > info_.height || y0 > y1)
       throw IoError(path_, "internal: rows " + std::to_string(y0) + ".." + std::to_string(y1) + " outside the image");
     const size_t n = static_cast<size_t>(y1 - y0) * info_.width * pam_.depth;
-    const bool direct = type == PixelType::kUInt8;
-    if (!direct) scratch_.resize(n);
+    const bool direct = type == info_.pixel_type;
+    const bool wide = info_.pixel_type == PixelType::kUInt16;
+    if (!direct) scratch_.resize(n * (wide ? 2 : 1));
     std::lock_guard<std::mutex> lock(g_netpbm);
     // The row is allocated on the first read: after open_image_file has
     // checked that the file can hold what its header declares.
     if (!row_ && !guarded(alloc_row, this)) throw IoError(path_, std::string("cannot read its pixels: ") + g_why);
     if (y0 < next_row_) restart();  // rows come top to bottom; going back reads from the start again
     RowsCall skip{&pam_, row_, y0 - next_row_, nullptr};
-    RowsCall read{&pam_, row_, y1 - y0, direct ? static_cast<uint8_t*>(out) : scratch_.data()};
+    RowsCall read{&pam_, row_, y1 - y0, direct ? out : static_cast<void*>(scratch_.data())};
     if (!guarded(read_rows_into, &skip) || !guarded(read_rows_into, &read)) {
       next_row_ = INT_MAX;  // somewhere in the file: a later read starts over
       throw IoError(path_, std::string("cannot read its pixels: ") + g_why);
@@ -127,9 +136,15 @@ class PnmReader : public ImageFileReader {
     if (direct) return;
     const auto convert = [&](auto* dst) {
       using S = std::remove_pointer_t<decltype(dst)>;
-      for (size_t i = 0; i < n; ++i) dst[i] = static_cast<S>(scratch_[i]);
+      if (wide) {
+        const auto* src = reinterpret_cast<const uint16_t*>(scratch_.data());
+        for (size_t i = 0; i < n; ++i) dst[i] = static_cast<S>(src[i]);
+      } else {
+        for (size_t i = 0; i < n; ++i) dst[i] = static_cast<S>(scratch_[i]);
+      }
     };
     switch (type) {
+      case PixelType::kUInt8: convert(static_cast<uint8_t*>(out)); break;
       case PixelType::kUInt16: convert(static_cast<uint16_t*>(out)); break;
       case PixelType::kInt16: convert(static_cast<int16_t*>(out)); break;
       default: convert(static_cast<float*>(out)); break;
@@ -155,7 +170,7 @@ class PnmReader : public ImageFileReader {
   ImageFileInfo info_;
   tuple* row_ = nullptr;
   int next_row_ = 0;
-  std::vector<uint8_t> scratch_;  // rows asked for in another type
+  std::vector<uint8_t> scratch_;  // rows asked for in another type: the file's samples (uint8 or uint16)
 };
 
 }  // namespace
@@ -177,10 +192,14 @@ std::unique_ptr<ImageFileReader> open_pnm_file(const std::string& path) {
       throw IoError(path, "not a PGM/PPM Netpbm can read: " + why);
     }
   }
-  const bool ours = (pam.depth == 1 || pam.depth == 3) && pam.maxval == 255 && pam.width > 0 && pam.height > 0;
+  // maxval 255 and 65535 are the samples themselves. (Debian's OpenImageIO
+  // 2.4 read 16-bit PNM up to 1 too low, 47324 as 47323: the store of such a
+  // file was not the file.) Other maxvals OpenImageIO rescales; they stay there.
+  const bool ours = (pam.depth == 1 || pam.depth == 3) && (pam.maxval == 255 || pam.maxval == 65535) &&
+                    pam.width > 0 && pam.height > 0;
   if (!ours) {
     std::fclose(f);
-    return nullptr;  // OpenImageIO's reading (rescaled, 16-bit off by one) stays the reference there
+    return nullptr;
   }
   return std::make_unique<PnmReader>(path, f, pam);
 }

@@ -1,13 +1,12 @@
 // Binary and plain PGM/PPM files (P2, P3, P5, P6) read with Netpbm's own
 // library (Debian libnetpbm) instead of OpenImageIO, whose start-up (~230 ms
 // and ~130 MiB: libOpenImageIO loads ~260 shared libraries) is most of what
-// a build from a PPM spends outside the transform. Taken only where the
-// result is the one OpenImageIO gives: maxval 255 (uint8), channels "Y" or
-// "R", "G", "B". Other maxvals (which OIIO rescales), PBM and PAM stay with
-// OpenImageIO, and so do 16-bit files: Debian's OIIO 2.4 reads those
-// through float and gives some samples 1 too low (47324 as 47323), and the
-// stores built from them are kept as they were (the fix is a change of
-// samples, for its own commit).
+// a build from a PPM spends outside the transform. Taken for maxval 255
+// (uint8) and 65535 (uint16), channels "Y" or "R", "G", "B": the samples as
+// the file holds them. (Debian's OIIO 2.4 reads 16-bit PNM through float and
+// gives some samples 1 too low, 47324 as 47323, so a store built from one
+// was not exact.) Other maxvals (which OIIO rescales), PBM and PAM stay with
+// OpenImageIO.
 #pragma once
 #include <memory>
 #include <string>

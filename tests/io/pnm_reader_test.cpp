@@ -18,13 +18,16 @@ namespace {
 
 // A PGM (1 channel) or PPM (3) of w x h random samples below maxval + 1,
 // binary (P5/P6, 16-bit big-endian past 255) or plain (P2/P3, decimal).
-std::string write_pnm(const std::string& path, int w, int h, int channels, int maxval, bool plain, std::mt19937& rng) {
+// The samples written go to *samples when given.
+std::string write_pnm(const std::string& path, int w, int h, int channels, int maxval, bool plain, std::mt19937& rng,
+                      std::vector<int>* samples = nullptr) {
   const char magic = channels == 1 ? (plain ? '2' : '5') : (plain ? '3' : '6');
   std::string out = std::string("P") + magic + "\n# a comment\n" + std::to_string(w) + " " + std::to_string(h) + "\n" +
                     std::to_string(maxval) + "\n";
   std::uniform_int_distribution<int> u(0, maxval);
   for (int i = 0; i < w * h * channels; ++i) {
     const int v = u(rng);
+    if (samples) samples->push_back(v);
     if (plain) out += std::to_string(v) + (i % 17 == 16 ? "\n" : " ");
     else if (maxval < 256) out += static_cast<char>(v);
     else out += {static_cast<char>(v >> 8), static_cast<char>(v & 255)};
@@ -86,6 +89,37 @@ TEST(PnmReader, ReadsWhatOpenImageIoReads) {
   }
 }
 
+// 16-bit files (maxval 65535), binary and plain, over random sizes: the
+// samples exactly as written, as uint16 and as float. (OpenImageIO 2.4 gives
+// some of them 1 too low, so it cannot be the reference here.)
+TEST(PnmReader, ReadsSixteenBitSamplesAsWritten) {
+  const std::string dir = test::temp_dir("pnm_reader16");
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 16; ++trial) {
+    const int w = 1 + static_cast<int>(rng() % 50), h = 1 + static_cast<int>(rng() % 50);
+    const int channels = trial % 2 ? 3 : 1;
+    const std::string path = dir + "/in" + std::to_string(trial) + (channels == 1 ? ".pgm" : ".ppm");
+    std::vector<int> written;
+    write_pnm(path, w, h, channels, 65535, trial % 4 >= 2, rng, &written);
+    const std::string what = path + " " + std::to_string(w) + "x" + std::to_string(h);
+    const auto in = open_pnm_file(path);
+    ASSERT_TRUE(in) << what;
+    EXPECT_EQ(in->info().pixel_type, PixelType::kUInt16) << what;
+    EXPECT_EQ(in->info().declared_bytes, 2.0 * w * h * channels) << what;
+    const std::vector<unsigned char> native = read_all(*in, PixelType::kUInt16, rng);
+    const std::vector<unsigned char> floats = read_all(*in, PixelType::kFloat, rng);
+    ASSERT_EQ(native.size(), written.size() * 2) << what;
+    for (size_t i = 0; i < written.size(); ++i) {
+      uint16_t v;
+      float f;
+      std::memcpy(&v, native.data() + 2 * i, 2);
+      std::memcpy(&f, floats.data() + 4 * i, 4);
+      ASSERT_EQ(v, written[i]) << what << " sample " << i;
+      ASSERT_EQ(f, static_cast<float>(written[i])) << what << " sample " << i;
+    }
+  }
+}
+
 // Files whose reading OpenImageIO does differently (it rescales other
 // maxvals), or that are not PGM/PPM, are left to it; a PGM/PPM cut short
 // is an error naming the file, not a crash or an exit.
@@ -94,8 +128,6 @@ TEST(PnmReader, LeavesOtherFilesAndRefusesTruncatedOnes) {
   std::mt19937 rng(3);
   write_pnm(dir + "/m100.pgm", 8, 8, 1, 100, false, rng);
   EXPECT_EQ(open_pnm_file(dir + "/m100.pgm"), nullptr);
-  write_pnm(dir + "/w16.ppm", 8, 8, 3, 65535, false, rng);
-  EXPECT_EQ(open_pnm_file(dir + "/w16.ppm"), nullptr);
   std::ofstream(dir + "/pbm.pbm", std::ios::binary) << "P4\n8 1\n\xAA";
   EXPECT_EQ(open_pnm_file(dir + "/pbm.pbm"), nullptr);
   std::ofstream(dir + "/text.ppm", std::ios::binary) << "hello";
