@@ -116,6 +116,7 @@ inline constexpr bool kSanitized = LENSWAVE_TEST_SANITIZED;
 struct ChildLimits {
   long long address_space_bytes = 0;  // RLIMIT_AS, set in the child before it runs
   int seconds = 0;                    // wall clock: SIGKILL after this long
+  int open_files = 0;                 // RLIMIT_NOFILE, when > 0
 };
 
 struct ChildResult {
@@ -149,6 +150,10 @@ inline ChildResult run_in_child(const std::function<int()>& body, const ChildLim
     if (limits.address_space_bytes > 0) {
       const rlimit r{static_cast<rlim_t>(limits.address_space_bytes), static_cast<rlim_t>(limits.address_space_bytes)};
       setrlimit(RLIMIT_AS, &r);
+    }
+    if (limits.open_files > 0) {
+      const rlimit r{static_cast<rlim_t>(limits.open_files), static_cast<rlim_t>(limits.open_files)};
+      setrlimit(RLIMIT_NOFILE, &r);
     }
     int code = 3;
     try {

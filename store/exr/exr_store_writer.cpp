@@ -98,19 +98,31 @@ struct ExrStoreWriter::Impl {
       out.writeTiles(tx0, tx1, ty, ty);
     }
     written[part] += tx1 - tx0 + 1;
+    if (parts.size() > 1) copy_complete_parts();
   }
 
-  // The parts built in their own files, copied into the store in order.
-  void copy_part_files() {
-    for (size_t p = 0; p < part_files.size(); ++p) {
-      std::unique_ptr<PartFile>& f = part_files[p];
-      if (!f) continue;
-      f->out.reset();  // writes its offset table
+  long long tiles_of(size_t p) const {
+    const PartHeader& h = parts[p];
+    return static_cast<long long>((h.padded_width + h.tile_size - 1) / h.tile_size) *
+           ((h.padded_height + h.tile_size - 1) / h.tile_size);
+  }
+
+  // The parts built in their own files are copied into the store in order,
+  // each as soon as it and every part before it are complete: so the open
+  // part files are about the parts in flight, not every slice of a stack
+  // (two descriptors each; a 1000-slice stack would pass the usual limit
+  // of 1024).
+  size_t next_copy = 0;  // parts before it are in the store
+  void copy_complete_parts() {
+    for (; next_copy < parts.size() && written[next_copy] == tiles_of(next_copy); ++next_copy) {
+      std::unique_ptr<PartFile>& f = part_files[next_copy];
+      if (!f) continue;  // written into the store directly (copy_part)
+      f->out.reset();    // writes its offset table
       f->write.flush();
       if (!f->write) throw IoError(path, "cannot write a temporary part file (disk full?)");
       Imf::StdIFStream in(f->read, f->name.c_str());
       Imf::TiledInputFile src(in);
-      Imf::TiledOutputPart dst(*exr, static_cast<int>(p));
+      Imf::TiledOutputPart dst(*exr, static_cast<int>(next_copy));
       dst.copyPixels(src);
       f.reset();
     }
@@ -204,9 +216,7 @@ void ExrStoreWriter::copy_part(int part, const StoreReader& source, int source_p
   } catch (const std::exception& e) {
     throw IoError(m.path, std::string("cannot copy the tiles of ") + source.name() + ": " + e.what());
   }
-  const PartHeader& h = m.parts[part];
-  m.written[part] = static_cast<long long>((h.padded_width + h.tile_size - 1) / h.tile_size) *
-                    ((h.padded_height + h.tile_size - 1) / h.tile_size);
+  m.written[part] = m.tiles_of(part);
 }
 
 size_t ExrStoreWriter::pending_tiles() const {
@@ -219,15 +229,13 @@ size_t ExrStoreWriter::pending_tiles() const {
 void ExrStoreWriter::commit() {
   Impl& m = *impl_;
   for (size_t p = 0; p < m.parts.size(); ++p) {
-    const PartHeader& h = m.parts[p];
-    const long long want = static_cast<long long>((h.padded_width + h.tile_size - 1) / h.tile_size) *
-                           ((h.padded_height + h.tile_size - 1) / h.tile_size);
+    const long long want = m.tiles_of(p);
     if (m.written[p] != want)
       throw IoError(m.path, "internal: part " + std::to_string(p) + " has " + std::to_string(m.written[p]) + " of " +
                                 std::to_string(want) + " tiles");
   }
   try {
-    m.copy_part_files();
+    m.copy_complete_parts();
   } catch (const IoError&) {
     throw;
   } catch (const std::exception& e) {

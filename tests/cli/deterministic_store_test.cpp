@@ -67,5 +67,36 @@ TEST(DeterministicStore, SameInputSameBytesWhateverTheThreads) {
   }
 }
 
+// A stack of more slices than the process may open files, to an OpenEXR
+// store side by side: each part's own file goes into the store as soon as it
+// and the parts before it are complete, so the open files are about the
+// slices in flight (they were every slice's, two descriptors each, until
+// commit: a 1000-slice stack failed under the usual limit of 1024).
+TEST(DeterministicStore, OpenExrStackOfMoreSlicesThanOpenFiles) {
+  const std::string dir = test::temp_dir("deterministic_store_many");
+  const int w = 16, h = 16, slices = 300;
+  std::string raw(static_cast<size_t>(w) * h * slices, '\0');
+  for (size_t i = 0; i < raw.size(); ++i) raw[i] = static_cast<char>((i * 2654435761u) >> 24);
+  std::ofstream(dir + "/vol.raw", std::ios::binary) << raw;
+  const std::string shape = std::to_string(w) + "x" + std::to_string(h) + "x" + std::to_string(slices) + ":uint8";
+  std::string first;
+  for (const char* threads : {"1", "2"}) {
+    const std::string out = dir + "/many" + threads + ".exr";
+    test::ChildLimits limits;
+    limits.seconds = 120;
+    limits.open_files = 64;
+    const test::ChildResult r = test::run_program(
+        {LENSWAVE_BIN, "build", dir + "/vol.raw", "--raw", shape, "-o", out, "--threads", threads, "--quiet"}, limits);
+    ASSERT_TRUE(r.ok()) << r.describe();
+    if (first.empty()) {
+      first = file_bytes(out);
+    } else {
+      EXPECT_TRUE(first == file_bytes(out)) << "--threads 1 and 2 differ";
+    }
+  }
+  const test::ChildResult v = test::run_program({LENSWAVE_BIN, "verify", dir + "/vol.raw", "--raw", shape, dir + "/many2.exr"}, {});
+  EXPECT_TRUE(v.ok()) << v.describe();
+}
+
 }  // namespace
 }  // namespace lw
