@@ -6,7 +6,6 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
-#include <ctime>
 #include <vector>
 
 #include "common/io_error.h"
@@ -66,12 +65,8 @@ class TiffRowSink : public ImageRowSink {
                        static_cast<uint16_t>(is_integer(type_) ? PREDICTOR_HORIZONTAL : PREDICTOR_FLOATINGPOINT)) == 1;
     ok &= TIFFSetField(tif_, TIFFTAG_ZIPQUALITY, kDeflateLevel) == 1;
     ok &= TIFFSetField(tif_, TIFFTAG_ROWSPERSTRIP, static_cast<uint32_t>(kRowsPerStrip)) == 1;
-    char date[20];  // "YYYY:MM:DD HH:MM:SS", as OIIO stamps its files
-    const std::time_t now = std::time(nullptr);
-    std::tm tm{};
-    localtime_r(&now, &tm);
-    std::strftime(date, sizeof date, "%Y:%m:%d %H:%M:%S", &tm);
-    ok &= TIFFSetField(tif_, TIFFTAG_DATETIME, date) == 1;
+    // No DateTime tag (OpenImageIO stamps one): the same pixels give the same
+    // file, whenever and however (whole or by bands) they are written.
     if (!ok) fail("cannot set up the TIFF directory");
     row_bytes_ = static_cast<size_t>(width_) * channels_ * sample_bytes(type_);
     strip_.resize(row_bytes_ * std::min(kRowsPerStrip, height_));
