@@ -158,12 +158,13 @@ TEST(BoundedMemory, CompressAndRoiKeepOfAStoreLargerThanTheirMemory) {
   EXPECT_LT(std::filesystem::file_size(lossy), std::filesystem::file_size(store));
   // The whole level 0 as one window of level 3, 3 levels up, from a tenth
   // of its coefficients.
-  // 128 MiB: the float32 OpenEXR output of the thresholded (noisier)
-  // window takes more address space in OpenEXR's PIZ writer threads than
-  // 96 MiB leave (RSS stays near 50 MiB); main's whole-window path fails
-  // under 160 MiB.
-  const long long window_limit = 128LL << 20;
-  const std::string window = dir + "/window.exr";
+  // To .tif under the build's limit: an OpenEXR output's PIZ writer threads
+  // each take a malloc arena (64 MiB of address space, however little they
+  // touch), so whether a float32 .exr fits the limit depended on how the
+  // threads raced (it failed now and then at 128 MiB, with RSS near 40).
+  // The whole-window path needed about 24 bytes a pixel, 384 MiB.
+  const long long window_limit = kLimit;
+  const std::string window = dir + "/window.tif";
   const test::ChildResult r = run_limited({LENSWAVE_BIN, "roi", store, "--context-level", "3", "--at", "0,0", "--size",
                                            std::to_string(kReconstructSide >> 3), "--levels", "3", "--keep", "0.1", "-o",
                                            window},
