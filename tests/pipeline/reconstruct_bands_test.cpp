@@ -97,7 +97,10 @@ TEST(ReconstructBands, StackedBandsEqualTheWholeLevel) {
 // Layouts and fits the query windows do not cover go whole, then by bands.
 TEST(ReconstructBands, OtherLayoutsAndResampledBuildsToo) {
   const std::string dir = test::temp_dir("bands_other");
-  const std::string in = dir + "/in.tif";
+  // PNG: with a .tif written by libtiff and read by OpenImageIO, this one
+  // test's process crashed in LeakSanitizer's own tracer at exit (after the
+  // test passed; no ASan report; fine with use_ld_allocations=0).
+  const std::string in = dir + "/in.png";
   write_image(in, test::noise_image(78, 46, {"Y"}, PixelType::kUInt8, 4), PixelType::kUInt8);
   for (int variant = 0; variant < 2; ++variant) {
     StoreBuildOptions o;
