@@ -13,20 +13,12 @@ import math
 import os
 import re
 
-PROB_SCALE = 1 << 15
-SYMBOLS = 16
-CLASSES = 32
+# The octave script's constants, class activities and CDF rounding, so the
+# two tables are made alike.
+from make_token_priors import CLASSES, PROB_SCALE, SYMBOLS, cdf, class_activity
 A, B = -2.613, 0.9406  # codec/token_priors.h's parametric shape
 # The smallest magnitude of each token; token 15 escapes (129 and above).
 BASES = [0, 1, 2, 3, 4, 5, 7, 9, 13, 17, 25, 33, 49, 65, 97, 129]
-
-
-def class_activity(k):
-    """As in make_token_priors.py."""
-    if k < 4:
-        return float(k)
-    b, half = divmod(k, 2)
-    return (1.25 if half == 0 else 1.75) * 2 ** b
 
 
 def laplacian_tokens(mu):
@@ -36,16 +28,6 @@ def laplacian_tokens(mu):
         tail = 0.0 if t == SYMBOLS - 1 else theta ** BASES[t + 1]
         p.append(2 / (1 + theta) * (theta ** BASES[t] - tail))
     return p
-
-
-def cdf(p):
-    f = [max(1, round(x * PROB_SCALE)) for x in p]
-    f[max(range(SYMBOLS), key=lambda i: f[i])] += PROB_SCALE - sum(f)
-    c, acc = [], 0
-    for x in f:
-        c.append(acc)
-        acc += x
-    return c
 
 
 def octave_priors():

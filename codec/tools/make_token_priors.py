@@ -112,4 +112,5 @@ def main():
     print("}  // namespace lw::codec")
 
 
-main()
+if __name__ == "__main__":
+    main()

@@ -11,6 +11,7 @@
 #include "pipeline/reconstruct.h"
 #include "pipeline/store_build.h"
 #include "tests/io/io_test_util.h"
+#include "tests/pipeline/random_roi.h"
 #include "wavelet/filter_set.h"
 
 namespace lw {
@@ -165,14 +166,7 @@ TEST(ReconstructBands, RoiBandsEqualTheWholeWindow) {
     const auto store = open_store(dir + "/s" + std::to_string(trial) + ".lws");
     const PartHeader& h = store->header(0);
     for (int q = 0; q < 4; ++q) {
-      RoiRequest req;
-      req.level = static_cast<int>(rng() % 4);
-      req.levels_up = static_cast<int>(rng() % (req.level + 1));
-      const int w = h.padded_width >> req.level, ht = h.padded_height >> req.level;
-      req.width = 1 + static_cast<int>(rng() % w);
-      req.height = 1 + static_cast<int>(rng() % ht);
-      req.x = static_cast<int>(rng() % (w - req.width + 1));
-      req.y = static_cast<int>(rng() % (ht - req.height + 1));
+      const RoiRequest req = test::random_roi(h, 4, rng);
       const Image whole = reconstruct_roi(*store, 0, req);
       const int rows = 1 + static_cast<int>(rng() % 9);
       int next = 0;

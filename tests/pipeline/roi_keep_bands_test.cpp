@@ -13,6 +13,7 @@
 #include "pipeline/reconstruct.h"
 #include "pipeline/store_build.h"
 #include "tests/io/io_test_util.h"
+#include "tests/pipeline/random_roi.h"
 #include "wavelet/filter_set.h"
 
 namespace lw {
@@ -39,14 +40,7 @@ TEST(RoiKeepBands, StackedBandsEqualTheWholeThresholdedWindow) {
     const auto store = open_store(store_path);
     const PartHeader& h = store->header(0);
     for (int q = 0; q < 4; ++q) {
-      RoiRequest req;
-      req.level = static_cast<int>(rng() % (h.levels + 1));
-      req.levels_up = static_cast<int>(rng() % (req.level + 1));
-      const int w = h.padded_width >> req.level, ht = h.padded_height >> req.level;
-      req.width = 1 + static_cast<int>(rng() % w);
-      req.height = 1 + static_cast<int>(rng() % ht);
-      req.x = static_cast<int>(rng() % (w - req.width + 1));
-      req.y = static_cast<int>(rng() % (ht - req.height + 1));
+      const RoiRequest req = test::random_roi(h, h.levels + 1, rng);
       const double keep = q == 0 ? 0.5 : std::uniform_real_distribution<double>(0.001, 0.999)(rng);
       const size_t limits[] = {1, 100, 0};
       const size_t limit = limits[rng() % 3];
