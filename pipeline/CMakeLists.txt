@@ -9,6 +9,7 @@ add_library(lenswave_pipeline STATIC
   store_build.cpp
   store_compress.cpp
   store_merge.cpp
+  streaming_tile_order.cpp
   store_verify.cpp
   transform_file.cpp
   reconstruct.cpp

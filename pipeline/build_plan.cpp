@@ -230,7 +230,7 @@ BuildPlan make_build_plan(const std::vector<std::string>& inputs, const std::str
     return min_task_samples == 0 ? tasks : static_cast<int>(std::clamp<long long>(samples / min_task_samples, 1, tasks));
   };
   const int bands_a_slice = std::min(tasks / count, most(slice_samples));
-  const bool bands = rb.streaming && rb.kind.codec == StoreCodec::kCompact && count < tasks && bands_a_slice >= 2;
+  const bool bands = rb.streaming && count < tasks && bands_a_slice >= 2;
   if (!bands) {  // slice ranges
     const int n = std::min({tasks, count, most(slice_samples * count)});
     for (int i = 0; i < n; ++i) {
@@ -272,7 +272,7 @@ BuildPlan make_build_plan(const std::vector<std::string>& inputs, const std::str
         t.row1 = b.row1;
         t.read0 = b.read0;
         t.read1 = b.read1;
-        t.part_file = part_name(parts, t.id, "lws");
+        t.part_file = part_name(parts, t.id, ext);
         if (!last) t.coarse_file = part_name(parts, t.id, "coarse");
         if (s > 0) {
           const int shift = stages[s - 1].last_level - stages[s - 1].first_level + 1;

@@ -7,7 +7,7 @@
 // Two kinds of task:
 //  - "slices": slices A-B of a stack, built whole by build_store into their
 //    own store (the --slices build); stacks of at least --tasks slices, and
-//    builds that do not stream (OpenEXR stores, --fit resample, other layouts).
+//    builds that do not stream (--fit resample, other layouts).
 //  - "band": rows row0..row1-1 of one slice at one stage. The transform is
 //    local, so a band's tiles come out exact from its rows plus a halo
 //    (read0..read1-1, found by running the decomposer dry on a narrow
@@ -18,7 +18,11 @@
 //    remaining levels. A band owns whole tiles only: band edges are
 //    multiples of tile_size * 2^d rows, and a level ends a stage only where
 //    its coarse image is tile-aligned; a level that is not stays in the
-//    stage that does the rest.
+//    stage that does the rest. Band parts are tile parts (store/tile_part.h)
+//    of the output's format: for an OpenEXR store, OpenEXR files of packed
+//    tiles, which merge writes in the order the one-machine build writes
+//    them (pipeline/streaming_tile_order.h); stage 0 reads its rows twice
+//    there, since an OpenEXR header (the value range) goes first.
 //
 // The plan is JSON (version 1):
 //   {"version": 1, "workdir": "/abs", "output": "...", "inputs": [...],

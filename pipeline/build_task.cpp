@@ -199,6 +199,19 @@ void run_band(const BuildPlan& plan, const PlanTask& t, const SliceSource& src, 
     fhi = std::max(fhi, k.hi);
   };
 
+  // An OpenEXR part writes its header first: stage 0 reads its rows once
+  // to check them and find their range before any tile (build_store's
+  // first pass, over this band's rows).
+  const bool header_first = header.codec == StoreCodec::kExr;
+  if (header_first && fl == 1) {
+    const auto rows = src.open(z);
+    rows->skip(std::min(t.read0, H - 1), row.data());
+    for (int y = t.read0; y < t.read1 && (y < H || y == t.read0); ++y) {
+      rows->next(row.data());
+      check_float(std::min(y, H - 1));
+    }
+    part.set_value_range(std::isfinite(flo) ? flo : 0.f, std::isfinite(fhi) ? fhi : 0.f);
+  }
   with_source_wavelet_errors(src.name(z), [&] {
     if (integer) {
       std::vector<std::unique_ptr<IntegerStreamingDecomposer>> dec;
@@ -242,7 +255,7 @@ void run_band(const BuildPlan& plan, const PlanTask& t, const SliceSource& src, 
     }
   });
   // Stage 0 finds its rows' value range; merge joins the bands'.
-  if (fl == 1) {
+  if (fl == 1 && !header_first) {
     if (integer) part.set_value_range(static_cast<float>(ilo), static_cast<float>(ihi));
     else part.set_value_range(std::isfinite(flo) ? flo : 0.f, std::isfinite(fhi) ? fhi : 0.f);
   }

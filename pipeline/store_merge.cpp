@@ -9,8 +9,11 @@
 #include "common/io_error.h"
 #include "pipeline/build_plan.h"
 #include "pipeline/build_task.h"
+#include "pipeline/streaming_tile_order.h"
 #include "store/store.h"
 #include "store/tile_part.h"
+#include "wavelet/balanced_scheme.h"
+#include "wavelet/filter_set.h"
 
 namespace lw {
 
@@ -108,7 +111,16 @@ MergeResult merge_plan(const BuildPlan& plan) {
   for (int z = 0; z < plan.slices; ++z) {
     const Slice& s = slices[z];
     if (s.store >= 0) writer->copy_part(z, *stores[s.store], s.part);
-    for (int b : s.bands) writer->copy_tiles(z, *tiles[b]);
+    if (s.bands.empty()) continue;
+    std::vector<const TilePartReader*> sources;
+    for (int b : s.bands) sources.push_back(tiles[b].get());
+    // An OpenEXR file keeps its tiles in the order written: the one-machine build's.
+    std::vector<TileIndex> order;
+    const PartHeader& h = s.header;
+    if (h.codec == StoreCodec::kExr)
+      order = streaming_tile_order(BalancedScheme::of(find_filter_set(h.filter)), h.padded_width, h.padded_height,
+                                   h.tile_size, h.levels);
+    writer->copy_tile_parts(z, sources, order);
   }
   writer->commit();
   return {plan.slices, plan.slices};

@@ -11,6 +11,7 @@ add_library(lenswave_store STATIC
   exr/exr_store_reader.cpp
   exr/exr_store_writer.cpp
   exr/exr_stream.cpp
+  exr/exr_tile_part.cpp
   lws/container.cpp
   lws/tile_order.cpp
   lws/lws_header.cpp

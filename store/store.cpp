@@ -17,6 +17,11 @@ void StoreWriter::copy_tiles(int, const TilePartReader& source) {
   throw IoError(source.path(), "tiles of a task's part file go into a compact store only");
 }
 
+void StoreWriter::copy_tile_parts(int part, const std::vector<const TilePartReader*>& sources,
+                                  const std::vector<std::pair<int, int>>&) {
+  for (const TilePartReader* s : sources) copy_tiles(part, *s);
+}
+
 namespace {
 
 enum class Magic { kNone, kLws, kExr };

@@ -144,6 +144,13 @@ class StoreWriter {
   // part `part`, as they are (merge of a distributed build). Compact stores
   // only (the default throws IoError); the grids must match.
   virtual void copy_tiles(int part, const TilePartReader& source);
+  // Part `part` from the task parts that together hold all its tiles, coded
+  // tiles as they are. A format whose file keeps tiles in the order they
+  // were written (OpenEXR) writes them in `order` (every tile of the part
+  // once: the order the one-machine build writes them); the others copy
+  // each source with copy_tiles and ignore it. Throws IoError.
+  virtual void copy_tile_parts(int part, const std::vector<const TilePartReader*>& sources,
+                               const std::vector<std::pair<int, int>>& order);
   // Checks that every tile of every part was written, closes, renames.
   virtual void commit() = 0;
   // Unfinished tiles held now (for the bounded-memory tests).

@@ -9,7 +9,9 @@
 #include <type_traits>
 
 #include "codec/coefficient_codec.h"
+#include "common/atomic_file.h"
 #include "common/io_error.h"
+#include "store/exr/exr_tile_part.h"
 #include "store/lws/container.h"
 #include "store/lws/lws_header.h"
 #include "store/lws/tile_order.h"
@@ -50,6 +52,9 @@ struct TilePartWriter::Impl {
   std::map<int, Pending> pending;
   std::unique_ptr<ContainerWriter> out;
   std::vector<uint8_t> bytes;
+  // OpenEXR stores: the tiles in an OpenEXR file (store/exr/exr_tile_part.h).
+  std::unique_ptr<AtomicFile> exr_file;
+  std::unique_ptr<ExrTilePartWriter> exr;
 
   template <class T>
   void put(int channel, int y, int x, int width, const T* samples) {
@@ -96,11 +101,18 @@ struct TilePartWriter::Impl {
 TilePartWriter::TilePartWriter(const std::string& path, const PartHeader& header, std::vector<TileIndex> tiles)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  if (header.codec != StoreCodec::kCompact) throw IoError(path, "internal: a tile part holds compact-store tiles");
   if (tiles.empty()) throw IoError(path, "internal: a tile part with no tiles");
   m.path = path;
   m.header = header;
   m.tiles = std::move(tiles);
+  if (header.codec == StoreCodec::kExr) {
+    std::sort(m.tiles.begin(), m.tiles.end(), [](const TileIndex& a, const TileIndex& b) {
+      return a.second != b.second ? a.second < b.second : a.first < b.first;
+    });
+    m.exr_file = std::make_unique<AtomicFile>(path);
+    m.exr = std::make_unique<ExrTilePartWriter>(path, m.exr_file->temp_path(), header, m.tiles);
+    return;
+  }
   // In the whole store's file order (Morton, store/lws/tile_order.h): tiles
   // that follow each other there follow each other here, so the merge
   // copies them as one run.
@@ -125,13 +137,16 @@ TilePartWriter::TilePartWriter(const std::string& path, const PartHeader& header
 TilePartWriter::~TilePartWriter() = default;
 
 void TilePartWriter::put(int channel, int y, int x, int width, const int32_t* samples) {
+  if (impl_->exr) throw IoError(impl_->path, "internal: integer samples for an OpenEXR tile part");
   impl_->put(channel, y, x, width, samples);
 }
 void TilePartWriter::put(int channel, int y, int x, int width, const float* samples) {
+  if (impl_->exr) return impl_->exr->put(channel, y, x, width, samples);
   impl_->put(channel, y, x, width, samples);
 }
 
 void TilePartWriter::set_value_range(float lo, float hi) {
+  if (impl_->exr) return impl_->exr->set_value_range(lo, hi);
   impl_->header.value_min = lo;
   impl_->header.value_max = hi;
   impl_->out->set_attributes(0, impl_->attributes());
@@ -139,6 +154,13 @@ void TilePartWriter::set_value_range(float lo, float hi) {
 
 void TilePartWriter::commit() {
   Impl& m = *impl_;
+  if (m.exr) {
+    m.exr->finish();
+    fsync_path(m.exr_file->temp_path(), false);
+    m.exr_file->commit();
+    fsync_path(folder_of(m.path), true);
+    return;
+  }
   if (!m.pending.empty())
     throw IoError(m.path, "internal: " + std::to_string(m.pending.size()) + " tile(s) of this task are incomplete");
   m.out->commit();  // throws if a tile was never put
@@ -156,6 +178,10 @@ struct TilePartReader::Impl {
 TilePartReader::TilePartReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.path = path;
+  if (is_exr_file(path)) {
+    m.header = read_exr_tile_part(path, &m.tiles);
+    return;
+  }
   m.container = std::make_unique<ContainerReader>(std::make_shared<FileByteSource>(path));
   if (m.container->parts() != 1) throw IoError(path, "not a task's part file (one part expected)");
   ContainerAttributes a = m.container->attributes(0);
@@ -185,6 +211,9 @@ TilePartReader::~TilePartReader() = default;
 const std::string& TilePartReader::path() const { return impl_->path; }
 const PartHeader& TilePartReader::header() const { return impl_->header; }
 const std::vector<TileIndex>& TilePartReader::tiles() const { return impl_->tiles; }
-const ContainerReader& TilePartReader::container() const { return *impl_->container; }
+const ContainerReader& TilePartReader::container() const {
+  if (!impl_->container) throw IoError(impl_->path, "internal: an OpenEXR tile part has no compact container");
+  return *impl_->container;
+}
 
 }  // namespace lw

@@ -6,7 +6,11 @@
 // compact-store container (store/lws/container.h) with one part: its tiles
 // side by side (tiles_x = how many, tiles_y = 1), the part header of the
 // whole store as attributes, plus "lenswave.partTiles": the tiles' (tx, ty)
-// in the whole grid, "tx,ty tx,ty ...".
+// in the whole grid, "tx,ty tx,ty ...". For an OpenEXR store (header codec
+// kExr) it is instead a tiled OpenEXR file of the whole part holding only
+// these tiles, coded by OpenEXR's writer (store/exr/exr_tile_part.h), the
+// same attribute naming them; a merge copies their packed bytes
+// (StoreWriter::copy_tile_parts).
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -32,7 +36,9 @@ class TilePartWriter {
   TilePartWriter(const std::string& path, const PartHeader& header, std::vector<TileIndex> tiles);
   ~TilePartWriter();  // without commit(): removes the temporary
 
-  // As StoreWriter::put; samples outside the held tiles are dropped.
+  // As StoreWriter::put; samples outside the held tiles are dropped. An
+  // OpenEXR tile part writes its header first: set_value_range comes
+  // before the first put there.
   void put(int channel, int y, int x, int width, const int32_t* samples);
   void put(int channel, int y, int x, int width, const float* samples);
   void set_value_range(float lo, float hi);
@@ -53,7 +59,8 @@ class TilePartReader {
   const std::string& path() const;
   const PartHeader& header() const;
   const std::vector<TileIndex>& tiles() const;
-  // Tile i of tiles() is container tile (i, 0) of part 0.
+  // Tile i of tiles() is container tile (i, 0) of part 0. Compact tile
+  // parts only (an OpenEXR one throws IoError).
   const ContainerReader& container() const;
 
  private:

@@ -57,7 +57,7 @@ target_link_libraries(pipeline_tests PRIVATE lenswave_pipeline nlohmann_json::nl
 target_compile_definitions(pipeline_tests PRIVATE LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(build_plan_tests pipeline/build_plan_test.cpp)
+add_executable(build_plan_tests pipeline/build_plan_test.cpp pipeline/streaming_tile_order_test.cpp)
 target_link_libraries(build_plan_tests PRIVATE lenswave_pipeline GTest::gtest_main)
 gtest_discover_tests(build_plan_tests DISCOVERY_TIMEOUT 60)
 

@@ -64,6 +64,11 @@ class ExrStoreWriter : public StoreWriter {
   void set_value_range(int part, float lo, float hi) override;
   // OpenEXR's copyPixels: compressed tiles copied as they are.
   void copy_part(int part, const StoreReader& source, int source_part) override;
+  // The tiles' packed bytes, in `order`, into a temporary single-part file
+  // (OpenEXRCore), then copyPixels as copy_part: the store's own writer
+  // writes the file, as it does in a one-machine build.
+  void copy_tile_parts(int part, const std::vector<const TilePartReader*>& sources,
+                       const std::vector<std::pair<int, int>>& order) override;
   void commit() override;
   size_t pending_tiles() const override;
 

@@ -20,6 +20,8 @@
 #include "common/io_error.h"
 #include "store/exr/exr_header.h"
 #include "store/exr/exr_store.h"
+#include "store/exr/exr_tile_part.h"
+#include "store/tile_part.h"
 
 namespace lw {
 
@@ -215,6 +217,36 @@ void ExrStoreWriter::copy_part(int part, const StoreReader& source, int source_p
     dst.copyPixels(src);
   } catch (const std::exception& e) {
     throw IoError(m.path, std::string("cannot copy the tiles of ") + source.name() + ": " + e.what());
+  }
+  m.written[part] = m.tiles_of(part);
+}
+
+void ExrStoreWriter::copy_tile_parts(int part, const std::vector<const TilePartReader*>& sources,
+                                     const std::vector<std::pair<int, int>>& order) {
+  Impl& m = *impl_;
+  const PartHeader& h = m.parts.at(part);
+  for (const TilePartReader* s : sources) {
+    const PartHeader& g = s->header();
+    if (g.codec != StoreCodec::kExr || g.padded_width != h.padded_width || g.padded_height != h.padded_height ||
+        g.tile_size != h.tile_size || g.channels != h.channels || g.compression != h.compression)
+      throw IoError(s->path(), "its tiles do not fit part " + std::to_string(part) + " of " + m.path);
+  }
+  if (static_cast<long long>(order.size()) != m.tiles_of(part))
+    throw IoError(m.path, "internal: a tile order of " + std::to_string(order.size()) + " tiles for a part of " +
+                              std::to_string(m.tiles_of(part)));
+  std::lock_guard<std::mutex> lock(m.mu);
+  const std::string temp = m.file.temp_path() + ".tiles" + std::to_string(part);
+  write_exr_part_from_tiles(temp, h, sources, order);
+  std::ifstream read(temp, std::ios::in | std::ios::binary);
+  ::unlink(temp.c_str());  // read through the stream opened before
+  if (!read) throw IoError(temp, "cannot reopen the temporary part");
+  try {
+    Imf::StdIFStream in(read, temp.c_str());
+    Imf::TiledInputFile src(in);
+    Imf::TiledOutputPart dst(*m.exr, part);
+    dst.copyPixels(src);
+  } catch (const std::exception& e) {
+    throw IoError(m.path, std::string("cannot copy the tiles of part ") + std::to_string(part) + ": " + e.what());
   }
   m.written[part] = m.tiles_of(part);
 }

@@ -51,6 +51,33 @@ TEST(PlanCommands, PlanTasksMergeFromAnotherFolder) {
   EXPECT_EQ(r.first, 0) << r.second;
 }
 
+// An OpenEXR store from band tasks, as an engine runs them: the merged
+// file is the one `build` writes, byte for byte (SHA-256), with every option
+// the plan carries (here zips compression, the haar filter, 3 levels).
+TEST(PlanCommands, ExrBandsMergeToTheBuildsFile) {
+  const std::string d = test::temp_dir("cli_plan_exr");
+  std::mt19937 rng(3);
+  {
+    std::ofstream f(d + "/in.raw", std::ios::binary);
+    for (int i = 0; i < 400 * 320; ++i) f.put(static_cast<char>(rng() % 256));
+  }
+  const std::string cd = "cd " + d + " && " + LENSWAVE_BIN;
+  const std::string opts = " --raw 400x320x1:uint8 --tile-size 16 --compression zips --filter haar --levels 3";
+  auto r = test::run_command(cd + " plan in.raw -o out.exr --tasks 4 --min-task-samples 0" + opts);
+  ASSERT_EQ(r.first, 0) << r.second;
+  std::ifstream in(d + "/out.exr.plan.json");
+  const nlohmann::json plan = nlohmann::json::parse(in);
+  ASSERT_GT(plan.at("tasks").size(), 2u);
+  EXPECT_EQ(plan.at("tasks").at(0).at("kind"), "band");
+  for (size_t i = 0; i < plan.at("tasks").size(); ++i) {
+    r = test::run_command(cd + " build-task out.exr.plan.json " + std::to_string(i));
+    ASSERT_EQ(r.first, 0) << r.second;
+  }
+  r = test::run_command(cd + " merge out.exr.plan.json && " + LENSWAVE_BIN + " build in.raw -o one.exr -q" + opts +
+                        " && sha256sum < one.exr > one.sha && sha256sum < out.exr > out.sha && cmp one.sha out.sha");
+  EXPECT_EQ(r.first, 0) << r.second;
+}
+
 // A band task reads its rows of a tiled BigTIFF: whole tile rows from the
 // first one its halo touches (not from the top).
 TEST(PlanCommands, TiledBigTiffBands) {

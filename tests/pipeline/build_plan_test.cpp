@@ -32,11 +32,13 @@ struct Case {
   int width = 0, height = 0, depth = 1, channels = 1;
   bool is_float = false;
   PlanOptions options;
+  std::string ext = "lws";  // or "exr": the float32 OpenEXR store
   std::string describe() const {
     return std::to_string(width) + "x" + std::to_string(height) + "x" + std::to_string(depth) + " c" +
            std::to_string(channels) + (is_float ? " float" : " 8-bit") + " tile " +
            std::to_string(options.tile_size) + " filter '" + options.filter + "' levels " +
-           std::to_string(options.levels) + " transform '" + options.transform + "'";
+           std::to_string(options.levels) + " transform '" + options.transform + "' ." + ext +
+           (ext == "exr" ? " " + options.compression : "");
   }
 };
 
@@ -76,13 +78,13 @@ std::string one_machine(const std::vector<std::string>& inputs, const Case& c, c
   BuildPlan p;
   p.inputs = inputs;
   p.options = with_raw(c);
-  const std::string out = dir + "/one.lws";
+  const std::string out = dir + "/one." + c.ext;
   build_store(*open_plan_inputs(p), out, store_build_options(p.options, out));
   return out;
 }
 
 BuildPlan plan_of(const std::vector<std::string>& inputs, const Case& c, const std::string& dir, int tasks) {
-  const std::string out = dir + "/planned" + std::to_string(tasks) + ".lws";
+  const std::string out = dir + "/planned" + std::to_string(tasks) + "." + c.ext;
   std::filesystem::remove_all(out + ".parts");
   return make_build_plan(inputs, out, with_raw(c), tasks, 0);  // no minimum: small images split too
 }
@@ -96,6 +98,21 @@ std::string bytes_of(const std::string& path) {
 std::string compare_stores(const std::string& a, const std::string& b) {
   const auto ra = open_store(a), rb = open_store(b);
   if (ra->parts() != rb->parts()) return "part counts differ";
+  if (ra->header(0).codec == StoreCodec::kExr) {  // OpenEXR: the decoded coefficients, then the bytes
+    for (int p = 0; p < ra->parts(); ++p) {
+      const PartHeader& h = ra->header(p);
+      if (to_attributes(h) != to_attributes(rb->header(p))) return "headers of part " + std::to_string(p) + " differ";
+      const Rect all{0, 0, h.padded_width, h.padded_height};
+      for (int c = 0; c < static_cast<int>(h.channels.size()); ++c) {
+        std::vector<float> x(static_cast<size_t>(all.width) * all.height), y(x.size());
+        ra->read(p, c, all, x.data(), all.width);
+        rb->read(p, c, all, y.data(), all.width);
+        if (std::memcmp(x.data(), y.data(), x.size() * 4) != 0)
+          return "coefficients of part " + std::to_string(p) + " channel " + std::to_string(c) + " differ";
+      }
+    }
+    return bytes_of(a) == bytes_of(b) ? "" : "the files differ";
+  }
   ContainerReader ca(std::make_shared<FileByteSource>(a)), cb(std::make_shared<FileByteSource>(b));
   for (int p = 0; p < ra->parts(); ++p) {
     const PartHeader& h = ra->header(p);
@@ -217,14 +234,71 @@ TEST(BuildPlan, VolumeByteIdenticalToBuild) {
   expect_byte_identical(c, "build_plan_sha_volume");
 }
 
-// Tasks killed with SIGKILL at random moments and run again: the same store.
-TEST(BuildPlan, KilledTasksRunAgainGiveTheSameStore) {
-  std::mt19937 rng(77);
+TEST(BuildPlan, ExrImageByteIdenticalToBuild) {
   Case c;
-  c.width = 640;
-  c.height = 512;
-  c.options.tile_size = 16;
-  const std::string dir = test::temp_dir("build_plan_kill");
+  c.width = 300;
+  c.height = 256;
+  c.options.tile_size = 8;
+  c.ext = "exr";
+  expect_byte_identical(c, "build_plan_sha_exr_image");
+}
+
+TEST(BuildPlan, ExrVolumeByteIdenticalToBuild) {
+  Case c;
+  c.width = 96;
+  c.height = 64;
+  c.depth = 5;
+  c.options.tile_size = 8;
+  c.ext = "exr";
+  expect_byte_identical(c, "build_plan_sha_exr_volume");
+}
+
+// OpenEXR stores over random cases: every compression, gray and RGB, 8-bit
+// and float input, images and small stacks, filters, depths, tile sizes:
+// the merged file is the one-machine build's, byte for byte.
+TEST(BuildPlan, ExrByteIdenticalToBuildOverRandomCases) {
+  std::mt19937 rng(4242);
+  const std::string dir = test::temp_dir("build_plan_exr_random");
+  const char* filters[] = {"", "bior2.2", "haar", "bior3.3", "d4", "short-quadratic"};
+  const char* compressions[] = {"zip", "zips", "piz", "none"};
+  int banded = 0;
+  for (int t = 0; t < 12; ++t) {
+    Case c;
+    c.ext = "exr";
+    c.channels = t % 4 == 2 ? 3 : 1;
+    c.is_float = c.channels == 1 && t % 3 == 1;
+    c.depth = c.channels == 1 && t % 5 == 3 ? 2 : 1;
+    c.width = 40 + static_cast<int>(rng() % 360);
+    c.height = 40 + static_cast<int>(rng() % 360);
+    if (t % 3) {  // tile-aligned levels (both sides): bands and stages
+      c.width = (c.width + 63) / 64 * 64 - static_cast<int>(rng() % 3);
+      c.height = (c.height + 63) / 64 * 64 - static_cast<int>(rng() % 3);
+    }
+    c.options.tile_size = 8 << (rng() % 3);
+    c.options.filter = filters[rng() % 6];
+    c.options.compression = compressions[t % 4];
+    if (rng() % 2) c.options.levels = 2 + static_cast<int>(rng() % 3);
+    const auto inputs = write_input(c, dir, rng);
+    std::string one;
+    try {
+      one = one_machine(inputs, c, dir);
+    } catch (const IoError&) {
+      continue;  // a depth this size cannot take: nothing to compare
+    }
+    for (int tasks : {1, 2, 7, 64}) {
+      const BuildPlan plan = plan_of(inputs, c, dir, tasks);
+      banded += plan.tasks.size() > 1 && plan.tasks[0].kind == "band";
+      run_all(plan);
+      EXPECT_EQ(compare_stores(one, plan.output), "") << c.describe() << ", " << tasks << " tasks";
+    }
+  }
+  EXPECT_GT(banded, 10);  // most cases split into bands
+}
+
+// Tasks killed with SIGKILL at random moments and run again: the same store.
+void expect_same_after_kills(const Case& c, const std::string& tag) {
+  std::mt19937 rng(77);
+  const std::string dir = test::temp_dir(tag);
   const auto inputs = write_input(c, dir, rng);
   const std::string one = one_machine(inputs, c, dir);
   const BuildPlan plan = plan_of(inputs, c, dir, 7);
@@ -252,7 +326,28 @@ TEST(BuildPlan, KilledTasksRunAgainGiveTheSameStore) {
   merge_plan(plan);
   EXPECT_GT(killed, 0);
   EXPECT_EQ(compare_stores(one, plan.output), "");
-  EXPECT_TRUE(bytes_of(one) == bytes_of(plan.output)) << "the files differ (tile order until format3)";
+  EXPECT_TRUE(bytes_of(one) == bytes_of(plan.output)) << "the files differ";
+}
+
+TEST(BuildPlan, KilledTasksRunAgainGiveTheSameStore) {
+  Case c;
+  c.width = 640;
+  c.height = 512;
+  c.options.tile_size = 16;
+  expect_same_after_kills(c, "build_plan_kill");
+}
+
+TEST(BuildPlan, ExrKilledTasksRunAgainGiveTheSameStore) {
+  Case c;
+  c.width = 640;
+  c.height = 512;
+  c.options.tile_size = 16;
+  c.ext = "exr";
+  expect_same_after_kills(c, "build_plan_kill_exr");
+  c.depth = 3;  // and a volume of fewer slices than tasks
+  c.width = 256;
+  c.height = 256;
+  expect_same_after_kills(c, "build_plan_kill_exr_volume");
 }
 
 // A task whose inputs are not there yet stops with one line saying which;
