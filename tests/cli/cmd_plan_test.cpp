@@ -59,10 +59,10 @@ TEST(PlanCommands, ExrBandsMergeToTheBuildsFile) {
   std::mt19937 rng(3);
   {
     std::ofstream f(d + "/in.raw", std::ios::binary);
-    for (int i = 0; i < 400 * 320; ++i) f.put(static_cast<char>(rng() % 256));
+    for (int i = 0; i < 384 * 320; ++i) f.put(static_cast<char>(rng() % 256));
   }
   const std::string cd = "cd " + d + " && " + LENSWAVE_BIN;
-  const std::string opts = " --raw 400x320x1:uint8 --tile-size 16 --compression zips --filter haar --levels 3";
+  const std::string opts = " --raw 384x320x1:uint8 --tile-size 16 --compression zips --filter haar --levels 3";
   auto r = test::run_command(cd + " plan in.raw -o out.exr --tasks 4 --min-task-samples 0" + opts);
   ASSERT_EQ(r.first, 0) << r.second;
   std::ifstream in(d + "/out.exr.plan.json");
