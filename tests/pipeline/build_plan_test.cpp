@@ -380,6 +380,36 @@ TEST(BuildPlan, MissingInputsAreNamed) {
   EXPECT_FALSE(std::filesystem::exists(plan.output));
 }
 
+// A damaged OpenEXR part file (cut short, or not OpenEXR at all) stops the
+// merge with an error naming it, and leaves no store.
+TEST(BuildPlan, ExrDamagedPartFileIsNamed) {
+  std::mt19937 rng(8);
+  Case c;
+  c.width = 512;
+  c.height = 512;
+  c.options.tile_size = 16;
+  c.ext = "exr";
+  const std::string dir = test::temp_dir("build_plan_exr_damaged");
+  const BuildPlan plan = plan_of(write_input(c, dir, rng), c, dir, 4);
+  ASSERT_EQ(plan.tasks[0].kind, "band");
+  for (size_t i = 0; i < plan.tasks.size(); ++i) run_build_task(plan, static_cast<int>(i));
+  const std::string part = plan.tasks[0].part_file;
+  const std::string good = bytes_of(part);
+  for (const std::string& bad : {good.substr(0, good.size() / 2), good.substr(0, 200), std::string(good.size(), 'x')}) {
+    {
+      std::ofstream f(part, std::ios::binary | std::ios::trunc);
+      f << bad;
+    }
+    try {
+      merge_plan(plan);
+      ADD_FAILURE() << "merged a damaged part file of " << bad.size() << " bytes";
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(plan.output));
+  }
+}
+
 // --tasks is the most: no task gets less than min_task_samples of work
 // (samples of the slice for bands, of the stack for slice ranges), except
 // a plan of one task; and a minimum of 0 leaves --tasks alone.
