@@ -183,7 +183,8 @@ bool is_exr_file(const std::string& path) {
 
 PartHeader read_exr_tile_part(const std::string& path, std::vector<TileIndex>* tiles) {
   try {
-    // The header only: OpenEXR reads the partial file's offset table lazily.
+    // OpenEXR opens a file with tiles missing (it rebuilds the offset table
+    // from the chunks there); only the header is used here.
     Imf::TiledInputFile in(path.c_str());
     const Imf::Header& hdr = in.header();
     const auto* list = hdr.findTypedAttribute<Imf::StringAttribute>(kTilesKey);
