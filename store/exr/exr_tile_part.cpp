@@ -212,63 +212,88 @@ PartHeader read_exr_tile_part(const std::string& path, std::vector<TileIndex>* t
 
 void write_exr_part_from_tiles(const std::string& path, const PartHeader& header,
                                const std::vector<const TilePartReader*>& sources, const std::vector<TileIndex>& order) {
-  std::vector<std::unique_ptr<CoreReader>> readers;
+  // A reader holds its file's chunk table, which is as long as the whole
+  // part's: at most a few are open. The build's order walks the bands top
+  // to bottom (each stage's a little behind the one before), so few are
+  // in use at once.
+  constexpr size_t kOpenReaders = 8;
+  std::vector<std::unique_ptr<CoreReader>> readers(sources.size());
+  std::vector<size_t> open;  // sources with a reader, least recently used first
+  const auto reader = [&](size_t s) -> const CoreReader& {
+    const auto at = std::find(open.begin(), open.end(), s);
+    if (at != open.end()) {
+      open.erase(at);
+    } else {
+      if (open.size() == kOpenReaders) {
+        readers[open.front()].reset();
+        open.erase(open.begin());
+      }
+      readers[s] = std::make_unique<CoreReader>(sources[s]->path());
+    }
+    open.push_back(s);
+    return *readers[s];
+  };
   std::map<TileIndex, size_t> from;  // tile -> its source
   for (size_t s = 0; s < sources.size(); ++s) {
-    readers.push_back(std::make_unique<CoreReader>(sources[s]->path()));
     for (const TileIndex& t : sources[s]->tiles())
       if (!from.emplace(t, s).second)
         throw IoError(sources[s]->path(), "holds tile " + std::to_string(t.first) + "," + std::to_string(t.second) +
                                               " that " + sources[from[t]]->path() + " holds too");
   }
-  exr_context_t out = nullptr;
+  // The temporary, finished and removed on any error.
+  struct Output {
+    const std::string& path;
+    exr_context_t ctxt = nullptr;
+    bool done = false;
+    ~Output() {
+      if (done) return;
+      exr_finish(&ctxt);
+      std::remove(path.c_str());
+    }
+  } out{path};
+  const auto check = [&](exr_result_t r, const char* what) {
+    if (r != EXR_ERR_SUCCESS) throw IoError(path, std::string("cannot ") + what + ": " + core_error(r));
+  };
   exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
   init.error_handler_fn = [](exr_const_context_t, exr_result_t, const char*) {};
-  const auto check = [&](exr_result_t r, const char* what) {
-    if (r == EXR_ERR_SUCCESS) return;
-    exr_finish(&out);
-    std::remove(path.c_str());
-    throw IoError(path, std::string("cannot ") + what + ": " + core_error(r));
-  };
-  check(exr_start_write(&out, path.c_str(), EXR_WRITE_FILE_DIRECTLY, &init), "create a temporary part");
+  check(exr_start_write(&out.ctxt, path.c_str(), EXR_WRITE_FILE_DIRECTLY, &init), "create a temporary part");
   int part = 0;
-  check(exr_add_part(out, "", EXR_STORAGE_TILED, &part), "add a part");
+  check(exr_add_part(out.ctxt, "", EXR_STORAGE_TILED, &part), "add a part");
   // What copyPixels compares: data window, tiles, line order, compression, channels.
-  check(exr_initialize_required_attr_simple(out, part, header.padded_width, header.padded_height,
+  check(exr_initialize_required_attr_simple(out.ctxt, part, header.padded_width, header.padded_height,
                                             core_compression(header.compression)),
         "set the header");
-  check(exr_set_tile_descriptor(out, part, static_cast<uint32_t>(header.tile_size),
+  check(exr_set_tile_descriptor(out.ctxt, part, static_cast<uint32_t>(header.tile_size),
                                 static_cast<uint32_t>(header.tile_size), EXR_TILE_ONE_LEVEL, EXR_TILE_ROUND_DOWN),
         "set the tiles");
-  check(exr_set_lineorder(out, part, EXR_LINEORDER_RANDOM_Y), "set the line order");
+  check(exr_set_lineorder(out.ctxt, part, EXR_LINEORDER_RANDOM_Y), "set the line order");
   for (const std::string& c : header.channels)
-    if (exr_add_channel(out, part, c.c_str(), EXR_PIXEL_FLOAT, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1) != EXR_ERR_SUCCESS)
-      check(EXR_ERR_INVALID_ARGUMENT, "add a channel");
-  check(exr_write_header(out), "write the header");
+    check(exr_add_channel(out.ctxt, part, c.c_str(), EXR_PIXEL_FLOAT, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1),
+          "add a channel");
+  check(exr_write_header(out.ctxt), "write the header");
   std::vector<char> packed;
   for (const TileIndex& t : order) {
     const auto it = from.find(t);
-    if (it == from.end()) {
-      exr_finish(&out);
-      std::remove(path.c_str());
+    if (it == from.end())
       throw IoError(path, "no task's part file holds tile " + std::to_string(t.first) + "," + std::to_string(t.second));
-    }
-    const CoreReader& src = *readers[it->second];
+    const CoreReader& src = reader(it->second);
     exr_chunk_info_t ci;
     exr_result_t r = exr_read_tile_chunk_info(src.ctxt, 0, t.first, t.second, 0, 0, &ci);
     if (r == EXR_ERR_SUCCESS) {
       packed.resize(ci.packed_size);
       r = exr_read_chunk(src.ctxt, 0, &ci, packed.data());
     }
-    if (r != EXR_ERR_SUCCESS) {
-      exr_finish(&out);
-      std::remove(path.c_str());
+    if (r != EXR_ERR_SUCCESS)
       throw IoError(sources[it->second]->path(), "cannot read tile " + std::to_string(t.first) + "," +
                                                      std::to_string(t.second) + ": " + core_error(r));
-    }
-    check(exr_write_tile_chunk(out, part, t.first, t.second, 0, 0, packed.data(), packed.size()), "write a tile");
+    check(exr_write_tile_chunk(out.ctxt, part, t.first, t.second, 0, 0, packed.data(), packed.size()), "write a tile");
   }
-  check(exr_finish(&out), "finish the temporary part");
+  out.done = true;
+  const exr_result_t r = exr_finish(&out.ctxt);
+  if (r != EXR_ERR_SUCCESS) {
+    std::remove(path.c_str());
+    throw IoError(path, "cannot finish the temporary part: " + core_error(r));
+  }
 }
 
 }  // namespace lw
