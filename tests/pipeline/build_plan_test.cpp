@@ -5,7 +5,8 @@
 // and (once commits lay tiles out by content, the format3 branch) the
 // same file; over random sizes, tile sizes, filters, transforms, depths,
 // channel counts and task counts, for images and volumes, and after tasks
-// killed midway and run again.
+// killed midway and run again; for compact and OpenEXR stores (every
+// OpenEXR compression: the merged file is build's, byte for byte).
 #include "pipeline/build_plan.h"
 
 #include <gtest/gtest.h>
