@@ -1,6 +1,7 @@
 #include "pipeline/reconstruct.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -14,6 +15,7 @@
 #include "wavelet/error.h"
 #include "wavelet/layouts.h"
 #include "wavelet/padding.h"
+#include "wavelet/parallel.h"
 
 namespace lw {
 
@@ -152,19 +154,53 @@ Image reconstruct_window_integer(const StoreReader& store, int part, const RoiRe
     thread_local std::vector<int32_t> out;
     out.resize(osize * C);
     {
+      // A one-off window: the tiles it covers only the top of are decoded
+      // only that far (the bands of reconstruct_bands.h, which go on to
+      // the rest of them, prefetch whole tiles).
       std::vector<int> channels(C);
       for (int c = 0; c < C; ++c) channels[c] = c;
-      store.prefetch(part, channels, roi.footprint(req, context != nullptr));
+      store.prefetch(part, channels, roi.footprint(req, context != nullptr), /*top_rows_only=*/true);
     }
-    for (int c = 0; c < C; ++c) {
-      const IntegerStoreSource all(store, part, c);
-      std::optional<ThresholdedSource<int32_t>> some;
-      if (norms) some.emplace(all, *norms, window_threshold(all, roi.footprint(req, context != nullptr), *norms, keep));
-      const CoefficientSource<int32_t>& src = some ? static_cast<const CoefficientSource<int32_t>&>(*some) : all;
-      const PlaneView<int32_t> o{out.data() + c * osize, ow, ow, oh};
-      if (context) roi.reconstruct(src, req, PlaneView<const int32_t>{ctx.data() + c * csize, cw, cw, ch}, o);
-      else roi.reconstruct(src, req, o);
-    }
+    // Each channel's threshold from its whole window, before it is split.
+    std::vector<double> thresholds(C);
+    if (norms)
+      for (int c = 0; c < C; ++c)
+        thresholds[c] = window_threshold(IntegerStoreSource(store, part, c), roi.footprint(req, context != nullptr),
+                                         *norms, keep);
+    // Channels, each in two halves of its rows (a window is the crop of any
+    // larger one, wavelet/roi.h: the halves give the very samples), on all
+    // cores: jobs taken in turn, so that 3 channels keep 2 cores busy to
+    // the end. Each thread has its own reconstructor (reconstructor()),
+    // whose buffers stay warm for the next window: so only for windows up
+    // to kParallelSamples (a viewer's closeup, not a whole level, which
+    // would leave each pool thread holding buffers of the level's size).
+    constexpr size_t kParallelSamples = size_t{1} << 20;
+    const bool parallel = osize <= kParallelSamples && hardware_threads() > 1;
+    const int halves = parallel && req.height >= 8 ? 2 : 1;
+    const int jobs = C * halves;
+    const int threads = parallel ? std::min(jobs, hardware_threads()) : 1;
+    std::atomic<int> next{0};
+    // Through pointers: in the pool's threads, `out` and `ctx` would name
+    // those threads' own thread_local buffers.
+    int32_t* const out_data = out.data();
+    const int32_t* const ctx_data = ctx.data();
+    parallel_for(threads, threads, [&](int, int) {
+      RoiReconstructor<int32_t>& r = reconstructor<int32_t>(scheme, h.padded_width, h.padded_height, h.levels);
+      for (int j; (j = next.fetch_add(1, std::memory_order_relaxed)) < jobs;) {
+        const int c = j / halves, k = j % halves;
+        RoiRequest sub = req;
+        sub.y = req.y + req.height * k / halves;
+        sub.height = req.y + req.height * (k + 1) / halves - sub.y;
+        const IntegerStoreSource all(store, part, c);
+        std::optional<ThresholdedSource<int32_t>> some;
+        if (norms) some.emplace(all, *norms, thresholds[c]);
+        const CoefficientSource<int32_t>& src = some ? static_cast<const CoefficientSource<int32_t>&>(*some) : all;
+        const size_t first_row = static_cast<size_t>(sub.y - req.y) << req.levels_up;
+        const PlaneView<int32_t> o{out_data + c * osize + first_row * ow, ow, ow, sub.height << req.levels_up};
+        if (context) r.reconstruct(src, sub, PlaneView<const int32_t>{ctx_data + c * csize, cw, cw, ch}, o);
+        else r.reconstruct(src, sub, o);
+      }
+    });
     if (h.color != ColorTransform::kNone) inverse_color(h.color, out.data(), out.data() + osize, out.data() + 2 * osize, osize);
     Image img;
     img.channel_names = h.channels;

@@ -53,12 +53,17 @@ struct UninitializedAllocator : std::allocator<T> {
   }
 };
 
-// One decoded channel of one tile, row-major, as wide and high as the tile
-// (edge tiles are smaller): int32 for integer-transform parts, float
-// otherwise; the other vector is empty. Decoders resize and fill it whole.
+// One decoded channel of one tile, row-major, as wide as the tile (edge
+// tiles are smaller): int32 for integer-transform parts, float otherwise;
+// the other vector is empty. It holds the tile's first `rows` rows: all of
+// them, but where a one-off window needed only the top of the tile (see
+// StoreReader::prefetch), and the codec can stop early (integer tiles).
 struct TileSamples {
+  static constexpr int kAllRows = 1 << 30;
   std::vector<int32_t, UninitializedAllocator<int32_t>> ints;
   std::vector<float, UninitializedAllocator<float>> floats;
+  int rows = kAllRows;
+  bool holds(int rows_needed) const { return rows >= rows_needed; }
 };
 
 class StoreReader {
@@ -81,8 +86,14 @@ class StoreReader {
   void read(int part, int channel, const Rect& r, int32_t* dst, std::ptrdiff_t dst_stride) const;
   // Decodes every tile these rectangles of these channels overlap, on all
   // cores, into the cache: a window's whole footprint at once keeps every
-  // core busy where rectangle-by-rectangle reads would not.
-  void prefetch(int part, const std::vector<int>& channels, const std::vector<Rect>& rects) const;
+  // core busy where rectangle-by-rectangle reads would not. top_rows_only:
+  // a tile the rectangles cover only the top of is decoded down to their
+  // last row, where the format can stop early (a compact store's integer
+  // tiles), and cached so; a later read that needs more rows decodes it
+  // again, whole. For one-off windows; streams of bands, whose next band
+  // needs the rest of those tiles, leave it false.
+  void prefetch(int part, const std::vector<int>& channels, const std::vector<Rect>& rects,
+                bool top_rows_only = false) const;
 
   // Tiles decoded since the last reset (a measure of random access).
   long long tiles_read() const { return tiles_read_.load(); }
@@ -104,10 +115,21 @@ class StoreReader {
   // channel of a tile at once may deliver the other channels too. Returns
   // the tiles it decoded, as tiles_read() counts them. Throws IoError.
   virtual long long decode(const std::vector<TileKey>& keys, const TileSink& deliver) const = 0;
+  // The same where only the first rows[i] rows (1..the tile's height) of
+  // tile keys[i] are needed: a format that can stop early delivers tiles
+  // of that many rows (TileSamples::rows); by default, whole tiles.
+  virtual long long decode_top_rows(const std::vector<TileKey>& keys, const std::vector<int>& rows,
+                                    const TileSink& deliver) const {
+    (void)rows;
+    return decode(keys, deliver);
+  }
 
  private:
-  // The tiles `keys`, from the cache or decoded now, in the same order.
-  std::vector<std::shared_ptr<const TileSamples>> tiles(const std::vector<TileKey>& keys) const;
+  // The tiles `keys`, from the cache or decoded now, in the same order,
+  // each holding at least its first rows[i] rows. Missing ones are decoded
+  // whole, or (top_rows_only) down to rows[i] where the format can.
+  std::vector<std::shared_ptr<const TileSamples>> tiles(const std::vector<TileKey>& keys, const std::vector<int>& rows,
+                                                        bool top_rows_only) const;
   template <class T>
   void read_rect(int part, int channel, const Rect& r, T* dst, std::ptrdiff_t stride) const;
 

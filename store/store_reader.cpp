@@ -41,27 +41,35 @@ const PartHeader& StoreReader::header(int part) const {
   return headers_[part];
 }
 
-std::vector<std::shared_ptr<const TileSamples>> StoreReader::tiles(const std::vector<TileKey>& keys) const {
+std::vector<std::shared_ptr<const TileSamples>> StoreReader::tiles(const std::vector<TileKey>& keys,
+                                                                  const std::vector<int>& rows,
+                                                                  bool top_rows_only) const {
   std::vector<std::shared_ptr<const TileSamples>> out(keys.size());
   std::vector<TileKey> missing;
+  std::vector<int> missing_rows;
   std::unordered_map<TileKey, size_t, TileKeyHash> slot;
   for (size_t i = 0; i < keys.size(); ++i) {
     out[i] = cache_.lookup<TileSamples>(keys[i]);
+    if (out[i] && !out[i]->holds(rows[i])) out[i].reset();  // cached by a window that needed less of it
     if (!out[i]) {
       missing.push_back(keys[i]);
+      missing_rows.push_back(rows[i]);
       slot.emplace(keys[i], i);
     }
   }
   if (missing.empty()) return out;
   // Each slot is written by one delivery only, so concurrent deliveries
   // from a format's decoding threads need no lock here.
-  tiles_read_ += decode(missing, [&](const TileKey& key, std::shared_ptr<const TileSamples> tile) {
+  const TileSink sink = [&](const TileKey& key, std::shared_ptr<const TileSamples> tile) {
     cache_.insert<TileSamples>(key, tile, (tile->ints.size() + tile->floats.size()) * 4);
     const auto it = slot.find(key);
     if (it != slot.end()) out[it->second] = std::move(tile);
-  });
-  for (const TileKey& k : missing)
-    if (!out[slot.at(k)]) throw IoError(name(), "internal: a tile was not decoded");
+  };
+  tiles_read_ += top_rows_only ? decode_top_rows(missing, missing_rows, sink) : decode(missing, sink);
+  for (size_t i = 0; i < missing.size(); ++i) {
+    const std::shared_ptr<const TileSamples>& t = out[slot.at(missing[i])];
+    if (!t || !t->holds(missing_rows[i])) throw IoError(name(), "internal: a tile was not decoded");
+  }
   return out;
 }
 
@@ -78,9 +86,13 @@ void StoreReader::read_rect(int part, int channel, const Rect& r, T* dst, std::p
   const int tx0 = r.x / ts, tx1 = (r.x + r.width - 1) / ts;
   const int ty0 = r.y / ts, ty1 = (r.y + r.height - 1) / ts;
   std::vector<TileKey> keys;
+  std::vector<int> rows;  // of each tile, from its top, that r covers
   for (int ty = ty0; ty <= ty1; ++ty)
-    for (int tx = tx0; tx <= tx1; ++tx) keys.push_back({part, tx, ty, channel});
-  const std::vector<std::shared_ptr<const TileSamples>> got = tiles(keys);
+    for (int tx = tx0; tx <= tx1; ++tx) {
+      keys.push_back({part, tx, ty, channel});
+      rows.push_back(std::min(ts, r.y + r.height - ty * ts));
+    }
+  const std::vector<std::shared_ptr<const TileSamples>> got = tiles(keys, rows, false);
   for (size_t i = 0; i < keys.size(); ++i) {
     const int tx = keys[i].tx, ty = keys[i].ty;
     const int tw = std::min(ts, h.padded_width - tx * ts);
@@ -109,20 +121,30 @@ void StoreReader::read(int part, int channel, const Rect& r, int32_t* dst, std::
   read_rect(part, channel, r, dst, dst_stride);
 }
 
-void StoreReader::prefetch(int part, const std::vector<int>& channels, const std::vector<Rect>& rects) const {
+void StoreReader::prefetch(int part, const std::vector<int>& channels, const std::vector<Rect>& rects,
+                           bool top_rows_only) const {
   const int ts = header(part).tile_size;
-  std::vector<TileKey> keys;
+  std::vector<std::pair<TileKey, int>> wanted;  // a tile, and the rows from its top a rectangle covers
   for (const Rect& r : rects) {
     if (r.width <= 0 || r.height <= 0) continue;
     for (int ty = r.y / ts; ty <= (r.y + r.height - 1) / ts; ++ty)
       for (int tx = r.x / ts; tx <= (r.x + r.width - 1) / ts; ++tx)
-        for (int c : channels) keys.push_back({part, tx, ty, c});
+        for (int c : channels) wanted.push_back({{part, tx, ty, c}, std::min(ts, r.y + r.height - ty * ts)});
   }
-  std::sort(keys.begin(), keys.end(), [](const TileKey& a, const TileKey& b) {
-    return std::tie(a.ty, a.tx, a.channel) < std::tie(b.ty, b.tx, b.channel);
+  // Sorted with the most rows first, so that each tile's first entry holds
+  // what every rectangle needs of it.
+  std::sort(wanted.begin(), wanted.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.first.ty, a.first.tx, a.first.channel, b.second) <
+           std::tie(b.first.ty, b.first.tx, b.first.channel, a.second);
   });
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-  tiles(keys);
+  std::vector<TileKey> keys;
+  std::vector<int> rows;
+  for (const auto& [key, n] : wanted)
+    if (keys.empty() || !(keys.back() == key)) {
+      keys.push_back(key);
+      rows.push_back(n);
+    }
+  tiles(keys, rows, top_rows_only);
 }
 
 }  // namespace lw

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, ASan + UBSan, build-fuzz/: only the
 # libraries they need) and runs each for SECONDS (default 60).
-# Usage: tools/fuzz.sh [SECONDS] [TARGET...]   TARGET: store image contours curve
+# Usage: tools/fuzz.sh [SECONDS] [TARGET...]   TARGET: store codec image contours curve
 # Each run starts from tests/fuzz/<target>/corpus/ plus what earlier runs
 # kept (build-fuzz/corpus/<target>/). A crash (sanitizer report, deadly
 # signal, uncaught exception) stops the target, leaves its input in
@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(store image contours curve)
+[ ${#targets[@]} -gt 0 ] || targets=(store codec image contours curve)
 dir=${FUZZ_BUILD_DIR:-build-fuzz}  # a fresh folder measures a clean build
 CC=clang CXX=clang++ cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLENSWAVE_FUZZ=ON \
   -DLENSWAVE_TESTS=OFF -DLENSWAVE_BENCH=OFF -DLENSWAVE_VIEWER=OFF >/dev/null

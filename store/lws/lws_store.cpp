@@ -1,6 +1,7 @@
 #include "store/lws/lws_store.h"
 
 #include <algorithm>
+#include <atomic>
 #include <condition_variable>
 #include <cstring>
 #include <deque>
@@ -233,18 +234,28 @@ LwsStoreReader::LwsStoreReader(std::shared_ptr<const ByteSource> source, size_t 
 LwsStoreReader::~LwsStoreReader() = default;
 
 long long LwsStoreReader::decode(const std::vector<TileKey>& keys, const TileSink& deliver) const {
-  const auto one = [&](const TileKey& k, const std::vector<uint8_t>& bytes) {
+  return decode_top_rows(keys, std::vector<int>(keys.size(), TileSamples::kAllRows), deliver);
+}
+
+long long LwsStoreReader::decode_top_rows(const std::vector<TileKey>& keys, const std::vector<int>& rows,
+                                          const TileSink& deliver) const {
+  const auto one = [&](const TileKey& k, const std::vector<uint8_t>& bytes, int rows_wanted) {
     const PartHeader& h = header(k.part);
     const int ts = h.tile_size;
     const int tw = std::min(ts, h.padded_width - k.tx * ts), th = std::min(ts, h.padded_height - k.ty * ts);
     auto tile = std::make_shared<TileSamples>();
     try {
       if (h.transform == TransformKind::kInteger) {
-        tile->ints.resize(static_cast<size_t>(tw) * th);
-        decode_int_tile(bytes.data(), bytes.size(), tw, th, tile->ints.data(), tw);
+        // Integer tiles decode row by row: a window that covers only the
+        // top of a tile stops there.
+        const int n = std::clamp(rows_wanted, 1, th);
+        tile->ints.resize(static_cast<size_t>(tw) * n);
+        decode_int_tile_rows(bytes.data(), bytes.size(), tw, th, n, tile->ints.data(), tw);
+        tile->rows = n;
       } else {
         tile->floats.resize(static_cast<size_t>(tw) * th);
         decode_float_tile(bytes.data(), bytes.size(), tw, th, tile->floats.data(), tw);
+        tile->rows = th;
       }
     } catch (const CodecError& e) {
       throw IoError(name(), "tile " + std::to_string(k.tx) + "," + std::to_string(k.ty) + " channel " +
@@ -264,6 +275,7 @@ long long LwsStoreReader::decode(const std::vector<TileKey>& keys, const TileSin
   for (const TileKey& k : keys) batch.push_back({k.part, k.tx, k.ty, k.channel});
   container_->fetch_index(batch);
   std::vector<std::vector<uint8_t>> blobs;
+  std::vector<int> order;
   size_t begin = 0;
   while (begin < keys.size()) {
     size_t end = begin;
@@ -276,13 +288,24 @@ long long LwsStoreReader::decode(const std::vector<TileKey>& keys, const TileSin
     }
     container_->read_blobs(batch, &blobs);
     const int count = static_cast<int>(end - begin);
-    // Many tiles (a context, a deep window, a prefetch): on all cores.
-    if (count >= 8)
-      parallel_for(count, 0, [&](int b, int e) {
-        for (int i = b; i < e; ++i) one(keys[begin + i], blobs[i]);
+    // Many tiles (a context, a deep window, a prefetch): on all cores,
+    // each thread taking the next tile as it finishes one, the largest
+    // blobs first (tiles differ in cost many times over: an all-zero tile
+    // is one byte, a coarse band's a few bits a value), so that the threads
+    // finish together.
+    const int threads = std::min(count, hardware_threads());
+    if (count >= 4 && threads > 1) {
+      order.resize(static_cast<size_t>(count));
+      for (int i = 0; i < count; ++i) order[i] = i;
+      std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return blobs[a].size() > blobs[b].size(); });
+      std::atomic<int> next{0};
+      parallel_for(threads, threads, [&](int, int) {
+        for (int i; (i = next.fetch_add(1, std::memory_order_relaxed)) < count;)
+          one(keys[begin + order[i]], blobs[order[i]], rows[begin + order[i]]);
       });
-    else
-      for (int i = 0; i < count; ++i) one(keys[begin + i], blobs[i]);
+    } else {
+      for (int i = 0; i < count; ++i) one(keys[begin + i], blobs[i], rows[begin + i]);
+    }
     begin = end;
   }
   return static_cast<long long>(keys.size());

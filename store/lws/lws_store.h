@@ -48,6 +48,8 @@ class LwsStoreReader : public StoreReader {
 
  protected:
   long long decode(const std::vector<TileKey>& keys, const TileSink& deliver) const override;
+  long long decode_top_rows(const std::vector<TileKey>& keys, const std::vector<int>& rows,
+                            const TileSink& deliver) const override;
 
  private:
   std::unique_ptr<ContainerReader> container_;

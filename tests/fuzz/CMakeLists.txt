@@ -1,12 +1,12 @@
 # The fuzz targets (fuzz_targets.h) as a library, linked into one libFuzzer
 # program per target when LENSWAVE_FUZZ is on (clang; tools/fuzz.sh) and
 # into the corpus/regression replay test of the ordinary builds.
-add_library(lenswave_fuzz_targets STATIC fuzz_contours.cpp fuzz_curve.cpp fuzz_image.cpp fuzz_input.cpp fuzz_store.cpp)
+add_library(lenswave_fuzz_targets STATIC fuzz_contours.cpp fuzz_codec.cpp fuzz_curve.cpp fuzz_image.cpp fuzz_input.cpp fuzz_store.cpp)
 target_include_directories(lenswave_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lenswave_fuzz_targets PUBLIC lenswave_pipeline lenswave_tiling_files lenswave_curve_files)
+target_link_libraries(lenswave_fuzz_targets PUBLIC lenswave_pipeline lenswave_codec lenswave_tiling_files lenswave_curve_files)
 
 if(LENSWAVE_FUZZ)
-  foreach(target store image contours curve)
+  foreach(target store codec image contours curve)
     add_executable(fuzz_${target} fuzz_main.cpp)
     target_compile_definitions(fuzz_${target} PRIVATE LENSWAVE_FUZZ_TARGET=fuzz_${target})
     target_link_libraries(fuzz_${target} PRIVATE lenswave_fuzz_targets)

@@ -90,6 +90,7 @@ struct Named {
   Target target;
 };
 const Named kTargets[] = {{"store", lw::fuzz::fuzz_store},
+                          {"codec", lw::fuzz::fuzz_codec},
                           {"image", lw::fuzz::fuzz_image},
                           {"contours", lw::fuzz::fuzz_contours},
                           {"curve", lw::fuzz::fuzz_curve}};

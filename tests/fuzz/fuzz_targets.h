@@ -21,6 +21,12 @@ namespace lw::fuzz {
 // and roi do.
 int fuzz_store(const uint8_t* data, size_t size);
 
+// An integer tile blob of the compact store's codec (the first three bytes:
+// width, height and rows wanted, each modulo 64, plus 1) through
+// decode_int_tile and decode_int_tile_rows: the cut decode must match the
+// whole one's rows and write nothing else.
+int fuzz_codec(const uint8_t* data, size_t size);
+
 // An image (PNG, TIFF, EXR, NIfTI, ... by content) through the build's
 // input path: open_slices, every row of every slice, and read_image.
 int fuzz_image(const uint8_t* data, size_t size);

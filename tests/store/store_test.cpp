@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <random>
 
@@ -131,6 +132,70 @@ TEST(Store, WindowsKeepAFractionOfCoefficients) {
   EXPECT_EQ(all.planes, all_ctx.planes);  // the same samples through the same kernels: bit-identical
   EXPECT_NE(some.planes, all_ctx.planes);
   EXPECT_THROW(reconstruct_roi(*store, 0, req, 0.0), IoError);
+}
+
+// A one-off window's prefetch (top_rows_only) decodes the tiles its
+// rectangles cover only the top of down to their last row, and caches them
+// so; a later read that needs more of such a tile decodes it again. Every
+// read gives the samples of a whole decode, over many random rectangles,
+// with and without the cache emptied between them.
+TEST(Store, PrefetchOfTopRowsDecodesOnlyThoseAndStaysExact) {
+  const std::string dir = test::temp_dir("store_top_rows");
+  const int W = 333, H = 270;
+  Image img = test::noise_image(W, H, {"R", "G", "B"}, PixelType::kUInt8, 8);
+  for (int c = 0; c < 3; ++c)  // smooth with some noise: several of the codec's modes
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        float& v = img.plane(c)[static_cast<size_t>(y) * W + x];
+        v = std::floor(100 + 80 * std::sin(x * 0.03f + c) * std::cos(y * 0.02f) + v / 16);
+      }
+  write_image(dir + "/t.png", img, PixelType::kUInt8);
+  StoreBuildOptions so;
+  so.build.levels = 3;
+  build_store(*open_slices({dir + "/t.png"}), dir + "/t.lws", so);
+  const auto whole = open_store(dir + "/t.lws");
+  const PartHeader& h = whole->header(0);
+  ASSERT_EQ(h.transform, TransformKind::kInteger);
+  const int PW = h.padded_width, PH = h.padded_height, ts = h.tile_size;
+  std::vector<std::vector<int32_t>> ref(3, std::vector<int32_t>(static_cast<size_t>(PW) * PH));
+  for (int c = 0; c < 3; ++c) whole->read(0, c, {0, 0, PW, PH}, ref[c].data(), PW);
+  const auto store = open_store(dir + "/t.lws");
+  std::mt19937 rng(21);
+  int partial = 0;
+  for (int i = 0; i < 200; ++i) {
+    if (i % 3 == 0) store->clear_cache();
+    const auto rect = [&] {
+      const int w = 1 + static_cast<int>(rng() % 150), hh = 1 + static_cast<int>(rng() % 150);
+      const int x = static_cast<int>(rng() % (PW - std::min(w, PW) + 1)), y = static_cast<int>(rng() % (PH - std::min(hh, PH) + 1));
+      return Rect{x, y, std::min(w, PW), std::min(hh, PH)};
+    };
+    const Rect a = rect(), b = rect();
+    const int c = static_cast<int>(rng() % 3);
+    store->prefetch(0, {0, 1, 2}, {a}, /*top_rows_only=*/true);
+    // The tiles of a's last tile row hold just the rows a covers of them.
+    const int ty = (a.y + a.height - 1) / ts;
+    const auto tile = store->cache().lookup<TileSamples>({0, a.x / ts, ty, c});
+    ASSERT_TRUE(tile);
+    const int th = std::min(ts, PH - ty * ts);
+    if (i % 3 == 0) {
+      EXPECT_EQ(tile->rows, std::min(th, a.y + a.height - ty * ts));
+    }
+    partial += tile->rows < th;
+    for (const Rect& r : {a, b}) {  // b: a read needing any rows of any tile
+      std::vector<int32_t> got(static_cast<size_t>(r.width) * r.height);
+      store->read(0, c, r, got.data(), r.width);
+      for (int y = 0; y < r.height; ++y)
+        ASSERT_TRUE(std::equal(got.begin() + static_cast<size_t>(y) * r.width,
+                               got.begin() + static_cast<size_t>(y + 1) * r.width,
+                               ref[c].begin() + static_cast<size_t>(r.y + y) * PW + r.x))
+            << "rect " << r.x << "," << r.y << " " << r.width << "x" << r.height << " row " << y << " (try " << i << ")";
+    }
+  }
+  EXPECT_GT(partial, 50);  // the cut happened, most times
+  // Without top_rows_only, whole tiles.
+  store->clear_cache();
+  store->prefetch(0, {0}, {{0, 0, 10, 3}});
+  EXPECT_EQ(store->cache().lookup<TileSamples>({0, 0, 0, 0})->rows, ts);
 }
 
 std::vector<uint8_t> file_bytes(const std::string& path) {
