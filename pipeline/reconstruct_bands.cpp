@@ -182,10 +182,17 @@ void reconstruct_roi_bands(const StoreReader& store, int part, const RoiRequest&
                       req.y <= (h.padded_height >> req.level) - req.height;
   // The whole window: its own error for a request outside the store.
   if (!inside || band_rows >= req.height) return sink(0, reconstruct_roi(store, part, req, 1));
+  // Each band's tiles whole first: a window alone decodes only the top of
+  // the tiles it covers only the top of, and the next band would decode
+  // those again for the rest.
+  const RoiReconstructor<float> plan(BalancedScheme::of(h.filter), h.padded_width, h.padded_height, h.levels);
+  std::vector<int> channels(h.channels.size());
+  for (size_t c = 0; c < channels.size(); ++c) channels[c] = static_cast<int>(c);
   for (int y = 0; y < req.height; y += band_rows) {
     RoiRequest sub = req;
     sub.y = req.y + y;
     sub.height = std::min(band_rows, req.height - y);
+    if (h.layout == Layout::kBalanced) store.prefetch(part, channels, plan.footprint(sub, false));
     sink(y << req.levels_up, reconstruct_roi(store, part, sub, 1));
   }
 }

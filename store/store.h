@@ -24,34 +24,13 @@
 #include "store/part_header.h"
 #include "store/tile_cache.h"
 #include "wavelet/roi.h"
+#include "wavelet/scratch.h"
 
 namespace lw {
 
 class TilePartReader;
 
 constexpr size_t kDefaultTileCacheBytes = 256u << 20;
-
-// A vector's allocator whose resize() leaves new samples unset: a decoder
-// writes every sample of its tile, and zeroing them first was a pass over
-// every decoded coefficient (5-7% of a whole-level reconstruct).
-template <class T>
-struct UninitializedAllocator : std::allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = UninitializedAllocator<U>;
-  };
-  UninitializedAllocator() = default;
-  template <class U>
-  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... A>
-  void construct(U* p, A&&... a) {
-    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
-  }
-};
 
 // One decoded channel of one tile, row-major, as wide as the tile (edge
 // tiles are smaller): int32 for integer-transform parts, float otherwise;

@@ -10,6 +10,7 @@
 
 #include "wavelet/kernel_of.h"
 #include "wavelet/plane.h"
+#include "wavelet/scratch.h"
 
 namespace lw {
 
@@ -71,7 +72,8 @@ class RoiReconstructor {
   const BalancedScheme* scheme_;
   int width_, height_, levels_;
   std::vector<KernelFor<T>> kernels_;
-  std::vector<T> cur_, next_, detail_, half_;
+  // Each written whole before it is read.
+  UninitializedVector<T> cur_, next_, detail_, half_;
 };
 
 }  // namespace lw
