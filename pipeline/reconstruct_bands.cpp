@@ -1,7 +1,6 @@
 #include "pipeline/reconstruct_bands.h"
 
 #include <algorithm>
-#include <future>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -55,31 +54,12 @@ void stream_bands(const StoreReader& store, int part, int level, int band_rows, 
   band.pixel_type = h.pixel_type;
   band.width = size.width;
   std::vector<int32_t> ints;  // integer parts: the band before the colour transform
-  const auto band_at = [&](int y0) { return RoiRequest{level, 0, y0, size.width, std::min(band_rows, size.height - y0), 0}; };
-  // The next band's tiles are decoded (on the pool, from a thread of its
-  // own) while this band is transformed and handed to the sink, which run
-  // on this thread alone: the cores would otherwise wait for each other.
-  // Waited for before anything leaves this scope, a throw included.
-  std::future<void> next;
-  struct Wait {
-    std::future<void>& f;
-    ~Wait() {
-      if (f.valid()) f.wait();
-    }
-  } wait_next{next};
-  const auto prefetch = [&](int y0) {
-    return std::async(std::launch::async, [&store, part, &channels, rects = roi.footprint(band_at(y0), false)] {
-      store.prefetch(part, channels, rects);
-    });
-  };
-  if (size.height > 0) next = prefetch(0);
   for (int y0 = 0; y0 < size.height; y0 += band_rows) {
-    const RoiRequest req = band_at(y0);
+    const RoiRequest req{level, 0, y0, size.width, std::min(band_rows, size.height - y0), 0};
     band.height = req.height;
     const size_t n = static_cast<size_t>(band.width) * band.height;
     band.planes.resize(n * C);
-    next.get();  // this band's tiles (and its decoding errors)
-    if (y0 + band_rows < size.height) next = prefetch(y0 + band_rows);
+    store.prefetch(part, channels, roi.footprint(req, false));
     if constexpr (std::is_same_v<T, int32_t>) {
       ints.resize(n * C);
       for (int c = 0; c < C; ++c)
