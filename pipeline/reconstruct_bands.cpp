@@ -9,12 +9,33 @@
 #include "pipeline/reconstruct.h"
 #include "pipeline/source_errors.h"
 #include "wavelet/color_transform.h"
+#include "wavelet/parallel.h"
 #include "wavelet/roi.h"
 
 namespace lw {
 namespace {
 
 bool streams(const PartHeader& h) { return h.layout == Layout::kBalanced && h.fit == Fit::kPad; }
+
+// The rectangles cut by columns into parts of about shares[i] of each
+// one's width (shares summing to 1), at tile boundaries, so that no tile
+// falls in two parts of one rectangle.
+std::vector<std::vector<Rect>> column_parts(const std::vector<Rect>& rects, int tile, const std::vector<double>& shares) {
+  std::vector<std::vector<Rect>> parts(shares.size());
+  for (const Rect& r : rects) {
+    int x0 = r.x;
+    double at = 0;
+    for (size_t i = 0; i < shares.size(); ++i) {
+      at += shares[i];
+      int x1 = i + 1 == shares.size() ? r.x + r.width : r.x + static_cast<int>(r.width * at);
+      x1 = std::clamp((x1 + tile / 2) / tile * tile, x0, r.x + r.width);
+      if (i + 1 == shares.size()) x1 = r.x + r.width;
+      if (x1 > x0) parts[i].push_back({x0, r.y, x1 - x0, r.height});
+      x0 = x1;
+    }
+  }
+  return parts;
+}
 
 // The whole-image path, handed out by bands (layouts and fits that the
 // query windows do not cover).
@@ -54,21 +75,46 @@ void stream_bands(const StoreReader& store, int part, int level, int band_rows, 
   band.pixel_type = h.pixel_type;
   band.width = size.width;
   std::vector<int32_t> ints;  // integer parts: the band before the colour transform
-  for (int y0 = 0; y0 < size.height; y0 += band_rows) {
-    const RoiRequest req{level, 0, y0, size.width, std::min(band_rows, size.height - y0), 0};
-    band.height = req.height;
+  const auto band_at = [&](int y0) {
+    return RoiRequest{level, 0, y0, size.width, std::min(band_rows, size.height - y0), 0};
+  };
+  const auto transform = [&](const RoiRequest& req) {
     const size_t n = static_cast<size_t>(band.width) * band.height;
-    band.planes.resize(n * C);
-    store.prefetch(part, channels, roi.footprint(req, false));
     if constexpr (std::is_same_v<T, int32_t>) {
       ints.resize(n * C);
       for (int c = 0; c < C; ++c)
         roi.reconstruct(sources[c], req, PlaneView<int32_t>{ints.data() + c * n, band.width, band.width, band.height});
       if (h.color != ColorTransform::kNone) inverse_color(h.color, ints.data(), ints.data() + n, ints.data() + 2 * n, n);
-      std::copy(ints.begin(), ints.end(), band.planes.begin());
+      std::copy(ints.begin(), ints.begin() + static_cast<std::ptrdiff_t>(n * C), band.planes.begin());
     } else {
       for (int c = 0; c < C; ++c)
         roi.reconstruct(sources[c], req, PlaneView<float>{band.plane(c), band.width, band.width, band.height});
+    }
+  };
+  // The next band's tiles are decoded while this band is transformed (the
+  // transform runs on one thread; alone, it left the other cores idle): the
+  // other threads start on their columns of its footprint at once, this one
+  // transforms, then decodes the columns left to it. The transform is the
+  // smaller part of a band's work, so on 2 cores this thread takes 40% of
+  // the columns and both finish about together; on more, none.
+  const int threads = hardware_threads();
+  std::vector<double> shares(threads, 1.0 / std::max(1, threads - 1));
+  if (threads == 2) shares = {0.4, 0.6};
+  else if (threads > 2) shares[0] = 0;
+  if (size.height > 0) store.prefetch(part, channels, roi.footprint(band_at(0), false));
+  for (int y0 = 0; y0 < size.height; y0 += band_rows) {
+    const RoiRequest req = band_at(y0);
+    band.height = req.height;
+    band.planes.resize(static_cast<size_t>(band.width) * band.height * C);
+    if (threads > 1 && y0 + band_rows < size.height) {
+      const std::vector<std::vector<Rect>> parts =
+          column_parts(roi.footprint(band_at(y0 + band_rows), false), h.tile_size, shares);
+      parallel_for(threads, threads, [&](int t, int) {
+        if (t == 0) transform(req);
+        store.prefetch(part, channels, parts[t]);
+      });
+    } else {
+      transform(req);
     }
     sink(y0, band);
   }
