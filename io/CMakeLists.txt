@@ -8,9 +8,11 @@ add_library(lenswave_io STATIC
   gdal_io.cpp
   gdal_slice_source.cpp
   image_backend.cpp
+  background_band_writer.cpp
   image_band_writer.cpp
   image_io.cpp
   module_loader.cpp
+  png_reader.cpp
   pnm_reader.cpp
   slice_source.cpp
   tiff_row_sink.cpp
@@ -37,6 +39,19 @@ set_property(TARGET lenswave_oiio APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_S
 target_compile_definitions(lenswave_io PRIVATE LENSWAVE_OIIO_MODULE_BUILD_PATH="$<TARGET_FILE:lenswave_oiio>")
 add_dependencies(lenswave_io lenswave_oiio)
 install(TARGETS lenswave_oiio LIBRARY DESTINATION lib/lenswave)
+
+# The PNG reader's libpng (Debian libpng-dev) in a module of its own, loaded
+# on the first PNG (io/png_reader.h says why it is not linked in).
+add_library(lenswave_png MODULE png_module.cpp)
+target_include_directories(lenswave_png PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(lenswave_png PRIVATE PNG::PNG)
+set_target_properties(lenswave_png PROPERTIES OUTPUT_NAME lenswave_png PREFIX "lib"
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/cli CXX_VISIBILITY_PRESET hidden)
+target_link_options(lenswave_png PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/png_module.map)
+set_property(TARGET lenswave_png APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/png_module.map)
+target_compile_definitions(lenswave_io PRIVATE LENSWAVE_PNG_MODULE_BUILD_PATH="$<TARGET_FILE:lenswave_png>")
+add_dependencies(lenswave_io lenswave_png)
+install(TARGETS lenswave_png LIBRARY DESTINATION lib/lenswave)
 
 # The GDAL backend (Debian libgdal-dev), loaded on first use as the OIIO one.
 find_package(GDAL CONFIG REQUIRED)

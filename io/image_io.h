@@ -10,8 +10,9 @@
 
 namespace lw {
 
-// Opens an image file for reading (PGM/PPM with libnetpbm where it reads
-// what OIIO would, io/pnm_reader.h), after the checks that give a one-line
+// Opens an image file for reading (PGM/PPM with libnetpbm, grey and RGB PNG
+// with libpng, where they read what OIIO would: io/pnm_reader.h,
+// io/png_reader.h), after the checks that give a one-line
 // reason: no such file, a folder, unreadable, empty (0 bytes), not an image
 // OpenImageIO can read, an unsupported sample type, or a file whose data
 // cannot hold the pixels it declares (see plausible_size). Throws IoError.
