@@ -180,15 +180,25 @@ void unlift_rows(int32_t* v, int w, int h, std::ptrdiff_t stride, int levels, st
     for (int l = k - 1; l >= 0; --l) unlift_row(v + y * stride, lengths[l], tmp.data());
 }
 
-inline int bit_length(uint32_t x) { return x == 0 ? 0 : 32 - __builtin_clz(x); }
-inline uint32_t magnitude(int32_t v) { return v < 0 ? 0u - to_u32(v) : to_u32(v); }
-
-// A quick stand-in for the coded size: the bits of every magnitude.
+// A quick stand-in for the coded size: the bits of every magnitude. The
+// bit length of |x| is the exponent field of double(x) less 1022 (x != 0;
+// 0 for 0): exact for every int32, INT32_MIN included, and a loop the
+// compiler vectorises. (The clz-and-test form was a fifth of a build's CPU:
+// scalar, with two data-dependent branches per value, whose outcomes are
+// coin flips in detail bands.)
 uint64_t magnitude_bits(const int32_t* v, int w, int h, std::ptrdiff_t stride) {
-  uint64_t bits = 0;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) bits += bit_length(magnitude(v[y * stride + x]));
-  return bits;
+  uint64_t exponents = 0, nonzero = 0;
+  for (int y = 0; y < h; ++y) {
+    const int32_t* row = v + y * stride;
+    for (int x = 0; x < w; ++x) {
+      const double d = row[x];
+      uint64_t b;
+      std::memcpy(&b, &d, sizeof b);
+      exponents += (b >> 52) & 0x7ff;
+      nonzero += row[x] != 0;
+    }
+  }
+  return exponents - 1022 * nonzero;
 }
 
 void put_varint(uint32_t n, std::vector<uint8_t>* out) {

@@ -13,10 +13,12 @@
 #include <random>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "codec/coefficient_codec.h"
 #include "codec/testing/lifting53.h"
+#include "tests/codec/fixtures/encoder_hashes.h"
 #include "tests/codec/fixtures/fixture_tiles.h"
 
 namespace lw {
@@ -513,6 +515,63 @@ TEST(CoefficientCodec, DecodesOlderCodecsBlobsExactly) {
   EXPECT_EQ(check_fixture_blobs("main_blobs.bin"), (std::set<int>{0, 1, 2, 3, 4, 6, 7}));
   const std::set<int> modes = check_fixture_blobs("fine_blobs.bin");
   EXPECT_TRUE(modes.count(1 | 8) && modes.count(2 | 8)) << modes.size();
+}
+
+// The encoder still codes the fixture tiles into exactly the blobs of
+// fine_blobs.bin (the codec with half-octave tokens, whose format is this
+// one's): encoder speed-ups keep every store's bytes. (A deliberate format
+// change regenerates the file with make_main_blobs.cpp.)
+TEST(CoefficientCodec, EncodesTheFixtureTilesIntoTheSameBytes) {
+  const std::string path = std::string(LENSWAVE_SOURCE_DIR) + "/tests/codec/fixtures/fine_blobs.bin";
+  FILE* f = std::fopen(path.c_str(), "rb");
+  ASSERT_NE(f, nullptr) << path;
+  std::vector<uint8_t> bytes;
+  for (int c; (c = std::fgetc(f)) != EOF;) bytes.push_back(static_cast<uint8_t>(c));
+  std::fclose(f);
+  int records = 0;
+  for (size_t at = 0; at + 10 <= bytes.size(); ++records) {
+    const uint8_t* r = bytes.data() + at;
+    const int kind = r[0], seed = r[1], w = r[2] | r[3] << 8, h = r[4] | r[5] << 8;
+    const size_t n = r[6] | r[7] << 8 | r[8] << 16 | static_cast<size_t>(r[9]) << 24;
+    ASSERT_LE(at + 10 + n, bytes.size());
+    const std::vector<uint8_t> recorded(r + 10, r + 10 + n);
+    // Coded from a strided copy, as the store writer's tiles are not.
+    const std::vector<int32_t> v = fixtures::fixture_tile(kind, w, h, static_cast<uint32_t>(seed));
+    std::vector<int32_t> strided(static_cast<size_t>(w + 3) * h, 12345);
+    for (int y = 0; y < h; ++y) std::copy_n(v.begin() + static_cast<size_t>(y) * w, w, strided.begin() + static_cast<size_t>(y) * (w + 3));
+    for (const auto& [data, stride] : {std::pair<const int32_t*, int>{v.data(), w}, {strided.data(), w + 3}}) {
+      std::vector<uint8_t> blob;
+      encode_int_tile(data, w, h, stride, &blob);
+      EXPECT_EQ(blob, recorded) << "kind " << kind << " seed " << seed << " " << w << "x" << h << " stride " << stride;
+    }
+    at += 10 + n;
+  }
+  EXPECT_EQ(records, fixtures::kKinds * 2 * 6);
+}
+
+// And 864 more tiles (every kind, 8 seeds, 12 sizes) code into the bytes
+// main's encoder gave them (encoder_hashes.txt, make_encoder_hashes.cpp):
+// the size estimates that choose each tile's mode are exact too.
+TEST(CoefficientCodec, EncodesManyTilesAsMainsEncoderDid) {
+  const std::string path = std::string(LENSWAVE_SOURCE_DIR) + "/tests/codec/fixtures/encoder_hashes.txt";
+  FILE* f = std::fopen(path.c_str(), "r");
+  ASSERT_NE(f, nullptr) << path;
+  int kind, seed, w, h, records = 0, differing = 0;
+  size_t size;
+  unsigned long long hash;
+  while (std::fscanf(f, "%d %d %d %d %zu %llx", &kind, &seed, &w, &h, &size, &hash) == 6) {
+    ++records;
+    const std::vector<int32_t> v = fixtures::fixture_tile(kind, w, h, static_cast<uint32_t>(100 + seed));
+    std::vector<uint8_t> blob;
+    encode_int_tile(v.data(), w, h, w, &blob);
+    const bool same = blob.size() == size && fixtures::fnv1a(blob) == hash;
+    differing += !same;
+    EXPECT_TRUE(same) << "kind " << kind << " seed " << seed << " " << w << "x" << h << ": " << blob.size()
+                      << " bytes, mode " << int{blob[0]} << " (main's: " << size << " bytes)";
+  }
+  std::fclose(f);
+  EXPECT_EQ(records, fixtures::kKinds * fixtures::kHashSeeds * 12);
+  EXPECT_EQ(differing, 0);
 }
 
 // --- float tiles --------------------------------------------------------------
