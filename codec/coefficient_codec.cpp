@@ -116,20 +116,27 @@ inline int64_t floor_quarter(int64_t a) { return a >> 2; }
 inline int32_t add_mod(int32_t a, int64_t b) { return to_i32(to_u32(a) + static_cast<uint32_t>(static_cast<uint64_t>(b))); }
 inline int32_t sub_mod(int32_t a, int64_t b) { return to_i32(to_u32(a) - static_cast<uint32_t>(static_cast<uint64_t>(b))); }
 
-// One step on x[0..n) (n >= 2), through tmp (n values).
-void lift_row(int32_t* x, int n, int32_t* tmp) {
+// floor((a + b) / 2) and floor((a + b + 2) / 4) of int32 values, exact
+// (the int64 sums' results) in int32 arithmetic, which vectorises: a = 2p
+// + r, b = 2q + s gives p + q + floor((r + s) / 2), and likewise by 4.
+inline int32_t floor_half_sum(int32_t a, int32_t b) { return (a >> 1) + (b >> 1) + (a & b & 1); }
+inline int32_t floor_quarter_sum(int32_t a, int32_t b) { return (a >> 2) + (b >> 2) + (((a & 3) + (b & 3) + 2) >> 2); }
+
+// One step on x[0..n) (n >= 2), through tmp (n values): the edges peeled
+// off the loops, so that they vectorise.
+void lift_row(int32_t* __restrict x, int n, int32_t* __restrict tmp) {
   const int nl = (n + 1) / 2, nh = n / 2;
-  int32_t* lo = tmp;
-  int32_t* hi = tmp + nl;
-  for (int i = 0; i < nh; ++i) {
-    const int64_t e0 = x[2 * i], e1 = 2 * i + 2 < n ? x[2 * i + 2] : x[2 * i];
-    hi[i] = sub_mod(x[2 * i + 1], floor_half(e0 + e1));
+  int32_t* __restrict lo = tmp;
+  int32_t* __restrict hi = tmp + nl;
+  for (int i = 0; i + 1 < nh; ++i) hi[i] = to_i32(to_u32(x[2 * i + 1]) - to_u32(floor_half_sum(x[2 * i], x[2 * i + 2])));
+  {  // the last odd: e1 mirrored (x[2i]) where the row ends after it
+    const int i = nh - 1;
+    const int32_t e1 = 2 * i + 2 < n ? x[2 * i + 2] : x[2 * i];
+    hi[i] = to_i32(to_u32(x[2 * i + 1]) - to_u32(floor_half_sum(x[2 * i], e1)));
   }
-  for (int i = 0; i < nl; ++i) {
-    const int64_t d0 = i > 0 ? hi[i - 1] : hi[0];
-    const int64_t d1 = i < nh ? hi[i] : hi[nh - 1];
-    lo[i] = add_mod(x[2 * i], floor_quarter(d0 + d1 + 2));
-  }
+  lo[0] = to_i32(to_u32(x[0]) + to_u32(floor_quarter_sum(hi[0], hi[0])));
+  for (int i = 1; i < nh; ++i) lo[i] = to_i32(to_u32(x[2 * i]) + to_u32(floor_quarter_sum(hi[i - 1], hi[i])));
+  if (nl > nh) lo[nh] = to_i32(to_u32(x[2 * nh]) + to_u32(floor_quarter_sum(hi[nh - 1], hi[nh - 1])));
   std::copy_n(tmp, n, x);
 }
 

@@ -17,8 +17,10 @@ void pad_integer_row(const float* row, int W, int PW, int C, ColorTransform colo
   for (int c = 0; c < C; ++c) {
     int32_t* p = padded + static_cast<size_t>(c) * PW;
     const float* r = row + static_cast<size_t>(c) * W;
+    // nearbyint rounds as lrint does (to nearest, ties to even) but is
+    // inlined and vectorised (lrint was a call into libm per sample).
     for (int x = 0; x < W; ++x) {
-      p[x] = static_cast<int32_t>(std::lrint(r[x]));
+      p[x] = static_cast<int32_t>(std::nearbyint(r[x]));
       vlo = std::min(vlo, p[x]);
       vhi = std::max(vhi, p[x]);
     }
