@@ -2,9 +2,14 @@
 // k is converted, compressed (PIZ/ZIP, deflate) and written, the caller
 // reconstructs band k + 1, so that a reconstruct's wall time tends to the
 // larger of the two rather than their sum. The file is byte for byte what
-// ImageBandWriter writes; one band more is held (the copy being written).
+// ImageBandWriter writes; one band more is held (the copy being written),
+// and a thread with a 1 MiB stack. Under an address-space limit (RLIMIT_AS)
+// it writes on the caller's thread instead, as ImageBandWriter.
 #pragma once
-#include <future>
+#include <pthread.h>
+
+#include <exception>
+#include <string>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,11 +36,15 @@ class BackgroundBandWriter {
   void commit();
 
  private:
-  void wait();
+  void wait();  // for the write under way; rethrows its error
+  static void* run(void* self);
 
   std::unique_ptr<ImageBandWriter> writer_;
-  Image pending_;             // the band being written
-  std::future<void> writing_; // its write, when one is under way
+  Image pending_;       // the band being written
+  pthread_t thread_{};  // writing it, while running_
+  bool running_ = false;
+  bool background_ = true;    // false under an address-space limit: writes on the caller's thread
+  std::exception_ptr error_;  // the last write's, until wait() throws it
 };
 
 }  // namespace lw

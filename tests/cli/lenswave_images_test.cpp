@@ -80,9 +80,12 @@ TEST(CliImages, StoreCommandsDoNotLoadOpenImageIO) {
   EXPECT_FALSE(maps_oiio("reconstruct " + s + " --level 1 -o " + dir() + "/l1.exr"));
   EXPECT_FALSE(maps_oiio("roi " + s + " --context-level 3 --at 1,1 --levels 2 -o " + dir() + "/w.exr"));
   EXPECT_FALSE(maps_oiio("bench store " + s + " --context-level 3 --levels 2 --windows 4"));
-  // The check sees OpenImageIO where it is used: PNG in and out.
+  // Nor does a build from a grey or RGB PNG (libpng, io/png_reader.h).
+  EXPECT_FALSE(maps_oiio("build " + dir() + "/startup.png -o " + dir() + "/again.lws --quiet"));
+  // The check sees OpenImageIO where it is used: PNG out, PNG with alpha in.
   EXPECT_TRUE(maps_oiio("reconstruct " + s + " -o " + dir() + "/back.png"));
-  EXPECT_TRUE(maps_oiio("build " + dir() + "/startup.png -o " + dir() + "/again.lws --quiet"));
+  write_image(dir() + "/startup_rgba.png", noise(40, 30, {"R", "G", "B", "A"}, PixelType::kUInt8), PixelType::kUInt8);
+  EXPECT_TRUE(maps_oiio("build " + dir() + "/startup_rgba.png -o " + dir() + "/rgba.lws --quiet"));
 }
 
 TEST(CliImages, MissingModuleIsOneLineAndStoresStillWork) {
@@ -141,6 +144,21 @@ TEST(CliImages, BadInputsGiveTheReason) {
     const auto r = with_env("ASAN_OPTIONS=detect_leaks=0", cut);
     expect_one_line(r, "cut.png: ");
     EXPECT_NE(r.second.find("truncated or corrupt"), std::string::npos) << r.second;
+    EXPECT_EQ(r.second.find("libpng error"), std::string::npos) << r.second;
+    EXPECT_EQ(r.second.find("libpng warning"), std::string::npos) << r.second;
+  }
+  // A cut RGBA PNG goes to OpenImageIO (io/png_reader.h leaves alpha to
+  // it) and libpng is still quiet there: it is not linked into the program,
+  // whose global scope would put it ahead of the OIIO module's wrappers.
+  {
+    const std::string rgba = dir() + "/rgba.png", cut_rgba = dir() + "/cut_rgba.png";
+    write_image(rgba, noise(64, 64, {"R", "G", "B", "A"}, PixelType::kUInt8), PixelType::kUInt8);
+    std::ifstream in(rgba, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    std::ofstream(cut_rgba, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    const auto r = test::run_command("ASAN_OPTIONS=detect_leaks=0 " + std::string(LENSWAVE_BIN) + " build " + cut_rgba +
+                                     " -o " + out);
+    expect_one_line(r, "cut_rgba.png: ");
     EXPECT_EQ(r.second.find("libpng error"), std::string::npos) << r.second;
     EXPECT_EQ(r.second.find("libpng warning"), std::string::npos) << r.second;
   }
