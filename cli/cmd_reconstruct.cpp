@@ -1,7 +1,6 @@
 // `lenswave reconstruct`: one level of one slice of a store to an image
 // file, band of rows by band of rows (pipeline/reconstruct_bands.h into
-// io/background_band_writer.h, writing one band while the next is
-// reconstructed), so that memory stays bounded whatever the size.
+// io/image_band_writer.h), so that memory stays bounded whatever the size.
 #include <new>
 
 #include "cli/commands.h"
@@ -10,7 +9,7 @@
 #include "common/atomic_file.h"
 #include "common/georef.h"
 #include "common/io_error.h"
-#include "io/background_band_writer.h"
+#include "io/image_band_writer.h"
 #include "pipeline/reconstruct.h"
 #include "pipeline/reconstruct_bands.h"
 #include "pipeline/transform_build.h"
@@ -46,8 +45,7 @@ void add_reconstruct(CLI::App& app) {
       store->cache().set_byte_budget(band_cache_bytes(h, *level, rows));  // a tile cache sized for bands
       const LevelExtent size = reconstructed_extent(h, *level);
       const GeoReference geo = level_window_georef(h.geo, level_sampling(h, *level));
-      // Band k is written while band k + 1 is reconstructed.
-      BackgroundBandWriter writer(*out, size.width, size.height, h.channels, *level == 0 ? h.pixel_type : PixelType::kFloat,
+      ImageBandWriter writer(*out, size.width, size.height, h.channels, *level == 0 ? h.pixel_type : PixelType::kFloat,
                              h.geo.valid ? &geo : nullptr);
       const long long total = static_cast<long long>(size.width) * size.height;
       ProgressBar bar("reconstruct", *quiet || total < (64ll << 20));

@@ -8,7 +8,6 @@ add_library(lenswave_io STATIC
   gdal_io.cpp
   gdal_slice_source.cpp
   image_backend.cpp
-  background_band_writer.cpp
   image_band_writer.cpp
   image_io.cpp
   module_loader.cpp
