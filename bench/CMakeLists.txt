@@ -35,3 +35,8 @@ target_link_libraries(codec_train_priors PRIVATE lenswave_codec PkgConfig::OIIO)
 # codec_store_bench STORE.lws...: the codec re-coding the tiles a store holds.
 add_executable(codec_store_bench codec_store_bench.cpp)
 target_link_libraries(codec_store_bench PRIVATE lenswave_codec lenswave_store)
+
+# exr_output_compressions MOSAIC.ppm THREADS: time and size of each OpenEXR
+# compression for `reconstruct -o x.exr`'s level 0 (why PIZ stays).
+add_executable(exr_output_compressions exr_output_compressions.cpp)
+target_link_libraries(exr_output_compressions PRIVATE PkgConfig::OPENEXR)
