@@ -115,6 +115,9 @@ class OiioReader : public ImageFileReader {
 OIIO::ImageSpec spec_of(const std::string& file, const ImageFileWrite& im) {
   OIIO::ImageSpec spec(im.width, im.height, static_cast<int>(im.channel_names.size()), to_oiio(im.type));
   spec.channelnames = im.channel_names;
+  // The samples are the file's own (see open()): written as they are, not
+  // divided by alpha.
+  spec.attribute("oiio:UnassociatedAlpha", 1);
   // Classic TIFF offsets are 32-bit: past ~4 GiB (compression may not
   // help), BigTIFF, which libtiff and GDAL read alike.
   const std::string ext = OIIO::Filesystem::extension(file, false);
@@ -152,7 +155,12 @@ class OiioRowSink : public ImageRowSink {
 class OiioBackend : public ImageBackend {
  public:
   std::unique_ptr<ImageFileReader> open(const std::string& path) const override {
-    auto in = OIIO::ImageInput::open(path);
+    // Samples as the file holds them: OpenImageIO would otherwise
+    // premultiply colour by unassociated alpha (PNG, TIFF), and a store
+    // built from an RGBA PNG would not give the file's pixels back.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path, &config);
     if (!in) throw IoError(path, "not an image OpenImageIO can read: " + (reason(OIIO::geterror(), "unknown format")));
     return std::make_unique<OiioReader>(std::move(in), path);
   }

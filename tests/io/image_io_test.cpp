@@ -39,6 +39,8 @@ TEST(ImageIo, RoundTripsKeepValuesAndTypes) {
   };
   const Case cases[] = {{"g8.png", PixelType::kUInt8, {"Y"}},
                         {"rgb8.png", PixelType::kUInt8, {"R", "G", "B"}},
+                        {"rgba8.png", PixelType::kUInt8, {"R", "G", "B", "A"}},
+                        {"rgba16.png", PixelType::kUInt16, {"R", "G", "B", "A"}},
                         {"rgba16.tif", PixelType::kUInt16, {"R", "G", "B", "A"}},
                         {"g16.png", PixelType::kUInt16, {"Y"}},
                         {"g8.pgm", PixelType::kUInt8, {"Y"}},

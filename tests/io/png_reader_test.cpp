@@ -207,6 +207,34 @@ TEST(PngReader, LeavesOtherPngsToOpenImageIo) {
   EXPECT_FALSE(open_png_file(dir + "/missing.png"));
 }
 
+// PNGs with alpha go to OpenImageIO, which must give the samples as the
+// file holds them, colour not multiplied by alpha: a store built from an
+// RGBA PNG gives its pixels back (io/oiio_backend.cpp).
+TEST(PngReader, AlphaPngsThroughOpenImageIoReadAsWritten) {
+  const std::string dir = test::temp_dir("png_reader_alpha");
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 8; ++trial) {
+    PngSpec s;
+    s.w = 1 + static_cast<int>(rng() % 40);
+    s.h = 1 + static_cast<int>(rng() % 30);
+    s.color_type = trial % 2 ? 6 : 4;
+    s.bits = trial % 4 >= 2 ? 16 : 8;
+    std::vector<int> written;
+    const std::string path = dir + "/alpha" + std::to_string(trial) + ".png";
+    std::ofstream(path, std::ios::binary) << make_png(s, rng, &written);
+    ASSERT_FALSE(open_png_file(path)) << path;
+    const auto in = open_image_file(path);
+    const bool wide = s.bits == 16;
+    const std::vector<unsigned char> f = read_all(*in, wide ? PixelType::kUInt16 : PixelType::kUInt8, rng);
+    ASSERT_EQ(f.size(), written.size() * (wide ? 2 : 1)) << path;
+    for (size_t i = 0; i < written.size(); ++i) {
+      uint16_t v = f[i];
+      if (wide) std::memcpy(&v, f.data() + 2 * i, 2);
+      ASSERT_EQ(v, written[i]) << path << " sample " << i;
+    }
+  }
+}
+
 // A cut or damaged file: one line naming the file and the reason, as
 // IoError, from the header or from the rows; never a crash.
 TEST(PngReader, DamageGivesOneLineNamingTheFile) {
