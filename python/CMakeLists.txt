@@ -31,9 +31,9 @@ execute_process(COMMAND ${Python_EXECUTABLE} -c "import sysconfig; print(sysconf
                 OUTPUT_VARIABLE LENSWAVE_PYTHON_SITE_DEFAULT OUTPUT_STRIP_TRAILING_WHITESPACE)
 set(LENSWAVE_PYTHON_SITE ${LENSWAVE_PYTHON_SITE_DEFAULT} CACHE PATH "Where the module is installed")
 install(TARGETS lenswave_python LIBRARY DESTINATION ${LENSWAVE_PYTHON_SITE} COMPONENT python)
-# The OpenImageIO and GDAL modules beside it: io/module_loader.cpp looks for
+# The OpenImageIO, GDAL and libcurl modules beside it: io/module_loader.cpp looks for
 # them in the folder of the library holding io/'s code, here the extension's own.
-install(TARGETS lenswave_oiio lenswave_gdal LIBRARY DESTINATION ${LENSWAVE_PYTHON_SITE} COMPONENT python)
+install(TARGETS lenswave_oiio lenswave_gdal lenswave_curl LIBRARY DESTINATION ${LENSWAVE_PYTHON_SITE} COMPONENT python)
 
 # The pure-Python submodules (lenswave.distributed): the folder lenswave/
 # beside the extension, which module.cpp gives as the package's __path__.

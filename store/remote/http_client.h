@@ -51,18 +51,16 @@ struct RangeResponse {
 // still in flight cancels it (nobody needs its bytes any more).
 class RangeFetch {
  public:
-  struct Transfer;
-  explicit RangeFetch(std::shared_ptr<Transfer> t);
-  ~RangeFetch();
+  RangeFetch() = default;
+  virtual ~RangeFetch() = default;
   RangeFetch(const RangeFetch&) = delete;
   RangeFetch& operator=(const RangeFetch&) = delete;
   // Blocks until the request completed (after its retries).
-  const RangeResponse& wait() const;
-
- private:
-  std::shared_ptr<Transfer> transfer_;
+  virtual const RangeResponse& wait() const = 0;
 };
 
+// libcurl lives in liblenswave_curl.so (store/remote/curl_module.h), loaded
+// by the first call; throws IoError naming the module when it cannot be.
 std::shared_ptr<RangeFetch> fetch_range(RangeRequest request);
 
 }  // namespace lw

@@ -64,6 +64,18 @@ TEST_F(RemoteCli, CommandsReadAUrlAsTheFile) {
   fs::remove_all(dir);
 }
 
+// libcurl and the ~30 libraries it needs are loaded by the first URL
+// (store/remote/curl_module.h), not by every command.
+TEST_F(RemoteCli, LibcurlIsLoadedOnlyWhenAUrlIsOpened) {
+  const auto [c1, local] = lenswave("info " + server_->root() + "/t.lws", "LD_DEBUG=files");
+  ASSERT_EQ(c1, 0) << local;
+  EXPECT_EQ(local.find("libcurl"), std::string::npos) << "a local store loaded libcurl";
+  const auto [c2, url] = lenswave("info " + server_->http("/f/t.lws"), "LD_DEBUG=files");
+  ASSERT_EQ(c2, 0) << url;
+  EXPECT_NE(url.find("liblenswave_curl.so"), std::string::npos) << url.substr(0, 2000);
+  EXPECT_NE(url.find("libcurl"), std::string::npos) << url.substr(0, 2000);
+}
+
 TEST_F(RemoteCli, BenchStorePrintsRequestsBytesAndWaves) {
   const auto [code, out] =
       lenswave("bench store " + server_->http("/slow/t.lws") + " --context-level 4 --levels 2 --size 4 --windows 2");
