@@ -8,6 +8,7 @@ add_executable(wavelet_tests
   wavelet/band_norm_rows_test.cpp
   wavelet/color_transform_test.cpp
   wavelet/compression_test.cpp
+  wavelet/dropped_energy_threshold_test.cpp
   wavelet/extension_test.cpp
   wavelet/filter_set_test.cpp
   wavelet/haar_test.cpp

@@ -6,6 +6,7 @@ add_library(lenswave_wavelet STATIC
   color_transform.cpp
   compression.cpp
   dense_matrix.cpp
+  dropped_energy_threshold.cpp
   extension.cpp
   filter_tables.cpp
   haar.cpp

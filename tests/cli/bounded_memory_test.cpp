@@ -3,7 +3,8 @@
 // given, in a child whose address space is capped (RLIMIT_AS).
 //
 // The build streams, and so do reconstruct and verify (band by band),
-// compress --keep and roi --keep (passes, then strips or bands): each
+// compress --keep, compress --l2-error and roi --keep (passes, then
+// strips or bands): each
 // gets the same limit with an image whose whole-slice path would need
 // several times more; a command that cannot stream (a standard-layout
 // store is reconstructed whole) says in one line how much it needs.
@@ -134,7 +135,8 @@ TEST(BoundedMemory, ReconstructAndVerifyOfAStoreLargerThanTheirMemory) {
 }
 
 // compress --keep (passes over the store's strips, then the thresholded
-// strips written) and roi --keep of the whole level-0 window (the threshold
+// strips written), compress --l2-error (the same passes, and the slice
+// reconstructed band by band for each round's error) and roi --keep of the whole level-0 window (the threshold
 // streamed over the footprint, then bands): the whole-slice paths needed
 // about 40 bytes a coefficient (640 MiB) and 24 bytes a pixel; both now
 // stay under the build's limit.
@@ -156,6 +158,18 @@ TEST(BoundedMemory, CompressAndRoiKeepOfAStoreLargerThanTheirMemory) {
   const auto [code, info] = test::run_command(std::string(LENSWAVE_BIN) + " info " + lossy);
   EXPECT_EQ(code, 0) << info;
   EXPECT_LT(std::filesystem::file_size(lossy), std::filesystem::file_size(store));
+  // compress --l2-error: its search's passes and band reconstructions (the
+  // whole-slice search needed about 32 bytes a coefficient, 512 MiB).
+  const std::string by_error = dir + "/by_error.lws";
+  const test::ChildResult e = run_limited({LENSWAVE_BIN, "compress", store, "--l2-error", "5", "-o", by_error}, kLimit);
+  ASSERT_TRUE(e.ok()) << "compress --l2-error under a " << (kLimit >> 20) << " MiB address-space limit: " << e.describe();
+  EXPECT_LT(e.max_rss_kib * 1024, kLimit) << e.describe();
+  const size_t at = e.out.find("\"max_relative_l2_error\": ");
+  ASSERT_NE(at, std::string::npos) << e.out;
+  const double err = std::stod(e.out.substr(at + 25));
+  EXPECT_GT(err, 0.03) << e.out;  // close to the target, from below
+  EXPECT_LE(err, 0.05) << e.out;
+  EXPECT_LT(std::filesystem::file_size(by_error), std::filesystem::file_size(store));
   // The whole level 0 as one window of level 3, 3 levels up, from a tenth
   // of its coefficients.
   // To .tif under the build's limit: an OpenEXR output's PIZ writer threads
