@@ -3,7 +3,13 @@
 each, a scheduler on 127.0.0.1), the same plan, against the one-machine
 `lenswave build --threads 1` of the same input: wall time of each, the
 speedup of 2 workers over 1 (target >= 1.7 on a 2-core machine), and whether
-each store is byte-identical (SHA-256) to the one-machine build.
+each store is byte-identical (SHA-256) to the one-machine build. Also what
+does not depend on the machine's load: each task's CPU time (the command's
+rusage), their sum and largest, and the critical path (per stage its
+costliest task, then the merge), with the makespan two workers would have
+if every task took its CPU time (each stage's tasks longest first to the
+first free worker, the next stage after the whole stage) and the speedup
+that gives.
 
     PYTHONPATH=build/python bench/dask_workers.py [--side 32768] [--tasks 8] [--work /tmp/lenswave_dask]
     PYTHONPATH=build/python bench/dask_workers.py --input V.raw --raw 8192x8192x8:uint8
@@ -60,6 +66,31 @@ def with_workers(n, work, fn):
             p.wait()
 
 
+def makespan(stages, workers):
+    """Wall time of `stages` (lists of task seconds, one stage after the
+    other) on `workers` workers, longest task first to the first free one."""
+    total = 0.0
+    for costs in stages:
+        free = [0.0] * workers
+        for c in sorted(costs, reverse=True):
+            free[free.index(min(free))] += c
+        total += max(free)
+    return total
+
+
+def cpu_figures(timings):
+    by_stage = {}
+    for t in timings:
+        by_stage.setdefault(t["stage"], []).append(t["cpu_s"])
+    stages = [by_stage[s] for s in sorted(by_stage)]
+    cpu = [t["cpu_s"] for t in timings]
+    one, two = makespan(stages, 1), makespan(stages, 2)
+    return {"cpu_s": [round(t["cpu_s"], 2) for t in timings], "wall_s": [round(t["wall_s"], 2) for t in timings],
+            "cpu_sum_s": round(sum(cpu), 2), "cpu_max_s": round(max(cpu), 2),
+            "critical_path_cpu_s": round(sum(max(c) for c in stages), 2),
+            "two_worker_makespan_cpu_s": round(two, 2), "cpu_speedup_2_over_1": round(one / two, 2)}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--side", type=int, default=32768)
@@ -96,18 +127,22 @@ def main():
         for p in (store, pathlib.Path(f"{store}.parts"), pathlib.Path(f"{store}.plan.json")):
             shutil.rmtree(p, ignore_errors=True) if p.is_dir() else p.unlink(missing_ok=True)
 
+        timings = []
+
         def run(client):
             t = time.monotonic()
-            lenswave.distributed.build(inp, store, client, tasks=args.tasks, cli=cli, **options)
+            lenswave.distributed.build(inp, store, client, tasks=args.tasks, cli=cli, timings=timings, **options)
             return time.monotonic() - t
 
         wall = with_workers(n, work, run)
         result[f"workers_{n}_s"] = round(wall, 1)
+        result[f"workers_{n}_tasks"] = cpu_figures(timings)
         result[f"workers_{n}_identical"] = sha256(store) == reference
         print(f"{n} worker(s): {wall:.1f} s, byte-identical to build: {result[f'workers_{n}_identical']}",
               file=sys.stderr)
     result["speedup_2_over_1"] = round(result["workers_1_s"] / result["workers_2_s"], 2)
     result["load_after"] = os.getloadavg()[0]
+    result["uptime"] = subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
     print(json.dumps(result))
 
 

@@ -22,16 +22,19 @@ on every worker (a shared file system), and every worker must be able to
 import ctypes
 import json
 import os
+import resource
 import shutil
 import signal
+import socket
 import subprocess
+import time
 
 import lenswave
 
 __all__ = ["build", "cli_options"]
 
 
-def build(inputs, store, client, tasks, *, cli=None, retries=2, **options):
+def build(inputs, store, client, tasks, *, cli=None, retries=2, timings=None, **options):
     """Builds STORE from INPUTS on the workers of CLIENT in about TASKS tasks
     per stage, as `lenswave plan INPUTS -o STORE --tasks TASKS [options]`
     then every task, then the merge. Returns the store opened
@@ -44,6 +47,10 @@ def build(inputs, store, client, tasks, *, cli=None, retries=2, **options):
     cli      the lenswave program on the workers (default: $LENSWAVE_CLI, else
              lenswave on this machine's PATH, made absolute)
     retries  how often a failed task is run again (client.map's retries)
+    timings  a list, or None: one dict is appended per task, then one for the
+             merge: {"task": id or "merge", "stage": S (the merge: stages),
+             "worker": "host:pid", "start": time.time() at its start,
+             "wall_s": seconds, "cpu_s": the command's user + system CPU}
 
     A task that still fails raises lenswave.Error with the command's one-line
     message; the stages after it are not started."""
@@ -58,17 +65,22 @@ def build(inputs, store, client, tasks, *, cli=None, retries=2, **options):
         _run([cli, "plan", *map(os.fspath, inputs), "-o", store, "--tasks", str(tasks), *cli_options(options)])
         with open(plan_path) as f:
             plan = json.load(f)
-        for stage, ids in _stages(plan):
-            futures = client.map(_run, [[cli, "build-task", plan_path, str(i)] for i in ids],
+        stages = _stages(plan)
+        for stage, ids in stages:
+            futures = client.map(_timed_run, [[cli, "build-task", plan_path, str(i)] for i in ids],
                                  key=[f"lenswave-stage{stage}-task{i}-{os.urandom(4).hex()}" for i in ids],
                                  pure=False, retries=retries)
             try:
-                client.gather(futures)
+                done = client.gather(futures)
             except BaseException:
                 client.cancel(futures)  # the rest of a failed stage is of no use
                 raise
-        client.submit(_run, [cli, "merge", plan_path], key=f"lenswave-merge-{os.urandom(4).hex()}",
-                      pure=False, retries=retries).result()
+            if timings is not None:
+                timings += [dict(task=i, stage=stage, **t) for i, t in zip(ids, done)]
+        merged = client.submit(_timed_run, [cli, "merge", plan_path], key=f"lenswave-merge-{os.urandom(4).hex()}",
+                               pure=False, retries=retries).result()
+        if timings is not None:
+            timings.append(dict(task="merge", stage=len(stages), **merged))
     except TaskFailed as e:
         raise lenswave.Error(str(e)) from None
     return lenswave.open(store)
@@ -107,6 +119,19 @@ def _run(command):
         why = lines[-1] if lines else f"exit status {p.returncode}"
         raise TaskFailed(why)
     return p.stdout
+
+
+def _timed_run(command):
+    """_run, and what it cost: {"worker", "start", "wall_s", "cpu_s"}. The
+    CPU is the children's rusage before and after: a worker's tasks run one
+    at a time on its thread (--nthreads 1); with more threads it counts theirs too."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start, t0 = time.time(), time.monotonic()
+    _run(command)
+    wall = time.monotonic() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return {"worker": f"{socket.gethostname()}:{os.getpid()}", "start": start, "wall_s": wall, "cpu_s": cpu}
 
 
 # Looked up here, not in the child: between fork and exec (where the worker's

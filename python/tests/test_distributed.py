@@ -148,11 +148,21 @@ def cmdline(pid):
 
 def test_build_equals_the_input_and_the_one_machine_build(lenswave, tmp_path, cluster, cli, volume):
     import lenswave.distributed
+    timings = []
     store = lenswave.distributed.build(volume[0], tmp_path / "store.lws", cluster.client, tasks=4,
-                                       cli=cli, **OPTIONS)
+                                       cli=cli, timings=timings, **OPTIONS)
     assert store.slices == D  # returned opened
     check_store(lenswave, tmp_path / "store.lws", volume)
     assert sha256(tmp_path / "store.lws") == sha256(volume[2]), "differs from the one-machine build (SHA-256)"
+    # One record a task of the plan, in stage order, then the merge; each
+    # ran on a worker (not here) and took CPU.
+    with open(str(tmp_path / "store.lws") + ".plan.json") as f:
+        plan = json.load(f)
+    assert [t["task"] for t in timings] == [t["id"] for t in plan["tasks"]] + ["merge"]
+    assert [t["stage"] for t in timings] == [t["stage"] for t in plan["tasks"]] + [plan["stages"]]
+    for t in timings:
+        assert 0 < t["cpu_s"] and 0 < t["wall_s"], t
+        assert t["worker"].split(":")[1] != str(os.getpid()), t
 
 
 def test_a_task_failing_once_is_retried(lenswave, tmp_path, cluster, cli, volume):
