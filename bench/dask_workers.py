@@ -85,7 +85,21 @@ def cpu_figures(timings):
     stages = [by_stage[s] for s in sorted(by_stage)]
     cpu = [t["cpu_s"] for t in timings]
     one, two = makespan(stages, 1), makespan(stages, 2)
-    return {"cpu_s": [round(t["cpu_s"], 2) for t in timings], "wall_s": [round(t["wall_s"], 2) for t in timings],
+    # What the run did: each stage's span on the wall clock, the gap to the
+    # next stage (the scheduler's round trip and the process start), and
+    # how long the first worker to finish a stage waited for the last.
+    t0 = min(t["start"] for t in timings)
+    spans, idle = [], []
+    for s in sorted(by_stage):
+        ts = [t for t in timings if t["stage"] == s]
+        ends = {}
+        for t in ts:
+            ends[t["worker"]] = max(ends.get(t["worker"], 0), t["start"] + t["wall_s"])
+        spans.append([round(min(t["start"] for t in ts) - t0, 2), round(max(ends.values()) - t0, 2)])
+        idle.append(round(max(ends.values()) - min(ends.values()), 2) if len(ends) > 1 else 0)
+    gaps = [round(b[0] - a[1], 3) for a, b in zip(spans, spans[1:])]
+    return {"stage_spans_s": spans, "stage_gaps_s": gaps, "worker_idle_at_stage_end_s": idle,
+            "workers": len({t["worker"] for t in timings}),"cpu_s": [round(t["cpu_s"], 2) for t in timings], "wall_s": [round(t["wall_s"], 2) for t in timings],
             "cpu_sum_s": round(sum(cpu), 2), "cpu_max_s": round(max(cpu), 2),
             "critical_path_cpu_s": round(sum(max(c) for c in stages), 2),
             "two_worker_makespan_cpu_s": round(two, 2), "cpu_speedup_2_over_1": round(one / two, 2)}
