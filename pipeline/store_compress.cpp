@@ -144,28 +144,30 @@ ErrorSums error_sums(const PartHeader& h, const std::vector<const CoefficientSou
   for (int c = 0; c < C; ++c) kept.emplace_back(*all[c], weights, tau);
   std::vector<T> a, b;  // lossless, lossy: every channel of a band
   std::vector<double> norm_rows(static_cast<size_t>(C) * H), diff_rows(static_cast<size_t>(C) * H);
+  const bool lossless = !(tau > 0);  // nothing goes: the lossy image is the lossless one
   for (int y0 = 0; y0 < H; y0 += band_rows) {
     const RoiRequest req{0, 0, y0, W, std::min(band_rows, H - y0), 0};
     const size_t n = static_cast<size_t>(W) * req.height;
     a.resize(n * C);
-    b.resize(n * C);
+    b.resize(lossless ? 0 : n * C);
     if (prefetch) prefetch(roi.footprint(req, false));
     for (int c = 0; c < C; ++c) {
       roi.reconstruct(*all[c], req, PlaneView<T>{a.data() + c * n, W, W, req.height});
-      roi.reconstruct(kept[c], req, PlaneView<T>{b.data() + c * n, W, W, req.height});
+      if (!lossless) roi.reconstruct(kept[c], req, PlaneView<T>{b.data() + c * n, W, W, req.height});
     }
     if constexpr (std::is_same_v<T, int32_t>) {
       if (h.color != ColorTransform::kNone) {
         inverse_color(h.color, a.data(), a.data() + n, a.data() + 2 * n, n);
-        inverse_color(h.color, b.data(), b.data() + n, b.data() + 2 * n, n);
+        if (!lossless) inverse_color(h.color, b.data(), b.data() + n, b.data() + 2 * n, n);
       }
     }
+    const std::vector<T>& lossy = lossless ? a : b;
     for (int c = 0; c < C; ++c)
       for (int y = 0; y < req.height; ++y) {
         const size_t at = c * n + static_cast<size_t>(y) * W;
         double norm = 0, diff = 0;
         for (int x = 0; x < W; ++x) {
-          const double o = static_cast<float>(a[at + x]), k = static_cast<float>(b[at + x]);
+          const double o = static_cast<float>(a[at + x]), k = static_cast<float>(lossy[at + x]);
           norm += o * o;
           diff += (k - o) * (k - o);
         }
