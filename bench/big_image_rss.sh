@@ -2,7 +2,8 @@
 # Bounded memory: builds the store of a SIDE x SIDE 8-bit gray TIFF (default
 # 32768, 1 GiB), then runs every bounded command on it and reports each
 # one's peak RSS and wall time (/usr/bin/time -v): reconstruct to a TIFF,
-# verify against the input, compress --keep 0.1, roi --keep 0.1 of a
+# verify against the input, compress --keep 0.1, compress --l2-error 5
+# (step compress_l2), roi --keep 0.1 of a
 # (SIDE/2)^2 window (two levels up from level 2), contours at level 0.
 # height=H channels=3 make it SIDE x H RGB (65536x32768 RGB: ~25 GiB of disk).
 # Target: peak RSS <= 1.5 GiB at 32768 for each. Needs ~8 GiB of disk in
@@ -19,7 +20,7 @@ work=${2:-/tmp/lenswave_big}
 mkdir -p "$work"
 lw=${lw:-build/cli/lenswave}
 old=${old:-}
-steps=${steps:-reconstruct verify compress roi contours}
+steps=${steps:-reconstruct verify compress compress_l2 roi contours}
 height=${height:-$side}
 channels=${channels:-1}
 name=big_$side
@@ -53,6 +54,7 @@ for step in $steps; do
     reconstruct) args=(reconstruct "$store" -o "$work/back_$name.tif" --quiet) ;;
     verify) args=(verify "$work/$name.tif" "$store") ;;
     compress) args=(compress "$store" --keep 0.1 -o "$work/lossy_$name.${ext:-lws}") ;;
+    compress_l2) args=(compress "$store" --l2-error 5 -o "$work/lossy_l2_$name.${ext:-lws}") ;;
     roi) args=(roi "$store" --context-level 2 --at 0,0 --size "$half" --levels 2 --keep 0.1 -o "$work/window_$name.exr") ;;
     contours) args=(contours "$store" --iso 128 -o "$work/contours_$name.json") ;;
     *) echo "unknown step $step"; exit 2 ;;

@@ -11,7 +11,7 @@ if every task took its CPU time (each stage's tasks longest first to the
 first free worker, the next stage after the whole stage) and the speedup
 that gives.
 
-    PYTHONPATH=build/python bench/dask_workers.py [--side 32768] [--tasks 8] [--work /tmp/lenswave_dask]
+    PYTHONPATH=build/python bench/dask_workers.py [--side 32768] [--tasks 8] [--work /tmp/lenswave_dask] [--rounds 3 --reuse-build]
     PYTHONPATH=build/python bench/dask_workers.py --input V.raw --raw 8192x8192x8:uint8
 
 The default input is a SIDE x SIDE 8-bit TIFF (build/bench/make_big_image,
@@ -113,6 +113,10 @@ def main():
     ap.add_argument("--tasks", type=int, default=8)
     ap.add_argument("--work", default="/tmp/lenswave_dask")
     ap.add_argument("--cli", default=str(REPO / "build" / "cli" / "lenswave"))
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="1 then 2 workers this many times, interleaved (the load of a shared machine shifts)")
+    ap.add_argument("--reuse-build", action="store_true",
+                    help="take WORK/one_machine.lws as the reference when it exists (no build timed)")
     args = ap.parse_args()
     import lenswave.distributed
 
@@ -129,14 +133,17 @@ def main():
         options["raw"] = args.raw
     raw_flags = ["--raw", args.raw] if args.raw else []
 
-    t = time.monotonic()
-    subprocess.run([cli, "build", inp, *raw_flags, "--threads", "1", "--quiet", "-o", str(work / "one_machine.lws")],
-                   check=True)
-    one_machine = time.monotonic() - t
+    one_machine = None
+    if not (args.reuse_build and (work / "one_machine.lws").exists()):
+        t = time.monotonic()
+        subprocess.run([cli, "build", inp, *raw_flags, "--threads", "1", "--quiet", "-o", str(work / "one_machine.lws")],
+                       check=True)
+        one_machine = round(time.monotonic() - t, 1)
     reference = sha256(work / "one_machine.lws")
-    result = {"input": inp, "tasks": args.tasks, "one_machine_build_s": round(one_machine, 1),
+    result = {"input": inp, "tasks": args.tasks, "one_machine_build_s": one_machine,
               "load_before": os.getloadavg()[0]}
-    for n in (1, 2):
+    speedups = []
+    for r, n in ((r, n) for r in range(args.rounds) for n in (1, 2)):
         store = work / f"workers_{n}.lws"
         for p in (store, pathlib.Path(f"{store}.parts"), pathlib.Path(f"{store}.plan.json")):
             shutil.rmtree(p, ignore_errors=True) if p.is_dir() else p.unlink(missing_ok=True)
@@ -148,13 +155,19 @@ def main():
             lenswave.distributed.build(inp, store, client, tasks=args.tasks, cli=cli, timings=timings, **options)
             return time.monotonic() - t
 
+        load = os.getloadavg()[0]
         wall = with_workers(n, work, run)
         result[f"workers_{n}_s"] = round(wall, 1)
+        result[f"workers_{n}_load_before"] = load
         result[f"workers_{n}_tasks"] = cpu_figures(timings)
         result[f"workers_{n}_identical"] = sha256(store) == reference
-        print(f"{n} worker(s): {wall:.1f} s, byte-identical to build: {result[f'workers_{n}_identical']}",
+        print(f"round {r}: {n} worker(s): {wall:.1f} s (load {load:.2f}), byte-identical to build: "
+              f"{result[f'workers_{n}_identical']}, tasks' CPU {result[f'workers_{n}_tasks']['cpu_sum_s']} s",
               file=sys.stderr)
-    result["speedup_2_over_1"] = round(result["workers_1_s"] / result["workers_2_s"], 2)
+        if n == 2:
+            speedups.append(round(result["workers_1_s"] / result["workers_2_s"], 2))
+    result["speedup_2_over_1"] = speedups[-1]
+    result["speedup_2_over_1_by_round"] = speedups
     result["load_after"] = os.getloadavg()[0]
     result["uptime"] = subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
     print(json.dumps(result))
