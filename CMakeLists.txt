@@ -58,6 +58,28 @@ find_package(ZLIB REQUIRED)
 set(NIFTI_LIBRARIES ${NIFTI2_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB)
 include_directories(SYSTEM ${NIFTI_INCLUDE_DIR})
 
+# A library loaded on first use (io/module_loader.h), liblenswave_NAME.so:
+# built beside the lenswave program (cli/) so that it is found next to the
+# executable, exporting only what NAME_module.map lists; LOADER, the library
+# that loads it, gets its build-tree path as the fallback for tests and
+# Python (LENSWAVE_<NAME>_MODULE_BUILD_PATH) and is built after it.
+function(lenswave_loadable_module name)
+  cmake_parse_arguments(M "" "LOADER" "SOURCES;LIBS" ${ARGN})
+  set(t lenswave_${name})
+  set(map ${CMAKE_CURRENT_SOURCE_DIR}/${name}_module.map)
+  add_library(${t} MODULE ${M_SOURCES})
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${t} PRIVATE ${M_LIBS})
+  set_target_properties(${t} PROPERTIES OUTPUT_NAME ${t} PREFIX "lib"
+                        LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/cli CXX_VISIBILITY_PRESET hidden)
+  target_link_options(${t} PRIVATE -Wl,--version-script=${map})
+  set_property(TARGET ${t} APPEND PROPERTY LINK_DEPENDS ${map})
+  string(TOUPPER ${name} upper)
+  target_compile_definitions(${M_LOADER} PRIVATE LENSWAVE_${upper}_MODULE_BUILD_PATH="$<TARGET_FILE:${t}>")
+  add_dependencies(${M_LOADER} ${t})
+  install(TARGETS ${t} LIBRARY DESTINATION lib/lenswave)
+endfunction()
+
 add_subdirectory(wavelet)
 add_subdirectory(codec)
 add_subdirectory(common)

@@ -9,10 +9,10 @@
 #include <cstdio>
 #include <cstring>
 #include <mutex>
-#include <type_traits>
 #include <vector>
 
 #include "common/io_error.h"
+#include "io/native_samples.h"
 
 namespace lw {
 namespace {
@@ -134,21 +134,7 @@ class PnmReader : public ImageFileReader {
     }
     next_row_ = y1;
     if (direct) return;
-    const auto convert = [&](auto* dst) {
-      using S = std::remove_pointer_t<decltype(dst)>;
-      if (wide) {
-        const auto* src = reinterpret_cast<const uint16_t*>(scratch_.data());
-        for (size_t i = 0; i < n; ++i) dst[i] = static_cast<S>(src[i]);
-      } else {
-        for (size_t i = 0; i < n; ++i) dst[i] = static_cast<S>(scratch_[i]);
-      }
-    };
-    switch (type) {
-      case PixelType::kUInt8: convert(static_cast<uint8_t*>(out)); break;
-      case PixelType::kUInt16: convert(static_cast<uint16_t*>(out)); break;
-      case PixelType::kInt16: convert(static_cast<int16_t*>(out)); break;
-      default: convert(static_cast<float*>(out)); break;
-    }
+    convert_native_samples(scratch_.data(), wide, n, type, out);
   }
 
  private:
