@@ -1,6 +1,7 @@
 # The lenswave command-line program: thin glue over io/ and wavelet/.
 add_executable(lenswave
   main.cpp
+  address_space_limit.cpp
   huge_page_heap.cpp
   arguments.cpp
   cmd_bench.cpp

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <string>
 
+#include "cli/address_space_limit.h"
+
 namespace lw::cli {
 namespace {
 
@@ -37,7 +39,9 @@ void use_huge_page_heap(char** argv) {
   }
   const char* caller = std::getenv("GLIBC_TUNABLES");
   if (caller && std::strstr(caller, "glibc.malloc.hugetlb")) return;
-  if (!transparent_huge_pages_on()) return;
+  // A heap growing in 64 MiB steps spends address space to save faults: the
+  // wrong trade under an address-space limit.
+  if (!transparent_huge_pages_on() || address_space_limited()) return;
   const std::string saved = caller ? std::string("1:") + caller : std::string("0");
   const std::string tunables = caller && *caller ? std::string(caller) + ":" + kTunables : std::string(kTunables);
   setenv(kMark, saved.c_str(), 1);

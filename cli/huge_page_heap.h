@@ -14,7 +14,8 @@ namespace lw::cli {
 // the same later. The caller's GLIBC_TUNABLES is restored in the second run,
 // so programs it starts see the environment it was given. Does nothing in
 // sanitizer builds (their allocator is not glibc's), where the kernel has
-// transparent huge pages off, where the caller set glibc.malloc.hugetlb
+// transparent huge pages off, under an address-space limit (RLIMIT_AS: the
+// 64 MiB steps would use it up), where the caller set glibc.malloc.hugetlb
 // itself, or when the exec fails. Call first in main().
 void use_huge_page_heap(char** argv);
 

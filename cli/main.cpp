@@ -4,6 +4,7 @@
 #include <exception>
 #include <new>
 
+#include "cli/address_space_limit.h"
 #include "cli/commands.h"
 #include "cli/huge_page_heap.h"
 
@@ -11,6 +12,7 @@ int main(int argc, char** argv) {
   // Every command but info, filters and help, which touch too little memory
   // to gain from it.
   if (argc > 1 && argv[1][0] != '-' && !lw::cli::is_light_command(argv[1])) lw::cli::use_huge_page_heap(argv);
+  lw::cli::fit_to_address_space_limit();
   CLI::App app{"Lenswave: balanced wavelet transforms of large images for focus+context viewing."};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Help for every command");

@@ -2,14 +2,13 @@
 
 #include <ImfThreading.h>
 
-#include <algorithm>
-#include <thread>
+#include "wavelet/parallel.h"
 
 namespace lw {
 
 void use_all_cores_for_openexr() {
   static const bool sized = [] {
-    Imf::setGlobalThreadCount(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    Imf::setGlobalThreadCount(hardware_threads());
     return true;
   }();
   (void)sized;

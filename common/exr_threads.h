@@ -4,7 +4,8 @@
 
 namespace lw {
 
-// Sizes OpenEXR's pool to every core, once per process (later calls do nothing).
+// Sizes OpenEXR's pool to hardware_threads() (every core, or LENSWAVE_THREADS),
+// once per process (later calls do nothing).
 void use_all_cores_for_openexr();
 
 }  // namespace lw

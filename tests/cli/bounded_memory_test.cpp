@@ -36,13 +36,13 @@ constexpr int kSide = 8192;
 // (--fit resample, which does not stream) takes 1.1 GiB and fails here.
 constexpr long long kLimit = 96LL << 20;
 
-// The environment of the child: the CLI would re-exec itself once with
-// glibc.malloc.hugetlb=1 and a 64 MiB top_pad (cli/huge_page_heap.cpp),
-// which alone reserves the limit (it aborts under it); naming hugetlb (0,
-// glibc's default) in GLIBC_TUNABLES keeps it from doing so, and two
-// malloc arenas keep glibc's 64 MiB-per-thread arena reservations from
-// counting against the limit in place of the image.
-const std::vector<std::string> kEnv = {"GLIBC_TUNABLES=glibc.malloc.hugetlb=0:glibc.malloc.arena_max=2"};
+// The environment of the child: pools of 8 threads whatever this machine
+// has, so that a machine with more cores does not find a test that passed
+// on two (CI once did). Each thread's stack and each malloc arena reserve
+// address space they never touch; the CLI shrinks both under a limit and
+// skips its huge-page heap there (cli/address_space_limit.h). What threads
+// really use grows with their number: about 1.3 MiB each of scratch.
+const std::vector<std::string> kEnv = {"LENSWAVE_THREADS=8"};
 
 // A kSide x kSide raw uint8 file with structure in every row (not constant,
 // so the transform has details to code).
