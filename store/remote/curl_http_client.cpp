@@ -11,9 +11,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <condition_variable>
+#include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <deque>
 #include <future>
 #include <mutex>
@@ -183,6 +186,19 @@ struct Verdict {
   std::string redirect_to;
 };
 
+// Retry-After is delay-seconds or an HTTP-date (RFC 9110 10.2.3); libcurl
+// parses the dates. A day at most: the backoff cap applies after.
+long retry_after_ms(const std::string& value) {
+  constexpr double kDayMs = 86400e3;
+  if (value.empty()) return 0;
+  if (std::isdigit(static_cast<unsigned char>(value[0])))
+    return static_cast<long>(std::min(std::strtod(value.c_str(), nullptr) * 1000, kDayMs));
+  const time_t when = curl_getdate(value.c_str(), nullptr);
+  if (when < 0) return 0;
+  const double ms = std::difftime(when, std::time(nullptr)) * 1000;
+  return ms > 0 ? static_cast<long>(std::min(ms, kDayMs)) : 0;
+}
+
 Verdict judge(Transfer& t, CURLcode code) {
   Verdict v;
   RangeResponse& r = v.response;
@@ -221,8 +237,7 @@ Verdict judge(Transfer& t, CURLcode code) {
     return v;
   }
   if (s == 429 || (s >= 500 && s < 600)) {
-    if (!t.retry_after.empty() && std::isdigit(static_cast<unsigned char>(t.retry_after[0])))
-      v.retry_after_ms = std::atol(t.retry_after.c_str()) * 1000;
+    v.retry_after_ms = retry_after_ms(t.retry_after);
     return retry(http_status_cause(s));
   }
   if (s != 206) {

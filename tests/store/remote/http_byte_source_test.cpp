@@ -9,6 +9,7 @@
 #include <utime.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <random>
 #include <thread>
@@ -195,6 +196,24 @@ TEST_F(Remote, RetriesOn503sWithinTheCapOfRequestsInFlight) {
   int failed = 0;
   for (const auto& line : server_->access_log()) failed += line.status == "503";
   EXPECT_EQ(static_cast<uint64_t>(failed), c.retries);
+}
+
+// Retry-After as an HTTP-date (RFC 9110): the server says 2 s ahead, which
+// with the date's one-second resolution is a wait of 1 to 2 s, and the
+// store still reads as the local one.
+TEST_F(Remote, WaitsForARetryAfterDate) {
+  RequestOptions o;
+  o.backoff_min_ms = 1;
+  o.backoff_max_ms = 5000;
+  o.tries = 3;
+  const auto start = std::chrono::steady_clock::now();
+  const auto remote = source(server_->http("/later/t.lws"), o);
+  (void)remote->size();
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GE(waited, 0.9);
+  EXPECT_LT(waited, 4.0);
+  EXPECT_EQ(remote_counters().retries, 1u);
+  expect_same_windows(remote, 9);
 }
 
 TEST_F(Remote, RetriesBodiesCutShort) {

@@ -104,6 +104,16 @@ std::string locations(int other_port) {
         if math.random() < 0.1 then ngx.header["Retry-After"] = "0"; return ngx.exit(503) end
       }
     }
+    location /later/ {
+      alias ROOT/;
+      access_by_lua_block {
+        if not ngx.shared.later:get(ngx.var.uri) then
+          ngx.shared.later:set(ngx.var.uri, true)
+          ngx.header["Retry-After"] = ngx.http_time(ngx.time() + 2)
+          return ngx.exit(503)
+        end
+      }
+    }
     location /norange/ { alias ROOT/; max_ranges 0; }
     location ~ ^/away/(?<name>.+)$ { return 302 http://127.0.0.1:OTHER/f/$name; }
     location ~ ^/here/(?<name>.+)$ { return 302 /f/$name; }
@@ -163,6 +173,7 @@ NginxFixture::NginxFixture() {
        << "/tmp; uwsgi_temp_path " << d << "/tmp; scgi_temp_path " << d << "/tmp;\n"
        << "  lua_package_path '" << d << "/?.lua;;';\n"
        << "  keepalive_requests 100000;\n"
+       << "  lua_shared_dict later 1m;\n"
        << "  root " << root_ << ";\n"
        << "  server { listen 127.0.0.1:" << http_ << ";" << loc << "  }\n"
        << "  server { listen 127.0.0.1:" << h2c_ << " http2;" << loc << "  }\n"

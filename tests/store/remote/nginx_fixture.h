@@ -7,6 +7,7 @@
 //   /f/NAME        the file, plain static serving with ranges
 //   /slow/NAME     the same after ngx.sleep(0.05) (latency per request)
 //   /flaky/NAME    503 (Retry-After: 0) on 10% of requests
+//   /later/NAME    503 with Retry-After as an HTTP-date 2 s ahead, on the first request for NAME per server
 //   /cut/NAME      a Lua range server that cuts 30% of bodies short, then drops the connection
 //   /badrange/NAME a Lua range server whose Content-Range is off by one
 //   /norange/NAME  ignores Range (200, the whole file)
