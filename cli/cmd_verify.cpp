@@ -63,7 +63,14 @@ void add_verify(CLI::App& app) {
       if (h.original_width != info.width || h.original_height != info.height)
         throw IoError(store_path, "was built from images of another size than " + source->name(h.slice));
       auto rows = source->open(h.slice);
-      const bool lossy = !h.lossy.empty();
+      // Stores made by 'compress', and resampled builds (--fit resample
+      // resizes, and resizes back): the loss was asked for, so report it.
+      const std::string loss = !h.lossy.empty() ? h.lossy
+                               : h.fit == Fit::kResample
+                                   ? "resampled to " + std::to_string(h.padded_width) + "x" +
+                                         std::to_string(h.padded_height) + " by --fit resample"
+                                   : "";
+      const bool lossy = !loss.empty();
       SliceCheck k;
       try {
         k = check_slice(*store, p, *rows, type, !lossy);
@@ -72,9 +79,9 @@ void add_verify(CLI::App& app) {
       }
       const double worst = k.worst, scale = k.scale;
       const double rel_l2 = k.rel_l2;
-      if (lossy) {  // made by 'compress': report, the loss was asked for
+      if (lossy) {
         std::printf("slice %d: relative L2 error %.3f%%, max abs error %g  (lossy store: %s; %s)\n", h.slice,
-                    100 * rel_l2, worst, h.lossy.c_str(), source->name(h.slice).c_str());
+                    100 * rel_l2, worst, loss.c_str(), source->name(h.slice).c_str());
         continue;
       }
       // Integer data must come back exactly; float data to float32 rounding.

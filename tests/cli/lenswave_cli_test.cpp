@@ -641,6 +641,23 @@ TEST(Cli, DamagedHeaderAttributesAreRefused) {
   expect_one_line_error(run("info " + dir() + "/nul_filter.exr"), "filter set '\\x00");
 }
 
+// --fit resample resizes to m * 2^L and back: verify reports the loss, as
+// for a compressed store, instead of calling the store broken.
+TEST(Cli, VerifyOfAResampledBuildReportsItsLoss) {
+  const std::string in = make_png("resample.png", 77, 45);
+  const std::string store = dir() + "/resample.lws";
+  ASSERT_EQ(run("build " + in + " --fit resample -o " + store + " -q").code, 0);
+  const CommandResult v = run("verify " + in + " " + store);
+  ASSERT_EQ(v.code, 0) << v.out;
+  EXPECT_NE(v.out.find("relative L2 error "), std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("lossy store: resampled to 78x46 by --fit resample"), std::string::npos) << v.out;
+  // A padded build of the same image is still checked exactly.
+  ASSERT_EQ(run("build " + in + " -o " + store + " -q").code, 0);
+  const CommandResult p = run("verify " + in + " " + store);
+  ASSERT_EQ(p.code, 0) << p.out;
+  EXPECT_NE(p.out.find("slice 0: max abs error 0 "), std::string::npos) << p.out;
+}
+
 // Defects 2 and 8: numbers out of range are one-line user errors.
 TEST(Cli, NumbersOutOfRangeAreOneLineErrors) {
   const std::string in = make_png("nums.png", 128, 96);
