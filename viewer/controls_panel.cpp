@@ -29,6 +29,7 @@ std::vector<Intent> ViewerApp::draw_controls_panel(const Rect& r) {
                                               ImGuiInputTextFlags_EnterReturnsTrue);
   const ImVec2 f0 = ImGui::GetItemRectMin(), f1 = ImGui::GetItemRectMax();
   state_.url_field = {f0.x, f0.y, f1.x - f0.x, f1.y - f0.y};
+  state_.url_active = ImGui::IsItemActive();
   ImGui::SameLine();
   if ((ImGui::Button("Open URL") || enter) && state_.url[0]) out.push_back(intent::OpenUrl{state_.url});
   if (!state_.url_error.empty()) ImGui::TextColored(ImVec4(1.f, 0.45f, 0.4f, 1.f), "%s", state_.url_error.c_str());

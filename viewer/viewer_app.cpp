@@ -22,6 +22,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -716,6 +717,8 @@ void ViewerApp::write_state_file() {
   j["busy"] = building_.valid() || opening_.valid() || (store_ && !store_->service->idle());
   j["url_error"] = state_.url_error;
   j["url_field"] = {state_.url_field.x, state_.url_field.y, state_.url_field.width, state_.url_field.height};
+  j["url_active"] = state_.url_active;
+  j["url_length"] = std::strlen(state_.url);  // not the text: it may hold credentials
   j["readout"] = state_.readout;  // the sample (and map coordinates) under the mouse
   const std::string text = j.dump();
   if (text == last_state_) return;

@@ -90,6 +90,7 @@ struct ViewerState {
   std::string url_error;        // why the last URL did not open (one line, credentials masked)
   Rect context_canvas;          // where the context panel drew its image last frame (screen)
   Rect url_field;               // where the "Open URL" field is (screen; scripts click it)
+  bool url_active = false;      // the field has the keyboard (scripts type only then)
 };
 
 // a - b of two shown images, with symmetric limits +-max |a - b| and no

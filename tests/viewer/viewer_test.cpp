@@ -753,13 +753,16 @@ TEST(Viewer, OpenUrlFailureKeepsTheStore) {
   const std::string until =
       "await_state() { for i in $(seq 400); do grep -Eq \"$1\" state.json 2>/dev/null && return 0; sleep 0.05; done; "
       "echo \"timed out waiting for $1: $(cat state.json)\"; kill $pid; exit 1; }; ";
-  // A click in the field (the state file gives where it is), the URL typed, Return.
+  // A click in the field (the state file gives where it is), the URL typed
+// once the field has the keyboard, Return once the field holds it all (the
+// state file says both: a loaded machine is slow to take each event).
   const std::string script =
       "cd " + work + " && " + until + "(" + LENSWAVE_VIEW_BIN + " " + store +
       " --size 1400x800 --state-file state.json & pid=$!; " + kAwaitWindow + "await_state '\"url_field\":\\[[0-9]'; " +
       "xy=$(/usr/bin/python3 -c 'import json; r = json.load(open(\"state.json\"))[\"url_field\"]; print(int(r[0] + r[2] / 2), int(r[1] + r[3] / 2))'); "
-      "xdotool mousemove --window $W $xy; xdotool click 1; sleep 0.3; "
-      "xdotool type --delay 20 'file:///no/such/store.lws?token=abc'; xdotool key --window $W Return; "
+      "xdotool mousemove --window $W $xy; xdotool click 1; await_state '\"url_active\":true'; "
+      "xdotool type --delay 20 'file:///no/such/store.lws?token=abc'; await_state '\"url_length\":35[,}]'; "
+      "xdotool key --window $W Return; "
       "await_state '\"url_error\":\"[^\"]+'; kill $pid; wait $pid)";
   std::ofstream(work + "/drive.sh") << script << "\n";
   auto [rc, out] = shell(kXvfb + "bash " + work + "/drive.sh");
