@@ -753,14 +753,17 @@ TEST(Viewer, OpenUrlFailureKeepsTheStore) {
   const std::string until =
       "await_state() { for i in $(seq 400); do grep -Eq \"$1\" state.json 2>/dev/null && return 0; sleep 0.05; done; "
       "echo \"timed out waiting for $1: $(cat state.json)\"; kill $pid; exit 1; }; ";
-  // A click in the field (the state file gives where it is), the URL typed
-// once the field has the keyboard, Return once the field holds it all (the
-// state file says both: a loaded machine is slow to take each event).
+  // A click in the field (the state file gives where it is; clicked again
+  // until the field has the keyboard), the URL typed, Return once the field
+  // holds it all: the state file says each, and a loaded machine is slow to
+  // take events (this once timed out with the text never typed in).
   const std::string script =
       "cd " + work + " && " + until + "(" + LENSWAVE_VIEW_BIN + " " + store +
       " --size 1400x800 --state-file state.json & pid=$!; " + kAwaitWindow + "await_state '\"url_field\":\\[[0-9]'; " +
       "xy=$(/usr/bin/python3 -c 'import json; r = json.load(open(\"state.json\"))[\"url_field\"]; print(int(r[0] + r[2] / 2), int(r[1] + r[3] / 2))'); "
-      "xdotool mousemove --window $W $xy; xdotool click 1; await_state '\"url_active\":true'; "
+      "for k in 1 2 3 4 5; do xdotool mousemove --window $W $xy; sleep 0.2; xdotool click 1; "
+      "for i in $(seq 60); do grep -q '\"url_active\":true' state.json && break 2; sleep 0.05; done; done; "
+      "await_state '\"url_active\":true'; "
       "xdotool type --delay 20 'file:///no/such/store.lws?token=abc'; await_state '\"url_length\":35[,}]'; "
       "xdotool key --window $W Return; "
       "await_state '\"url_error\":\"[^\"]+'; kill $pid; wait $pid)";
