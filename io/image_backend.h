@@ -39,6 +39,13 @@ class ImageFileReader {
   // (pixel after pixel), as `type` without normalisation: uint8, uint16,
   // int16, or float for half and float. Throws IoError.
   virtual void read_rows(int y0, int y1, PixelType type, void* out) = 0;
+  // Tiled files: rows [y0, y1) of columns [x0, x1) only (x0 a multiple of
+  // the tile width, x1 too or the width), decoding only the tiles there;
+  // out as read_rows', x1 - x0 pixels a row. False for other files.
+  virtual bool read_tile_columns(int y0, int y1, int x0, int x1, PixelType type, void* out) {
+    (void)y0, (void)y1, (void)x0, (void)x1, (void)type, (void)out;
+    return false;
+  }
 };
 
 // What a written image holds, interleaved (pixel after pixel).

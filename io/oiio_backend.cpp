@@ -103,6 +103,15 @@ class OiioReader : public ImageFileReader {
       throw IoError(path_, "cannot read rows " + std::to_string(y0) + ".." + std::to_string(y1 - 1) + " (truncated or corrupt): " +
                                reason(in_->geterror(), "the file ends early or is corrupt"));
   }
+  bool read_tile_columns(int y0, int y1, int x0, int x1, PixelType type, void* out) override {
+    const OIIO::ImageSpec& s = in_->spec();
+    if (s.tile_width <= 0) return false;
+    const OIIO::TypeDesc t = is_integer(type) ? to_oiio(type) : OIIO::TypeDesc::FLOAT;
+    if (!in_->read_tiles(subimage_, 0, s.x + x0, s.x + x1, s.y + y0, s.y + y1, 0, 1, 0, s.nchannels, t, out))
+      throw IoError(path_, "cannot read rows " + std::to_string(y0) + ".." + std::to_string(y1 - 1) + " (truncated or corrupt): " +
+                               reason(in_->geterror(), "the file ends early or is corrupt"));
+    return true;
+  }
 
  private:
   std::unique_ptr<OIIO::ImageInput> in_;

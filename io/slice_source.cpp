@@ -97,15 +97,18 @@ class ImageRows : public RowReader {
     const ImageFileInfo& s = in_->info();
     band_rows_ = s.tile_height > 0 ? s.tile_height : 64;
     band_.resize(static_cast<size_t>(band_rows_) * s.width * info_.channels.size() * sample_bytes(info_.pixel_type));
+    x1_ = band_x1_ = info_.width;
   }
 
   void next(float* planes) override {
     if (row_ >= band_y0_ + band_count_ || row_ < band_y0_) load_band();
-    const int ch = static_cast<int>(info_.channels.size()), w = info_.width;
+    const int ch = static_cast<int>(info_.channels.size()), w = band_x1_ - band_x0_;
+    const int x0 = x0_ - band_x0_, n = x1_ - x0_;  // the columns given, within the band read
     const size_t base = static_cast<size_t>(row_ - band_y0_) * w * ch;
     const auto put = [&](auto* src) {
       for (int c = 0; c < ch; ++c)
-        for (int x = 0; x < w; ++x) planes[static_cast<size_t>(c) * w + x] = static_cast<float>(src[base + static_cast<size_t>(x) * ch + c]);
+        for (int x = 0; x < n; ++x)
+          planes[static_cast<size_t>(c) * n + x] = static_cast<float>(src[base + static_cast<size_t>(x0 + x) * ch + c]);
     };
     switch (info_.pixel_type) {
       case PixelType::kUInt8: put(reinterpret_cast<const uint8_t*>(band_.data())); break;
@@ -117,17 +120,33 @@ class ImageRows : public RowReader {
   }
   // Tiled and striped files decode only the bands asked for.
   void skip(int rows, float*) override { row_ += rows; }
+  // Tiled files decode only the tiles of these columns; others convert only them.
+  bool columns(int x0, int x1) override {
+    x0_ = x0;
+    x1_ = x1;
+    const int tw = in_->info().tile_width;
+    if (tw > 0) {
+      band_x0_ = x0 / tw * tw;
+      band_x1_ = std::min(info_.width, (x1 + tw - 1) / tw * tw);
+    }
+    band_count_ = 0;  // the next row loads its band anew
+    return true;
+  }
 
  private:
   void load_band() {
     band_y0_ = row_ / band_rows_ * band_rows_;  // whole tile rows (after a skip, too)
     band_count_ = std::min(band_rows_, info_.height - band_y0_);
-    in_->read_rows(band_y0_, band_y0_ + band_count_, info_.pixel_type, band_.data());
+    if (band_x0_ == 0 && band_x1_ == info_.width)
+      in_->read_rows(band_y0_, band_y0_ + band_count_, info_.pixel_type, band_.data());
+    else
+      in_->read_tile_columns(band_y0_, band_y0_ + band_count_, band_x0_, band_x1_, info_.pixel_type, band_.data());
   }
 
   std::unique_ptr<ImageFileReader> in_;
   SliceInfo info_;
   int band_rows_ = 64, band_y0_ = 0, band_count_ = 0, row_ = 0;
+  int x0_ = 0, x1_ = 0, band_x0_ = 0, band_x1_ = 0;  // columns given, and read (whole tiles)
   std::vector<unsigned char> band_;
 };
 
@@ -277,21 +296,34 @@ class RawRows : public RowReader {
     f_ = std::fopen(path.c_str(), "rb");
     if (!f_) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
     bytes_ = spec.type == PixelType::kUInt8 ? 1 : spec.type == PixelType::kUInt16 ? 2 : 4;
-    const long long offset = static_cast<long long>(z) * spec.width * spec.height * bytes_;
-    if (fseeko(f_, offset, SEEK_SET) != 0) throw IoError(path, "cannot seek to slice " + std::to_string(z));
+    offset_ = static_cast<off_t>(z) * spec.width * spec.height * bytes_;
+    if (fseeko(f_, offset_, SEEK_SET) != 0) throw IoError(path, "cannot seek to slice " + std::to_string(z));
+    x1_ = spec.width;
     buf_.resize(static_cast<size_t>(spec.width) * bytes_);
   }
   ~RawRows() override {
     if (f_) std::fclose(f_);
   }
   void skip(int rows, float*) override {
-    if (fseeko(f_, static_cast<off_t>(rows) * static_cast<off_t>(buf_.size()), SEEK_CUR) != 0)
-      throw IoError(path_, "cannot seek");
+    row_ += rows;
+    if (fseeko(f_, static_cast<off_t>(rows) * spec_.width * bytes_, SEEK_CUR) != 0) throw IoError(path_, "cannot seek");
+  }
+  // A seek to the columns of each row.
+  bool columns(int x0, int x1) override {
+    x0_ = x0;
+    x1_ = x1;
+    return true;
   }
   void next(float* row) override {
-    if (std::fread(buf_.data(), 1, buf_.size(), f_) != buf_.size()) throw IoError(path_, "file ends early");
+    const int n = x1_ - x0_;
+    const size_t bytes = static_cast<size_t>(n) * bytes_;
+    if (n != spec_.width &&
+        fseeko(f_, offset_ + (static_cast<off_t>(row_) * spec_.width + x0_) * bytes_, SEEK_SET) != 0)
+      throw IoError(path_, "cannot seek");
+    if (std::fread(buf_.data(), 1, bytes, f_) != bytes) throw IoError(path_, "file ends early");
+    ++row_;
     const bool swap = spec_.big_endian;  // this machine is little-endian
-    for (int x = 0; x < spec_.width; ++x) {
+    for (int x = 0; x < n; ++x) {
       unsigned char* p = buf_.data() + static_cast<size_t>(x) * bytes_;
       if (swap) std::reverse(p, p + bytes_);
       if (bytes_ == 1) row[x] = p[0];
@@ -304,7 +336,8 @@ class RawRows : public RowReader {
   std::string path_;
   RawSpec spec_;
   FILE* f_ = nullptr;
-  int bytes_ = 1;
+  int bytes_ = 1, row_ = 0, x0_ = 0, x1_ = 0;
+  off_t offset_ = 0;
   std::vector<unsigned char> buf_;
 };
 

@@ -30,6 +30,13 @@ class RowReader {
   virtual void skip(int rows, float* scratch) {
     for (int i = 0; i < rows; ++i) next(scratch);
   }
+  // From now on next() gives only columns x0..x1-1 (planes of x1 - x0
+  // samples): a block of a distributed build reads its columns alone.
+  // False, and nothing changes, where the reader cannot.
+  virtual bool columns(int x0, int x1) {
+    (void)x0, (void)x1;
+    return false;
+  }
 };
 
 class SliceSource {

@@ -102,16 +102,65 @@ std::string absolute(const std::string& path, const std::string& workdir) {
   return !path.empty() && path[0] == '/' ? path : workdir + "/" + path;
 }
 
-// One band of a stage: rows of the stage's input image (level first - 1).
+// One band of a stage: rows (and columns) of the stage's input image
+// (level first - 1); col1 == 0: the whole width.
 struct BandRows {
-  int row0, row1, read0, read1;
+  int row0, row1, read0, read1, col0 = 0, col1 = 0, read_col0 = 0, read_col1 = 0;
 };
 struct StagePlan {
   int first_level, last_level;
   std::vector<BandRows> bands;
 };
 
+// The grid of R x C blocks a stage of w x h splits into, from at most
+// `rows` x `cols` units: the most blocks up to `most`, and of those the
+// grid with the shortest cuts, (R-1) * w + (C-1) * h: the halo a cut
+// costs is about the same per sample of cut in both directions.
+std::pair<int, int> block_grid(int w, int h, int rows, int cols, int most) {
+  std::pair<int, int> best{1, 1};
+  long long best_cut = 0;
+  for (int r = 1; r <= std::min(rows, most); ++r) {
+    const int c = std::min(cols, most / r);
+    const long long cut = static_cast<long long>(r - 1) * w + static_cast<long long>(c - 1) * h;
+    const int n = r * c, best_n = best.first * best.second;
+    if (n > best_n || (n == best_n && cut < best_cut)) {
+      best = {r, c};
+      best_cut = cut;
+    }
+  }
+  return best;
+}
+
+// The columns halo of columns col0..col1-1 of a w x h stage input: the
+// rows halo of the transposed sizes (the same 1D kernels run both ways),
+// widened to multiples of 2^levels (the window's samples then sit at the
+// whole image's phase at every level) and until the window takes the levels.
+void block_read_cols(const BalancedScheme& scheme, bool integer, int w, int h, int first_level, int levels, int col0,
+                     int col1, int* read0, int* read1) {
+  const int nh = narrow_width(scheme, h, w, first_level, levels);
+  band_read_rows(scheme, integer, nh, w, first_level, levels, col0, col1, read0, read1);
+  const int step = 1 << levels;
+  *read0 = *read0 / step * step;
+  *read1 = std::min(w, (*read1 + step - 1) / step * step);
+  for (;;) {
+    try {
+      check_levels((*read1 - *read0) << (first_level - 1), h << (first_level - 1), first_level - 1 + levels, scheme,
+                   "plan");
+      return;
+    } catch (const WaveletError&) {
+      if (*read0 == 0 && *read1 == w) throw;
+      *read0 = std::max(0, *read0 - step);
+      *read1 = std::min(w, *read1 + step);
+    }
+  }
+}
+
 // The stages of one slice of PW x PH (padded) in at most n tasks a stage.
+// A level ends a stage only where its coarse image is a whole number of
+// tiles in both directions (aligned()): otherwise a tile would hold
+// samples of two stages (coarse samples that the next stage transforms
+// further, and this stage's details beside them), which no task could
+// code whole; such a level and all after it stay in the last stage.
 std::vector<StagePlan> plan_stages(const BalancedScheme& scheme, bool integer, int PW, int PH, int T, int L, int n) {
   std::vector<StagePlan> stages;
   const auto aligned = [&](int level) { return (PH >> level) % T == 0 && (PW >> level) % T == 0; };
@@ -119,13 +168,13 @@ std::vector<StagePlan> plan_stages(const BalancedScheme& scheme, bool integer, i
   int k = 0;  // levels done
   for (;;) {
     const int h = PH >> k, w = PW >> k;
-    const int units1 = h / (T << 1);
     // Each band about one task's share of the slice (a stage's bands do a
     // quarter of the stage before's work per level): every task then costs
     // about the same, and later stages do not start many tiny processes.
     const long long share = (static_cast<long long>(h) * w * n + total - 1) / total;
-    const int bands = static_cast<int>(std::min<long long>(std::min(n, units1), share));
-    const bool split = k + 1 < L && aligned(k + 1) && bands >= 2;
+    const int most = static_cast<int>(std::min<long long>(n, share));
+    const auto [R, C] = block_grid(w, h, h / (T << 1), w / (T << 1), most);
+    const bool split = k + 1 < L && aligned(k + 1) && R * C >= 2;
     StagePlan s;
     s.first_level = k + 1;
     if (!split) {  // the rest on one task
@@ -134,17 +183,27 @@ std::vector<StagePlan> plan_stages(const BalancedScheme& scheme, bool integer, i
       stages.push_back(s);
       return stages;
     }
-    int d = 1;  // as many levels as keep the stage's bands
-    while (k + d + 1 < L && aligned(k + d + 1) && h / (T << (d + 1)) >= bands) ++d;
+    int d = 1;  // as many levels as keep the stage's blocks
+    while (k + d + 1 < L && aligned(k + d + 1) && h / (T << (d + 1)) >= R && w / (T << (d + 1)) >= C) ++d;
     s.last_level = k + d;
-    const int unit = T << d, units = h / unit;
+    const int unit = T << d, urows = h / unit, ucols = w / unit;
     const int nw = narrow_width(scheme, w, h, s.first_level, d);
-    for (int b = 0; b < bands; ++b) {
-      BandRows r{static_cast<int>(static_cast<long long>(units) * b / bands) * unit,
-                 static_cast<int>(static_cast<long long>(units) * (b + 1) / bands) * unit, 0, 0};
+    std::vector<BandRows> rows(R), cols(C);
+    for (int b = 0; b < R; ++b) {
+      BandRows& r = rows[b];
+      r.row0 = static_cast<int>(static_cast<long long>(urows) * b / R) * unit;
+      r.row1 = static_cast<int>(static_cast<long long>(urows) * (b + 1) / R) * unit;
       band_read_rows(scheme, integer, nw, h, s.first_level, d, r.row0, r.row1, &r.read0, &r.read1);
-      s.bands.push_back(r);
     }
+    for (int b = 0; b < C && C > 1; ++b) {
+      BandRows& c = cols[b];
+      c.col0 = static_cast<int>(static_cast<long long>(ucols) * b / C) * unit;
+      c.col1 = static_cast<int>(static_cast<long long>(ucols) * (b + 1) / C) * unit;
+      block_read_cols(scheme, integer, w, h, s.first_level, d, c.col0, c.col1, &c.read_col0, &c.read_col1);
+    }
+    for (const BandRows& r : rows)
+      for (const BandRows& c : cols)
+        s.bands.push_back({r.row0, r.row1, r.read0, r.read1, c.col0, c.col1, c.read_col0, c.read_col1});
     stages.push_back(s);
     k += d;
   }
@@ -253,7 +312,7 @@ BuildPlan make_build_plan(const std::vector<std::string>& inputs, const std::str
   });
   plan.stages = static_cast<int>(stages.size());
   // Stage by stage, slice by slice; a band needs the bands of the stage
-  // before whose coarse rows overlap the rows it reads.
+  // before whose coarse rows (and columns) overlap those it reads.
   std::vector<std::vector<int>> ids(count);  // per slice: the previous stage's task ids
   for (size_t s = 0; s < stages.size(); ++s) {
     const StagePlan& st = stages[s];
@@ -272,13 +331,19 @@ BuildPlan make_build_plan(const std::vector<std::string>& inputs, const std::str
         t.row1 = b.row1;
         t.read0 = b.read0;
         t.read1 = b.read1;
+        t.col0 = b.col0;
+        t.col1 = b.col1;
+        t.read_col0 = b.read_col0;
+        t.read_col1 = b.read_col1;
         t.part_file = part_name(parts, t.id, ext);
         if (!last) t.coarse_file = part_name(parts, t.id, "coarse");
         if (s > 0) {
           const int shift = stages[s - 1].last_level - stages[s - 1].first_level + 1;
           for (int prev : ids[z]) {
             const PlanTask& p = plan.tasks[prev];
-            if ((p.row0 >> shift) < b.read1 && (p.row1 >> shift) > b.read0) t.needs.push_back(prev);
+            const bool cols = p.col1 == 0 || b.col1 == 0 ||
+                              ((p.col0 >> shift) < b.read_col1 && (p.col1 >> shift) > b.read_col0);
+            if ((p.row0 >> shift) < b.read1 && (p.row1 >> shift) > b.read0 && cols) t.needs.push_back(prev);
           }
         }
         mine.push_back(t.id);
@@ -316,6 +381,10 @@ std::string build_plan_json(const BuildPlan& p) {
       a["levels"] = {t.first_level, t.last_level};
       a["rows"] = {t.row0, t.row1};
       a["read_rows"] = {t.read0, t.read1};
+      if (t.col1 > 0) {
+        a["cols"] = {t.col0, t.col1};
+        a["read_cols"] = {t.read_col0, t.read_col1};
+      }
       if (!t.coarse_file.empty()) a["coarse_file"] = t.coarse_file;
     }
     a["part_file"] = t.part_file;
@@ -372,6 +441,14 @@ BuildPlan read_build_plan(const std::string& path) {
         t.row1 = a.at("rows").at(1);
         t.read0 = a.at("read_rows").at(0);
         t.read1 = a.at("read_rows").at(1);
+        if (a.contains("cols")) {
+          t.col0 = a.at("cols").at(0);
+          t.col1 = a.at("cols").at(1);
+          t.read_col0 = a.at("read_cols").at(0);
+          t.read_col1 = a.at("read_cols").at(1);
+          if (!(t.read_col0 >= 0 && t.read_col0 <= t.col0 && t.col0 < t.col1 && t.col1 <= t.read_col1))
+            throw IoError(path, "task " + std::to_string(t.id) + " has columns out of order");
+        }
         if (a.contains("coarse_file")) t.coarse_file = a.at("coarse_file");
       } else if (t.kind != "slices") {
         throw IoError(path, "task " + std::to_string(t.id) + " has an unknown kind '" + t.kind + "'");

@@ -8,17 +8,25 @@
 //  - "slices": slices A-B of a stack, built whole by build_store into their
 //    own store (the --slices build); stacks of at least --tasks slices, and
 //    builds that do not stream (--fit resample, other layouts).
-//  - "band": rows row0..row1-1 of one slice at one stage. The transform is
-//    local, so a band's tiles come out exact from its rows plus a halo
-//    (read0..read1-1, found by running the decomposer dry on a narrow
-//    image). Stage 0 reads the image and does levels 1..d; it keeps its rows
+//  - "band": rows row0..row1-1 (and columns col0..col1-1: a block) of one
+//    slice at one stage. The transform is local, so a band's tiles come out
+//    exact from its rows plus a halo (read0..read1-1, found by running the
+//    decomposer dry on a narrow image) and its columns plus a halo
+//    (read_col0..read_col1-1, found by the same dry run on the transposed
+//    sizes: heightwise and widthwise steps are the same 1D kernel, and a
+//    column block runs the decomposers on its window of columns, whose
+//    outputs away from the window's cut edges are the whole image's). Stage 0 reads the image and does levels 1..d; it keeps its rows
 //    of the level-d coarse image in a coarse file (int32, or float32 for the
 //    float transform), which the bands of stage 1 read, and so on; once the
 //    coarse image is no bigger than one task's share, one task does the
 //    remaining levels. A band owns whole tiles only: band edges are
 //    multiples of tile_size * 2^d rows, and a level ends a stage only where
 //    its coarse image is tile-aligned; a level that is not stays in the
-//    stage that does the rest. Band parts are tile parts (store/tile_part.h)
+//    stage that does the rest. Column edges are multiples of tile_size * 2^d
+//    too. A stage splits into a grid of R x C blocks: the most tasks its
+//    share allows, and of those the grid with the shortest cuts (the
+//    halo's samples: (R-1) * width + (C-1) * height), so tall images get
+//    bands, wide ones columns, big counts near-square blocks. Band parts are tile parts (store/tile_part.h)
 //    of the output's format: for an OpenEXR store, OpenEXR files of packed
 //    tiles, which merge writes in the order the one-machine build writes
 //    them (pipeline/streaming_tile_order.h); stage 0 reads its rows twice
@@ -31,6 +39,9 @@
 //      "slices": [A, B],                                  (both kinds)
 //      "levels": [first, last], "rows": [row0, row1],      (band: rows of the
 //      "read_rows": [read0, read1],                         level first-1 image)
+//      "cols": [col0, col1], "read_cols": [r0, r1],        (band split in
+//                                                           columns; absent:
+//                                                           the whole width)
 //      "coarse_file": "...",                               (band, not last stage)
 //      "part_file": "...", "needs": [ids]}]}
 // Inputs and the output are as given on plan's command line, relative to
@@ -59,6 +70,8 @@ struct PlanTask {
   int first_slice = 0, last_slice = 0;
   int first_level = 1, last_level = 1;  // band
   int row0 = 0, row1 = 0, read0 = 0, read1 = 0;  // band
+  // Band: columns of the level first-1 image; col1 == 0: the whole width.
+  int col0 = 0, col1 = 0, read_col0 = 0, read_col1 = 0;
   std::string coarse_file;  // band of a stage that is not the last: empty otherwise
   std::string part_file;
   std::vector<int> needs;
