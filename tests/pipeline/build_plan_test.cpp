@@ -6,7 +6,8 @@
 // same file; over random sizes, tile sizes, filters, transforms, depths,
 // channel counts and task counts, for images and volumes, and after tasks
 // killed midway and run again; for compact and OpenEXR stores (every
-// OpenEXR compression: the merged file is build's, byte for byte).
+// OpenEXR compression: the merged file is build's, byte for byte); plans
+// that split columns (blocks) too, asserted to split them.
 #include "pipeline/build_plan.h"
 
 #include <gtest/gtest.h>
@@ -14,9 +15,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 
 #include "common/io_error.h"
 #include "pipeline/build_task.h"
@@ -143,6 +147,13 @@ std::string compare_stores(const std::string& a, const std::string& b) {
         }
   }
   return "";
+}
+
+// Tasks of the plan that own a block of columns, not whole rows.
+int column_blocks(const BuildPlan& plan) {
+  int n = 0;
+  for (const PlanTask& t : plan.tasks) n += t.kind == "band" && t.col1 > 0;
+  return n;
 }
 
 void run_all(const BuildPlan& plan) {
@@ -297,12 +308,13 @@ TEST(BuildPlan, ExrByteIdenticalToBuildOverRandomCases) {
 }
 
 // Tasks killed with SIGKILL at random moments and run again: the same store.
-void expect_same_after_kills(const Case& c, const std::string& tag) {
+void expect_same_after_kills(const Case& c, const std::string& tag, bool blocks = false) {
   std::mt19937 rng(77);
   const std::string dir = test::temp_dir(tag);
   const auto inputs = write_input(c, dir, rng);
   const std::string one = one_machine(inputs, c, dir);
   const BuildPlan plan = plan_of(inputs, c, dir, 7);
+  if (blocks) EXPECT_GT(column_blocks(plan), 0) << "no column blocks to kill";
   int killed = 0;
   for (size_t i = 0; i < plan.tasks.size(); ++i) {
     if (rng() % 2) {
@@ -349,6 +361,16 @@ TEST(BuildPlan, ExrKilledTasksRunAgainGiveTheSameStore) {
   c.width = 256;
   c.height = 256;
   expect_same_after_kills(c, "build_plan_kill_exr_volume");
+}
+
+TEST(BuildPlan, BlocksKilledTasksRunAgainGiveTheSameStore) {
+  Case c;
+  c.width = 2048;  // wide: 7 column blocks
+  c.height = 256;
+  c.options.tile_size = 16;
+  expect_same_after_kills(c, "build_plan_kill_blocks", true);
+  c.ext = "exr";
+  expect_same_after_kills(c, "build_plan_kill_blocks_exr", true);
 }
 
 // A task whose inputs are not there yet stops with one line saying which;
@@ -444,6 +466,144 @@ TEST(BuildPlan, NoMoreTasksThanTheWorkJustifies) {
   }
 }
 
+// Blocks: random wide, tall and square images, tile-aligned at some
+// levels so that stages split, every filter, depths, tiles, transforms,
+// gray, RGB and 2-slice stacks, both formats, N = 1, 2, 7, 64: the merged
+// file is build's, byte for byte, and many plans do split columns.
+TEST(BuildPlan, BlocksByteIdenticalToBuildOverRandomCases) {
+  std::mt19937 rng(2026);
+  const std::string dir = test::temp_dir("build_plan_blocks");
+  const char* filters[] = {"", "bior2.2", "haar", "bior3.3", "d4", "short-quadratic"};
+  int blocked = 0, plans = 0;
+  for (int t = 0; t < 14; ++t) {
+    Case c;
+    c.ext = t % 4 == 3 ? "exr" : "lws";
+    c.channels = t % 5 == 2 ? 3 : 1;
+    c.is_float = c.channels == 1 && t % 3 == 1;
+    c.depth = c.channels == 1 && t % 6 == 4 ? 2 : 1;
+    c.options.tile_size = 8 << (rng() % 2);
+    const int unit = 4 * c.options.tile_size;
+    const int rows = 1 + static_cast<int>(rng() % 4), wide = t % 3 == 2 ? 1 : 2 + static_cast<int>(rng() % 5);
+    c.height = rows * unit - static_cast<int>(rng() % 3);
+    c.width = rows * wide * unit - static_cast<int>(rng() % 3);
+    if (t % 7 == 5) std::swap(c.width, c.height);  // tall: bands
+    c.options.filter = filters[rng() % 6];
+    if (rng() % 2) c.options.levels = 2 + static_cast<int>(rng() % 3);
+    if (t % 4 == 1 && !c.is_float && c.ext == "lws") c.options.transform = "float";
+    const auto inputs = write_input(c, dir, rng);
+    std::string one;
+    try {
+      one = one_machine(inputs, c, dir);
+    } catch (const IoError&) {
+      continue;  // a depth this size cannot take: nothing to compare
+    }
+    for (int tasks : {1, 2, 7, 64}) {
+      const BuildPlan plan = plan_of(inputs, c, dir, tasks);
+      blocked += column_blocks(plan) > 0;
+      ++plans;
+      run_all(plan);
+      EXPECT_EQ(compare_stores(one, plan.output), "") << c.describe() << ", " << tasks << " tasks";
+      EXPECT_TRUE(bytes_of(one) == bytes_of(plan.output)) << c.describe() << ", " << tasks << " tasks: the files differ";
+    }
+  }
+  EXPECT_GT(blocked, plans / 3) << "of " << plans << " plans";
+}
+
+// The planner's rule: the most tasks, then the shortest cuts: a wide image
+// splits into columns, a tall one into bands, a big count into a grid.
+// Every block's halo holds its columns, on the whole image's phase, and
+// the blocks of a stage cover the image once.
+TEST(BuildPlan, BlocksFollowTheShape) {
+  std::mt19937 rng(6);
+  const std::string dir = test::temp_dir("build_plan_shape");
+  const auto grid = [](const BuildPlan& p) {
+    std::set<std::pair<int, int>> rows, cols;
+    for (const PlanTask& t : p.tasks)
+      if (t.stage == 0) {
+        rows.insert({t.row0, t.row1});
+        cols.insert({t.col0, t.col1});
+      }
+    return std::make_pair(rows.size(), cols.size());
+  };
+  Case c;
+  c.options.tile_size = 16;
+  c.options.levels = 4;
+  c.width = 4096;
+  c.height = 256;
+  BuildPlan p = plan_of(write_input(c, dir, rng), c, dir, 8);
+  EXPECT_EQ(grid(p), std::make_pair(size_t{1}, size_t{8})) << "wide: columns";
+  for (const PlanTask& t : p.tasks) {
+    if (t.stage != 0) continue;
+    const int step = 1 << (t.last_level - t.first_level + 1);
+    EXPECT_LE(t.read_col0, t.col0);
+    EXPECT_GE(t.read_col1, t.col1);
+    EXPECT_EQ(t.read_col0 % step, 0);
+    EXPECT_TRUE(t.read_col1 % step == 0 || t.read_col1 == 4096);
+    EXPECT_LE(t.read_col1 - t.read_col0, t.col1 - t.col0 + 2 * 16 * step) << "task " << t.id;
+    EXPECT_EQ(t.col0 % (16 * step), 0);
+  }
+  std::swap(c.width, c.height);
+  p = plan_of(write_input(c, dir, rng), c, dir, 8);
+  EXPECT_EQ(grid(p), std::make_pair(size_t{8}, size_t{1})) << "tall: bands";
+  EXPECT_EQ(column_blocks(p), 0);
+  c.width = c.height = 2048;
+  p = plan_of(write_input(c, dir, rng), c, dir, 64);
+  EXPECT_EQ(grid(p), std::make_pair(size_t{8}, size_t{8})) << "square, 64 tasks: a grid";
+  long long area = 0;
+  for (const PlanTask& t : p.tasks)
+    if (t.stage == 0) area += static_cast<long long>(t.row1 - t.row0) * (t.col1 - t.col0);
+  EXPECT_EQ(area, 2048LL * 2048);
+  // 64 rows are two bands of 2 tiles of 16: columns give the 16 tasks.
+  c.width = 1024;
+  c.height = 64;
+  c.options.levels = 2;
+  p = plan_of(write_input(c, dir, rng), c, dir, 16);
+  EXPECT_EQ(grid(p).first * grid(p).second, 16u);
+}
+
+// A block of the second stage needs the blocks whose coarse samples its
+// window overlaps; one of their coarse files missing: one line naming it.
+TEST(BuildPlan, BlockMissingCoarseFileIsNamed) {
+  std::mt19937 rng(12);
+  Case c;
+  c.width = 1024;  // 2 x 32 blocks of 64x32, one level; then 16 blocks of the coarse image
+  c.height = 128;
+  c.options.tile_size = 16;
+  c.options.levels = 4;
+  const std::string dir = test::temp_dir("build_plan_block_missing");
+  const auto inputs = write_input(c, dir, rng);
+  const BuildPlan plan = plan_of(inputs, c, dir, 64);
+  ASSERT_GT(column_blocks(plan), 0);
+  ASSERT_GT(plan.stages, 1);
+  const PlanTask* later = nullptr;
+  for (const PlanTask& t : plan.tasks)
+    if (t.stage == 1 && !later) later = &t;
+  ASSERT_TRUE(later);
+  ASSERT_LT(later->needs.size(), static_cast<size_t>(std::count_if(plan.tasks.begin(), plan.tasks.end(),
+                                                                     [](const PlanTask& t) { return t.stage == 0; })))
+      << "a block needs only its neighbours";
+  for (const PlanTask& t : plan.tasks)
+    if (t.stage == 0) run_build_task(plan, t.id);
+  const PlanTask& gone = plan.tasks[later->needs.back()];
+  std::filesystem::remove(gone.coarse_file);
+  try {
+    run_build_task(plan, later->id);
+    FAIL() << "ran without a coarse file";
+  } catch (const IoError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("needs task " + std::to_string(gone.id) + " is not done yet: no " + gone.coarse_file),
+              std::string::npos)
+        << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+  EXPECT_FALSE(std::filesystem::exists(later->part_file));
+  run_build_task(plan, gone.id);  // run again: the rest goes through
+  for (const PlanTask& t : plan.tasks)
+    if (t.stage > 0) run_build_task(plan, t.id);
+  merge_plan(plan);
+  EXPECT_EQ(compare_stores(one_machine(inputs, c, dir), plan.output), "");
+}
+
 // The plan survives its JSON.
 TEST(BuildPlan, JsonRoundTrip) {
   std::mt19937 rng(9);
@@ -455,6 +615,12 @@ TEST(BuildPlan, JsonRoundTrip) {
   const BuildPlan plan = plan_of(write_input(c, dir, rng), c, dir, 7);
   write_build_plan(plan, dir + "/plan.json");
   EXPECT_EQ(build_plan_json(read_build_plan(dir + "/plan.json")), build_plan_json(plan));
+  c.width = 2048;  // and a plan of blocks
+  const BuildPlan blocks = plan_of(write_input(c, dir, rng), c, dir, 7);
+  ASSERT_GT(column_blocks(blocks), 0);
+  write_build_plan(blocks, dir + "/blocks.json");
+  EXPECT_EQ(build_plan_json(read_build_plan(dir + "/blocks.json")), build_plan_json(blocks));
+  EXPECT_NE(build_plan_json(blocks).find("\"read_cols\""), std::string::npos);
 }
 
 }  // namespace
