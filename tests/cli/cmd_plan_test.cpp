@@ -104,5 +104,48 @@ TEST(PlanCommands, TiledBigTiffBands) {
   EXPECT_EQ(r.first, 0) << r.second;
 }
 
+// A wide tiled TIFF splits into column blocks ("cols", "read_cols" in the
+// plan), each task reading only the tiles its block and halo touch; the
+// merged store is the file `build` writes (SHA-256), in both formats, and
+// a task run before the blocks it needs exits non-zero with one line.
+TEST(PlanCommands, ColumnBlocksOfAWideTiledTiff) {
+  const std::string d = test::temp_dir("cli_plan_blocks");
+  std::mt19937 rng(5);
+  {
+    std::ofstream f(d + "/in.pgm", std::ios::binary);
+    f << "P5 2040 254 255\n";
+    for (int i = 0; i < 2040 * 254; ++i) f.put(static_cast<char>(rng() % 256));
+  }
+  auto r = test::run_command("cd " + d + " && gdal_translate -q -co TILED=YES -co BLOCKXSIZE=64 -co BLOCKYSIZE=64 " +
+                             "in.pgm in.tif");
+  ASSERT_EQ(r.first, 0) << "gdal_translate (gdal-bin, tools/install_deps.sh) is needed: " << r.second;
+  const std::string cd = "cd " + d + " && " + LENSWAVE_BIN;
+  for (const std::string ext : {"lws", "exr"}) {
+    const std::string opts = " --tile-size 16 --levels 4 --filter bior2.2";
+    r = test::run_command(cd + " plan in.tif -o out." + ext + " --tasks 8 --min-task-samples 0" + opts);
+    ASSERT_EQ(r.first, 0) << r.second;
+    std::ifstream in(d + "/out." + ext + ".plan.json");
+    const nlohmann::json plan = nlohmann::json::parse(in);
+    const auto& tasks = plan.at("tasks");
+    ASSERT_GT(tasks.size(), 2u);
+    int blocks = 0;
+    for (const auto& t : tasks) blocks += t.contains("cols") && t.contains("read_cols");
+    EXPECT_GE(blocks, 8) << "no column blocks in " << plan.dump();
+    const int last = static_cast<int>(tasks.size()) - 1;
+    r = test::run_command(cd + " build-task out." + ext + ".plan.json " + std::to_string(last));
+    EXPECT_NE(r.first, 0);
+    EXPECT_EQ(std::count(r.second.begin(), r.second.end(), '\n'), 1) << r.second;
+    EXPECT_NE(r.second.find("is not done yet"), std::string::npos) << r.second;
+    for (int i = 0; i <= last; ++i) {
+      r = test::run_command(cd + " build-task out." + ext + ".plan.json " + std::to_string(i));
+      ASSERT_EQ(r.first, 0) << r.second;
+    }
+    r = test::run_command(cd + " merge out." + ext + ".plan.json && " + LENSWAVE_BIN + " build in.tif -o one." + ext +
+                          " -q" + opts + " && sha256sum < one." + ext + " > one.sha && sha256sum < out." + ext +
+                          " > out.sha && cmp one.sha out.sha");
+    EXPECT_EQ(r.first, 0) << ext << ": " << r.second;
+  }
+}
+
 }  // namespace
 }  // namespace lw

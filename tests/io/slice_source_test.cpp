@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <random>
 
 #include "common/io_error.h"
 #include "tests/io/io_test_util.h"
@@ -134,6 +135,52 @@ TEST(SliceSource, RawVolumes) {
   EXPECT_THROW(open_slices({path}, &wrong), IoError);  // size does not match
   EXPECT_THROW(parse_raw_spec("4x3:uint16"), std::invalid_argument);
   EXPECT_THROW(parse_raw_spec("4x3x2:int64"), std::invalid_argument);
+}
+
+// RowReader::columns: a block of a distributed build reads columns
+// x0..x1-1 of its rows (after a skip, too), the same samples as the whole
+// rows hold there; raw files seek to them, tiled TIFFs decode their tiles,
+// striped ones convert only them.
+void expect_columns_match(const SliceSource& s, int z, std::mt19937& rng, const std::string& what) {
+  const SliceInfo& info = s.info();
+  const int C = static_cast<int>(info.channels.size()), W = info.width;
+  const std::vector<float> all = read_slice(s, z);
+  for (int round = 0; round < 6; ++round) {
+    const int x0 = static_cast<int>(rng() % W), x1 = x0 + 1 + static_cast<int>(rng() % (W - x0));
+    const int skip = static_cast<int>(rng() % info.height);
+    auto rows = s.open(z);
+    std::vector<float> row(static_cast<size_t>(W) * C);
+    if (!rows->columns(x0, x1)) continue;  // this reader cannot: whole rows
+    rows->skip(skip, row.data());
+    for (int y = skip; y < std::min(info.height, skip + 40); ++y) {
+      rows->next(row.data());
+      for (int c = 0; c < C; ++c)
+        for (int x = x0; x < x1; ++x)
+          ASSERT_EQ(row[static_cast<size_t>(c) * (x1 - x0) + (x - x0)], all[(static_cast<size_t>(y) * C + c) * W + x])
+              << what << ": columns " << x0 << "-" << x1 << " row " << y << " channel " << c;
+    }
+  }
+}
+
+TEST(SliceSource, ColumnsAreTheWholeRowsSamples) {
+  const std::string dir = test::temp_dir("columns");
+  std::mt19937 rng(20);
+  {
+    std::ofstream f(dir + "/v.raw", std::ios::binary);
+    for (int i = 0; i < 300 * 70 * 2 * 2; ++i) f.put(static_cast<char>(rng()));
+  }
+  const RawSpec spec = parse_raw_spec("300x70x2:uint16:be");
+  const auto raw = open_slices({dir + "/v.raw"}, &spec);
+  ASSERT_TRUE(raw->open(1)->columns(3, 5));
+  expect_columns_match(*raw, 1, rng, "raw");
+  write_image(dir + "/in.ppm", test::noise_image(300, 70, {"R", "G", "B"}, PixelType::kUInt8, 4), PixelType::kUInt8);
+  for (const std::string& layout : {std::string("-co TILED=YES -co BLOCKXSIZE=32 -co BLOCKYSIZE=16"), std::string()}) {
+    const auto r = test::run_command("gdal_translate -q " + layout + " " + dir + "/in.ppm " + dir + "/in.tif");
+    ASSERT_EQ(r.first, 0) << "gdal_translate (gdal-bin, tools/install_deps.sh) is needed: " << r.second;
+    const auto tiff = open_slices({dir + "/in.tif"});
+    ASSERT_TRUE(tiff->open(0)->columns(0, 1));
+    expect_columns_match(*tiff, 0, rng, layout.empty() ? "striped TIFF" : "tiled TIFF");
+  }
 }
 
 }  // namespace
