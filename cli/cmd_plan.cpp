@@ -10,9 +10,9 @@ namespace lw::cli {
 void add_plan(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "plan",
-      "Plan a distributed build: write a JSON plan of tasks (bands of an image's rows in stages, slice ranges of a\n"
-      "stack, or both) that 'lenswave build-task PLAN I' runs anywhere and 'lenswave merge PLAN' joins into the\n"
-      "store 'build' would write, byte for byte. Part files go to STORE.parts/.");
+      "Plan a distributed build: write a JSON plan of tasks (bands of an image's rows or blocks of its rows and\n"
+      "columns, in stages; slice ranges of a stack; or both) that 'lenswave build-task PLAN I' runs anywhere and\n"
+      "'lenswave merge PLAN' joins into the store 'build' would write, byte for byte. Part files go to STORE.parts/.");
   auto inputs = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();
   auto plan_file = std::make_shared<std::string>();
@@ -21,7 +21,7 @@ void add_plan(CLI::App& app) {
   auto o = std::make_shared<PlanOptions>();
   cmd->add_option("INPUT", *inputs, "Image(s), folder, glob, multi-page TIFF, NIfTI or raw file (as for build)")->required();
   cmd->add_option("-o,--output", *out, "The store the merge writes (.lws or .exr)")->required();
-  cmd->add_option("--tasks", *tasks, "Tasks a stage (at most; an image splits into bands of tile rows)")
+  cmd->add_option("--tasks", *tasks, "Tasks a stage (at most; an image splits into bands of tile rows, or blocks of tiles)")
       ->required()
       ->check(CLI::Range(1, 1 << 20));
   cmd->add_option("--min-task-samples", *min_samples,

@@ -1,7 +1,7 @@
 // Some of the tiles of one part, coded as the compact store codes them: the
 // part file of one band task of a distributed build (pipeline/build_task.h).
 // The tiles a task owns are whole (every sample of them is in the task's
-// rows), so merging part files is copying their coded tiles into the final
+// rows and columns), so merging part files is copying their coded tiles into the final
 // store (StoreWriter::copy_tiles), never decoding. A tile part is a
 // compact-store container (store/lws/container.h) with one part: its tiles
 // side by side (tiles_x = how many, tiles_y = 1), the part header of the
