@@ -183,24 +183,50 @@ std::vector<StagePlan> plan_stages(const BalancedScheme& scheme, bool integer, i
       stages.push_back(s);
       return stages;
     }
-    int d = 1;  // as many levels as keep the stage's blocks
-    while (k + d + 1 < L && aligned(k + d + 1) && h / (T << (d + 1)) >= R && w / (T << (d + 1)) >= C) ++d;
+    int most_levels = 1;  // as many levels as keep the stage's blocks (a whole side takes any)
+    while (k + most_levels + 1 < L && aligned(k + most_levels + 1) &&
+           (R == 1 || h / (T << (most_levels + 1)) >= R) && (C == 1 || w / (T << (most_levels + 1)) >= C))
+      ++most_levels;
+    // The rows and columns of the blocks, with their halos, for d levels.
+    std::vector<BandRows> rows, cols;
+    const auto cut = [&](int d) {
+      const int unit = T << d, urows = h / unit, ucols = w / unit;
+      const int nw = narrow_width(scheme, w, h, k + 1, d);
+      rows.assign(R, {});
+      cols.assign(C, {});
+      for (int b = 0; b < R; ++b) {
+        BandRows& r = rows[b];
+        r.row0 = static_cast<int>(static_cast<long long>(urows) * b / R) * unit;
+        r.row1 = static_cast<int>(static_cast<long long>(urows) * (b + 1) / R) * unit;
+        band_read_rows(scheme, integer, nw, h, k + 1, d, r.row0, r.row1, &r.read0, &r.read1);
+      }
+      for (int b = 0; b < C && C > 1; ++b) {
+        BandRows& c = cols[b];
+        c.col0 = static_cast<int>(static_cast<long long>(ucols) * b / C) * unit;
+        c.col1 = static_cast<int>(static_cast<long long>(ucols) * (b + 1) / C) * unit;
+        block_read_cols(scheme, integer, w, h, k + 1, d, c.col0, c.col1, &c.read_col0, &c.read_col1);
+      }
+    };
+    // The depth whose stage ends soonest: its largest block's window (the
+    // halo grows as 2^d) plus the next stage's work (a quarter a level),
+    // both as parts of this stage's image.
+    int d = most_levels;
+    double soonest = INFINITY;
+    for (int e = 1; e <= most_levels; ++e) {
+      cut(e);
+      double largest = 0;
+      for (const BandRows& r : rows)
+        for (const BandRows& c : cols)
+          largest = std::max(largest, static_cast<double>(r.read1 - r.read0) *
+                                          (C > 1 ? c.read_col1 - c.read_col0 : w));
+      const double end = largest / (static_cast<double>(h) * w) + std::ldexp(1.0, -2 * e);
+      if (end < soonest) {
+        soonest = end;
+        d = e;
+      }
+    }
+    cut(d);
     s.last_level = k + d;
-    const int unit = T << d, urows = h / unit, ucols = w / unit;
-    const int nw = narrow_width(scheme, w, h, s.first_level, d);
-    std::vector<BandRows> rows(R), cols(C);
-    for (int b = 0; b < R; ++b) {
-      BandRows& r = rows[b];
-      r.row0 = static_cast<int>(static_cast<long long>(urows) * b / R) * unit;
-      r.row1 = static_cast<int>(static_cast<long long>(urows) * (b + 1) / R) * unit;
-      band_read_rows(scheme, integer, nw, h, s.first_level, d, r.row0, r.row1, &r.read0, &r.read1);
-    }
-    for (int b = 0; b < C && C > 1; ++b) {
-      BandRows& c = cols[b];
-      c.col0 = static_cast<int>(static_cast<long long>(ucols) * b / C) * unit;
-      c.col1 = static_cast<int>(static_cast<long long>(ucols) * (b + 1) / C) * unit;
-      block_read_cols(scheme, integer, w, h, s.first_level, d, c.col0, c.col1, &c.read_col0, &c.read_col1);
-    }
     for (const BandRows& r : rows)
       for (const BandRows& c : cols)
         s.bands.push_back({r.row0, r.row1, r.read0, r.read1, c.col0, c.col1, c.read_col0, c.read_col1});
