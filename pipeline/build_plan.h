@@ -14,23 +14,26 @@
 //    decomposer dry on a narrow image) and its columns plus a halo
 //    (read_col0..read_col1-1, found by the same dry run on the transposed
 //    sizes: heightwise and widthwise steps are the same 1D kernel, and a
-//    column block runs the decomposers on its window of columns, whose
-//    outputs away from the window's cut edges are the whole image's). Stage 0 reads the image and does levels 1..d; it keeps its rows
-//    of the level-d coarse image in a coarse file (int32, or float32 for the
-//    float transform), which the bands of stage 1 read, and so on; once the
+//    block runs the decomposers on its window of columns, whose outputs
+//    away from the window's cut edges are the whole image's). Stage 0
+//    reads the image and does levels 1..d; it keeps its block of the
+//    level-d coarse image in a coarse file (int32, or float32 for the float
+//    transform), which the bands of stage 1 read, and so on; once the
 //    coarse image is no bigger than one task's share, one task does the
-//    remaining levels. A band owns whole tiles only: band edges are
-//    multiples of tile_size * 2^d rows, and a level ends a stage only where
-//    its coarse image is tile-aligned; a level that is not stays in the
-//    stage that does the rest. Column edges are multiples of tile_size * 2^d
-//    too. A stage splits into a grid of R x C blocks: the most tasks its
-//    share allows, and of those the grid with the shortest cuts (the
-//    halo's samples: (R-1) * width + (C-1) * height), so tall images get
-//    bands, wide ones columns, big counts near-square blocks. Band parts are tile parts (store/tile_part.h)
-//    of the output's format: for an OpenEXR store, OpenEXR files of packed
-//    tiles, which merge writes in the order the one-machine build writes
-//    them (pipeline/streaming_tile_order.h); stage 0 reads its rows twice
-//    there, since an OpenEXR header (the value range) goes first.
+//    remaining levels. A band owns whole tiles only: its edges are
+//    multiples of tile_size * 2^d rows and columns, and a level ends a
+//    stage only where its coarse image is tile-aligned; a level that is
+//    not stays in the stage that does the rest. A stage splits into a grid
+//    of R x C blocks: the most tasks its share allows, and of those the
+//    grid with the shortest cuts (the halo's samples: (R-1) * width +
+//    (C-1) * height), so tall images get bands, wide ones columns, big
+//    counts near-square blocks; d is the depth whose stage ends soonest
+//    (the largest block's window, whose halo grows as 2^d, plus the next
+//    stage's work). Band parts are tile parts (store/tile_part.h) of the
+//    output's format: for an OpenEXR store, OpenEXR files of packed tiles,
+//    which merge writes in the order the one-machine build writes them
+//    (pipeline/streaming_tile_order.h); stage 0 reads its rows twice there,
+//    since an OpenEXR header (the value range) goes first.
 //
 // The plan is JSON (version 1):
 //   {"version": 1, "workdir": "/abs", "output": "...", "inputs": [...],
