@@ -79,13 +79,25 @@ void write_coarse(const std::string& path, const CoarseHeader& h, const std::vec
 class CoarseRows {
  public:
   CoarseRows(const BuildPlan& plan, const PlanTask& t, int width, int channels, bool is_float) : channels_(channels) {
+    try {
+      open_all(plan, t, width, is_float);
+    } catch (...) {
+      for (File& f : files_) ::close(f.fd);  // no destructor runs after a constructor throws
+      throw;
+    }
+  }
+  ~CoarseRows() {
+    for (File& f : files_) ::close(f.fd);
+  }
+  void open_all(const BuildPlan& plan, const PlanTask& t, int width, bool is_float) {
+    const int channels = channels_;
     for (int n : t.needs) {
       const std::string& path = plan.tasks[n].coarse_file;
       File f;
       f.path = path;
       f.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
       if (f.fd < 0) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
-      files_.push_back(f);  // closed by the destructor from here on
+      files_.push_back(f);
       CoarseHeader h;
       if (::pread(f.fd, &h, sizeof h, 0) != static_cast<ssize_t>(sizeof h) ||
           std::memcmp(h.magic, CoarseHeader().magic, 8) != 0)
@@ -103,9 +115,6 @@ class CoarseRows {
           st.st_size != static_cast<off_t>(sizeof h + static_cast<size_t>(h.row1 - h.row0) * row_bytes(g)))
         throw IoError(path, "truncated coarse file");
     }
-  }
-  ~CoarseRows() {
-    for (File& f : files_) ::close(f.fd);
   }
   // Columns x0..x1-1 of row y (C planes of x1 - x0 samples, 4 bytes each) into out.
   void read(int y, int x0, int x1, uint32_t* out) {
@@ -183,7 +192,7 @@ std::vector<TileIndex> band_tiles(const PlanTask& t, const PartHeader& h, bool l
 class WindowRows {
  public:
   WindowRows(std::unique_ptr<RowReader> rows, int W, int C, int win0, int win1)
-      : rows_(std::move(rows)), W_(W), C_(C), x0_(std::min(win0, W - 1)), x1_(std::max(std::min(win1, W), x0_ + 1)) {
+      : rows_(std::move(rows)), C_(C), x0_(std::min(win0, W - 1)), x1_(std::max(std::min(win1, W), x0_ + 1)) {
     windowed_ = x0_ == 0 && x1_ == W ? false : rows_->columns(x0_, x1_);
     row_.resize(static_cast<size_t>(windowed_ || (x0_ == 0 && x1_ == W) ? x1_ - x0_ : W) * C);
   }
@@ -201,7 +210,7 @@ class WindowRows {
 
  private:
   std::unique_ptr<RowReader> rows_;
-  int W_, C_, x0_, x1_;
+  int C_, x0_, x1_;
   bool windowed_ = false;
   std::vector<float> row_;
 };
