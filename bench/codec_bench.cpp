@@ -101,6 +101,35 @@ void BM_DecodeIntWindow(benchmark::State& state) {
 }
 BENCHMARK(BM_DecodeIntWindow)->Unit(benchmark::kMillisecond);
 
+// The same tiles two at a time (decode_int_tile_rows_pair()), as a store's
+// reader hands them out: neighbours in the list, paired where their widths
+// match (a band's tiles), alone otherwise.
+void BM_DecodeIntWindowPairs(benchmark::State& state) {
+  std::vector<int32_t> out_a(64 * 64), out_b(64 * 64);
+  size_t bytes = 0;
+  for (const Tile& t : tiles()) bytes += t.coded.size();
+  const std::vector<Tile>& all = tiles();
+  for (auto _ : state)
+    for (size_t i = 0; i < all.size();) {
+      const Tile& a = all[i];
+      if (i + 1 < all.size() && all[i + 1].w == a.w) {
+        const Tile& b = all[i + 1];
+        lw::IntTileToDecode ta{a.coded.data(), a.coded.size(), a.w, a.h, a.h, out_a.data(), a.w, {}};
+        lw::IntTileToDecode tb{b.coded.data(), b.coded.size(), b.w, b.h, b.h, out_b.data(), b.w, {}};
+        lw::decode_int_tile_rows_pair(&ta, &tb);
+        if (!ta.error.empty() || !tb.error.empty()) state.SkipWithError("corrupt tile");
+        i += 2;
+      } else {
+        lw::decode_int_tile(a.coded.data(), a.coded.size(), a.w, a.h, out_a.data(), a.w);
+        i += 1;
+      }
+      benchmark::DoNotOptimize(out_a.data());
+      benchmark::DoNotOptimize(out_b.data());
+    }
+  report(state, total_coefficients(), bytes);
+}
+BENCHMARK(BM_DecodeIntWindowPairs)->Unit(benchmark::kMillisecond);
+
 void BM_EncodeIntWindow(benchmark::State& state) {
   std::vector<uint8_t> out;
   size_t bytes = 0;

@@ -51,7 +51,8 @@ struct Scratch {
   std::vector<int32_t> residuals, planar;
   std::vector<int32_t> lifted, lift_tmp;
   std::vector<uint8_t> lifted_blob;
-  std::vector<uint8_t> padded;  // decoding: the streams, each followed by zeros
+  std::vector<uint8_t> padded;       // decoding: the streams, each followed by zeros
+  std::vector<uint8_t> padded_pair;  // the second tile's, decoding two at once
 };
 Scratch& scratch() {
   thread_local Scratch s;
@@ -341,19 +342,91 @@ void encode_int_tile(const int32_t* v, int w, int h, std::ptrdiff_t stride, std:
   }
 }
 
+namespace {
+
+bool is_coded_mode(uint8_t mode) {
+  const int base = mode & ~kFineTokens;
+  return mode < 16 && (base == kDirect || base == kMed || base == kPlanar || base >= kRowLifted);
+}
+
+// A blob of a coded mode, its streams copied into a padded buffer.
+struct CodedStreams {
+  uint8_t mode;
+  RansDecoder left, right;
+  BitReader bits;
+};
+
+// Parses the blob of a coded mode (is_coded_mode(data[0])) into streams in
+// *buf, each followed by the zeros its decoder may read ahead.
+CodedStreams open_coded(const uint8_t* data, size_t size, int w, std::vector<uint8_t>* buf) {
+  const uint8_t* const end = data + size;
+  const uint8_t* p = data + 1;
+  const size_t left_size = get_varint(&p, end);
+  const size_t right_size = w > 1 ? get_varint(&p, end) : 0;
+  if (left_size > static_cast<size_t>(end - p) || right_size > static_cast<size_t>(end - p) - left_size)
+    throw CodecError("truncated tile");
+  // The decoders read ahead of their data unchecked (see rans.h, bit_io.h):
+  // give each stream zeros behind it for what one row of values may read.
+  const size_t bits_size = static_cast<size_t>(end - p) - left_size - right_size;
+  const size_t rans_pad = codec::kRansReadAhead(w), bits_pad = codec::kBitReadAhead(codec::kMaxRowRawBits(w));
+  buf->resize(left_size + right_size + bits_size + 2 * rans_pad + bits_pad);  // no need to clear it all
+  uint8_t* const left_begin = buf->data();
+  uint8_t* const right_begin = left_begin + left_size + rans_pad;
+  uint8_t* const bits_begin = right_begin + right_size + rans_pad;
+  std::memcpy(left_begin, p, left_size);
+  std::memset(left_begin + left_size, 0, rans_pad);
+  std::memcpy(right_begin, p + left_size, right_size);
+  std::memset(right_begin + right_size, 0, rans_pad);
+  std::memcpy(bits_begin, p + left_size + right_size, bits_size);
+  std::memset(bits_begin + bits_size, 0, bits_pad);
+  return {data[0], RansDecoder(left_begin, left_begin + left_size), RansDecoder(right_begin, right_begin + right_size),
+          BitReader(bits_begin, bits_begin + bits_size)};
+}
+
+codec::PlaneToDecode plane_of(CodedStreams* s, int w, int h, int rows, int32_t* out, std::ptrdiff_t stride) {
+  return {token_set_of(s->mode), &s->left, &s->right, &s->bits, w, h, rows, out, stride};
+}
+
+// After decode_plane(): the checks of where the streams ended, then the
+// inverse of the mode's prediction or row lifting on the rows decoded.
+void finish_coded(const CodedStreams& s, bool valid, int w, int h, int rows, int32_t* out, std::ptrdiff_t stride) {
+  if (!valid) throw CodecError("invalid or truncated tile data");
+  // The streams end where the last row leaves them; a part decode stops before.
+  if (s.left.overrun() || (w > 1 && s.right.overrun()) || s.bits.overrun()) throw CodecError("truncated tile data");
+  const bool whole = rows == h;
+  if (whole && (!s.left.finished() || (w > 1 && !s.right.finished()))) throw CodecError("corrupt entropy stream");
+  if (whole && !s.bits.finished()) throw CodecError("corrupt raw bits");
+  // Each predictor and the row lifting reach only rows above and the row itself.
+  const int base = s.mode & ~kFineTokens;
+  if (base == kMed) reconstruct<Predictor::kMed>(out, w, rows, stride);
+  if (base == kPlanar) reconstruct<Predictor::kPlanar>(out, w, rows, stride);
+  if (base >= kRowLifted) unlift_rows(out, w, rows, stride, base - kRowLifted + 1, scratch().lift_tmp);
+}
+
+void check_rows(const IntTileToDecode& t) {
+  codec::check_tile_args("decode_int_tile", t.out, t.w, t.h, t.stride);
+  if (t.rows < 1 || t.rows > t.h) throw CodecError("rows outside the tile");
+  if (t.data == nullptr || t.size == 0) throw CodecError("empty tile blob");
+}
+
+}  // namespace
+
 void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* out, std::ptrdiff_t stride) {
   decode_int_tile_rows(data, size, w, h, h, out, stride);
 }
 
 void decode_int_tile_rows(const uint8_t* data, size_t size, int w, int h, int rows, int32_t* out,
                           std::ptrdiff_t stride) {
-  codec::check_tile_args("decode_int_tile", out, w, h, stride);
-  if (rows < 1 || rows > h) throw CodecError("rows outside the tile");
-  const bool whole = rows == h;
-  if (data == nullptr || size == 0) throw CodecError("empty tile blob");
-  const uint8_t* const end = data + size;
+  check_rows({data, size, w, h, rows, out, stride, {}});
   const uint8_t mode = data[0];
   const size_t n = static_cast<size_t>(w) * h;
+  if (is_coded_mode(mode)) {
+    CodedStreams s = open_coded(data, size, w, &scratch().padded);
+    const codec::PlaneToDecode plane = plane_of(&s, w, h, rows, out, stride);
+    const bool valid = codec::decode_plane(plane.set, plane.left, plane.right, plane.bits, w, h, rows, out, stride);
+    finish_coded(s, valid, w, h, rows, out, stride);
+    return;
+  }
   switch (mode) {
     case kZero:
       if (size != 1) throw CodecError("zero tile with payload");
@@ -368,56 +441,51 @@ void decode_int_tile_rows(const uint8_t* data, size_t size, int w, int h, int ro
                                        uint32_t{p[3]} << 24);
       return;
     }
-    case kDirect:
-    case kMed:
-    case kPlanar:
-    case kRowLifted:
-    case kRowLifted2:
-    case kRowLifted3:
-    case kDirect | kFineTokens:
-    case kMed | kFineTokens:
-    case kPlanar | kFineTokens:
-    case kRowLifted | kFineTokens:
-    case kRowLifted2 | kFineTokens:
-    case kRowLifted3 | kFineTokens: {
-      const uint8_t* p = data + 1;
-      const size_t left_size = get_varint(&p, end);
-      const size_t right_size = w > 1 ? get_varint(&p, end) : 0;
-      if (left_size > static_cast<size_t>(end - p) || right_size > static_cast<size_t>(end - p) - left_size)
-        throw CodecError("truncated tile");
-      // The decoders read ahead of their data unchecked (see rans.h, bit_io.h):
-      // give each stream zeros behind it for what one row of values may read.
-      const size_t bits_size = static_cast<size_t>(end - p) - left_size - right_size;
-      const size_t rans_pad = codec::kRansReadAhead(w), bits_pad = codec::kBitReadAhead(codec::kMaxRowRawBits(w));
-      std::vector<uint8_t>& buf = scratch().padded;
-      buf.resize(left_size + right_size + bits_size + 2 * rans_pad + bits_pad);  // no need to clear it all
-      uint8_t* const left_begin = buf.data();
-      uint8_t* const right_begin = left_begin + left_size + rans_pad;
-      uint8_t* const bits_begin = right_begin + right_size + rans_pad;
-      std::memcpy(left_begin, p, left_size);
-      std::memset(left_begin + left_size, 0, rans_pad);
-      std::memcpy(right_begin, p + left_size, right_size);
-      std::memset(right_begin + right_size, 0, rans_pad);
-      std::memcpy(bits_begin, p + left_size + right_size, bits_size);
-      std::memset(bits_begin + bits_size, 0, bits_pad);
-      RansDecoder left(left_begin, left_begin + left_size);
-      RansDecoder right(right_begin, right_begin + right_size);
-      BitReader bits(bits_begin, bits_begin + bits_size);
-      const bool valid = codec::decode_plane(token_set_of(mode), &left, &right, &bits, w, h, rows, out, stride);
-      if (!valid) throw CodecError("invalid or truncated tile data");
-      // The streams end where the last row leaves them; a part decode stops before.
-      if (left.overrun() || (w > 1 && right.overrun()) || bits.overrun()) throw CodecError("truncated tile data");
-      if (whole && (!left.finished() || (w > 1 && !right.finished()))) throw CodecError("corrupt entropy stream");
-      if (whole && !bits.finished()) throw CodecError("corrupt raw bits");
-      // Each predictor and the row lifting reach only rows above and the row itself.
-      const int base = mode & ~kFineTokens;
-      if (base == kMed) reconstruct<Predictor::kMed>(out, w, rows, stride);
-      if (base == kPlanar) reconstruct<Predictor::kPlanar>(out, w, rows, stride);
-      if (base >= kRowLifted) unlift_rows(out, w, rows, stride, base - kRowLifted + 1, scratch().lift_tmp);
-      return;
-    }
     default:
       throw CodecError("unknown tile mode " + std::to_string(mode));
+  }
+}
+
+void decode_int_tile_rows_pair(IntTileToDecode* a, IntTileToDecode* b) {
+  a->error.clear();
+  b->error.clear();
+  const auto alone = [](IntTileToDecode* t) {
+    try {
+      decode_int_tile_rows(t->data, t->size, t->w, t->h, t->rows, t->out, t->stride);
+    } catch (const CodecError& e) {
+      t->error = e.what();
+    }
+  };
+  bool paired = a->w == b->w && a->data != nullptr && a->size > 0 && b->data != nullptr && b->size > 0 &&
+                is_coded_mode(a->data[0]) && is_coded_mode(b->data[0]);
+  CodedStreams sa{}, sb{};
+  if (paired) {
+    try {
+      check_rows(*a);
+      check_rows(*b);
+      sa = open_coded(a->data, a->size, a->w, &scratch().padded);
+      sb = open_coded(b->data, b->size, b->w, &scratch().padded_pair);
+    } catch (const CodecError&) {
+      paired = false;  // each alone says which is wrong, and why
+    }
+  }
+  if (!paired) {
+    alone(a);
+    alone(b);
+    return;
+  }
+  bool valid[2];
+  codec::decode_plane_pair(plane_of(&sa, a->w, a->h, a->rows, a->out, a->stride),
+                           plane_of(&sb, b->w, b->h, b->rows, b->out, b->stride), valid);
+  try {
+    finish_coded(sa, valid[0], a->w, a->h, a->rows, a->out, a->stride);
+  } catch (const CodecError& e) {
+    a->error = e.what();
+  }
+  try {
+    finish_coded(sb, valid[1], b->w, b->h, b->rows, b->out, b->stride);
+  } catch (const CodecError& e) {
+    b->error = e.what();
   }
 }
 

@@ -41,6 +41,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace lw {
@@ -70,6 +71,25 @@ void decode_int_tile(const uint8_t* data, size_t size, int w, int h, int32_t* ou
 // it reads that is corrupt; damage below those rows may go unnoticed.
 void decode_int_tile_rows(const uint8_t* data, size_t size, int w, int h, int rows, int32_t* out,
                           std::ptrdiff_t stride);
+
+// One tile for decode_int_tile_rows_pair(): decode_int_tile_rows()'s
+// arguments, and the reason it is corrupt (empty if it decoded).
+struct IntTileToDecode {
+  const uint8_t* data;
+  size_t size;
+  int w, h, rows;
+  int32_t* out;
+  std::ptrdiff_t stride;
+  std::string error;
+};
+
+// Decodes two tiles exactly as decode_int_tile_rows() does each, but both
+// at once on this thread where they are coded planes of the same width:
+// one tile's dependency chains leave the core idle much of the time, and
+// two tiles' interleave. Never throws CodecError: a corrupt tile's reason
+// goes to its `error` (what decode_int_tile_rows() would throw), and the
+// other tile still decodes.
+void decode_int_tile_rows_pair(IntTileToDecode* a, IntTileToDecode* b);
 
 // Float32 tiles: lossless, bit-exact (NaN payloads, -0.0, denormals too).
 void encode_float_tile(const float* v, int w, int h, std::ptrdiff_t stride, std::vector<uint8_t>* out);

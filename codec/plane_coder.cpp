@@ -52,179 +52,12 @@
 #include <cstring>
 #include <vector>
 
-#include "codec/adaptive_cdf.h"
-#include "codec/fine_token_priors.h"
-#include "codec/token_priors.h"
+#include "codec/plane_model.h"
 
 namespace lw::codec {
 namespace {
 
-constexpr int kEscapeToken = AdaptiveCdf::kSymbols - 1;  // tokens >= 15 escape
-constexpr int kPad = 2;                                   // zero columns each side of a row
-constexpr uint32_t kMagnitudeCap = 0x3fff;                // neighbours count at most this
-
-// Branch-free (2x + 1 is never 0).
-inline int bit_length(uint32_t x) { return 63 - __builtin_clzll(uint64_t{x} << 1 | 1); }
-
-inline uint32_t magnitude(int32_t v) { return v < 0 ? 0u - static_cast<uint32_t>(v) : static_cast<uint32_t>(v); }
-
-// 0 for 0, 1 for 1, then 1 + bit_length(m - 1): 2, 3-4, 5-8, ... up to 32.
-// Branch-free: for m = 0, m - 1 wraps and the mask clears the result.
-inline int token_of(uint32_t m) { return (1 + bit_length(m - 1)) & -static_cast<int>(m != 0); }
-
-// Activity to class, in half-octaves: 0, 1, 2, 3, 4-5, 6-7, 8-11, 12-15, ...
-// up to kClasses - 1. A plain table lookup of every activity there can be
-// (it is on the decoder's chain, which a range test would lengthen): 128 KiB,
-// of which a photograph's bands touch the first few lines.
-constexpr uint32_t kMaxActivity = 8 * kMagnitudeCap;
-struct ClassTable {
-  uint8_t of[kMaxActivity + 1];
-  constexpr ClassTable() : of() {
-    uint32_t h = 0;
-    for (uint32_t a = 0; a <= kMaxActivity; ++a) {
-      if (a >= 4) {  // 2 b + the bit below the top one, b the top bit's place
-        const uint32_t b = 31 - static_cast<uint32_t>(__builtin_clz(a));
-        h = 2 * b + ((a >> (b - 1)) & 1);
-      } else {
-        h = a;
-      }
-      of[a] = static_cast<uint8_t>(h < kClasses ? h : kClasses - 1);
-    }
-  }
-};
-constexpr ClassTable kClassOf;
-inline uint32_t activity_class(uint32_t a) { return kClassOf.of[a]; }
-
-// The adaptation rate (a step of 2^-rate) for the row after values_before_row
-// values: from the priors' first guess to steadier. (Tuned on photographs:
-// per-row rates cost nothing per value and came within 0.05% of counting
-// per context.)
-inline int adaptation_rate(int values_before_row) {
-  return values_before_row < 128 ? 5 : values_before_row < 512 ? 6 : values_before_row < 2048 ? 7 : 8;
-}
-
-// For tokens 0..14: raw bits after the token (the magnitude's low bits and
-// the sign; none for zero), and the smallest magnitude of the token; for
-// tokens 0..15 the magnitude that stands for the token as a left neighbour
-// (octaves: 3 for 3-4, 6 for 5-8, ...; half-octaves: 6 for 5-6, 8 for 7-8,
-// 11 for 9-12, ..., 192 for the escape).
-struct TokenTables {
-  uint8_t raw_bits[kEscapeToken];
-  uint32_t base[kEscapeToken];
-  uint32_t neighbour[kEscapeToken + 1];
-  constexpr explicit TokenTables(TokenSet set) : raw_bits(), base(), neighbour() {
-    if (set == TokenSet::kOctaves) {
-      for (int t = 0; t < kEscapeToken; ++t) {
-        raw_bits[t] = static_cast<uint8_t>(t == 0 ? 0 : t < 2 ? 1 : t - 1);
-        base[t] = t < 2 ? t : 1 + (1u << (t - 2));
-      }
-      for (int t = 0; t <= kEscapeToken; ++t) neighbour[t] = t <= 2 ? t : 3u << (t - 3);
-      return;
-    }
-    // 0..4 alone, then halves of octaves: tokens 5 + 2j and 6 + 2j cover
-    // 2^(j+2) + 1 ... + 2^(j+1) and the 2^(j+1) above, with j + 1 low bits.
-    for (int t = 0; t < kEscapeToken; ++t) {
-      if (t <= 4) {
-        base[t] = static_cast<uint32_t>(t);
-        raw_bits[t] = static_cast<uint8_t>(t == 0 ? 0 : 1);
-      } else {
-        const int j = (t - 5) / 2;
-        base[t] = (1u << (j + 2)) + 1 + ((t - 5) % 2 ? 1u << (j + 1) : 0);
-        raw_bits[t] = static_cast<uint8_t>(j + 2);
-      }
-      neighbour[t] = t <= 4 ? base[t] : base[t] + (1u << (raw_bits[t] - 1)) / 2;
-    }
-    neighbour[kEscapeToken] = 192;
-  }
-};
-constexpr TokenTables kToken(TokenSet::kOctaves);
-constexpr TokenTables kFineToken(TokenSet::kHalfOctaves);
-// The escape threshold of the half-octaves: magnitudes above code m - 128.
-constexpr uint32_t kFineEscape = 128;
-
-// The half-octave token of each magnitude up to 129 (the escape).
-struct FineSymbols {
-  uint8_t of[kFineEscape + 2];
-  constexpr FineSymbols() : of() {
-    for (uint32_t m = 0; m <= kFineEscape + 1; ++m) {
-      int t = kEscapeToken;
-      for (int s = 0; s < kEscapeToken; ++s)
-        if (m >= kFineToken.base[s] && m < kFineToken.base[s] + (s == 0 ? 1u : 1u << (kFineToken.raw_bits[s] - 1)))
-          t = s;
-      of[m] = static_cast<uint8_t>(t);
-    }
-  }
-};
-constexpr FineSymbols kFineSymbol;
-
-// The coder's state for one plane. It holds copies of the small tables as
-// well: on the stack they are addressed without a register of their own.
-struct Models {
-  AdaptiveCdf tokens[kClasses];
-  AdaptiveCdf escape;  // the rare huge magnitudes (see encode_value())
-  TokenTables token;
-  CdfTargets targets = kTargets;
-  bool fine;  // TokenSet::kHalfOctaves
-
-  AdaptiveCdf& model(uint32_t activity) { return tokens[activity_class(activity)]; }
-
-  explicit Models(TokenSet set)
-      : token(set == TokenSet::kOctaves ? kToken : kFineToken), fine(set == TokenSet::kHalfOctaves) {
-    for (int k = 0; k < kClasses; ++k) tokens[k].set(fine ? kFineTokenPriors[k] : kTokenPriors[k]);
-    int16_t uniform[AdaptiveCdf::kSymbols];
-    for (int i = 0; i < AdaptiveCdf::kSymbols; ++i) uniform[i] = static_cast<int16_t>(i * (kProbScale / 16));
-    escape.set(uniform);
-  }
-};
-
-// Three rows of neighbour magnitudes (capped), padded with zeros so that
-// the neighbourhood needs no edge tests, and the part of each activity that
-// comes from the rows above, made once per row for both halves.
-class MagnitudeRows {
- public:
-  // The buffers are per thread, so that a warm thread allocates nothing.
-  explicit MagnitudeRows(int w) : w_(w), store_(store_buffer()), above_(above_buffer()) {
-    const size_t row = static_cast<size_t>(w) + 2 * kPad;
-    store_.assign(3 * row, 0);
-    above_.resize(static_cast<size_t>(w));  // start_row() writes it before it is read
-    up2_ = store_.data() + kPad;
-    up_ = up2_ + row;
-    cur_ = up_ + row;
-  }
-  // Call before coding a row: fills above() from the rows before it.
-  void start_row() {
-    for (int x = 0; x < w_; ++x) above_[x] = 2u * up_[x] + up_[x - 1] + up_[x + 1] + up2_[x];
-  }
-  const uint32_t* above() const { return above_.data(); }
-  uint16_t* cur() { return cur_; }
-  void next_row() {
-    uint16_t* t = up2_;
-    up2_ = up_;
-    up_ = cur_;
-    cur_ = t;  // its padding is still zero; its body is written before it is read
-  }
-
- private:
-  static std::vector<uint16_t>& store_buffer() {
-    thread_local std::vector<uint16_t> b;
-    return b;
-  }
-  static std::vector<uint32_t>& above_buffer() {
-    thread_local std::vector<uint32_t> b;
-    return b;
-  }
-  int w_;
-  std::vector<uint16_t>& store_;
-  std::vector<uint32_t>& above_;
-  uint16_t* up2_;
-  uint16_t* up_;
-  uint16_t* cur_;
-};
-
-inline uint16_t capped(uint32_t m) { return static_cast<uint16_t>(std::min(m, kMagnitudeCap)); }
-
-// The magnitude that stands for token t (0..15) as a left neighbour.
-inline uint32_t token_magnitude(uint32_t t) { return kToken.neighbour[t]; }
+using namespace plane;  // NOLINT: the model's names, internal to codec/
 
 // --- encoding ---------------------------------------------------------------
 
@@ -286,15 +119,94 @@ inline int encode_value(int32_t v, const AdaptiveCdf& model, Models& models, Sym
 }
 
 // --- decoding ---------------------------------------------------------------
+//
+// A row is decoded in two passes that read each stream in the order the
+// encoder wrote it. First the tokens of both halves (and the escape symbol
+// after each escaped token), which are the loop-carried chains (rANS state
+// -> symbol -> next context -> its model -> next symbol) and nothing else:
+// that loop's state fits the registers, where the one-pass loop spilled a
+// third of its instructions. Then the raw bits, in step order (a, b, a, b,
+// ...), which need only the tokens: a short loop with no chain but the bit
+// position. The magnitudes the next row's contexts use come from the second
+// pass, before that row starts.
 
-// A magnitude above 8192: its token (15..32) from the escape model and 2 raw
-// bits, then its low bits and sign. Returns false for a token no magnitude has.
-bool decode_escape(Models& models, RansDecoder& rans, BitReader& bits, int32_t* value, uint32_t* magnitude) {
-  AdaptiveCdf& model = models.escape;
-  uint32_t e = model.find(rans.slot());
-  rans.advance(model.start(e), model.freq(e));
-  model.update(e, kEscapeRate);
-  if (models.fine) {  // m - 128 as its octave token - 1 (see encode_fine_escape())
+// Decodes one symbol of `model` from `rans` and adapts the model at `rate`.
+__attribute__((always_inline)) inline uint32_t decode_symbol(AdaptiveCdf& model, RansDecoder& rans) {
+  const uint32_t e = model.find(rans.slot());
+  uint32_t start, freq;
+  model.interval(e, &start, &freq);
+  rans.advance(start, freq);
+  return e;
+}
+
+// Where a half-row's chain is: the last two tokens' neighbour magnitudes
+// (L and LL) of each half (the right half's mirrored).
+struct Chains {
+  uint32_t la = 0, la2 = 0, lb = 0, lb2 = 0;
+};
+
+// The escape symbol after an escaped token, into escape[x].
+__attribute__((always_inline)) inline void decode_escape_symbol(Models& models, RansDecoder& rans, uint8_t* escape,
+                                                                int x) {
+  const uint32_t e = decode_symbol(models.escape, rans);
+  models.escape.update(e, kEscapeRate);
+  escape[x] = static_cast<uint8_t>(e);
+}
+
+// Pass 1, one step: the tokens at xa (left half) and xb (right half), and
+// the escape symbol after each escaped one. The models adapt as the
+// encoder's did: both halves' searches, then both updates. (mb's class
+// needs nothing of a's token, and a's decode changes no token model.)
+__attribute__((always_inline)) inline void decode_token_step(Models& models, const uint32_t* above, int rate,
+                                                             RansDecoder& left, RansDecoder& right, uint8_t* token,
+                                                             uint8_t* escape, int xa, int xb, Chains& c) {
+  AdaptiveCdf& ma = models.model(above[xa] + 2 * c.la + c.la2);
+  AdaptiveCdf& mb = models.model(above[xb] + 2 * c.lb + c.lb2);
+  const uint32_t sa = decode_symbol(ma, left);
+  const uint32_t sb = decode_symbol(mb, right);
+  token[xa] = static_cast<uint8_t>(sa);
+  token[xb] = static_cast<uint8_t>(sb);
+  if (__builtin_expect((sa == kEscapeToken) | (sb == kEscapeToken), 0)) {  // a's escape, then b's
+    if (sa == kEscapeToken) decode_escape_symbol(models, left, escape, xa);
+    if (sb == kEscapeToken) decode_escape_symbol(models, right, escape, xb);
+  }
+  c.la2 = c.la;
+  c.la = models.token.neighbour[sa];
+  c.lb2 = c.lb;
+  c.lb = models.token.neighbour[sb];
+  ma.update(sa, rate, models.targets);
+  mb.update(sb, rate, models.targets);
+}
+
+// Pass 1, the middle value of a row of odd width (in the left half, last).
+__attribute__((always_inline)) inline void decode_token_middle(Models& models, const uint32_t* above, int rate,
+                                                               RansDecoder& left, uint8_t* token, uint8_t* escape,
+                                                               int xa, const Chains& c) {
+  AdaptiveCdf& ma = models.model(above[xa] + 2 * c.la + c.la2);
+  const uint32_t sa = decode_symbol(ma, left);
+  token[xa] = static_cast<uint8_t>(sa);
+  if (sa == kEscapeToken) decode_escape_symbol(models, left, escape, xa);
+  ma.update(sa, rate, models.targets);
+}
+
+// Pass 1 of a row: token[x] for every x, escape[x] where token[x] is the escape.
+__attribute__((always_inline)) inline void decode_row_tokens(Models& models, const uint32_t* above, int w, int rate,
+                                                             RansDecoder& left, RansDecoder& right, uint8_t* token,
+                                                             uint8_t* escape) {
+  const int w_left = (w + 1) / 2, w_right = w - w_left;
+  Chains c;
+  for (int xa = 0, xb = w - 1; xa < w_right; ++xa, --xb)
+    decode_token_step(models, above, rate, left, right, token, escape, xa, xb, c);
+  if (w_left > w_right) decode_token_middle(models, above, rate, left, token, escape, w_left - 1, c);
+}
+
+// The raw bits of an escaped value whose escape symbol is e: the rest of
+// its token (2 bits, or 5 for half-octaves, where e is the last symbol),
+// then its low bits and sign (see encode_value(), encode_fine_escape()).
+// Returns false for a token no magnitude has, having read what the
+// one-pass decoder read.
+bool decode_escape_bits(bool fine, uint32_t e, BitReader& bits, int32_t* value, uint32_t* magnitude) {
+  if (fine) {  // m - 128 as its octave token - 1
     if (e == AdaptiveCdf::kSymbols - 1) e += bits.get(5);
     const int t = static_cast<int>(e) + 1;
     if (t > 32) return false;
@@ -325,41 +237,55 @@ bool decode_escape(Models& models, RansDecoder& rans, BitReader& bits, int32_t* 
   return true;
 }
 
-struct Decoded {
-  uint32_t symbol;     // for the model update
-  uint16_t magnitude;  // capped, for the neighbourhood
-};
-
-// Decodes one value with `model`. The caller has made sure (hold()) that
-// the bit reader holds kMaxTokenRawBits bits.
-__attribute__((always_inline)) inline Decoded decode_value(const AdaptiveCdf& model, Models& models,
-                                                           RansDecoder& rans, BitReader& bits, int32_t* value,
-                                                           bool* valid) {
-  const uint32_t symbol = model.find(rans.slot());
-  uint32_t start, freq;
-  model.interval(symbol, &start, &freq);
-  rans.advance(start, freq);
-  if (symbol == kEscapeToken) {  // rare
-    // Through copies, so that rans and bits themselves never have their
-    // address taken and can stay in registers.
-    RansDecoder r = rans;
-    BitReader b = bits;
+// Pass 2, one value at x: its raw bits after token[x]. The caller has made
+// sure (hold()) that the reader holds kMaxTokenRawBits bits.
+__attribute__((always_inline)) inline void decode_value_bits(const Models& models, BitReader& bits,
+                                                             const uint8_t* token, const uint8_t* escape, int x,
+                                                             int32_t* row, uint16_t* cur, bool* valid) {
+  const uint32_t s = token[x];
+  if (__builtin_expect(s == kEscapeToken, 0)) {
+    BitReader b = bits;  // a copy, so that `bits` never has its address taken
     uint32_t m = 0;
-    *valid &= decode_escape(models, r, b, value, &m);
+    *valid &= decode_escape_bits(models.fine, escape[x], b, &row[x], &m);
     b.hold();  // what the caller made sure of, for the value after this one
-    rans = r;
     bits = b;
-    return {symbol, capped(m)};
+    cur[x] = capped(m);
+    return;
   }
   // Branch-free: zero reads no bits and gives 0; the low bit read is the sign.
-  const uint32_t b = bits.get_held(models.token.raw_bits[symbol]);
-  const uint32_t m = models.token.base[symbol] + (b >> 1);
+  const uint32_t b = bits.get_held(models.token.raw_bits[s]);
+  const uint32_t m = models.token.base[s] + (b >> 1);
   const uint32_t negate = 0u - (b & 1);
-  *value = static_cast<int32_t>((m ^ negate) - negate);
-  return {symbol, static_cast<uint16_t>(m)};  // below the cap
+  row[x] = static_cast<int32_t>((m ^ negate) - negate);
+  cur[x] = static_cast<uint16_t>(m);  // below the cap
 }
 
+// Pass 2 of a row: the values and their magnitudes, in step order.
+void decode_row_bits(const Models& models, BitReader& bits_io, const uint8_t* token, const uint8_t* escape, int w,
+                     int32_t* row, uint16_t* cur, bool* valid) {
+  const int w_left = (w + 1) / 2, w_right = w - w_left;
+  BitReader bits = bits_io;  // a local, so that its state can stay in registers
+  bool ok = true;
+  for (int xa = 0, xb = w - 1; xa < w_right; ++xa, --xb) {
+    bits.hold();  // >= 56 bits, 2 * kMaxTokenRawBits needed
+    decode_value_bits(models, bits, token, escape, xa, row, cur, &ok);
+    decode_value_bits(models, bits, token, escape, xb, row, cur, &ok);
+  }
+  if (w_left > w_right) {
+    bits.hold();
+    decode_value_bits(models, bits, token, escape, w_left - 1, row, cur, &ok);
+  }
+  bits_io = bits;
+  *valid &= ok;
+}
+
+// One row's tokens and escape symbols, per thread.
+std::vector<uint8_t>& row_symbols() {
+  thread_local std::vector<uint8_t> b;
+  return b;
+}
 }  // namespace
+
 
 void count_contexts(const int32_t* v, int w, int h, std::ptrdiff_t stride, uint64_t (*counts)[16]) {
   const int w_left = (w + 1) / 2;
@@ -440,58 +366,104 @@ void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, TokenSe
   *bits_io = bits;
 }
 
-bool decode_plane(TokenSet set, RansDecoder* left_io, RansDecoder* right_io, BitReader* bits_io, int w, int h,
-                  int rows_wanted, int32_t* out, std::ptrdiff_t stride) {
-  h = std::min(h, rows_wanted);
-  const int w_left = (w + 1) / 2, w_right = w - w_left;
-  // Plain locals throughout, so that the compiler keeps the loop's state in
-  // registers (it cannot for objects behind pointers that `out` might alias).
-  RansDecoder left_rans = *left_io;
-  RansDecoder right_rans = w_right > 0 ? *right_io : *left_io;
-  BitReader bits = *bits_io;
-  Models models(set);
-  MagnitudeRows rows(w);
-  bool valid = true;
-  for (int y = 0; y < h; ++y, rows.next_row()) {
+namespace {
+
+// Rows [y, h) of one plane, alone: false where a stream ran out.
+__attribute__((always_inline)) inline bool decode_rows(Models& models, MagnitudeRows& rows, RansDecoder& left,
+                                                       RansDecoder& right, BitReader& bits, uint8_t* token,
+                                                       uint8_t* escape, int w, int y, int h, int32_t* out,
+                                                       std::ptrdiff_t stride, bool* valid) {
+  for (; y < h; ++y, rows.next_row()) {
     // The decoders read unchecked within a row (a row reads at most
     // kRansReadAhead(w) bytes of each rANS stream and kMaxRowRawBits(w) raw
     // bits), so check here that they are still inside their data.
-    if (left_rans.overrun() || right_rans.overrun() || bits.overrun()) return false;
+    if (left.overrun() || right.overrun() || bits.overrun()) return false;
     rows.start_row();
-    const int rate = adaptation_rate(y * w);
-    int32_t* const row = out + y * stride;
-    const uint32_t* const above = rows.above();
-    uint16_t* const cur = rows.cur();
-    uint32_t la = 0, la2 = 0, lb = 0, lb2 = 0;  // the halves' L and LL (the right half's is mirrored)
-    for (int xa = 0; xa < w_right; ++xa) {  // both halves
-      const int xb = w - 1 - xa;
-      bits.hold();  // >= 56 bits, 2 * kMaxTokenRawBits needed
-      AdaptiveCdf& ma = models.model(above[xa] + 2 * la + la2);
-      const Decoded a = decode_value(ma, models, left_rans, bits, &row[xa], &valid);
-      cur[xa] = a.magnitude;
-      la2 = la;
-      la = models.token.neighbour[a.symbol];
-      AdaptiveCdf& mb = models.model(above[xb] + 2 * lb + lb2);
-      const Decoded b = decode_value(mb, models, right_rans, bits, &row[xb], &valid);
-      cur[xb] = b.magnitude;
-      lb2 = lb;
-      lb = models.token.neighbour[b.symbol];
-      ma.update(a.symbol, rate, models.targets);
-      mb.update(b.symbol, rate, models.targets);
-    }
-    if (w_left > w_right) {  // odd width: the middle value, in the left half
-      const int xa = w_left - 1;
-      bits.hold();
-      AdaptiveCdf& ma = models.model(above[xa] + 2 * la + la2);
-      const Decoded a = decode_value(ma, models, left_rans, bits, &row[xa], &valid);
-      cur[xa] = a.magnitude;
-      ma.update(a.symbol, rate, models.targets);
-    }
+    decode_row_tokens(models, rows.above(), w, adaptation_rate(y * w), left, right, token, escape);
+    decode_row_bits(models, bits, token, escape, w, out + y * stride, rows.cur(), valid);
   }
-  *left_io = left_rans;
-  if (w_right > 0) *right_io = right_rans;
+  return true;
+}
+
+}  // namespace
+
+bool decode_plane(TokenSet set, RansDecoder* left_io, RansDecoder* right_io, BitReader* bits_io, int w, int h,
+                  int rows_wanted, int32_t* out, std::ptrdiff_t stride) {
+  h = std::min(h, rows_wanted);
+  const int w_right = w / 2;
+  // Plain locals throughout, so that the compiler keeps the loops' state in
+  // registers (it cannot for objects behind pointers that `out` might alias).
+  RansDecoder left = *left_io;
+  RansDecoder right = w_right > 0 ? *right_io : *left_io;
+  BitReader bits = *bits_io;
+  Models models(set);
+  MagnitudeRows rows(w);
+  std::vector<uint8_t>& symbols = row_symbols();
+  symbols.resize(2 * static_cast<size_t>(w));
+  bool valid = true;
+  if (!decode_rows(models, rows, left, right, bits, symbols.data(), symbols.data() + w, w, 0, h, out, stride, &valid))
+    return false;
+  *left_io = left;
+  if (w_right > 0) *right_io = right;
   *bits_io = bits;
   return valid;
+}
+
+void decode_plane_pair(const PlaneToDecode& pa, const PlaneToDecode& pb, bool valid_out[2]) {
+  const int w = pa.w, w_left = (w + 1) / 2, w_right = w - w_left;
+  const int ha = std::min(pa.h, pa.rows), hb = std::min(pb.h, pb.rows);
+  RansDecoder left_a = *pa.left, right_a = w_right > 0 ? *pa.right : *pa.left;
+  RansDecoder left_b = *pb.left, right_b = w_right > 0 ? *pb.right : *pb.left;
+  BitReader bits_a = *pa.bits, bits_b = *pb.bits;
+  Models models_a(pa.set), models_b(pb.set);
+  MagnitudeRows rows_a(w, 0), rows_b(w, 1);
+  std::vector<uint8_t>& symbols = row_symbols();
+  symbols.resize(4 * static_cast<size_t>(w));
+  uint8_t* const token_a = symbols.data();
+  uint8_t* const escape_a = token_a + w;
+  uint8_t* const token_b = escape_a + w;
+  uint8_t* const escape_b = token_b + w;
+  bool valid_a = true, valid_b = true;
+  int y = 0;
+  // The rows both have, in lockstep: four chains (two halves of each) in
+  // one loop, which the CPU overlaps.
+  for (const int both = std::min(ha, hb); y < both; ++y, rows_a.next_row(), rows_b.next_row()) {
+    if (left_a.overrun() || right_a.overrun() || bits_a.overrun()) break;
+    if (left_b.overrun() || right_b.overrun() || bits_b.overrun()) break;
+    rows_a.start_row();
+    rows_b.start_row();
+    const int rate = adaptation_rate(y * w);
+    const uint32_t* const above_a = rows_a.above();
+    const uint32_t* const above_b = rows_b.above();
+    Chains ca, cb;
+    for (int xa = 0, xb = w - 1; xa < w_right; ++xa, --xb) {
+      decode_token_step(models_a, above_a, rate, left_a, right_a, token_a, escape_a, xa, xb, ca);
+      decode_token_step(models_b, above_b, rate, left_b, right_b, token_b, escape_b, xa, xb, cb);
+    }
+    if (w_left > w_right) {
+      decode_token_middle(models_a, above_a, rate, left_a, token_a, escape_a, w_left - 1, ca);
+      decode_token_middle(models_b, above_b, rate, left_b, token_b, escape_b, w_left - 1, cb);
+    }
+    decode_row_bits(models_a, bits_a, token_a, escape_a, w, pa.out + y * pa.stride, rows_a.cur(), &valid_a);
+    decode_row_bits(models_b, bits_b, token_b, escape_b, w, pb.out + y * pb.stride, rows_b.cur(), &valid_b);
+  }
+  // The rest of each alone (a taller plane, or the other of one that ran out).
+  const bool in_a = decode_rows(models_a, rows_a, left_a, right_a, bits_a, token_a, escape_a, w, y, ha, pa.out,
+                                pa.stride, &valid_a);
+  const bool in_b = decode_rows(models_b, rows_b, left_b, right_b, bits_b, token_b, escape_b, w, y, hb, pb.out,
+                                pb.stride, &valid_b);
+  valid_out[0] = in_a && valid_a;
+  valid_out[1] = in_b && valid_b;
+  if (in_a) {
+    *pa.left = left_a;
+    if (w_right > 0) *pa.right = right_a;
+    *pa.bits = bits_a;
+  }
+  if (in_b) {
+    *pb.left = left_b;
+    if (w_right > 0) *pb.right = right_b;
+    *pb.bits = bits_b;
+  }
 }
 
 }  // namespace lw::codec

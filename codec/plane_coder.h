@@ -43,6 +43,23 @@ void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, TokenSe
 bool decode_plane(TokenSet set, RansDecoder* left_rans, RansDecoder* right_rans, BitReader* bits, int w, int h,
                   int rows, int32_t* out, std::ptrdiff_t stride);
 
+// One plane for decode_plane_pair(): decode_plane()'s arguments.
+struct PlaneToDecode {
+  TokenSet set;
+  RansDecoder* left;
+  RansDecoder* right;  // unused when w == 1
+  BitReader* bits;
+  int w, h, rows;
+  int32_t* out;
+  std::ptrdiff_t stride;
+};
+
+// Decodes two planes of the same width at once, the same as decode_plane()
+// on each (valid[0] for a, valid[1] for b), with the chains of both
+// interleaved: one plane's chains leave the core idle most of the time
+// (see plane_coder.cpp). `a` and `b` must not share a stream or output.
+void decode_plane_pair(const PlaneToDecode& a, const PlaneToDecode& b, bool valid[2]);
+
 // The token set that codes the plane smaller, judged cheaply (half-octaves
 // unless more than 1/kFineEscapeShare of the values would escape).
 constexpr int kFineEscapeShare = 64;

@@ -23,7 +23,7 @@ add_executable(wavelet_tests
 target_link_libraries(wavelet_tests PRIVATE lenswave_wavelet GTest::gtest_main)
 gtest_discover_tests(wavelet_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(codec_tests codec/coefficient_codec_test.cpp)
+add_executable(codec_tests codec/coefficient_codec_test.cpp codec/plane_coder_test.cpp codec/reference_plane_decoder.cpp)
 target_link_libraries(codec_tests PRIVATE lenswave_codec GTest::gtest_main)
 target_compile_definitions(codec_tests PRIVATE LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(codec_tests DISCOVERY_TIMEOUT 60)
