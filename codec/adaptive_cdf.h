@@ -83,6 +83,39 @@ struct alignas(32) AdaptiveCdf {
 #endif
   }
 
+  // The decoder's form of find(): 2 (15 - find(slot)), twice how many c[i]
+  // lie above slot (0 for the last symbol), one step shorter on its chain;
+  // interval_pc() and update_pc() take it.
+  uint32_t find_pc(uint32_t slot) const {
+#if defined(__AVX2__) && !(defined(__AVX512BW__) && defined(__AVX512VL__))
+    const __m256i above = _mm256_cmpgt_epi16(_mm256_load_si256(reinterpret_cast<const __m256i*>(c)),
+                                             _mm256_set1_epi16(static_cast<int16_t>(slot)));
+    return static_cast<uint32_t>(__builtin_popcount(static_cast<uint32_t>(_mm256_movemask_epi8(above))));
+#else
+    return 2 * (kSymbols - 1 - find(slot));
+#endif
+  }
+  void interval_pc(uint32_t pc, uint32_t* start, uint32_t* freq) const {
+    uint32_t pair;
+    std::memcpy(&pair, reinterpret_cast<const char*>(c) + 2 * (kSymbols - 1) - pc, 4);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+    pair = pair >> 16 | pair << 16;
+#endif
+    *start = pair & 0xffff;
+    *freq = (pair >> 16) - *start;
+  }
+  // update(s, ...) with the target of s given (kPcTargets.of_pc(pc)).
+  void update_to(const int16_t* target, int rate) {
+#if defined(__AVX2__)
+    const __m256i t = _mm256_load_si256(reinterpret_cast<const __m256i*>(target));
+    __m256i v = _mm256_load_si256(reinterpret_cast<const __m256i*>(c));
+    v = _mm256_add_epi16(v, _mm256_sra_epi16(_mm256_sub_epi16(t, v), _mm_cvtsi32_si128(rate)));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(c), v);
+#else
+    for (int i = 0; i < kSymbols; ++i) c[i] = static_cast<uint16_t>(c[i] + ((target[i] - c[i]) >> rate));
+#endif
+  }
+
   // Moves towards "symbol s" by 2^-rate, rate in 1..14.
   void update(uint32_t s, int rate) { update(s, rate, kTargets); }
   // The same with a copy of kTargets (one on the stack needs no register).

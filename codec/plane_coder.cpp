@@ -145,6 +145,15 @@ struct Chains {
   uint32_t la = 0, la2 = 0, lb = 0, lb2 = 0;
 };
 
+// Decodes one token of `model` from `rans`: its symbol in find_pc()'s form.
+__attribute__((always_inline)) inline uint32_t decode_token(const AdaptiveCdf& model, RansDecoder& rans) {
+  const uint32_t pc = model.find_pc(rans.slot());
+  uint32_t start, freq;
+  model.interval_pc(pc, &start, &freq);
+  rans.advance(start, freq);
+  return pc;
+}
+
 // The escape symbol after an escaped token, into escape[x].
 __attribute__((always_inline)) inline void decode_escape_symbol(Models& models, RansDecoder& rans, uint8_t* escape,
                                                                 int x) {
@@ -153,8 +162,16 @@ __attribute__((always_inline)) inline void decode_escape_symbol(Models& models, 
   escape[x] = static_cast<uint8_t>(e);
 }
 
-// Pass 1, one step: the tokens at xa (left half) and xb (right half), and
-// the escape symbol after each escaped one. The models adapt as the
+// The escape symbols of a step whose token pa or pb (or both) is the
+// escape: a's, then b's. Rare, so out of the loop.
+__attribute__((noinline, cold)) void decode_escape_symbols(Models& models, RansDecoder* left, RansDecoder* right,
+                                                           uint32_t pa, uint32_t pb, uint8_t* escape, int xa, int xb) {
+  if (pa == 0) decode_escape_symbol(models, *left, escape, xa);
+  if (pb == 0) decode_escape_symbol(models, *right, escape, xb);
+}
+
+// Pass 1, one step: the tokens at xa (left half) and xb (right half) in
+// find_pc()'s form (0: the escape), and the escape symbol after each escaped one. The models adapt as the
 // encoder's did: both halves' searches, then both updates. (mb's class
 // needs nothing of a's token, and a's decode changes no token model.)
 __attribute__((always_inline)) inline void decode_token_step(Models& models, const uint32_t* above, int rate,
@@ -162,20 +179,24 @@ __attribute__((always_inline)) inline void decode_token_step(Models& models, con
                                                              uint8_t* escape, int xa, int xb, Chains& c) {
   AdaptiveCdf& ma = models.model(above[xa] + 2 * c.la + c.la2);
   AdaptiveCdf& mb = models.model(above[xb] + 2 * c.lb + c.lb2);
-  const uint32_t sa = decode_symbol(ma, left);
-  const uint32_t sb = decode_symbol(mb, right);
-  token[xa] = static_cast<uint8_t>(sa);
-  token[xb] = static_cast<uint8_t>(sb);
-  if (__builtin_expect((sa == kEscapeToken) | (sb == kEscapeToken), 0)) {  // a's escape, then b's
-    if (sa == kEscapeToken) decode_escape_symbol(models, left, escape, xa);
-    if (sb == kEscapeToken) decode_escape_symbol(models, right, escape, xb);
+  const uint32_t pa = decode_token(ma, left);
+  const uint32_t pb = decode_token(mb, right);
+  token[xa] = static_cast<uint8_t>(pa);
+  token[xb] = static_cast<uint8_t>(pb);
+  if (__builtin_expect((pa == 0) | (pb == 0), 0)) {
+    // Out of line, through copies, so that left and right never have their
+    // address taken and the loop keeps them in registers.
+    RansDecoder l = left, r = right;
+    decode_escape_symbols(models, &l, &r, pa, pb, escape, xa, xb);
+    left = l;
+    right = r;
   }
   c.la2 = c.la;
-  c.la = models.token.neighbour[sa];
+  c.la = models.pc_token.neighbour[pa];
   c.lb2 = c.lb;
-  c.lb = models.token.neighbour[sb];
-  ma.update(sa, rate, models.targets);
-  mb.update(sb, rate, models.targets);
+  c.lb = models.pc_token.neighbour[pb];
+  ma.update_to(models.pc_targets.of_pc(pa), rate);
+  mb.update_to(models.pc_targets.of_pc(pb), rate);
 }
 
 // Pass 1, the middle value of a row of odd width (in the left half, last).
@@ -183,13 +204,13 @@ __attribute__((always_inline)) inline void decode_token_middle(Models& models, c
                                                                RansDecoder& left, uint8_t* token, uint8_t* escape,
                                                                int xa, const Chains& c) {
   AdaptiveCdf& ma = models.model(above[xa] + 2 * c.la + c.la2);
-  const uint32_t sa = decode_symbol(ma, left);
-  token[xa] = static_cast<uint8_t>(sa);
-  if (sa == kEscapeToken) decode_escape_symbol(models, left, escape, xa);
-  ma.update(sa, rate, models.targets);
+  const uint32_t pa = decode_token(ma, left);
+  token[xa] = static_cast<uint8_t>(pa);
+  if (pa == 0) decode_escape_symbol(models, left, escape, xa);
+  ma.update_to(models.pc_targets.of_pc(pa), rate);
 }
 
-// Pass 1 of a row: token[x] for every x, escape[x] where token[x] is the escape.
+// Pass 1 of a row: token[x] for every x (find_pc()'s form), escape[x] where token[x] is the escape.
 __attribute__((always_inline)) inline void decode_row_tokens(Models& models, const uint32_t* above, int w, int rate,
                                                              RansDecoder& left, RansDecoder& right, uint8_t* token,
                                                              uint8_t* escape) {
@@ -242,8 +263,8 @@ bool decode_escape_bits(bool fine, uint32_t e, BitReader& bits, int32_t* value, 
 __attribute__((always_inline)) inline void decode_value_bits(const Models& models, BitReader& bits,
                                                              const uint8_t* token, const uint8_t* escape, int x,
                                                              int32_t* row, uint16_t* cur, bool* valid) {
-  const uint32_t s = token[x];
-  if (__builtin_expect(s == kEscapeToken, 0)) {
+  const uint32_t pc = token[x];
+  if (__builtin_expect(pc == 0, 0)) {  // the escape
     BitReader b = bits;  // a copy, so that `bits` never has its address taken
     uint32_t m = 0;
     *valid &= decode_escape_bits(models.fine, escape[x], b, &row[x], &m);
@@ -253,8 +274,8 @@ __attribute__((always_inline)) inline void decode_value_bits(const Models& model
     return;
   }
   // Branch-free: zero reads no bits and gives 0; the low bit read is the sign.
-  const uint32_t b = bits.get_held(models.token.raw_bits[s]);
-  const uint32_t m = models.token.base[s] + (b >> 1);
+  const uint32_t b = bits.get_held(models.pc_token.raw_bits[pc]);
+  const uint32_t m = models.pc_token.base[pc] + (b >> 1);
   const uint32_t negate = 0u - (b & 1);
   row[x] = static_cast<int32_t>((m ^ negate) - negate);
   cur[x] = static_cast<uint16_t>(m);  // below the cap

@@ -45,12 +45,14 @@ struct ClassTable {
       } else {
         h = a;
       }
-      of[a] = static_cast<uint8_t>(h < kClasses ? h : kClasses - 1);
+      of[a] = static_cast<uint8_t>(8 * (h < kClasses ? h : kClasses - 1));
     }
   }
 };
+// The class times 8: a model's byte offset in an array of 64-byte models is
+// then one scaled address (x8) away, with no shift on the decoder's chain.
 inline constexpr ClassTable kClassOf;
-inline uint32_t activity_class(uint32_t a) { return kClassOf.of[a]; }
+inline uint32_t activity_class(uint32_t a) { return kClassOf.of[a] / 8u; }
 
 // The adaptation rate (a step of 2^-rate) for the row after values_before_row
 // values: from the priors' first guess to steadier. (Tuned on photographs:
@@ -116,17 +118,56 @@ inline constexpr FineSymbols kFineSymbol;
 
 // The coder's state for one plane. It holds copies of the small tables as
 // well: on the stack they are addressed without a register of their own.
+// The token tables again, indexed by the decoder's form of a token symbol
+// s, AdaptiveCdf::find_pc()'s 2 (15 - s) (0 for the escape), so that the
+// decoder's chain needs no step from one to the other.
+struct PcTokenTables {
+  uint32_t neighbour[32];
+  uint32_t base[32];
+  uint8_t raw_bits[32];
+  constexpr explicit PcTokenTables(const TokenTables& t) : neighbour(), base(), raw_bits() {
+    for (int s = 0; s <= kEscapeToken; ++s) {
+      const int pc = 2 * (kEscapeToken - s);
+      neighbour[pc] = t.neighbour[s];
+      if (s < kEscapeToken) {
+        base[pc] = t.base[s];
+        raw_bits[pc] = t.raw_bits[s];
+      }
+    }
+  }
+};
+inline constexpr PcTokenTables kPcToken(kToken);
+inline constexpr PcTokenTables kPcFineToken(kFineToken);
+
+// kTargets by find_pc()'s form: of[pc / 2] is the target of symbol 15 - pc / 2.
+struct alignas(32) PcCdfTargets {
+  alignas(32) int16_t of[16][16];
+  constexpr PcCdfTargets() : of() {
+    for (int j = 0; j < 16; ++j)
+      for (int i = 0; i < 16; ++i) of[j][i] = kTargets.of[15 - j][i];
+  }
+  const int16_t* of_pc(uint32_t pc) const { return of[0] + 8 * pc; }
+};
+inline constexpr PcCdfTargets kPcTargets{};
+
 struct Models {
   AdaptiveCdf tokens[kClasses];
   AdaptiveCdf escape;  // the rare huge magnitudes (see encode_value())
   TokenTables token;
   CdfTargets targets = kTargets;
+  PcTokenTables pc_token;
+  PcCdfTargets pc_targets = kPcTargets;
   bool fine;  // TokenSet::kHalfOctaves
 
-  AdaptiveCdf& model(uint32_t activity) { return tokens[activity_class(activity)]; }
+  static_assert(sizeof(AdaptiveCdf) == 64, "kClassOf holds byte offsets / 8 of 64-byte models");
+  AdaptiveCdf& model(uint32_t activity) {
+    return *reinterpret_cast<AdaptiveCdf*>(reinterpret_cast<char*>(tokens) + 8 * size_t{kClassOf.of[activity]});
+  }
 
   explicit Models(TokenSet set)
-      : token(set == TokenSet::kOctaves ? kToken : kFineToken), fine(set == TokenSet::kHalfOctaves) {
+      : token(set == TokenSet::kOctaves ? kToken : kFineToken),
+        pc_token(set == TokenSet::kOctaves ? kPcToken : kPcFineToken),
+        fine(set == TokenSet::kHalfOctaves) {
     for (int k = 0; k < kClasses; ++k) tokens[k].set(fine ? kFineTokenPriors[k] : kTokenPriors[k]);
     int16_t uniform[AdaptiveCdf::kSymbols];
     for (int i = 0; i < AdaptiveCdf::kSymbols; ++i) uniform[i] = static_cast<int16_t>(i * (kProbScale / 16));
