@@ -239,6 +239,16 @@ long long LwsStoreReader::decode(const std::vector<TileKey>& keys, const TileSin
 
 long long LwsStoreReader::decode_top_rows(const std::vector<TileKey>& keys, const std::vector<int>& rows,
                                           const TileSink& deliver) const {
+  const auto corrupt = [&](const TileKey& k, const char* reason) {
+    const PartHeader& h = header(k.part);
+    return IoError(name(), "tile " + std::to_string(k.tx) + "," + std::to_string(k.ty) + " channel " +
+                               std::to_string(k.channel) + " of slice " + std::to_string(h.slice) + " is corrupt (" +
+                               reason + ")");
+  };
+  const auto tile_width = [&](const TileKey& k) {
+    const PartHeader& h = header(k.part);
+    return std::min(h.tile_size, h.padded_width - k.tx * h.tile_size);
+  };
   const auto one = [&](const TileKey& k, const std::vector<uint8_t>& bytes, int rows_wanted) {
     const PartHeader& h = header(k.part);
     const int ts = h.tile_size;
@@ -258,11 +268,41 @@ long long LwsStoreReader::decode_top_rows(const std::vector<TileKey>& keys, cons
         tile->rows = th;
       }
     } catch (const CodecError& e) {
-      throw IoError(name(), "tile " + std::to_string(k.tx) + "," + std::to_string(k.ty) + " channel " +
-                                std::to_string(k.channel) + " of slice " + std::to_string(h.slice) + " is corrupt (" +
-                                e.what() + ")");
+      throw corrupt(k, e.what());
     }
     deliver(k, std::move(tile));
+  };
+  // Two integer tiles of one width decode together on one thread
+  // (decode_int_tile_rows_pair(): the entropy decoders' dependency chains
+  // of one tile leave the core idle, two tiles' interleave); others alone.
+  const auto two = [&](const TileKey& ka, const std::vector<uint8_t>& bytes_a, int rows_a, const TileKey& kb,
+                       const std::vector<uint8_t>& bytes_b, int rows_b) {
+    const bool ints = header(ka.part).transform == TransformKind::kInteger &&
+                      header(kb.part).transform == TransformKind::kInteger;
+    if (!ints || tile_width(ka) != tile_width(kb)) {
+      one(ka, bytes_a, rows_a);
+      one(kb, bytes_b, rows_b);
+      return;
+    }
+    const TileKey* keys2[2] = {&ka, &kb};
+    const std::vector<uint8_t>* bytes2[2] = {&bytes_a, &bytes_b};
+    const int rows2[2] = {rows_a, rows_b};
+    std::shared_ptr<TileSamples> tiles2[2];
+    IntTileToDecode jobs[2];
+    for (int i = 0; i < 2; ++i) {
+      const PartHeader& h = header(keys2[i]->part);
+      const int tw = tile_width(*keys2[i]), th = std::min(h.tile_size, h.padded_height - keys2[i]->ty * h.tile_size);
+      const int n = std::clamp(rows2[i], 1, th);
+      tiles2[i] = std::make_shared<TileSamples>();
+      tiles2[i]->ints.resize(static_cast<size_t>(tw) * n);
+      tiles2[i]->rows = n;
+      jobs[i] = {bytes2[i]->data(), bytes2[i]->size(), tw, th, n, tiles2[i]->ints.data(), tw, {}};
+    }
+    decode_int_tile_rows_pair(&jobs[0], &jobs[1]);
+    for (int i = 0; i < 2; ++i) {  // as one() on each in turn: a is delivered before b's error
+      if (!jobs[i].error.empty()) throw corrupt(*keys2[i], jobs[i].error.c_str());
+      deliver(*keys2[i], std::move(tiles2[i]));
+    }
   };
   // The coded bytes of a batch come in one vectored read (a remote source
   // turns it into few requests), in pieces of at most kBatchBytes so that a
@@ -298,13 +338,24 @@ long long LwsStoreReader::decode_top_rows(const std::vector<TileKey>& keys, cons
       order.resize(static_cast<size_t>(count));
       for (int i = 0; i < count; ++i) order[i] = i;
       std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return blobs[a].size() > blobs[b].size(); });
+      // Two at a time: neighbours in that order, of about the same cost.
       std::atomic<int> next{0};
       parallel_for(threads, threads, [&](int, int) {
-        for (int i; (i = next.fetch_add(1, std::memory_order_relaxed)) < count;)
-          one(keys[begin + order[i]], blobs[order[i]], rows[begin + order[i]]);
+        for (int i; (i = next.fetch_add(2, std::memory_order_relaxed)) < count;) {
+          const int a = order[i];
+          if (i + 1 == count) {
+            one(keys[begin + a], blobs[a], rows[begin + a]);
+            break;
+          }
+          const int b = order[i + 1];
+          two(keys[begin + a], blobs[a], rows[begin + a], keys[begin + b], blobs[b], rows[begin + b]);
+        }
       });
     } else {
-      for (int i = 0; i < count; ++i) one(keys[begin + i], blobs[i], rows[begin + i]);
+      int i = 0;
+      for (; i + 1 < count; i += 2)
+        two(keys[begin + i], blobs[i], rows[begin + i], keys[begin + i + 1], blobs[i + 1], rows[begin + i + 1]);
+      if (i < count) one(keys[begin + i], blobs[i], rows[begin + i]);
     }
     begin = end;
   }
