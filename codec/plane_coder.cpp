@@ -160,6 +160,7 @@ __attribute__((always_inline)) inline void decode_escape_symbol(Models& models, 
   const uint32_t e = decode_symbol(models.escape, rans);
   models.escape.update(e, kEscapeRate);
   escape[x] = static_cast<uint8_t>(e);
+  models.row_escapes = true;
 }
 
 // The escape symbols of a step whose token pa or pb (or both) is the
@@ -259,16 +260,18 @@ bool decode_escape_bits(bool fine, uint32_t e, BitReader& bits, int32_t* value, 
 }
 
 // Pass 2, one value at x: its raw bits after token[x]. The caller has made
-// sure (hold()) that the reader holds kMaxTokenRawBits bits.
+// sure (hold()) that the reader holds kMaxTokenRawBits bits. kMayEscape:
+// whether token[x] may be the escape (false where the row has none).
+template <bool kMayEscape>
 __attribute__((always_inline)) inline void decode_value_bits(const Models& models, BitReader& bits,
                                                              const uint8_t* token, const uint8_t* escape, int x,
                                                              int32_t* row, uint16_t* cur, bool* valid) {
   const uint32_t pc = token[x];
-  if (__builtin_expect(pc == 0, 0)) {  // the escape
+  if (kMayEscape && __builtin_expect(pc == 0, 0)) {  // the escape
     BitReader b = bits;  // a copy, so that `bits` never has its address taken
     uint32_t m = 0;
     *valid &= decode_escape_bits(models.fine, escape[x], b, &row[x], &m);
-    b.hold();  // what the caller made sure of, for the value after this one
+    b.hold();  // what the caller made sure of, for the values after this one
     bits = b;
     cur[x] = capped(m);
     return;
@@ -281,23 +284,44 @@ __attribute__((always_inline)) inline void decode_value_bits(const Models& model
   cur[x] = static_cast<uint16_t>(m);  // below the cap
 }
 
-// Pass 2 of a row: the values and their magnitudes, in step order.
+// Pass 2 of a row: the values and their magnitudes, in step order, two
+// steps a refill (an escape refills after itself).
+static_assert(4 * kMaxTokenRawBits <= 56, "hold() makes sure of 56 bits");
+template <bool kMayEscape>
 void decode_row_bits(const Models& models, BitReader& bits_io, const uint8_t* token, const uint8_t* escape, int w,
                      int32_t* row, uint16_t* cur, bool* valid) {
   const int w_left = (w + 1) / 2, w_right = w - w_left;
   BitReader bits = bits_io;  // a local, so that its state can stay in registers
   bool ok = true;
-  for (int xa = 0, xb = w - 1; xa < w_right; ++xa, --xb) {
-    bits.hold();  // >= 56 bits, 2 * kMaxTokenRawBits needed
-    decode_value_bits(models, bits, token, escape, xa, row, cur, &ok);
-    decode_value_bits(models, bits, token, escape, xb, row, cur, &ok);
+  int xa = 0, xb = w - 1;
+  for (; xa + 1 < w_right; xa += 2, xb -= 2) {
+    bits.hold();
+    decode_value_bits<kMayEscape>(models, bits, token, escape, xa, row, cur, &ok);
+    decode_value_bits<kMayEscape>(models, bits, token, escape, xb, row, cur, &ok);
+    decode_value_bits<kMayEscape>(models, bits, token, escape, xa + 1, row, cur, &ok);
+    decode_value_bits<kMayEscape>(models, bits, token, escape, xb - 1, row, cur, &ok);
+  }
+  if (xa < w_right) {
+    bits.hold();
+    decode_value_bits<kMayEscape>(models, bits, token, escape, xa, row, cur, &ok);
+    decode_value_bits<kMayEscape>(models, bits, token, escape, xb, row, cur, &ok);
   }
   if (w_left > w_right) {
     bits.hold();
-    decode_value_bits(models, bits, token, escape, w_left - 1, row, cur, &ok);
+    decode_value_bits<kMayEscape>(models, bits, token, escape, w_left - 1, row, cur, &ok);
   }
   bits_io = bits;
   *valid &= ok;
+}
+
+// Pass 2 of a row after pass 1 (which noted whether the row has an escape).
+inline void decode_row_bits(Models& models, BitReader& bits, const uint8_t* token, const uint8_t* escape, int w,
+                            int32_t* row, uint16_t* cur, bool* valid) {
+  if (models.row_escapes)
+    decode_row_bits<true>(models, bits, token, escape, w, row, cur, valid);
+  else
+    decode_row_bits<false>(models, bits, token, escape, w, row, cur, valid);
+  models.row_escapes = false;
 }
 
 // One row's tokens and escape symbols, per thread.
@@ -389,11 +413,16 @@ void encode_plane(const int32_t* v, int w, int h, std::ptrdiff_t stride, TokenSe
 
 namespace {
 
-// Rows [y, h) of one plane, alone: false where a stream ran out.
-__attribute__((always_inline)) inline bool decode_rows(Models& models, MagnitudeRows& rows, RansDecoder& left,
-                                                       RansDecoder& right, BitReader& bits, uint8_t* token,
-                                                       uint8_t* escape, int w, int y, int h, int32_t* out,
-                                                       std::ptrdiff_t stride, bool* valid) {
+// Rows [y, h) of one plane, alone: false where a stream ran out (the
+// decoders then stay where they were). Not inlined, so that the pair
+// decoder's rest (a taller plane) runs this loop as it is, not a copy the
+// compiler thinks cold; the decoders are copied into locals, which stay in
+// registers.
+__attribute__((noinline)) bool decode_rows(Models& models, MagnitudeRows& rows, RansDecoder* left_io,
+                                           RansDecoder* right_io, BitReader* bits_io, uint8_t* token, uint8_t* escape,
+                                           int w, int y, int h, int32_t* out, std::ptrdiff_t stride, bool* valid) {
+  RansDecoder left = *left_io, right = *right_io;
+  BitReader bits = *bits_io;
   for (; y < h; ++y, rows.next_row()) {
     // The decoders read unchecked within a row (a row reads at most
     // kRansReadAhead(w) bytes of each rANS stream and kMaxRowRawBits(w) raw
@@ -403,6 +432,9 @@ __attribute__((always_inline)) inline bool decode_rows(Models& models, Magnitude
     decode_row_tokens(models, rows.above(), w, adaptation_rate(y * w), left, right, token, escape);
     decode_row_bits(models, bits, token, escape, w, out + y * stride, rows.cur(), valid);
   }
+  *left_io = left;
+  *right_io = right;
+  *bits_io = bits;
   return true;
 }
 
@@ -422,7 +454,8 @@ bool decode_plane(TokenSet set, RansDecoder* left_io, RansDecoder* right_io, Bit
   std::vector<uint8_t>& symbols = row_symbols();
   symbols.resize(2 * static_cast<size_t>(w));
   bool valid = true;
-  if (!decode_rows(models, rows, left, right, bits, symbols.data(), symbols.data() + w, w, 0, h, out, stride, &valid))
+  if (!decode_rows(models, rows, &left, &right, &bits, symbols.data(), symbols.data() + w, w, 0, h, out, stride,
+                   &valid))
     return false;
   *left_io = left;
   if (w_right > 0) *right_io = right;
@@ -468,23 +501,21 @@ void decode_plane_pair(const PlaneToDecode& pa, const PlaneToDecode& pb, bool va
     decode_row_bits(models_a, bits_a, token_a, escape_a, w, pa.out + y * pa.stride, rows_a.cur(), &valid_a);
     decode_row_bits(models_b, bits_b, token_b, escape_b, w, pb.out + y * pb.stride, rows_b.cur(), &valid_b);
   }
-  // The rest of each alone (a taller plane, or the other of one that ran out).
-  const bool in_a = decode_rows(models_a, rows_a, left_a, right_a, bits_a, token_a, escape_a, w, y, ha, pa.out,
-                                pa.stride, &valid_a);
-  const bool in_b = decode_rows(models_b, rows_b, left_b, right_b, bits_b, token_b, escape_b, w, y, hb, pb.out,
-                                pb.stride, &valid_b);
-  valid_out[0] = in_a && valid_a;
-  valid_out[1] = in_b && valid_b;
-  if (in_a) {
-    *pa.left = left_a;
-    if (w_right > 0) *pa.right = right_a;
-    *pa.bits = bits_a;
-  }
-  if (in_b) {
-    *pb.left = left_b;
-    if (w_right > 0) *pb.right = right_b;
-    *pb.bits = bits_b;
-  }
+  // The rest of each alone (a taller plane, or the other of one that ran
+  // out), from the streams written back: the loop's own decoders never
+  // have their address taken, so that they stay in registers.
+  const auto rest = [&](const PlaneToDecode& p, RansDecoder left, RansDecoder right, BitReader bits,
+                        Models& models, MagnitudeRows& rows, uint8_t* token, uint8_t* escape, int h, bool valid) {
+    RansDecoder right_copy = right;  // for w == 1, where p.right is not used
+    *p.left = left;
+    *p.bits = bits;
+    RansDecoder* const right_io = w_right > 0 ? p.right : &right_copy;
+    if (w_right > 0) *p.right = right;
+    return decode_rows(models, rows, p.left, right_io, p.bits, token, escape, w, y, h, p.out, p.stride, &valid) &&
+           valid;
+  };
+  valid_out[0] = rest(pa, left_a, right_a, bits_a, models_a, rows_a, token_a, escape_a, ha, valid_a);
+  valid_out[1] = rest(pb, left_b, right_b, bits_b, models_b, rows_b, token_b, escape_b, hb, valid_b);
 }
 
 }  // namespace lw::codec

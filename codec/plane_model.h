@@ -157,7 +157,8 @@ struct Models {
   CdfTargets targets = kTargets;
   PcTokenTables pc_token;
   PcCdfTargets pc_targets = kPcTargets;
-  bool fine;  // TokenSet::kHalfOctaves
+  bool fine;                 // TokenSet::kHalfOctaves
+  bool row_escapes = false;  // decoding: the row's tokens include an escape
 
   static_assert(sizeof(AdaptiveCdf) == 64, "kClassOf holds byte offsets / 8 of 64-byte models");
   AdaptiveCdf& model(uint32_t activity) {
