@@ -7,7 +7,8 @@
 // Prints the bytes now and in the store (so the same build shows an old
 // store's size beside the new coder's), where the new bytes go (rANS token
 // streams against raw bits, per mode), and single-thread encode and decode
-// MPix/s (thread CPU time, best of 3 passes; decode interleaved with a
+// MPix/s (thread CPU time, best of 3 passes; also two tiles at a time,
+// decode_int_tile_rows_pair(), best of 2 after a checked pass; decode interleaved with a
 // re-decode of the store's own blobs, so old and new decoding are timed in
 // the same run).
 //   --save DIR: also writes each store's tiles to DIR/NAME.tiles, which later
@@ -127,7 +128,31 @@ int main(int argc, char** argv) {
         }
       dec = std::min(dec, thread_seconds() - t0);
     }
-    size_t bytes = 0, bad = 0;
+    // Two at a time (decode_int_tile_rows_pair(), as the store's reader
+    // decodes): neighbours in the store's order, into two buffers.
+    double dec_pairs = 1e30;
+    size_t bad_pairs = 0;
+    std::vector<int32_t> out_b(4096 * 4096);
+    for (int pass = 0; pass < 3; ++pass) {
+      const double t0 = thread_seconds();
+      for (size_t i = 0; i + 1 < tiles.size(); i += 2) {
+        const Tile& a = tiles[i];
+        const Tile& b = tiles[i + 1];
+        lw::IntTileToDecode ta{a.coded.data(), a.coded.size(), a.w, a.h, a.h, out.data(), a.w, {}};
+        lw::IntTileToDecode tb{b.coded.data(), b.coded.size(), b.w, b.h, b.h, out_b.data(), b.w, {}};
+        lw::decode_int_tile_rows_pair(&ta, &tb);
+        if (pass == 0) {
+          bad_pairs += !ta.error.empty() || !std::equal(a.v.begin(), a.v.end(), out.begin());
+          bad_pairs += !tb.error.empty() || !std::equal(b.v.begin(), b.v.end(), out_b.begin());
+        }
+      }
+      if (tiles.size() % 2) {
+        const Tile& t = tiles.back();
+        lw::decode_int_tile(t.coded.data(), t.coded.size(), t.w, t.h, out.data(), t.w);
+      }
+      if (pass > 0) dec_pairs = std::min(dec_pairs, thread_seconds() - t0);
+    }
+    size_t bytes = 0, bad = bad_pairs;
     struct Split { size_t tiles = 0, rans = 0, raw = 0, other = 0; };
     std::map<int, Split> by_mode;
     for (const Tile& t : tiles) {
@@ -154,8 +179,8 @@ int main(int argc, char** argv) {
     std::printf("%s: %zu tiles, %zu coefficients, file %ld bytes, re-coded tiles %zu bytes (%.4f of the file)%s\n",
                 argv[a], tiles.size(), n, file_bytes, bytes, static_cast<double>(bytes) / static_cast<double>(file_bytes),
                 bad ? "  MISMATCH" : "");
-    std::printf("  encode %.1f MPix/s, decode %.1f MPix/s, %.3f bits/coefficient\n", 1e-6 * n / enc, 1e-6 * n / dec,
-                8.0 * bytes / n);
+    std::printf("  encode %.1f MPix/s, decode %.1f MPix/s (two tiles at a time %.1f), %.3f bits/coefficient\n",
+                1e-6 * n / enc, 1e-6 * n / dec, 1e-6 * n / dec_pairs, 8.0 * bytes / n);
     for (const auto& [mode, s] : by_mode)
       std::printf("  mode %2d: %6zu tiles, rANS %9zu, raw bits %9zu, other %8zu bytes\n", mode, s.tiles, s.rans, s.raw,
                   s.other);
