@@ -123,14 +123,16 @@ inline int encode_value(int32_t v, const AdaptiveCdf& model, Models& models, Sym
 // A row is decoded in two passes that read each stream in the order the
 // encoder wrote it. First the tokens of both halves (and the escape symbol
 // after each escaped token), which are the loop-carried chains (rANS state
-// -> symbol -> next context -> its model -> next symbol) and nothing else:
-// that loop's state fits the registers, where the one-pass loop spilled a
-// third of its instructions. Then the raw bits, in step order (a, b, a, b,
-// ...), which need only the tokens: a short loop with no chain but the bit
-// position. The magnitudes the next row's contexts use come from the second
-// pass, before that row starts.
+// -> symbol -> next context -> its model -> next symbol) and nothing else.
+// Then the raw bits, in step order (a, b, a, b, ...), which need only the
+// tokens: a short loop with no chain but the bit position, four values a
+// refill. The magnitudes the next row's contexts use come from the second
+// pass, before that row starts. Each chain step is some 25 cycles of
+// dependent latency, and a plane has two chains, so decode_plane_pair()
+// runs two planes' four in one loop (1.1-1.2x on a loaded 2-core Zen 3;
+// main's one-pass decoder measured the same as the two passes alone).
 
-// Decodes one symbol of `model` from `rans` and adapts the model at `rate`.
+// Decodes one symbol of `model` from `rans` (the model is not adapted).
 __attribute__((always_inline)) inline uint32_t decode_symbol(AdaptiveCdf& model, RansDecoder& rans) {
   const uint32_t e = model.find(rans.slot());
   uint32_t start, freq;
@@ -172,9 +174,10 @@ __attribute__((noinline, cold)) void decode_escape_symbols(Models& models, RansD
 }
 
 // Pass 1, one step: the tokens at xa (left half) and xb (right half) in
-// find_pc()'s form (0: the escape), and the escape symbol after each escaped one. The models adapt as the
-// encoder's did: both halves' searches, then both updates. (mb's class
-// needs nothing of a's token, and a's decode changes no token model.)
+// find_pc()'s form (0: the escape), and the escape symbol after each
+// escaped one. The models adapt as the encoder's did: both halves'
+// searches, then both updates. (mb's class needs nothing of a's token, and
+// a's decode changes no token model.)
 __attribute__((always_inline)) inline void decode_token_step(Models& models, const uint32_t* above, int rate,
                                                              RansDecoder& left, RansDecoder& right, uint8_t* token,
                                                              uint8_t* escape, int xa, int xb, Chains& c) {
@@ -211,7 +214,8 @@ __attribute__((always_inline)) inline void decode_token_middle(Models& models, c
   ma.update_to(models.pc_targets.of_pc(pa), rate);
 }
 
-// Pass 1 of a row: token[x] for every x (find_pc()'s form), escape[x] where token[x] is the escape.
+// Pass 1 of a row: token[x] for every x (find_pc()'s form), escape[x]
+// where token[x] is the escape.
 __attribute__((always_inline)) inline void decode_row_tokens(Models& models, const uint32_t* above, int w, int rate,
                                                              RansDecoder& left, RansDecoder& right, uint8_t* token,
                                                              uint8_t* escape) {
@@ -329,8 +333,8 @@ std::vector<uint8_t>& row_symbols() {
   thread_local std::vector<uint8_t> b;
   return b;
 }
-}  // namespace
 
+}  // namespace
 
 void count_contexts(const int32_t* v, int w, int h, std::ptrdiff_t stride, uint64_t (*counts)[16]) {
   const int w_left = (w + 1) / 2;
