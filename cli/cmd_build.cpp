@@ -68,6 +68,16 @@ void add_build(CLI::App& app) {
   cmd->add_option("--slices", *slices, "Build only slices A-B (0-based, inclusive) into their own file; join with 'merge'");
   cmd->add_option("--threads", o->build.threads, "Slices built at once (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_option("--spacing", *spacing, "Voxel size X,Y,Z to record (default: from NIfTI, else 1,1,1)");
+  cmd->add_option("--depthwise", o->depthwise_levels,
+                  "Also transform along z, reversibly, over groups of 2^L slices (a stack into a .lws store, format 4: "
+                  "smaller for correlated slices; a slice read decodes its group's tiles it needs)")
+      ->check(CLI::Range(1, 16));
+  cmd->add_option("--depthwise-context", o->depthwise_context,
+                  "With --depthwise: transform along z only the level-D context (the coarse image and the details "
+                  "coarser than level D), the finer details per slice (default 0: everything)")
+      ->check(CLI::Range(0, 30));
+  cmd->add_option("--depthwise-filter", o->depthwise_filter,
+                  "Filter set along z for --depthwise (default haar: a slice read decodes L + 1 parts)");
   cmd->add_flag("--allow-nonfinite", o->allow_nonfinite, "Store NaN/Inf pixels instead of refusing the input");
   cmd->add_flag("--stats", *stats, "Print time and throughput when done");
   cmd->add_flag("-q,--quiet", *quiet, "No progress bar");

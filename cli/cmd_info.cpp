@@ -79,13 +79,14 @@ void add_info(CLI::App& app) {
           "\"padded_height\": %d, \"channels\": [%s], \"pixel_type\": \"%s\", \"value_min\": %g, \"value_max\": %g, "
           "\"filter\": \"%s\", \"levels\": %d, \"layout\": \"%s\", \"fit\": \"%s\", \"tile_size\": %d, "
           "\"compression\": \"%s\", \"spacing\": [%g, %g, %g], \"codec\": \"%s\", \"transform\": \"%s\", "
-          "\"color\": \"%s\", \"georef\": %s}\n",
+          "\"color\": \"%s\", \"georef\": %s, \"depthwise_levels\": %d, \"depthwise_filter\": \"%s\", \"depthwise_context\": %d}\n",
           json_escape(s->name()).c_str(), static_cast<long long>(bytes), h.format_version, s->parts(), first, last,
           h.slice_count, h.original_width, h.original_height, h.padded_width, h.padded_height, ch.c_str(),
           pixel_type_name(h.pixel_type), lo, hi, h.filter.c_str(), h.levels, layout_name(h.layout), fit_name(h.fit),
           h.tile_size, compression_label(h), h.spacing[0],
           h.spacing[1], h.spacing[2], store_codec_name(h.codec),
-          transform_kind_name(h.transform), color_transform_name(h.color), georef_json(h.geo).c_str());
+          transform_kind_name(h.transform), color_transform_name(h.color), georef_json(h.geo).c_str(),
+          h.depthwise_levels, h.depthwise_filter.c_str(), h.depthwise_context);
       return;
     }
     std::printf("%s: Lenswave store, format %d, %.2f MiB\n", s->name().c_str(), h.format_version, bytes / 1048576.0);

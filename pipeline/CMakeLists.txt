@@ -5,6 +5,7 @@
 add_library(lenswave_pipeline STATIC
   build_plan.cpp
   build_task.cpp
+  depthwise_build.cpp
   slice_build.cpp
   store_build.cpp
   store_compress.cpp

@@ -12,6 +12,7 @@
 
 #include "common/atomic_file.h"
 #include "common/io_error.h"
+#include "pipeline/depthwise_build.h"
 #include "pipeline/slice_build.h"
 #include "pipeline/source_errors.h"
 #include "store/store.h"
@@ -174,6 +175,7 @@ PartHeader ResolvedBuild::header(const SliceSource& src, int z, const StoreBuild
 }
 
 StoreBuildStats build_store(const SliceSource& src, const std::string& out, const StoreBuildOptions& o) {
+  if (o.depthwise_levels != 0) return build_depthwise_store(src, out, o);
   const auto t0 = std::chrono::steady_clock::now();
   const SliceInfo& info = src.info();
   const BuildOptions& b = o.build;

@@ -28,6 +28,11 @@ struct StoreBuildOptions {
   // the samples done in that phase and its total.
   std::function<void(int phase, long long done, long long total)> progress;
   std::array<float, 3> spacing = {0, 0, 0};  // voxel size override (0: the input's)
+  // > 0: also transformed along z over groups of 2^levels slices
+  // (pipeline/depthwise_build.h); the filter empty: haar.
+  int depthwise_levels = 0;
+  std::string depthwise_filter;
+  int depthwise_context = 0;  // the z transform covers the level-D context only (0: everything)
 };
 
 struct StoreBuildStats {

@@ -397,6 +397,9 @@ std::vector<CompressedSlice> compress_store(const std::string& in, const std::st
     if (by_error) std::snprintf(what, sizeof what, "l2-error %g%%", o.l2_error * 100);
     else std::snprintf(what, sizeof what, "keep %g", o.keep);
     h.lossy = what;
+    h.depthwise_levels = 0;  // the copy holds each slice's own coefficients (format 3)
+    h.depthwise_filter.clear();
+    h.depthwise_context = 0;
     headers.push_back(h);
   }
   const std::unique_ptr<StoreWriter> writer = create_store(out, headers);

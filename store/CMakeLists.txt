@@ -15,7 +15,8 @@ add_library(lenswave_store STATIC
   lws/container.cpp
   lws/tile_order.cpp
   lws/lws_header.cpp
-  lws/lws_store.cpp)
+  lws/lws_store.cpp
+  lws/depthwise_tiles.cpp)
 target_include_directories(lenswave_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lenswave_store PUBLIC lenswave_common lenswave_wavelet lenswave_codec PkgConfig::OPENEXR
                       PRIVATE ZLIB::ZLIB lenswave_store_remote)

@@ -113,7 +113,12 @@ std::string storage_description(const PartHeader& h) {
   else
     std::snprintf(buf, sizeof buf, "%dx%d tiles, OpenEXR %s compression, float32", h.tile_size, h.tile_size,
                   exr_compression_name(h.compression));
-  return buf;
+  std::string out = buf;
+  if (h.depthwise_levels > 0)
+    out += ", depthwise " + std::to_string(h.depthwise_levels) + " levels of " + h.depthwise_filter + " over " +
+           std::to_string(1 << h.depthwise_levels) + " slices" +
+           (h.depthwise_context > 0 ? " in the level-" + std::to_string(h.depthwise_context) + " context" : "");
+  return out;
 }
 
 const char* compression_label(const PartHeader& h) {

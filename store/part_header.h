@@ -37,6 +37,21 @@
 //                           the interior); the coarse band has gain 1
 //
 // and each tile of each channel is coded by codec/coefficient_codec.h.
+//
+// Format 4 (the same container as 3; only `build --depthwise` writes it, so
+// that readers before it refuse such a store by its format number) adds
+//
+//   lenswave.depthwiseLevels  levels L of the integer transform along z over
+//                             groups of 2^L slices (wavelet/depthwise_lifting.h)
+//   lenswave.depthwiseFilter  its filter set
+//   lenswave.depthwiseContext level D: the z transform covers the 2D
+//                             coefficients of the level-D context, the
+//                             top-left (W >> D) x (H >> D) (0: all of them)
+//
+// and then part p's tiles hold position p of its group's z-transform of the
+// slices' 2D coefficients; StoreReader hands out the slices' coefficients
+// all the same (store/lws/depthwise_tiles.h). The other attributes of part p
+// are slice p's.
 #pragma once
 #include <array>
 #include <map>
@@ -52,6 +67,7 @@ namespace lw {
 
 constexpr int kStoreFormatVersion = 1;         // the float32 OpenEXR store
 constexpr int kCompactStoreFormatVersion = 2;  // the compact store
+constexpr int kDepthwiseStoreFormatVersion = 4;  // a compact store transformed along z too
 
 // What the coefficients are: float32 of the filter bank, or int32 of its
 // reversible lifting form.
@@ -96,6 +112,9 @@ struct PartHeader {
   ColorTransform color = ColorTransform::kNone;
   std::array<double, 2> detail_gain = {1, 1};  // integer transform: odd, even levels
   GeoReference geo;  // lenswave.georef (common/georef.h's text form); GeoTIFF inputs only
+  int depthwise_levels = 0;     // format 4: levels along z (0: every part is its slice's)
+  std::string depthwise_filter;  // format 4: their filter set
+  int depthwise_context = 0;     // format 4: the region transformed along z, a context level
 };
 
 // How a part's tiles are stored, as `info` says it: "64x64 tiles, coefficient

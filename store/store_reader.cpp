@@ -23,8 +23,14 @@ void StoreReader::set_headers(std::vector<PartHeader> headers) {
   for (const PartHeader& h : headers)
     if (h.filter != a.filter || h.levels != a.levels || h.padded_width != a.padded_width ||
         h.padded_height != a.padded_height || h.channels != a.channels || h.transform != a.transform ||
-        h.color != a.color)
+        h.color != a.color || h.depthwise_levels != a.depthwise_levels || h.depthwise_filter != a.depthwise_filter ||
+        h.depthwise_context != a.depthwise_context)
       throw IoError(name(), "slices of the store disagree on filter, levels, size, channels or transform");
+  // A depthwise store's groups run over its parts: they must be the slices in order.
+  if (a.depthwise_levels > 0)
+    for (size_t p = 0; p < headers.size(); ++p)
+      if (headers[p].slice != static_cast<int>(p) || headers[p].slice_count != static_cast<int>(headers.size()))
+        throw IoError(name(), "a depthwise store holds every slice of its dataset, in order");
   // Each part is one dataset slice: distinct, and inside the dataset.
   std::set<int> seen;
   for (const PartHeader& h : headers) {

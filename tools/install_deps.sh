@@ -9,6 +9,7 @@ packages=(
   libglfw3-dev libglm-dev libimgui-dev nlohmann-json3-dev libgl-dev libgl1-mesa-dri xvfb xauth xdotool
   python3-numpy python3-pywt python3-pytest pybind11-dev python3-pybind11 python3-zarr time
   libtiff-dev libpng-dev libnetpbm-dev gdal-bin libgdal-dev python3-gdal libopenjp2-tools
+  openjph-tools libjxl-tools netpbm   # bench/store_vs_jpeg2000.sh: HTJ2K, JPEG XL, 16-bit PGM from PNG
   libcurl4-openssl-dev libssl-dev nginx libnginx-mod-http-lua openssl
   clang libclang-rt-14-dev
   slurm-wlm munge python3-distributed   # the engines' tests: a single-node Slurm, a Dask scheduler and workers

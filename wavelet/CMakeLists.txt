@@ -21,6 +21,7 @@ add_library(lenswave_wavelet STATIC
   roi.cpp
   sizing.cpp
   streaming_decompose.cpp
-  streaming_lifting.cpp)
+  streaming_lifting.cpp
+  depthwise_lifting.cpp)
 target_include_directories(lenswave_wavelet PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lenswave_wavelet PUBLIC Threads::Threads)

@@ -8,6 +8,8 @@
 
 #include "common/io_error.h"
 #include "store/lws/container.h"
+#include "wavelet/error.h"
+#include "wavelet/filter_set.h"
 
 namespace lw {
 namespace {
@@ -76,7 +78,8 @@ class AttributeParser {
 
 std::map<std::string, std::string> to_attributes(const PartHeader& h) {
   std::map<std::string, std::string> a;
-  a["lenswave.formatVersion"] = std::to_string(kContainerVersion);
+  a["lenswave.formatVersion"] =
+      std::to_string(h.depthwise_levels > 0 ? kDepthwiseStoreFormatVersion : static_cast<int>(kContainerVersion));
   a["lenswave.filter"] = h.filter;
   a["lenswave.levels"] = std::to_string(h.levels);
   a["lenswave.layout"] = layout_name(h.layout);
@@ -96,6 +99,11 @@ std::map<std::string, std::string> to_attributes(const PartHeader& h) {
   a["lenswave.transform"] = transform_kind_name(h.transform);
   a["lenswave.color"] = color_transform_name(h.color);
   if (h.transform == TransformKind::kInteger) a["lenswave.detailGain"] = numbers({h.detail_gain[0], h.detail_gain[1]});
+  if (h.depthwise_levels > 0) {
+    a["lenswave.depthwiseLevels"] = std::to_string(h.depthwise_levels);
+    a["lenswave.depthwiseFilter"] = h.depthwise_filter;
+    a["lenswave.depthwiseContext"] = std::to_string(h.depthwise_context);
+  }
   return a;
 }
 
@@ -107,10 +115,11 @@ PartHeader from_attributes(const std::map<std::string, std::string>& attributes,
   h.codec = StoreCodec::kCompact;
   h.format_version = a.integer("formatVersion");
   // The compact store's format is its container's: 2 (read only) or 3
-  // (written now; store/lws/container.h).
-  if (h.format_version > static_cast<int>(kContainerVersion))
+  // (written now; store/lws/container.h); 4 is 3's container holding a
+  // depthwise transform.
+  if (h.format_version > kDepthwiseStoreFormatVersion)
     throw IoError(path, "made by a newer Lenswave (store format " + std::to_string(h.format_version) +
-                            "; this one reads up to " + std::to_string(kContainerVersion) + ")");
+                            "; this one reads up to " + std::to_string(kDepthwiseStoreFormatVersion) + ")");
   if (h.format_version < kCompactStoreFormatVersion)
     throw IoError(path, "invalid lenswave.formatVersion " + std::to_string(h.format_version));
   h.filter = a.text("filter");
@@ -157,6 +166,21 @@ PartHeader from_attributes(const std::map<std::string, std::string>& attributes,
   if (h.transform == TransformKind::kInteger) {
     const std::vector<double> g = a.numbers("detailGain", 2);
     h.detail_gain = {g[0], g[1]};
+  }
+  if (h.format_version == kDepthwiseStoreFormatVersion) {
+    h.depthwise_levels = a.integer("depthwiseLevels");
+    h.depthwise_filter = a.text("depthwiseFilter");
+    h.depthwise_context = a.integer("depthwiseContext");
+    if (h.depthwise_context < 0 || h.depthwise_context > h.levels) a.bad("depthwiseContext");
+    if (h.depthwise_levels < 1 || h.depthwise_levels > 16) a.bad("depthwiseLevels");
+    if (h.transform != TransformKind::kInteger) a.bad("transform");
+    try {
+      find_filter_set(h.depthwise_filter);
+    } catch (const WaveletError&) {
+      a.bad("depthwiseFilter");
+    }
+  } else if (a.find("depthwiseLevels")) {
+    a.bad("formatVersion");
   }
   validate_part_header(h, path);
   return h;

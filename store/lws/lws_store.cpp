@@ -14,6 +14,7 @@
 
 #include "codec/coefficient_codec.h"
 #include "common/io_error.h"
+#include "store/lws/depthwise_tiles.h"
 #include "store/lws/lws_header.h"
 #include "store/tile_part.h"
 #include "wavelet/parallel.h"
@@ -176,6 +177,9 @@ void LwsStoreWriter::put(int part, int channel, int y, int x, int width, const i
 void LwsStoreWriter::copy_part(int part, const StoreReader& source, int source_part) {
   const auto* lws = dynamic_cast<const LwsStoreReader*>(&source);
   if (!lws) throw IoError(source.name(), "is not a compact store like " + impl_->path);
+  // Its tiles are a group's transform along z, not the slice's own.
+  if (source.header(source_part).depthwise_levels > 0 || impl_->parts.at(part).depthwise_levels > 0)
+    throw IoError(source.name(), "is a depthwise store (format 4): its parts cannot be copied one by one");
   impl_->out->put_part_copy(part, lws->container(), source_part);
 }
 
@@ -239,6 +243,16 @@ long long LwsStoreReader::decode(const std::vector<TileKey>& keys, const TileSin
 
 long long LwsStoreReader::decode_top_rows(const std::vector<TileKey>& keys, const std::vector<int>& rows,
                                           const TileSink& deliver) const {
+  if (header(0).depthwise_levels == 0) return decode_stored(keys, rows, deliver);
+  // Format 4: the slices' tiles from the parts' (whole tiles: the z
+  // inverse wants every row of each).
+  return decode_depthwise_tiles(header(0), parts(), keys, [&](const std::vector<TileKey>& stored, const TileSink& to) {
+    decode_stored(stored, std::vector<int>(stored.size(), TileSamples::kAllRows), to);
+  }, deliver);
+}
+
+long long LwsStoreReader::decode_stored(const std::vector<TileKey>& keys, const std::vector<int>& rows,
+                                        const TileSink& deliver) const {
   const auto one = [&](const TileKey& k, const std::vector<uint8_t>& bytes, int rows_wanted) {
     const PartHeader& h = header(k.part);
     const int ts = h.tile_size;

@@ -52,6 +52,10 @@ class LwsStoreReader : public StoreReader {
                             const TileSink& deliver) const override;
 
  private:
+  // The stored tiles themselves (for format 4, parts' tiles, not slices').
+  long long decode_stored(const std::vector<TileKey>& keys, const std::vector<int>& rows,
+                          const TileSink& deliver) const;
+
   std::unique_ptr<ContainerReader> container_;
 };
 
