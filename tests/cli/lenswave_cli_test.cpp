@@ -515,6 +515,31 @@ TEST(Cli, StoreBadInput) {
   expect_one_line_error(run("build " + in + " -o " + out + " --slices 2-3 -q"), "outside");
 }
 
+// Issue 21: a stack built --depthwise from the command line: exact, format
+// 4 in info, a single slice back as it was; bad depthwise requests are one
+// line each and leave no store.
+TEST(Cli, DepthwiseStackEndToEnd) {
+  const std::string stack = dir() + "/zstack";
+  std::filesystem::create_directories(stack);
+  for (int z = 0; z < 6; ++z) make_png("zstack/s" + std::to_string(z) + ".png", 70, 45, z / 2);
+  const std::string store = dir() + "/zstack.lws";
+  CommandResult r = run("build " + stack + " -o " + store + " -q --depthwise 2 --depthwise-filter bior2.2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("verify " + stack + " " + store);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(lines(r.out), 6) << r.out;
+  r = run("info " + store + " --json");
+  for (const char* kv : {"\"format_version\": 4", "\"depthwise_levels\": 2", "\"depthwise_filter\": \"bior2.2\""})
+    EXPECT_NE(r.out.find(kv), std::string::npos) << kv << " in " << r.out;
+  ASSERT_EQ(run("reconstruct " + store + " --slice 5 -o " + dir() + "/zs5.png").code, 0);
+  EXPECT_EQ(read_image(dir() + "/zs5.png").planes, read_image(stack + "/s5.png").planes);
+  const std::string bad = dir() + "/zbad.lws";
+  expect_one_line_error(run("build " + stack + " -o " + bad + " --depthwise 1 --slices 0-3 -q"), "--slices");
+  expect_one_line_error(run("build " + stack + " -o " + bad + " --depthwise 1 --depthwise-filter nope -q"), "nope");
+  expect_one_line_error(run("build " + stack + " -o " + bad + " --depthwise 1 --depthwise-context 9 -q"), "--depthwise-context");
+  EXPECT_FALSE(std::filesystem::exists(bad));
+}
+
 // Issue 10: the compact store end to end: exact, described, windows and
 // levels, lossy copies, merge, bench store, and its bad input.
 TEST(Cli, CompactStoreEndToEnd) {
