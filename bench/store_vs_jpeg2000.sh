@@ -167,7 +167,7 @@ printf "%s\n" "${depth_rows[@]}"
 
 echo "== a slice read, per-slice store against depthwise (haar, L=2), interleaved, median of 5 rounds"
 echo "   in process (lenswave bench store: whole slice from cold = context at level 0; a 256x256 window 3 levels up from cold)"
-echo "   and as a whole process (lenswave reconstruct --slice S to TIFF); slice S = the middle one"
+echo "   and as whole processes (10 x lenswave reconstruct --slice S to TIFF); slice S = the middle one"
 field() { sed "s/.*\"$1\": \([0-9.]*\).*/\1/"; }
 for v in "${vols[@]}"; do
   IFS=: read -r name dir n w h <<<"$v"
@@ -179,7 +179,7 @@ for v in "${vols[@]}"; do
       st=${!which}
       j0=$($lw bench store "$st" --context-level 0 --levels 0 --size 32 --slice $S --windows 5)
       j3=$($lw bench store "$st" --context-level 3 --levels 3 --size 32 --slice $S --windows 20)
-      p=$(t1 $lw reconstruct "$st" --slice $S -o "$work/slice.tif" --quiet)
+      p=$(t1 bash -c "for i in 1 2 3 4 5 6 7 8 9 10; do $lw reconstruct $st --slice $S -o $work/slice.tif --quiet || exit 1; done")
       if [ $which = a ]; then sa+=("$(echo "$j0" | field context_ms)"); wa+=("$(echo "$j3" | field roi_ms)"); pa+=("$p")
       else sb+=("$(echo "$j0" | field context_ms)"); wb+=("$(echo "$j3" | field roi_ms)"); pb+=("$p"); fi
     done
@@ -188,7 +188,7 @@ for v in "${vols[@]}"; do
   na=$(printf "%s\n" "${wa[@]}" | median); nb=$(printf "%s\n" "${wb[@]}" | median)
   qa=$(printf "%s\n" "${pa[@]}" | median); qb=$(printf "%s\n" "${pb[@]}" | median)
   tw=$(echo "$j3" | field tiles_per_window)
-  echo "$name slice $S: whole slice $ma ms per-slice, $mb ms depthwise ($(ratio "$mb" "$ma")x); window $na ms, $nb ms ($(ratio "$nb" "$na")x, $tw tiles a window depthwise); reconstruct process $qa s, $qb s ($(ratio "$qb" "$qa")x)"
+  echo "$name slice $S: whole slice $ma ms per-slice, $mb ms depthwise ($(ratio "$mb" "$ma")x); window $na ms, $nb ms ($(ratio "$nb" "$na")x, $tw tiles a window depthwise); 10 reconstruct processes $qa s, $qb s ($(ratio "$qb" "$qa")x)"
 done
 
 echo "== build of $(basename "$mosaic") (whole process, median of 3 s)"
