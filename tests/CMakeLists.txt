@@ -46,7 +46,7 @@ target_link_libraries(io_tests PRIVATE lenswave_io TIFF::TIFF ZLIB::ZLIB GTest::
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(store_tests store/byte_source_test.cpp store/store_test.cpp store/tile_cache_test.cpp store/lws/lws_store_test.cpp
-  store/lws/container_test.cpp store/lws/tile_order_test.cpp)
+  store/lws/container_test.cpp store/lws/tile_order_test.cpp store/lws/lws_header_test.cpp)
 target_link_libraries(store_tests PRIVATE lenswave_pipeline GTest::gtest_main)
 target_compile_definitions(store_tests PRIVATE LENSWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
