@@ -14,6 +14,7 @@ add_executable(wavelet_tests
   wavelet/haar_test.cpp
   wavelet/integer_exactness_test.cpp
   wavelet/kth_largest_test.cpp
+  wavelet/layout_rows_test.cpp
   wavelet/layouts_test.cpp
   wavelet/lifting_test.cpp
   wavelet/parallel_test.cpp

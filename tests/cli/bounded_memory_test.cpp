@@ -6,8 +6,9 @@
 // compress --keep, compress --l2-error and roi --keep (passes, then
 // strips or bands): each
 // gets the same limit with an image whose whole-slice path would need
-// several times more; a command that cannot stream (a standard-layout
-// store is reconstructed whole) says in one line how much it needs.
+// several times more, whatever the store's layout or fit; where even one
+// band cannot fit (a very wide image), the command says in one line how
+// much it needs.
 //
 // RLIMIT_AS cannot bound an ASan process (its shadow reserves terabytes), so
 // these tests skip in sanitizer builds.
@@ -190,23 +191,73 @@ TEST(BoundedMemory, CompressAndRoiKeepOfAStoreLargerThanTheirMemory) {
   EXPECT_EQ(back.height, kReconstructSide);
 }
 
-// A standard-layout store is reconstructed whole: under the limit that
-// fails, with one line saying what it needs and what to use instead (not
-// "std::bad_alloc"), and no output left behind.
+// The standard and nonstandard layouts and a --fit resample build (whose
+// builds hold the image: made here without a limit) reconstruct and verify
+// by bands too: the whole-slice path needed 24 bytes a pixel (400 MB).
+TEST(BoundedMemory, ReconstructAndVerifyOfOtherLayoutsAndResampledStores) {
+  if (test::kSanitized) GTEST_SKIP() << "RLIMIT_AS does not bound an ASan process";
+  const std::string dir = test::temp_dir("bounded_memory_layouts");
+  const std::string in = raw_image(dir, kReconstructSide);
+  const std::string raw = std::to_string(kReconstructSide) + "x" + std::to_string(kReconstructSide) + "x1:uint8";
+  for (const char* options : {"--layout standard", "--layout nonstandard", "--fit resample --levels 3"}) {
+    SCOPED_TRACE(options);
+    const std::string store = dir + "/store.exr";
+    ASSERT_EQ(test::run_command(std::string(LENSWAVE_BIN) + " build " + in + " --raw " + raw + " " + options + " -o " +
+                                store + " --compression none --quiet")
+                  .first,
+              0);
+    for (const char* level : {"0", "1"}) {
+      SCOPED_TRACE(level);
+      const std::string out = dir + "/level" + level + ".exr";
+      const test::ChildResult r = run_limited({LENSWAVE_BIN, "reconstruct", store, "--level", level, "-o", out}, kLimit);
+      ASSERT_TRUE(r.ok()) << "reconstruct under a " << (kLimit >> 20) << " MiB address-space limit: " << r.describe();
+      EXPECT_LT(r.max_rss_kib * 1024, kLimit) << r.describe();
+      const Image back = read_image(out);
+      EXPECT_EQ(back.width, kReconstructSide >> std::stoi(level));
+      EXPECT_EQ(back.height, kReconstructSide >> std::stoi(level));
+      std::remove(out.c_str());
+    }
+    const test::ChildResult v = run_limited({LENSWAVE_BIN, "verify", in, store, "--raw", raw}, kLimit);
+    // A resampled build is not lossless: verify reports its first
+    // difference and exits 1.
+    const bool resampled = std::string(options).find("resample") != std::string::npos;
+    EXPECT_EQ(v.code, resampled ? 1 : 0) << "verify under a " << (kLimit >> 20) << " MiB address-space limit: "
+                                         << v.describe();
+    EXPECT_LT(v.max_rss_kib * 1024, kLimit) << v.describe();
+    EXPECT_NE(v.out.find(resampled ? "slice 0: first difference at pixel" : "slice 0: max abs error 0"), std::string::npos)
+        << v.out;
+    std::remove(store.c_str());
+  }
+}
+
+// Bands are a tile row high at least: a very wide image's band needs more
+// than the limit. That fails with one line saying what it needs and what
+// to use instead (not "std::bad_alloc"), and no output left behind.
 TEST(BoundedMemory, RunningOutOfMemorySaysWhatItNeeds) {
   if (test::kSanitized) GTEST_SKIP() << "RLIMIT_AS does not bound an ASan process";
   const std::string dir = test::temp_dir("bounded_memory_oom");
-  const std::string in = raw_image(dir, kReconstructSide);
-  const std::string raw = std::to_string(kReconstructSide) + "x" + std::to_string(kReconstructSide) + "x1:uint8";
-  const std::string store = dir + "/standard.exr";
-  ASSERT_EQ(test::run_command(std::string(LENSWAVE_BIN) + " build " + in + " --raw " + raw + " --layout standard -o " +
-                              store + " --compression none --quiet")
+  constexpr int kWide = 1 << 18, kHigh = 64;  // 16 MiB of samples; a 64-row float band of it: 64 MiB
+  const std::string in = dir + "/wide.raw";
+  {
+    FILE* f = std::fopen(in.c_str(), "wb");
+    std::vector<uint8_t> row(kWide);
+    for (int y = 0; y < kHigh; ++y) {
+      for (int x = 0; x < kWide; ++x) row[x] = static_cast<uint8_t>(x * 7 + y * 13);
+      std::fwrite(row.data(), 1, row.size(), f);
+    }
+    std::fclose(f);
+  }
+  const std::string raw = std::to_string(kWide) + "x" + std::to_string(kHigh) + "x1:uint8";
+  const std::string store = dir + "/wide.lws";
+  ASSERT_EQ(test::run_command(std::string(LENSWAVE_BIN) + " build " + in + " --raw " + raw + " --levels 2 -o " + store +
+                              " --quiet")
                 .first,
             0);
   const std::string out = dir + "/out.exr";
   const test::ChildResult r = run_limited({LENSWAVE_BIN, "reconstruct", store, "-o", out}, kLimit);
   EXPECT_EQ(r.code, 1) << r.describe();
-  EXPECT_NE(r.out.find("lenswave: reconstruct: " + store + ": out of memory: level 0 (4096x4096) needs about "),
+  EXPECT_NE(r.out.find("lenswave: reconstruct: " + store + ": out of memory: level 0 (" + std::to_string(kWide) + "x" +
+                       std::to_string(kHigh) + ") needs about "),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("MiB"), std::string::npos) << r.out;
