@@ -191,16 +191,23 @@ TEST(BoundedMemory, CompressAndRoiKeepOfAStoreLargerThanTheirMemory) {
   EXPECT_EQ(back.height, kReconstructSide);
 }
 
+// What OpenImageIO's libraries add, address space and RSS (measured: 400-512
+// and ~110 MiB).
+constexpr long long kOiio = 544LL << 20, kOiioRss = 128LL << 20;
+
 // The standard and nonstandard layouts and a --fit resample build (whose
 // builds hold the image: made here without a limit) reconstruct and verify
 // by bands too: the whole-slice path needed 24 bytes a pixel (400 MB).
 TEST(BoundedMemory, ReconstructAndVerifyOfOtherLayoutsAndResampledStores) {
   if (test::kSanitized) GTEST_SKIP() << "RLIMIT_AS does not bound an ASan process";
   const std::string dir = test::temp_dir("bounded_memory_layouts");
-  const std::string in = raw_image(dir, kReconstructSide);
-  const std::string raw = std::to_string(kReconstructSide) + "x" + std::to_string(kReconstructSide) + "x1:uint8";
   for (const char* options : {"--layout standard", "--layout nonstandard", "--fit resample --levels 3"}) {
     SCOPED_TRACE(options);
+    const bool resampled = std::string(options).find("resample") != std::string::npos;
+    // Resampled: 4001 is resized to 4000 and back (4096 would stay 4096).
+    const int side = resampled ? kReconstructSide - 95 : kReconstructSide;
+    const std::string in = raw_image(dir, side);
+    const std::string raw = std::to_string(side) + "x" + std::to_string(side) + "x1:uint8";
     const std::string store = dir + "/store.exr";
     ASSERT_EQ(test::run_command(std::string(LENSWAVE_BIN) + " build " + in + " --raw " + raw + " " + options + " -o " +
                                 store + " --compression none --quiet")
@@ -209,21 +216,28 @@ TEST(BoundedMemory, ReconstructAndVerifyOfOtherLayoutsAndResampledStores) {
     for (const char* level : {"0", "1"}) {
       SCOPED_TRACE(level);
       const std::string out = dir + "/level" + level + ".exr";
-      const test::ChildResult r = run_limited({LENSWAVE_BIN, "reconstruct", store, "--level", level, "-o", out}, kLimit);
-      ASSERT_TRUE(r.ok()) << "reconstruct under a " << (kLimit >> 20) << " MiB address-space limit: " << r.describe();
-      EXPECT_LT(r.max_rss_kib * 1024, kLimit) << r.describe();
+      // A resampled level 0 is resized by OpenImageIO, whose ~260
+      // libraries reserve 400-512 MiB of address space and take about 110
+      // MiB of RSS (measured): theirs on top of the build's limit, less
+      // than the whole path's 24 bytes a pixel more.
+      const bool oiio = resampled && level == std::string("0");
+      const long long limit = oiio ? kLimit + kOiio : kLimit;
+      const test::ChildResult r = run_limited({LENSWAVE_BIN, "reconstruct", store, "--level", level, "-o", out}, limit);
+      ASSERT_TRUE(r.ok()) << "reconstruct under a " << (limit >> 20) << " MiB address-space limit: " << r.describe();
+      EXPECT_LT(r.max_rss_kib * 1024, oiio ? kLimit + kOiioRss : kLimit) << r.describe();
       const Image back = read_image(out);
-      EXPECT_EQ(back.width, kReconstructSide >> std::stoi(level));
-      EXPECT_EQ(back.height, kReconstructSide >> std::stoi(level));
+      const int size = level == std::string("0") ? side : 4000 >> 1;
+      EXPECT_EQ(back.width, resampled ? size : side >> std::stoi(level));
+      EXPECT_EQ(back.height, resampled ? size : side >> std::stoi(level));
       std::remove(out.c_str());
     }
-    const test::ChildResult v = run_limited({LENSWAVE_BIN, "verify", in, store, "--raw", raw}, kLimit);
+    const test::ChildResult v =
+        run_limited({LENSWAVE_BIN, "verify", in, store, "--raw", raw}, resampled ? kLimit + kOiio : kLimit);
     // A resampled build is not lossless: verify reports its first
     // difference and exits 1.
-    const bool resampled = std::string(options).find("resample") != std::string::npos;
     EXPECT_EQ(v.code, resampled ? 1 : 0) << "verify under a " << (kLimit >> 20) << " MiB address-space limit: "
                                          << v.describe();
-    EXPECT_LT(v.max_rss_kib * 1024, kLimit) << v.describe();
+    EXPECT_LT(v.max_rss_kib * 1024, resampled ? kLimit + kOiioRss : kLimit) << v.describe();
     EXPECT_NE(v.out.find(resampled ? "slice 0: first difference at pixel" : "slice 0: max abs error 0"), std::string::npos)
         << v.out;
     std::remove(store.c_str());
