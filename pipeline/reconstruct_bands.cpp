@@ -207,15 +207,15 @@ size_t band_cache_bytes(const PartHeader& h, int level, int band_rows) {
   // resize's support.
   const LevelExtent size = reconstructed_extent(h, level);
   const int tile = std::max(1, h.tile_size);
-  double rows = band_rows + 3.0 * tile;
-  if (h.layout == Layout::kStandard) rows += static_cast<double>(h.levels - level) * tile;
+  double rows = 2 * (band_rows + 3.0 * tile);
+  if (h.layout == Layout::kStandard) rows += static_cast<double>(h.levels - level + 1) * tile;
   double width = size.width;
   if (resampled_level(h, level)) {
-    rows = rows * h.padded_height / std::max(1, h.original_height) + 16;
+    rows = rows * h.padded_height / std::max(1, h.original_height) + 32;
     width = std::max(width, static_cast<double>(h.padded_width));
   }
   const double bytes = rows * (width + tile) * h.channels.size() * sizeof(float);
-  return std::max<size_t>(4u << 20, static_cast<size_t>(2 * bytes));
+  return std::max<size_t>(4u << 20, static_cast<size_t>(bytes));
 }
 
 double whole_level_bytes(const PartHeader& h, int level) {

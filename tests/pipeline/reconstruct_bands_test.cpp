@@ -197,6 +197,42 @@ TEST(ReconstructBands, TheBoundedCacheDecodesEachTileOnce) {
   EXPECT_LE(banded->tiles_read(), whole->tiles_read() * 11 / 10) << "whole level: " << whole->tiles_read();
 }
 
+// The same for the other layouts: the standard layout's bands hold a tile
+// row of every coarser level's details in the cache, the nonstandard's a
+// footprint like the balanced one's.
+TEST(ReconstructBands, TheBoundedCacheDecodesEachTileOnceInEveryLayout) {
+  const std::string dir = test::temp_dir("bands_cache_layouts");
+  const std::string in = dir + "/in.png";
+  // 8192 x 512 in tiles of 32: the transform (16 MiB of floats) several
+  // times the smallest cache (4 MiB, 128 of its rows), a standard-layout
+  // band's footprint more than that.
+  write_image(in, test::noise_image(8192, 512, {"Y"}, PixelType::kUInt8, 4), PixelType::kUInt8);
+  for (Layout layout : {Layout::kStandard, Layout::kNonstandard}) {
+    SCOPED_TRACE(layout_name(layout));
+    StoreBuildOptions o;
+    o.build.layout = layout;
+    o.build.levels = 4;
+    o.build.tile_size = 32;
+    o.codec = StoreCodec::kExr;
+    const std::string out = dir + "/s_" + layout_name(layout) + ".exr";
+    build_store(*open_slices({in}), out, o);
+    const auto whole = open_store(out, size_t{1} << 30);
+    const PartHeader& h = whole->header(0);
+    for (int level : {0, 1}) {
+      whole->clear_cache();
+      whole->reset_tiles_read();
+      reconstruct_level_bands(*whole, 0, level, 0, [](int, const Image&) {});  // every tile once, all kept
+      const int rows = default_band_rows(h, level, 64u << 10);
+      ASSERT_LE(rows * 8, h.padded_height >> level);  // several bands
+      const auto banded = open_store(out, band_cache_bytes(h, level, rows));
+      reconstruct_level_bands(*banded, 0, level, rows, [](int, const Image&) {});
+      EXPECT_LE(banded->tiles_read(), whole->tiles_read() * 11 / 10)
+          << "level " << level << ", whole level: " << whole->tiles_read() << " (cache " << banded->cache().byte_budget()
+          << " bytes, bands of " << rows << ")";
+    }
+  }
+}
+
 // Query windows by bands of rows: the whole window, bit for bit, for
 // random windows, depths and band heights, integer and float transforms.
 TEST(ReconstructBands, RoiBandsEqualTheWholeWindow) {
