@@ -242,7 +242,8 @@ std::string out_of_memory_reason(const PartHeader& h, int level, int band_rows) 
   const LevelExtent size = reconstructed_extent(h, level);
   std::string why = "out of memory: level " + std::to_string(level) + " (" + std::to_string(size.width) + "x" +
                     std::to_string(size.height) + ") needs about " + mib(band_reconstruction_bytes(h, level, band_rows)) +
-                    " MiB";
+                    " MiB, in bands of " + std::to_string(band_rows > 0 ? band_rows : default_band_rows(h, level)) +
+                    " full-width rows";
   if (level < h.levels)
     why += "; use --level " + std::to_string(level + 1) + " (about " + mib(band_reconstruction_bytes(h, level + 1, 0)) +
            " MiB) or a window ('lenswave roi')";

@@ -233,13 +233,14 @@ TEST(BoundedMemory, ReconstructAndVerifyOfOtherLayoutsAndResampledStores) {
     }
     const test::ChildResult v =
         run_limited({LENSWAVE_BIN, "verify", in, store, "--raw", raw}, resampled ? kLimit + kOiio : kLimit);
-    // A resampled build is not lossless: verify reports its first
-    // difference and exits 1.
-    EXPECT_EQ(v.code, resampled ? 1 : 0) << "verify under a " << (kLimit >> 20) << " MiB address-space limit: "
-                                         << v.describe();
+    // A resampled build is not lossless: verify reports its relative L2
+    // error as a lossy store's (exit 0; main since 4906a01), or its first
+    // difference (exit 1; before).
+    const bool reported = resampled ? (v.code == 0 && v.out.find("slice 0: relative L2 error") != std::string::npos) ||
+                                          (v.code == 1 && v.out.find("slice 0: first difference at pixel") != std::string::npos)
+                                    : v.code == 0 && v.out.find("slice 0: max abs error 0") != std::string::npos;
+    EXPECT_TRUE(reported) << "verify under a " << (kLimit >> 20) << " MiB address-space limit: " << v.describe();
     EXPECT_LT(v.max_rss_kib * 1024, resampled ? kLimit + kOiioRss : kLimit) << v.describe();
-    EXPECT_NE(v.out.find(resampled ? "slice 0: first difference at pixel" : "slice 0: max abs error 0"), std::string::npos)
-        << v.out;
     std::remove(store.c_str());
   }
 }
