@@ -209,7 +209,7 @@ size_t band_cache_bytes(const PartHeader& h, int level, int band_rows) {
   const int tile = std::max(1, h.tile_size);
   double rows = 2 * (band_rows + 3.0 * tile);
   if (h.layout == Layout::kStandard)  // the coarser levels' margins are in their tile rows
-    rows = 2 * (band_rows + static_cast<double>(tile)) + static_cast<double>(h.levels - level + 1) * tile;
+    rows = 2 * (band_rows + static_cast<double>(tile)) + static_cast<double>(h.levels - level + 2) * tile;
   double width = size.width;
   if (resampled_level(h, level)) {
     rows = rows * h.padded_height / std::max(1, h.original_height) + 32;
