@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <new>
 #include <type_traits>
 
 #include "common/exr_threads.h"
@@ -50,8 +49,6 @@ class ExrSink : public ImageBandWriter::Sink {
         header.channels().insert(name, Imf::Channel(type == PixelType::kFloat ? Imf::FLOAT : Imf::HALF));
       use_all_cores_for_openexr();
       out_ = std::make_unique<Imf::OutputFile>(file.c_str(), header);
-    } catch (const std::bad_alloc&) {
-      throw;  // the command says what it needs (pipeline/reconstruct_bands.h)
     } catch (const std::exception& e) {
       throw IoError(shown, std::string("cannot write: ") + e.what());
     }
@@ -89,8 +86,6 @@ class ExrSink : public ImageBandWriter::Sink {
       }
       out_->setFrameBuffer(fb);
       out_->writePixels(band.height);
-    } catch (const std::bad_alloc&) {
-      throw;  // the command says what it needs (pipeline/reconstruct_bands.h)
     } catch (const std::exception& e) {
       throw IoError(shown_, std::string("cannot write: ") + e.what());
     }
@@ -98,8 +93,6 @@ class ExrSink : public ImageBandWriter::Sink {
   void close() override {
     try {
       out_.reset();
-    } catch (const std::bad_alloc&) {
-      throw;  // the command says what it needs (pipeline/reconstruct_bands.h)
     } catch (const std::exception& e) {
       throw IoError(shown_, std::string("cannot write: ") + e.what());
     }
