@@ -173,7 +173,10 @@ std::vector<StagePlan> plan_stages(const BalancedScheme& scheme, bool integer, i
     // about the same, and later stages do not start many tiny processes.
     const long long share = (static_cast<long long>(h) * w * n + total - 1) / total;
     const int most = static_cast<int>(std::min<long long>(n, share));
-    const auto [R, C] = block_grid(w, h, h / (T << 1), w / (T << 1), most);
+    // Named ints, not a structured binding: the lambdas below use them, which
+    // C++17 does not allow of bindings (clang refuses it; fuzz builds use clang).
+    const std::pair<int, int> grid = block_grid(w, h, h / (T << 1), w / (T << 1), most);
+    const int R = grid.first, C = grid.second;
     const bool split = k + 1 < L && aligned(k + 1) && R * C >= 2;
     StagePlan s;
     s.first_level = k + 1;
