@@ -146,7 +146,8 @@ struct alignas(32) PcCdfTargets {
     for (int j = 0; j < 16; ++j)
       for (int i = 0; i < 16; ++i) of[j][i] = kTargets.of[15 - j][i];
   }
-  const int16_t* of_pc(uint32_t pc) const { return of[0] + 8 * pc; }
+  // pc is even (0..30): row pc / 2, indexed as a row (not past of[0]).
+  const int16_t* of_pc(uint32_t pc) const { return of[pc >> 1]; }
 };
 inline constexpr PcCdfTargets kPcTargets{};
 

@@ -6,6 +6,7 @@
 #include <climits>
 #include <csetjmp>
 #include <cstdint>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <mutex>
@@ -58,7 +59,9 @@ struct HeaderCall {
 };
 void read_header(void* p) {
   auto* c = static_cast<HeaderCall*>(p);
-  pnm_readpaminit(c->file, c->pam, PAM_STRUCT_SIZE(tuple_type));
+  // PAM_STRUCT_SIZE(tuple_type), without the macro's member access through
+  // a null pointer (undefined; UBSan stops on it).
+  pnm_readpaminit(c->file, c->pam, offsetof(struct pam, tuple_type) + sizeof(c->pam->tuple_type));
 }
 
 struct RowsCall {
