@@ -85,6 +85,13 @@ class ImageBackend {
                                                const ImageFileWrite& image) const = 0;
   // Resizes one w x h float plane to nw x nh (OIIO's default filter).
   virtual std::vector<float> resize(const float* src, int w, int h, int nw, int nh) const = 0;
+  // The same by bands of rows, bit-identical (the filter has a small
+  // support): output rows [y0, y1) of that resize read source rows
+  // [*sy0, *sy1) alone (resize_source_rows); resize_rows computes them from
+  // `src`, those source rows (row sy0 first), into `out` ((y1 - y0) x nw).
+  virtual void resize_source_rows(int w, int h, int nw, int nh, int y0, int y1, int* sy0, int* sy1) const = 0;
+  virtual void resize_rows(const float* src, int w, int h, int sy0, int sy1, int nw, int nh, int y0, int y1,
+                           float* out) const = 0;
   // File extensions OpenImageIO reads, lower case, without dots.
   virtual std::vector<std::string> extensions() const = 0;
 };

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <new>
 #include <type_traits>
 
 #include "common/exr_threads.h"
@@ -49,6 +50,8 @@ class ExrSink : public ImageBandWriter::Sink {
         header.channels().insert(name, Imf::Channel(type == PixelType::kFloat ? Imf::FLOAT : Imf::HALF));
       use_all_cores_for_openexr();
       out_ = std::make_unique<Imf::OutputFile>(file.c_str(), header);
+    } catch (const std::bad_alloc&) {
+      throw;  // the command says what it needs (pipeline/reconstruct_bands.h)
     } catch (const std::exception& e) {
       throw IoError(shown, std::string("cannot write: ") + e.what());
     }
@@ -86,6 +89,8 @@ class ExrSink : public ImageBandWriter::Sink {
       }
       out_->setFrameBuffer(fb);
       out_->writePixels(band.height);
+    } catch (const std::bad_alloc&) {
+      throw;  // the command says what it needs (pipeline/reconstruct_bands.h)
     } catch (const std::exception& e) {
       throw IoError(shown_, std::string("cannot write: ") + e.what());
     }
@@ -93,6 +98,8 @@ class ExrSink : public ImageBandWriter::Sink {
   void close() override {
     try {
       out_.reset();
+    } catch (const std::bad_alloc&) {
+      throw;  // the command says what it needs (pipeline/reconstruct_bands.h)
     } catch (const std::exception& e) {
       throw IoError(shown_, std::string("cannot write: ") + e.what());
     }

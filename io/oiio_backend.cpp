@@ -1,12 +1,14 @@
 // liblenswave_oiio.so: io/image_backend.h implemented with OpenImageIO (and
 // libtiff for the GeoTIFF tags OIIO does not report). Loaded on first use by
 // io/image_backend.cpp; nothing else in Lenswave includes OIIO.
+#include <OpenImageIO/filter.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 
 #include "io/geotiff_tags.h"
@@ -200,6 +202,48 @@ class OiioBackend : public ImageBackend {
     std::vector<float> r(static_cast<size_t>(nw) * nh);
     out.get_pixels(OIIO::ROI(0, nw, 0, nh), OIIO::TypeDesc::FLOAT, r.data());
     return r;
+  }
+
+  // As ImageBufAlgo::resize picks its default filter and support (OIIO
+  // 2.4's get_resize_filter and resize_): output row y is centred on source
+  // row floor((y + 0.5) h / nh) and reads radius rows either side, clamped
+  // to the image; one row more each side for the float rounding of that
+  // centre (rows beyond those read change nothing).
+  void resize_source_rows(int w, int h, int nw, int nh, int y0, int y1, int* sy0, int* sy1) const override {
+    const float wratio = float(nw) / float(w), hratio = float(nh) / float(h);
+    const char* name = wratio > 1.0f || hratio > 1.0f ? "blackman-harris" : "lanczos3";
+    float width = 6;
+    for (int i = 0, e = OIIO::Filter2D::num_filters(); i < e; ++i) {
+      OIIO::FilterDesc fd;
+      OIIO::Filter2D::get_filterdesc(i, &fd);
+      if (std::string(fd.name) == name) width = fd.width * std::max(1.0f, wratio);
+    }
+    const int radius = static_cast<int>(std::ceil((width / 2.0f) / hratio)) + 1;
+    const auto centre = [&](int y) { return static_cast<int>(std::floor((float(y) + 0.5f) * (1.0f / float(nh)) * float(h))); };
+    *sy0 = std::clamp(centre(y0) - radius, 0, h - 1);
+    *sy1 = std::clamp(centre(y1 - 1) + radius, 0, h - 1) + 1;
+  }
+
+  // A source ImageBuf of only rows [sy0, sy1) (its data window) in the
+  // whole image's display window, and an output of rows [y0, y1) in the
+  // resized one's: resize_ maps coordinates through the display windows and
+  // clamps to them, so each output pixel sums the very samples, with the
+  // very weights, that the whole resize does.
+  void resize_rows(const float* src, int w, int h, int sy0, int sy1, int nw, int nh, int y0, int y1,
+                   float* out) const override {
+    OIIO::ImageSpec in_spec(w, sy1 - sy0, 1, OIIO::TypeDesc::FLOAT);
+    in_spec.y = sy0;
+    in_spec.full_x = in_spec.full_y = 0;
+    in_spec.full_width = w;
+    in_spec.full_height = h;
+    OIIO::ImageBuf in(in_spec, const_cast<float*>(src));
+    OIIO::ImageSpec out_spec(nw, y1 - y0, 1, OIIO::TypeDesc::FLOAT);
+    out_spec.y = y0;
+    out_spec.full_x = out_spec.full_y = 0;
+    out_spec.full_width = nw;
+    out_spec.full_height = nh;
+    OIIO::ImageBuf dst(out_spec, out);
+    OIIO::ImageBufAlgo::resize(dst, in, "", 0.0f, OIIO::ROI(0, nw, y0, y1));
   }
 
   std::vector<std::string> extensions() const override {

@@ -1,21 +1,62 @@
 #include "pipeline/reconstruct_bands.h"
 
 #include <algorithm>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "common/io_error.h"
+#include "io/image_backend.h"
 #include "pipeline/reconstruct.h"
 #include "pipeline/source_errors.h"
 #include "wavelet/color_transform.h"
+#include "wavelet/error.h"
+#include "wavelet/layout_rows.h"
 #include "wavelet/parallel.h"
 #include "wavelet/roi.h"
+#include "wavelet/scratch.h"
 
 namespace lw {
 namespace {
 
-bool streams(const PartHeader& h) { return h.layout == Layout::kBalanced && h.fit == Fit::kPad; }
+// A resampled build's level 0 is the transform's level 0 resized back to
+// the original size (pipeline/reconstruct.cpp): by bands of the resize.
+bool resampled_level(const PartHeader& h, int level) { return h.fit == Fit::kResample && level == 0; }
+
+// Rows of a level, every layout: query windows as wide as the level for
+// the balanced one (wavelet/roi.h), the layouts' own band reconstructor for
+// the others (wavelet/layout_rows.h), which only float parts use.
+template <class T>
+class LevelRows {
+ public:
+  LevelRows(const PartHeader& h, int level) : level_(level) {
+    const BalancedScheme& scheme = BalancedScheme::of(h.filter);
+    if (h.layout == Layout::kBalanced) {
+      balanced_.emplace(scheme, h.padded_width, h.padded_height, h.levels);
+    } else if constexpr (std::is_floating_point_v<T>) {
+      other_.emplace(scheme, h.layout, h.padded_width, h.padded_height, h.levels);
+    } else {
+      throw WaveletError("reconstruct", std::string("an integer transform in the ") + layout_name(h.layout) + " layout");
+    }
+  }
+  // The transform rectangles rows [y0, y0 + rows), first `width` columns, read.
+  std::vector<Rect> footprint(int y0, int rows, int width) const {
+    if (balanced_) return balanced_->footprint(request(y0, rows, width), false);
+    if constexpr (std::is_floating_point_v<T>) return other_->footprint(level_, y0, rows, width);
+    return {};
+  }
+  void reconstruct(const CoefficientSource<T>& src, int y0, PlaneView<T> out) {
+    if (balanced_) return balanced_->reconstruct(src, request(y0, out.height, out.width), out);
+    if constexpr (std::is_floating_point_v<T>) other_->reconstruct(src, level_, y0, out);
+  }
+
+ private:
+  RoiRequest request(int y0, int rows, int width) const { return RoiRequest{level_, 0, y0, width, rows, 0}; }
+  int level_;
+  std::optional<RoiReconstructor<T>> balanced_;
+  std::optional<LayoutRowReconstructor<std::conditional_t<std::is_floating_point_v<T>, T, float>>> other_;
+};
 
 // The rectangles cut by columns into parts of about shares[i] of each
 // one's width (shares summing to 1), at tile boundaries, so that no tile
@@ -37,33 +78,15 @@ std::vector<std::vector<Rect>> column_parts(const std::vector<Rect>& rects, int 
   return parts;
 }
 
-// The whole-image path, handed out by bands (layouts and fits that the
-// query windows do not cover).
-void whole_then_bands(const StoreReader& store, int part, int level, int band_rows, const BandSink& sink) {
-  const Image all = reconstruct_level(store, part, level);
-  Image band;
-  band.channel_names = all.channel_names;
-  band.pixel_type = all.pixel_type;
-  band.width = all.width;
-  for (int y0 = 0; y0 < all.height; y0 += band_rows) {
-    band.height = std::min(band_rows, all.height - y0);
-    band.planes.resize(static_cast<size_t>(band.width) * band.height * all.channels());
-    for (int c = 0; c < all.channels(); ++c)
-      std::copy_n(all.plane(c) + static_cast<size_t>(y0) * all.width, static_cast<size_t>(band.width) * band.height,
-                  band.plane(c));
-    sink(y0, band);
-  }
-}
-
-// Band after band through one query-window reconstructor: T = int32_t for
+// Band after band through one band reconstructor: T = int32_t for
 // integer-transform parts (exact, then the colour transform undone), float
-// otherwise. Mirrors pipeline/reconstruct.cpp's windows, so that the
-// samples are the very ones the whole level gives.
+// otherwise. Mirrors pipeline/reconstruct.cpp's windows and
+// wavelet/layouts.cpp's steps, so that the samples are the very ones the
+// whole level gives.
 template <class T, class Source>
 void stream_bands(const StoreReader& store, int part, int level, int band_rows, const BandSink& sink) {
   const PartHeader& h = store.header(part);
-  const BalancedScheme& scheme = BalancedScheme::of(h.filter);
-  RoiReconstructor<T> roi(scheme, h.padded_width, h.padded_height, h.levels);
+  LevelRows<T> roi(h, level);
   const LevelExtent size = original_extent(h, level);
   const int C = static_cast<int>(h.channels.size());
   std::vector<int> channels(C);
@@ -75,20 +98,22 @@ void stream_bands(const StoreReader& store, int part, int level, int band_rows, 
   band.pixel_type = h.pixel_type;
   band.width = size.width;
   std::vector<int32_t> ints;  // integer parts: the band before the colour transform
-  const auto band_at = [&](int y0) {
-    return RoiRequest{level, 0, y0, size.width, std::min(band_rows, size.height - y0), 0};
+  struct Band {
+    int y0, height;
   };
-  const auto transform = [&](const RoiRequest& req) {
+  const auto band_at = [&](int y0) { return Band{y0, std::min(band_rows, size.height - y0)}; };
+  const auto footprint = [&](const Band& b) { return roi.footprint(b.y0, b.height, size.width); };
+  const auto transform = [&](const Band& req) {
     const size_t n = static_cast<size_t>(band.width) * band.height;
     if constexpr (std::is_same_v<T, int32_t>) {
       ints.resize(n * C);
       for (int c = 0; c < C; ++c)
-        roi.reconstruct(sources[c], req, PlaneView<int32_t>{ints.data() + c * n, band.width, band.width, band.height});
+        roi.reconstruct(sources[c], req.y0, PlaneView<int32_t>{ints.data() + c * n, band.width, band.width, band.height});
       if (h.color != ColorTransform::kNone) inverse_color(h.color, ints.data(), ints.data() + n, ints.data() + 2 * n, n);
       std::copy(ints.begin(), ints.begin() + static_cast<std::ptrdiff_t>(n * C), band.planes.begin());
     } else {
       for (int c = 0; c < C; ++c)
-        roi.reconstruct(sources[c], req, PlaneView<float>{band.plane(c), band.width, band.width, band.height});
+        roi.reconstruct(sources[c], req.y0, PlaneView<float>{band.plane(c), band.width, band.width, band.height});
     }
   };
   // The next band's tiles are decoded while this band is transformed (the
@@ -101,20 +126,54 @@ void stream_bands(const StoreReader& store, int part, int level, int band_rows, 
   std::vector<double> shares(threads, 1.0 / std::max(1, threads - 1));
   if (threads == 2) shares = {0.4, 0.6};
   else if (threads > 2) shares[0] = 0;
-  if (size.height > 0) store.prefetch(part, channels, roi.footprint(band_at(0), false));
+  if (size.height > 0) store.prefetch(part, channels, footprint(band_at(0)));
   for (int y0 = 0; y0 < size.height; y0 += band_rows) {
-    const RoiRequest req = band_at(y0);
+    const Band req = band_at(y0);
     band.height = req.height;
     band.planes.resize(static_cast<size_t>(band.width) * band.height * C);
     if (threads > 1 && y0 + band_rows < size.height) {
       const std::vector<std::vector<Rect>> parts =
-          column_parts(roi.footprint(band_at(y0 + band_rows), false), h.tile_size, shares);
+          column_parts(footprint(band_at(y0 + band_rows)), h.tile_size, shares);
       parallel_for(threads, threads, [&](int t, int) {
         if (t == 0) transform(req);
         store.prefetch(part, channels, parts[t]);
       });
     } else {
       transform(req);
+    }
+    sink(y0, band);
+  }
+}
+
+// A resampled build's level 0, by bands: each band of output rows resized
+// from the transform's level-0 rows it reads alone (the resize has a
+// support of a few rows, io/image_backend.h), so the very samples of the
+// whole level resized. Those rows overlap the next band's by the resize's
+// support (a few rows, reconstructed again).
+void resample_bands(const StoreReader& store, int part, int band_rows, const BandSink& sink) {
+  const PartHeader& h = store.header(part);
+  const ImageBackend& resizer = image_backend();
+  LevelRows<float> rows(h, 0);
+  const int W = h.padded_width, H = h.padded_height, ow = h.original_width, oh = h.original_height;
+  const int C = static_cast<int>(h.channels.size());
+  std::vector<int> channels(C);
+  for (int c = 0; c < C; ++c) channels[c] = c;
+  Image band;
+  band.channel_names = h.channels;
+  band.pixel_type = h.pixel_type;
+  band.width = ow;
+  UninitializedVector<float> level0;  // one channel's transform rows
+  for (int y0 = 0; y0 < oh; y0 += band_rows) {
+    const int y1 = std::min(oh, y0 + band_rows);
+    int sy0 = 0, sy1 = 0;
+    resizer.resize_source_rows(W, H, ow, oh, y0, y1, &sy0, &sy1);
+    store.prefetch(part, channels, rows.footprint(sy0, sy1 - sy0, W));
+    band.height = y1 - y0;
+    band.planes.resize(static_cast<size_t>(ow) * band.height * C);
+    level0.resize(static_cast<size_t>(W) * (sy1 - sy0));
+    for (int c = 0; c < C; ++c) {
+      rows.reconstruct(StoreSource(store, part, c), sy0, PlaneView<float>{level0.data(), W, W, sy1 - sy0});
+      resizer.resize_rows(level0.data(), W, H, sy0, sy1, ow, oh, y0, y1, band.plane(c));
     }
     sink(y0, band);
   }
@@ -141,12 +200,23 @@ size_t band_cache_bytes(const PartHeader& h, int level, int band_rows) {
   // level (about three tile rows in all); twice that keeps what the next
   // band shares (the last tile row of each level's details, the coarse
   // levels) through the cache's LRU shards (measured: 1x decodes the level's
-  // tiles 2.9 times, 2x 1.05 times).
+  // tiles 2.9 times, 2x 1.05 times). The standard layout's details are as
+  // wide as the level at every level, so each coarser level keeps a whole
+  // tile row in use for several bands: one more tile row a level. A
+  // resampled level 0 reads the transform's rows (its width) and the
+  // resize's support.
   const LevelExtent size = reconstructed_extent(h, level);
   const int tile = std::max(1, h.tile_size);
-  const double rows = band_rows + 3.0 * tile;
-  const double bytes = rows * (static_cast<double>(size.width) + tile) * h.channels.size() * sizeof(float);
-  return std::max<size_t>(4u << 20, static_cast<size_t>(2 * bytes));
+  double rows = 2 * (band_rows + 3.0 * tile);
+  if (h.layout == Layout::kStandard)  // the coarser levels' margins are in their tile rows
+    rows = 2 * (band_rows + static_cast<double>(tile)) + static_cast<double>(h.levels - level + 2) * tile;
+  double width = size.width;
+  if (resampled_level(h, level)) {
+    rows = rows * h.padded_height / std::max(1, h.original_height) + 32;
+    width = std::max(width, static_cast<double>(h.padded_width));
+  }
+  const double bytes = rows * (width + tile) * h.channels.size() * sizeof(float);
+  return std::max<size_t>(4u << 20, static_cast<size_t>(bytes));
 }
 
 double whole_level_bytes(const PartHeader& h, int level) {
@@ -156,12 +226,16 @@ double whole_level_bytes(const PartHeader& h, int level) {
 double band_reconstruction_bytes(const PartHeader& h, int level, int band_rows) {
   if (band_rows <= 0) band_rows = default_band_rows(h, level);
   const double C = static_cast<double>(h.channels.size());
-  if (!streams(h)) return whole_level_bytes(h, level);
   const LevelExtent size = reconstructed_extent(h, level);
-  // int32 and float copies of every channel, the reconstructor's four
-  // buffers of one channel (with margins), a writer's conversion.
+  // int32 and float copies of every channel, the reconstructor's four or
+  // five buffers of one channel (with margins), a writer's conversion; a
+  // resampled level 0 also holds one channel's transform rows.
   const double band = static_cast<double>(size.width) * band_rows * sizeof(float);
-  return (3 * C + 5) * band + static_cast<double>(band_cache_bytes(h, level, band_rows));
+  double bytes = (3 * C + 5) * band + static_cast<double>(band_cache_bytes(h, level, band_rows));
+  if (resampled_level(h, level))
+    bytes += static_cast<double>(h.padded_width) * (band_rows * h.padded_height / std::max(1, h.original_height) + 16) *
+             sizeof(float);
+  return bytes;
 }
 
 std::string out_of_memory_reason(const PartHeader& h, int level, int band_rows) {
@@ -169,10 +243,8 @@ std::string out_of_memory_reason(const PartHeader& h, int level, int band_rows) 
   const LevelExtent size = reconstructed_extent(h, level);
   std::string why = "out of memory: level " + std::to_string(level) + " (" + std::to_string(size.width) + "x" +
                     std::to_string(size.height) + ") needs about " + mib(band_reconstruction_bytes(h, level, band_rows)) +
-                    " MiB";
-  if (!streams(h))
-    why += std::string(" (a ") + (h.fit == Fit::kResample ? "resampled" : layout_name(h.layout)) +
-           " build is reconstructed whole)";
+                    " MiB, in bands of " + std::to_string(band_rows > 0 ? band_rows : default_band_rows(h, level)) +
+                    " full-width rows";
   if (level < h.levels)
     why += "; use --level " + std::to_string(level + 1) + " (about " + mib(band_reconstruction_bytes(h, level + 1, 0)) +
            " MiB) or a window ('lenswave roi')";
@@ -184,9 +256,10 @@ void reconstruct_level_bands(const StoreReader& store, int part, int level, int 
   if (level < 0 || level > h.levels)
     throw IoError(store.name(), "level " + std::to_string(level) + " is outside 0.." + std::to_string(h.levels));
   if (band_rows <= 0) band_rows = default_band_rows(h, level);
-  if (!streams(h)) return whole_then_bands(store, part, level, band_rows, sink);
   with_source(store.name(), [&] {
-    if (h.transform == TransformKind::kInteger)
+    if (resampled_level(h, level))
+      resample_bands(store, part, band_rows, sink);
+    else if (h.transform == TransformKind::kInteger)
       stream_bands<int32_t, IntegerStoreSource>(store, part, level, band_rows, sink);
     else
       stream_bands<float, StoreSource>(store, part, level, band_rows, sink);

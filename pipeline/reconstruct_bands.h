@@ -37,16 +37,22 @@ int default_band_rows(const PartHeader& h, int level, size_t band_bytes = 2u << 
 
 // A tile-cache budget for reading `part` band by band: about two bands'
 // footprints, every channel, so that the tiles the next band shares stay
-// decoded and no tile is decoded twice; at least 4 MiB.
+// decoded and no tile is decoded twice; at least 4 MiB. A standard-layout
+// part's footprint holds a tile row of every coarser level, as wide as the
+// level.
 size_t band_cache_bytes(const PartHeader& h, int level, int band_rows);
 
 // reconstruct_level(store, part, level), cropped to the original image, as
 // bands of `band_rows` rows (the last one shorter); band_rows <= 0 picks
 // default_band_rows. Values in the input's units; band.pixel_type is the
-// part's input type. Parts that are not balanced-layout padded builds
-// (other layouts, --fit resample) are reconstructed whole, then handed out
-// by bands. Throws IoError / WaveletError as reconstruct_level does, and
-// whatever `sink` throws (which stops the reconstruction).
+// part's input type. Every layout and fit goes by bands: the balanced one
+// through query windows (wavelet/roi.h), the standard and nonstandard ones
+// through their band reconstructor (wavelet/layout_rows.h), and a --fit
+// resample build's level 0 as bands of the resize back to the original
+// size, each from the transform rows its filter reaches
+// (ImageBackend::resize_rows). Throws IoError / WaveletError as
+// reconstruct_level does, and whatever `sink` throws (which stops the
+// reconstruction).
 void reconstruct_level_bands(const StoreReader& store, int part, int level, int band_rows, const BandSink& sink);
 
 // reconstruct_roi(store, part, req) (keep = 1), as bands of the result's
@@ -66,8 +72,7 @@ void reconstruct_roi_bands(const StoreReader& store, int part, const RoiRequest&
 double whole_level_bytes(const PartHeader& h, int level);
 
 // Bytes reconstruct_level_bands needs for this part and level, roughly:
-// its band buffers (band_rows <= 0: the default), plus the band cache
-// where it streams; whole_level_bytes where it does not.
+// its band buffers (band_rows <= 0: the default), plus the band cache.
 double band_reconstruction_bytes(const PartHeader& h, int level, int band_rows);
 
 // The one-line reason a command gives when reconstructing this part and

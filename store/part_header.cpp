@@ -45,7 +45,9 @@ void parse_header_names(const std::string& layout, const std::string& fit, const
 void validate_part_header(const PartHeader& h, const std::string& path) {
   const long long limit = 1 << 20;  // a million samples a side: far beyond any real image
   if (h.original_width <= 0 || h.original_height <= 0 || h.padded_width <= 0 || h.padded_height <= 0 ||
-      h.original_width > h.padded_width || h.original_height > h.padded_height || h.padded_width > limit ||
+      // --fit resample resizes to the nearest m * 2^L, which may be smaller.
+      (h.fit == Fit::kPad && (h.original_width > h.padded_width || h.original_height > h.padded_height)) ||
+      h.original_width > limit || h.original_height > limit || h.padded_width > limit ||
       h.padded_height > limit || h.levels < 0 || h.levels > 30 || (h.padded_width >> h.levels) <= 0 ||
       (h.padded_height >> h.levels) <= 0 || (h.padded_width % (1 << h.levels)) != 0 ||
       (h.padded_height % (1 << h.levels)) != 0)

@@ -15,6 +15,7 @@ add_executable(wavelet_tests
   wavelet/haar_test.cpp
   wavelet/integer_exactness_test.cpp
   wavelet/kth_largest_test.cpp
+  wavelet/layout_rows_test.cpp
   wavelet/layouts_test.cpp
   wavelet/lifting_test.cpp
   wavelet/parallel_test.cpp
@@ -54,7 +55,7 @@ gtest_discover_tests(store_tests DISCOVERY_TIMEOUT 60)
 add_executable(pipeline_tests pipeline/store_build_test.cpp pipeline/transform_file_test.cpp
   pipeline/reconstruct_test.cpp pipeline/context_tiles_test.cpp pipeline/reconstruct_bands_test.cpp
   pipeline/export_zarr_test.cpp pipeline/store_compress_test.cpp pipeline/roi_keep_bands_test.cpp
-  pipeline/depthwise_build_test.cpp)
+  pipeline/depthwise_build_test.cpp pipeline/store_verify_test.cpp)
 find_package(nlohmann_json CONFIG REQUIRED)
 target_link_libraries(pipeline_tests PRIVATE lenswave_pipeline nlohmann_json::nlohmann_json GTest::gtest_main)
 # export_zarr_test reads its exports back with tests/pipeline/read_ome_zarr.py.

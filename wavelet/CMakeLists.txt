@@ -13,6 +13,7 @@ add_library(lenswave_wavelet STATIC
   integer_exactness.cpp
   kth_largest.cpp
   laurent.cpp
+  layout_rows.cpp
   layouts.cpp
   lifting_kernels.cpp
   lifting_scheme.cpp

@@ -6,8 +6,9 @@
 // compress --keep, compress --l2-error and roi --keep (passes, then
 // strips or bands): each
 // gets the same limit with an image whose whole-slice path would need
-// several times more; a command that cannot stream (a standard-layout
-// store is reconstructed whole) says in one line how much it needs.
+// several times more, whatever the store's layout or fit; where even one
+// band cannot fit (a very wide image), the command says in one line how
+// much it needs.
 //
 // RLIMIT_AS cannot bound an ASan process (its shadow reserves terabytes), so
 // these tests skip in sanitizer builds.
@@ -190,23 +191,88 @@ TEST(BoundedMemory, CompressAndRoiKeepOfAStoreLargerThanTheirMemory) {
   EXPECT_EQ(back.height, kReconstructSide);
 }
 
-// A standard-layout store is reconstructed whole: under the limit that
-// fails, with one line saying what it needs and what to use instead (not
-// "std::bad_alloc"), and no output left behind.
+// What OpenImageIO's libraries add, address space and RSS (measured: 400-512
+// and ~110 MiB).
+constexpr long long kOiio = 544LL << 20, kOiioRss = 128LL << 20;
+
+// The standard and nonstandard layouts and a --fit resample build (whose
+// builds hold the image: made here without a limit) reconstruct and verify
+// by bands too: the whole-slice path needed 24 bytes a pixel (400 MB).
+TEST(BoundedMemory, ReconstructAndVerifyOfOtherLayoutsAndResampledStores) {
+  if (test::kSanitized) GTEST_SKIP() << "RLIMIT_AS does not bound an ASan process";
+  const std::string dir = test::temp_dir("bounded_memory_layouts");
+  for (const char* options : {"--layout standard", "--layout nonstandard", "--fit resample --levels 3"}) {
+    SCOPED_TRACE(options);
+    const bool resampled = std::string(options).find("resample") != std::string::npos;
+    // Resampled: 4001 is resized to 4000 and back (4096 would stay 4096).
+    const int side = resampled ? kReconstructSide - 95 : kReconstructSide;
+    const std::string in = raw_image(dir, side);
+    const std::string raw = std::to_string(side) + "x" + std::to_string(side) + "x1:uint8";
+    const std::string store = dir + "/store.exr";
+    ASSERT_EQ(test::run_command(std::string(LENSWAVE_BIN) + " build " + in + " --raw " + raw + " " + options + " -o " +
+                                store + " --compression none --quiet")
+                  .first,
+              0);
+    for (const char* level : {"0", "1"}) {
+      SCOPED_TRACE(level);
+      const std::string out = dir + "/level" + level + ".exr";
+      // A resampled level 0 is resized by OpenImageIO, whose ~260
+      // libraries reserve 400-512 MiB of address space and take about 110
+      // MiB of RSS (measured): theirs on top of the build's limit, less
+      // than the whole path's 24 bytes a pixel more.
+      const bool oiio = resampled && level == std::string("0");
+      const long long limit = oiio ? kLimit + kOiio : kLimit;
+      const test::ChildResult r = run_limited({LENSWAVE_BIN, "reconstruct", store, "--level", level, "-o", out}, limit);
+      ASSERT_TRUE(r.ok()) << "reconstruct under a " << (limit >> 20) << " MiB address-space limit: " << r.describe();
+      EXPECT_LT(r.max_rss_kib * 1024, oiio ? kLimit + kOiioRss : kLimit) << r.describe();
+      const Image back = read_image(out);
+      const int size = level == std::string("0") ? side : 4000 >> 1;
+      EXPECT_EQ(back.width, resampled ? size : side >> std::stoi(level));
+      EXPECT_EQ(back.height, resampled ? size : side >> std::stoi(level));
+      std::remove(out.c_str());
+    }
+    const test::ChildResult v =
+        run_limited({LENSWAVE_BIN, "verify", in, store, "--raw", raw}, resampled ? kLimit + kOiio : kLimit);
+    // A resampled build is not lossless: verify reports its relative L2
+    // error as a lossy store's (exit 0; main since 4906a01), or its first
+    // difference (exit 1; before).
+    const bool reported = resampled ? (v.code == 0 && v.out.find("slice 0: relative L2 error") != std::string::npos) ||
+                                          (v.code == 1 && v.out.find("slice 0: first difference at pixel") != std::string::npos)
+                                    : v.code == 0 && v.out.find("slice 0: max abs error 0") != std::string::npos;
+    EXPECT_TRUE(reported) << "verify under a " << (kLimit >> 20) << " MiB address-space limit: " << v.describe();
+    EXPECT_LT(v.max_rss_kib * 1024, resampled ? kLimit + kOiioRss : kLimit) << v.describe();
+    std::remove(store.c_str());
+  }
+}
+
+// Bands are a tile row high at least: a very wide image's band needs more
+// than the limit. That fails with one line saying what it needs and what
+// to use instead (not "std::bad_alloc"), and no output left behind.
 TEST(BoundedMemory, RunningOutOfMemorySaysWhatItNeeds) {
   if (test::kSanitized) GTEST_SKIP() << "RLIMIT_AS does not bound an ASan process";
   const std::string dir = test::temp_dir("bounded_memory_oom");
-  const std::string in = raw_image(dir, kReconstructSide);
-  const std::string raw = std::to_string(kReconstructSide) + "x" + std::to_string(kReconstructSide) + "x1:uint8";
-  const std::string store = dir + "/standard.exr";
-  ASSERT_EQ(test::run_command(std::string(LENSWAVE_BIN) + " build " + in + " --raw " + raw + " --layout standard -o " +
-                              store + " --compression none --quiet")
+  constexpr int kWide = 1 << 18, kHigh = 64;  // 16 MiB of samples; a 64-row float band of it: 64 MiB
+  const std::string in = dir + "/wide.raw";
+  {
+    FILE* f = std::fopen(in.c_str(), "wb");
+    std::vector<uint8_t> row(kWide);
+    for (int y = 0; y < kHigh; ++y) {
+      for (int x = 0; x < kWide; ++x) row[x] = static_cast<uint8_t>(x * 7 + y * 13);
+      std::fwrite(row.data(), 1, row.size(), f);
+    }
+    std::fclose(f);
+  }
+  const std::string raw = std::to_string(kWide) + "x" + std::to_string(kHigh) + "x1:uint8";
+  const std::string store = dir + "/wide.lws";
+  ASSERT_EQ(test::run_command(std::string(LENSWAVE_BIN) + " build " + in + " --raw " + raw + " --levels 2 -o " + store +
+                              " --quiet")
                 .first,
             0);
   const std::string out = dir + "/out.exr";
   const test::ChildResult r = run_limited({LENSWAVE_BIN, "reconstruct", store, "-o", out}, kLimit);
   EXPECT_EQ(r.code, 1) << r.describe();
-  EXPECT_NE(r.out.find("lenswave: reconstruct: " + store + ": out of memory: level 0 (4096x4096) needs about "),
+  EXPECT_NE(r.out.find("lenswave: reconstruct: " + store + ": out of memory: level 0 (" + std::to_string(kWide) + "x" +
+                       std::to_string(kHigh) + ") needs about "),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("MiB"), std::string::npos) << r.out;

@@ -95,25 +95,72 @@ TEST(ReconstructBands, StackedBandsEqualTheWholeLevel) {
   EXPECT_GE(built, 20);
 }
 
-// Layouts and fits the query windows do not cover go whole, then by bands.
+// The standard and nonstandard layouts and --fit resample builds (any
+// layout) by bands too: random sizes, depths, filter sets, both store
+// formats (float transforms: the integer one is balanced and padded only),
+// gray volumes and RGB images of 8/16-bit and float samples, random band
+// heights: the bands are the whole path's level (the whole transform read,
+// reconstructed and, at a resampled level 0, resized), bit for bit.
 TEST(ReconstructBands, OtherLayoutsAndResampledBuildsToo) {
   const std::string dir = test::temp_dir("bands_other");
-  // PNG: with a .tif written by libtiff and read by OpenImageIO, this one
-  // test's process crashed in LeakSanitizer's own tracer at exit (after the
-  // test passed; no ASan report; fine with use_ld_allocations=0).
-  const std::string in = dir + "/in.png";
-  write_image(in, test::noise_image(78, 46, {"Y"}, PixelType::kUInt8, 4), PixelType::kUInt8);
-  for (int variant = 0; variant < 2; ++variant) {
+  std::mt19937 rng(21);
+  const std::vector<FilterSet>& sets = filter_sets();
+  const PixelType types[] = {PixelType::kUInt8, PixelType::kUInt16, PixelType::kFloat};
+  const Layout layouts[] = {Layout::kStandard, Layout::kNonstandard, Layout::kBalanced};
+  int built = 0, resampled = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const PixelType t = types[rng() % 3];
+    const bool rgb = rng() % 2;
+    const bool lws = rng() % 2;
+    const Layout layout = layouts[trial % 3];
+    // Every balanced trial is resampled (its padded builds are the test above).
+    const Fit fit = layout == Layout::kBalanced || rng() % 3 == 0 ? Fit::kResample : Fit::kPad;
+    const int w = 20 + static_cast<int>(rng() % 140), h = 20 + static_cast<int>(rng() % 140);
+    const int depth = rgb ? 1 : 1 + static_cast<int>(rng() % 2);
+    std::vector<std::string> inputs;
+    for (int z = 0; z < depth; ++z) {
+      // PNG: with a .tif written by libtiff and read by OpenImageIO, one
+      // process crashed in LeakSanitizer's own tracer at exit (after the
+      // test passed; no ASan report); float samples need a .tif or .exr.
+      const std::string in = dir + "/in" + std::to_string(trial) + "_" + std::to_string(z) +
+                             (t == PixelType::kFloat ? ".exr" : ".png");
+      write_image(in, test::noise_image(w, h, rgb ? std::vector<std::string>{"R", "G", "B"} : std::vector<std::string>{"Y"},
+                                        t, rng()),
+                  t);
+      inputs.push_back(in);
+    }
     StoreBuildOptions o;
-    o.build.levels = 2;
-    o.codec = StoreCodec::kExr;
-    if (variant == 0) o.build.layout = Layout::kStandard;
-    else o.build.fit = Fit::kResample;
-    const std::string out = dir + "/s" + std::to_string(variant) + ".exr";
-    build_store(*open_slices({in}), out, o);
+    o.build.filter = sets[rng() % sets.size()].name;
+    o.build.levels = 1 + static_cast<int>(rng() % 3);
+    o.build.tile_size = 16 << (rng() % 3);
+    o.build.layout = layout;
+    o.build.fit = fit;
+    o.codec = lws ? StoreCodec::kCompact : StoreCodec::kExr;
+    o.transform = TransformKind::kFloat;
+    o.color = ColorTransform::kNone;
+    const std::string out = dir + "/s" + std::to_string(trial) + (lws ? ".lws" : ".exr");
+    const std::string what = "trial " + std::to_string(trial) + " " + layout_name(layout) + " " + fit_name(fit) + " " +
+                             o.build.filter + " " + std::to_string(w) + "x" + std::to_string(h) + "x" +
+                             std::to_string(depth) + (rgb ? " rgb " : " gray ") + pixel_type_name(t) +
+                             (lws ? " lws" : " exr") + " tiles " + std::to_string(o.build.tile_size);
+    try {
+      build_store(*open_slices(inputs), out, o);
+    } catch (const IoError& e) {  // levels this size or type cannot take
+      continue;
+    }
+    ++built;
+    resampled += fit == Fit::kResample;
     const auto store = open_store(out);
-    for (int level = 0; level <= 2; ++level) expect_bands_equal_whole(*store, 0, level, 7, "variant " + std::to_string(variant));
+    for (int p = 0; p < store->parts(); ++p)
+      for (int level = 0; level <= store->header(p).levels; ++level) {
+        const int rows = 1 + static_cast<int>(rng() % 70);
+        expect_bands_equal_whole(*store, p, level, rows, what + " part " + std::to_string(p) + " level " +
+                                                             std::to_string(level) + " bands of " + std::to_string(rows));
+        if (HasFatalFailure()) return;
+      }
   }
+  EXPECT_GE(built, 24);
+  EXPECT_GE(resampled, 12);
 }
 
 TEST(ReconstructBands, BandRowsFollowTheBudget) {
@@ -148,6 +195,42 @@ TEST(ReconstructBands, TheBoundedCacheDecodesEachTileOnce) {
   const auto banded = open_store(dir + "/s.lws", band_cache_bytes(h, 0, rows));
   reconstruct_level_bands(*banded, 0, 0, rows, [](int, const Image&) {});
   EXPECT_LE(banded->tiles_read(), whole->tiles_read() * 11 / 10) << "whole level: " << whole->tiles_read();
+}
+
+// The same for the other layouts: the standard layout's bands hold a tile
+// row of every coarser level's details in the cache, the nonstandard's a
+// footprint like the balanced one's.
+TEST(ReconstructBands, TheBoundedCacheDecodesEachTileOnceInEveryLayout) {
+  const std::string dir = test::temp_dir("bands_cache_layouts");
+  const std::string in = dir + "/in.png";
+  // 8192 x 512 in tiles of 32: the transform (16 MiB of floats) several
+  // times the smallest cache (4 MiB, 128 of its rows), a standard-layout
+  // band's footprint more than that.
+  write_image(in, test::noise_image(8192, 512, {"Y"}, PixelType::kUInt8, 4), PixelType::kUInt8);
+  for (Layout layout : {Layout::kStandard, Layout::kNonstandard}) {
+    SCOPED_TRACE(layout_name(layout));
+    StoreBuildOptions o;
+    o.build.layout = layout;
+    o.build.levels = 4;
+    o.build.tile_size = 32;
+    o.codec = StoreCodec::kExr;
+    const std::string out = dir + "/s_" + layout_name(layout) + ".exr";
+    build_store(*open_slices({in}), out, o);
+    const auto whole = open_store(out, size_t{1} << 30);
+    const PartHeader& h = whole->header(0);
+    for (int level : {0, 1}) {
+      whole->clear_cache();
+      whole->reset_tiles_read();
+      reconstruct_level_bands(*whole, 0, level, 0, [](int, const Image&) {});  // every tile once, all kept
+      const int rows = default_band_rows(h, level, 64u << 10);
+      ASSERT_LE(rows * 8, h.padded_height >> level);  // several bands
+      const auto banded = open_store(out, band_cache_bytes(h, level, rows));
+      reconstruct_level_bands(*banded, 0, level, rows, [](int, const Image&) {});
+      EXPECT_LE(banded->tiles_read(), whole->tiles_read() * 11 / 10)
+          << "level " << level << ", whole level: " << whole->tiles_read() << " (cache " << banded->cache().byte_budget()
+          << " bytes, bands of " << rows << ")";
+    }
+  }
 }
 
 // Query windows by bands of rows: the whole window, bit for bit, for
