@@ -14,10 +14,12 @@ add_library(lenswave_io STATIC
   png_reader.cpp
   pnm_reader.cpp
   slice_source.cpp
+  tiff_reader.cpp
   tiff_row_sink.cpp
   geotiff_tags.cpp)
 target_include_directories(lenswave_io PUBLIC ${PROJECT_SOURCE_DIR})
-# libtiff directly for .tif band writes (io/tiff_row_sink.h): no OIIO start-up.
+# libtiff directly for .tif band writes (io/tiff_row_sink.h) and grey/RGB TIFF
+# reads (io/tiff_reader.h): no OIIO start-up.
 # libnetpbm (Debian libnetpbm-dev) for PGM/PPM inputs (io/pnm_reader.h).
 find_package(TIFF REQUIRED)
 find_library(NETPBM_LIBRARY netpbm REQUIRED)

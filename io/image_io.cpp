@@ -19,6 +19,7 @@
 #include "common/io_error.h"
 #include "io/png_reader.h"
 #include "io/pnm_reader.h"
+#include "io/tiff_reader.h"
 #include "io/tiff_row_sink.h"
 
 namespace lw {
@@ -120,10 +121,12 @@ std::unique_ptr<ImageFileReader> open_image_file(const std::string& path) {
   if (S_ISDIR(st.st_mode)) throw IoError(path, "is a folder, not an image");
   if (access(path.c_str(), R_OK) != 0) throw IoError(path, std::string("cannot read: ") + std::strerror(errno));
   if (S_ISREG(st.st_mode) && st.st_size == 0) throw IoError(path, "empty file (0 bytes)");
-  // PGM/PPM through libnetpbm, grey and RGB PNG through libpng, where they
-  // read what OIIO would: no OIIO start-up.
+  // PGM/PPM through libnetpbm, grey and RGB PNG through libpng, grey and
+  // RGB TIFF through libtiff, where they read what OIIO would: no OIIO
+  // start-up.
   std::unique_ptr<ImageFileReader> in = open_pnm_file(path);
   if (!in) in = open_png_file(path);
+  if (!in) in = open_tiff_file(path);
   if (!in) in = image_backend().open(path);
   const ImageFileInfo& s = in->info();
   if (s.width <= 0 || s.height <= 0 || s.channel_names.empty()) throw IoError(path, "empty image");

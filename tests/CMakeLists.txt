@@ -40,7 +40,7 @@ gtest_discover_tests(common_tests DISCOVERY_TIMEOUT 60)
 
 find_package(TIFF REQUIRED)  # the TIFF tests read tags back with libtiff
 add_executable(io_tests io/image_io_test.cpp io/slice_source_test.cpp io/image_band_writer_test.cpp
-  io/gdal_slice_source_test.cpp io/png_reader_test.cpp io/pnm_reader_test.cpp io/tiff_row_sink_test.cpp)
+  io/gdal_slice_source_test.cpp io/png_reader_test.cpp io/pnm_reader_test.cpp io/tiff_reader_test.cpp io/tiff_row_sink_test.cpp)
 find_package(ZLIB REQUIRED)  # png_reader_test writes PNG files byte by byte
 target_link_libraries(io_tests PRIVATE lenswave_io TIFF::TIFF ZLIB::ZLIB GTest::gtest_main)
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60)
