@@ -150,17 +150,25 @@ class ImageRows : public RowReader {
   std::vector<unsigned char> band_;
 };
 
-SliceInfo probe(const std::string& path, int* subimages, GeoReference* geo) {
+SliceInfo probe(const std::string& path, int* subimages, GeoReference* geo, bool* tiled = nullptr) {
   auto in = open_image_file(path);
   const SliceInfo s = info_of(in->info(), path);
   *subimages = in->subimages();
   if (geo) *geo = in->georef();
+  if (tiled) *tiled = in->info().tile_width > 0;  // decodes only a window's tiles (ImageRows::columns)
   // Fail fast on data that is not there: the first band of rows must decode
   // (a header that promises more than the file holds shows here, not after
   // the whole image has been streamed).
+  // A tiled file decodes its first tile only: every task of a distributed
+  // build probes its input, and a whole row of tiles is a 256th of a
+  // 32768-row image per task.
   const ImageFileInfo& f = in->info();
   const int rows = std::min(f.height, f.tile_height > 0 ? f.tile_height : 1);
-  std::vector<unsigned char> band(static_cast<size_t>(rows) * f.width * f.channel_names.size() * sample_bytes(s.pixel_type));
+  const int cols = f.tile_width > 0 ? std::min(f.width, f.tile_width) : f.width;
+  const size_t pixel = f.channel_names.size() * sample_bytes(s.pixel_type);
+  std::vector<unsigned char> band(static_cast<size_t>(rows) * cols * pixel);
+  if (cols < f.width && in->read_tile_columns(0, rows, 0, cols, s.pixel_type, band.data())) return s;
+  band.resize(static_cast<size_t>(rows) * f.width * pixel);
   in->read_rows(0, rows, s.pixel_type, band.data());
   return s;
 }
@@ -169,12 +177,13 @@ class FileListSource : public SliceSource {
  public:
   explicit FileListSource(std::vector<std::string> files) : files_(std::move(files)) {
     int pages;
-    info_ = probe(files_[0], &pages, &geo);
+    info_ = probe(files_[0], &pages, &geo, &column_windows);
   }
   // The first file already probed (open_slices of a single image).
-  FileListSource(std::vector<std::string> files, const SliceInfo& info, const GeoReference& first_geo)
+  FileListSource(std::vector<std::string> files, const SliceInfo& info, const GeoReference& first_geo, bool tiled)
       : files_(std::move(files)), info_(info) {
     geo = first_geo;
+    column_windows = tiled;
   }
   int count() const override { return static_cast<int>(files_.size()); }
   const SliceInfo& info() const override { return info_; }
@@ -208,15 +217,21 @@ class MultiPageSource : public SliceSource {
 
 class MemoryRows : public RowReader {
  public:
-  MemoryRows(const float* data, int width) : data_(data), width_(width) {}
+  MemoryRows(const float* data, int width) : data_(data), width_(width), x1_(width) {}
   void next(float* planes) override {
-    std::memcpy(planes, data_, sizeof(float) * width_);
+    std::memcpy(planes, data_ + x0_, sizeof(float) * (x1_ - x0_));
     data_ += width_;
+  }
+  void skip(int rows, float*) override { data_ += static_cast<size_t>(rows) * width_; }
+  bool columns(int x0, int x1) override {
+    x0_ = x0;
+    x1_ = x1;
+    return true;
   }
 
  private:
   const float* data_;
-  int width_;
+  int width_, x0_ = 0, x1_;
 };
 
 class NiftiSource : public SliceSource {
@@ -272,6 +287,7 @@ class NiftiSource : public SliceSource {
         throw IoError(path, "unsupported NIfTI data type " + t + " (uint8, uint16, int16, float32, float64)");
       }
     }
+    column_windows = true;
     spacing = {static_cast<float>(nim->dx > 0 ? nim->dx : 1), static_cast<float>(nim->dy > 0 ? nim->dy : 1),
                static_cast<float>(nim->dz > 0 ? nim->dz : 1)};
     free_nim();
@@ -344,6 +360,7 @@ class RawRows : public RowReader {
 class RawSource : public SliceSource {
  public:
   RawSource(const std::string& path, const RawSpec& spec) : path_(path), spec_(spec) {
+    column_windows = true;
     info_.width = spec.width;
     info_.height = spec.height;
     info_.channels = {"Y"};
@@ -424,13 +441,15 @@ std::unique_ptr<SliceSource> open_slices(const std::vector<std::string>& inputs,
   if (is_nifti(in)) return std::make_unique<NiftiSource>(in);
   int pages = 1;
   GeoReference geo;
-  const SliceInfo info = probe(in, &pages, &geo);
+  bool tiled = false;
+  const SliceInfo info = probe(in, &pages, &geo, &tiled);
   if (pages > 1) {
     auto s = std::make_unique<MultiPageSource>(in, pages, info);
     s->geo = geo;
+    s->column_windows = tiled;  // the first page's tiling
     return s;
   }
-  return std::make_unique<FileListSource>(std::vector<std::string>{in}, info, geo);
+  return std::make_unique<FileListSource>(std::vector<std::string>{in}, info, geo, tiled);
 }
 
 std::vector<float> read_slice_channel(const SliceSource& source, int slice, int channel) {

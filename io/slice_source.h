@@ -52,6 +52,12 @@ class SliceSource {
   std::array<float, 3> spacing = {1, 1, 1};
   // The first slice's georeferencing (GeoTIFF inputs); invalid otherwise.
   GeoReference geo;
+  // Whether a window of columns (RowReader::columns) costs about the window
+  // alone: raw files seek to it, tiled images decode only its tiles, volumes
+  // in memory copy it. False where every row is decoded whole whatever the
+  // window (striped TIFF, PNG, PGM/PPM, GDAL): a plan's first stage then
+  // cuts rows, since each column block would decode every row of its band.
+  bool column_windows = false;
 };
 
 // Raw volume: "WxHxD:uint8|uint16|float32[:le|be]" (little-endian default).

@@ -161,7 +161,11 @@ void block_read_cols(const BalancedScheme& scheme, bool integer, int w, int h, i
 // samples of two stages (coarse samples that the next stage transforms
 // further, and this stage's details beside them), which no task could
 // code whole; such a level and all after it stay in the last stage.
-std::vector<StagePlan> plan_stages(const BalancedScheme& scheme, bool integer, int PW, int PH, int T, int L, int n) {
+// A source without column windows (SliceSource::column_windows: each
+// block would decode every row of its band, whatever its columns) gets
+// rows alone at stage 0 wherever they give as many tasks as blocks would.
+std::vector<StagePlan> plan_stages(const BalancedScheme& scheme, bool integer, int PW, int PH, int T, int L, int n,
+                                   bool column_windows) {
   std::vector<StagePlan> stages;
   const auto aligned = [&](int level) { return (PH >> level) % T == 0 && (PW >> level) % T == 0; };
   const long long total = static_cast<long long>(PW) * PH;
@@ -175,7 +179,11 @@ std::vector<StagePlan> plan_stages(const BalancedScheme& scheme, bool integer, i
     const int most = static_cast<int>(std::min<long long>(n, share));
     // Named ints, not a structured binding: the lambdas below use them, which
     // C++17 does not allow of bindings (clang refuses it; fuzz builds use clang).
-    const std::pair<int, int> grid = block_grid(w, h, h / (T << 1), w / (T << 1), most);
+    std::pair<int, int> grid = block_grid(w, h, h / (T << 1), w / (T << 1), most);
+    if (k == 0 && !column_windows) {
+      const std::pair<int, int> bands = block_grid(w, h, h / (T << 1), 1, most);
+      if (bands.first >= grid.first * grid.second) grid = bands;
+    }
     const int R = grid.first, C = grid.second;
     const bool split = k + 1 < L && aligned(k + 1) && R * C >= 2;
     StagePlan s;
@@ -337,7 +345,8 @@ BuildPlan make_build_plan(const std::vector<std::string>& inputs, const std::str
   const bool integer = rb.kind.transform == TransformKind::kInteger;
   std::vector<StagePlan> stages;
   with_source_wavelet_errors(src->name(0), [&] {
-    stages = plan_stages(scheme, integer, h.padded_width, h.padded_height, h.tile_size, rb.levels, bands_a_slice);
+    stages = plan_stages(scheme, integer, h.padded_width, h.padded_height, h.tile_size, rb.levels, bands_a_slice,
+                         src->column_windows);
   });
   plan.stages = static_cast<int>(stages.size());
   // Stage by stage, slice by slice; a band needs the bands of the stage

@@ -27,7 +27,10 @@
 //    of R x C blocks: the most tasks its share allows, and of those the
 //    grid with the shortest cuts (the halo's samples: (R-1) * width +
 //    (C-1) * height), so tall images get bands, wide ones columns, big
-//    counts near-square blocks; d is the depth whose stage ends soonest
+//    counts near-square blocks (stage 0 of a source that decodes whole
+//    rows for any window of columns, SliceSource::column_windows false,
+//    gets rows alone where they give as many tasks: each column block
+//    would decode every row of its band); d is the depth whose stage ends soonest
 //    (the largest block's window, whose halo grows as 2^d, plus the next
 //    stage's work). Band parts are tile parts (store/tile_part.h) of the
 //    output's format: for an OpenEXR store, OpenEXR files of packed tiles,

@@ -172,13 +172,30 @@ TEST(SliceSource, ColumnsAreTheWholeRowsSamples) {
   const RawSpec spec = parse_raw_spec("300x70x2:uint16:be");
   const auto raw = open_slices({dir + "/v.raw"}, &spec);
   ASSERT_TRUE(raw->open(1)->columns(3, 5));
+  EXPECT_TRUE(raw->column_windows);
   expect_columns_match(*raw, 1, rng, "raw");
+  {  // a NIfTI volume, held in memory
+    const int64_t dims[] = {3, 150, 40, 3, 1, 1, 1, 1};
+    nifti_image* nim = nifti_make_new_nim(dims, DT_UINT16, 1);
+    uint16_t* v = static_cast<uint16_t*>(nim->data);
+    for (int i = 0; i < 150 * 40 * 3; ++i) v[i] = static_cast<uint16_t>(rng());
+    nifti_set_filenames(nim, (dir + "/v.nii").c_str(), 0, 1);
+    nifti_image_write(nim);
+    nifti_image_free(nim);
+  }
+  const auto nifti = open_slices({dir + "/v.nii"});
+  ASSERT_TRUE(nifti->open(2)->columns(3, 5));
+  EXPECT_TRUE(nifti->column_windows);
+  expect_columns_match(*nifti, 2, rng, "NIfTI");
   write_image(dir + "/in.ppm", test::noise_image(300, 70, {"R", "G", "B"}, PixelType::kUInt8, 4), PixelType::kUInt8);
+  // Whole rows whatever the window: a plan cuts such inputs in rows first.
+  EXPECT_FALSE(open_slices({dir + "/in.ppm"})->column_windows);
   for (const std::string& layout : {std::string("-co TILED=YES -co BLOCKXSIZE=32 -co BLOCKYSIZE=16"), std::string()}) {
     const auto r = test::run_command("gdal_translate -q " + layout + " " + dir + "/in.ppm " + dir + "/in.tif");
     ASSERT_EQ(r.first, 0) << "gdal_translate (gdal-bin, tools/install_deps.sh) is needed: " << r.second;
     const auto tiff = open_slices({dir + "/in.tif"});
     ASSERT_TRUE(tiff->open(0)->columns(0, 1));
+    EXPECT_EQ(tiff->column_windows, !layout.empty()) << "tiled files decode only a window's tiles";
     expect_columns_match(*tiff, 0, rng, layout.empty() ? "striped TIFF" : "tiled TIFF");
   }
 }

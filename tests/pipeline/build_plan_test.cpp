@@ -561,6 +561,44 @@ TEST(BuildPlan, BlocksFollowTheShape) {
   EXPECT_EQ(grid(p).first * grid(p).second, 16u);
 }
 
+// A source that decodes whole rows for any window (a PPM here, as a
+// striped TIFF) is cut in rows at stage 0 where rows give the tasks: each
+// column block would decode every row of its band. The same wide image as
+// raw (read column by column) gets column blocks. Byte-identical either way.
+TEST(BuildPlan, WholeRowSourcesGetRowBandsFirst) {
+  std::mt19937 rng(21);
+  const std::string dir = test::temp_dir("build_plan_whole_rows");
+  const auto stage0_grid = [](const BuildPlan& p) {
+    std::set<std::pair<int, int>> rows, cols;
+    for (const PlanTask& t : p.tasks)
+      if (t.stage == 0) {
+        rows.insert({t.row0, t.row1});
+        cols.insert({t.col0, t.col1});
+      }
+    return std::make_pair(rows.size(), cols.size());
+  };
+  Case c;
+  c.options.tile_size = 16;
+  c.options.levels = 4;
+  c.width = 4096;
+  c.height = 256;
+  const auto raw = write_input(c, dir, rng);
+  EXPECT_EQ(stage0_grid(plan_of(raw, c, dir, 8)), std::make_pair(size_t{1}, size_t{8})) << "raw: columns";
+  c.channels = 3;  // a PPM
+  const auto ppm = write_input(c, dir, rng);
+  const BuildPlan bands = plan_of(ppm, c, dir, 8);
+  EXPECT_EQ(stage0_grid(bands), std::make_pair(size_t{8}, size_t{1})) << "PPM: row bands";
+  run_all(bands);
+  const std::string one = one_machine(ppm, c, dir);
+  EXPECT_TRUE(bytes_of(one) == bytes_of(bands.output)) << "the files differ";
+  // Rows alone cannot give 16 tasks of 64 rows: columns still do.
+  c.width = 1024;
+  c.height = 64;
+  c.options.levels = 2;
+  const BuildPlan blocks = plan_of(write_input(c, dir, rng), c, dir, 16);
+  EXPECT_EQ(stage0_grid(blocks).first * stage0_grid(blocks).second, 16u);
+}
+
 // A block of the second stage needs the blocks whose coarse samples its
 // window overlaps; one of their coarse files missing: one line naming it.
 TEST(BuildPlan, BlockMissingCoarseFileIsNamed) {
