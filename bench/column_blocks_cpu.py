@@ -14,7 +14,9 @@ the merge. The machine is shared: only ratios within one run count.
 
 Input: a WIDTH x HEIGHT 8-bit raw file of smooth-ish rows (each row the
 first one shifted), or with --tiff the same pixels as a tiled TIFF
-(gdal_translate, 256x256 tiles), which the blocks read tile by tile.
+(gdal_translate, 256x256 tiles), which the blocks read tile by tile; or
+--input IMAGE, an existing image (e.g. bench/dask_workers.py's striped
+32768x32768 TIFF, which main's planner cut into 2 x 4 blocks at --tasks 8).
 """
 import argparse
 import hashlib
@@ -107,13 +109,15 @@ def main():
     ap.add_argument("--base", default="/work/main/build/cli/lenswave")
     ap.add_argument("--binary", default=str(REPO / "build/cli/lenswave"))
     ap.add_argument("--tiff", action="store_true")
+    ap.add_argument("--input", help="an existing image instead of the generated one (--width, --height, --tiff unused)")
     ap.add_argument("--work")
     a = ap.parse_args()
     work = pathlib.Path(a.work or tempfile.mkdtemp(prefix="lenswave_blocks_"))
     work.mkdir(parents=True, exist_ok=True)
     try:
-        inputs = make_input(work, a.width, a.height, a.tiff)
-        print(f"{a.width}x{a.height} {'tiled TIFF' if a.tiff else 'raw'}, --tasks {a.tasks}, --min-task-samples {a.min_task_samples}; load {os.getloadavg()}")
+        inputs = [os.path.abspath(a.input)] if a.input else make_input(work, a.width, a.height, a.tiff)
+        shape = a.input if a.input else f"{a.width}x{a.height} {'tiled TIFF' if a.tiff else 'raw'}"
+        print(f"{shape}, --tasks {a.tasks}, --min-task-samples {a.min_task_samples}; load {os.getloadavg()}")
         binaries = [("this", a.binary)] + ([("base", a.base)] if a.base else [])
         ratios = {tag: [] for tag, _ in binaries}
         for r in range(a.rounds):
