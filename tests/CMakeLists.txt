@@ -17,6 +17,7 @@ add_executable(wavelet_tests
   wavelet/kth_largest_test.cpp
   wavelet/layout_rows_test.cpp
   wavelet/layouts_test.cpp
+  wavelet/layout_streaming_decompose_test.cpp
   wavelet/lifting_test.cpp
   wavelet/parallel_test.cpp
   wavelet/roi_test.cpp

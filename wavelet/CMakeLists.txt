@@ -15,6 +15,7 @@ add_library(lenswave_wavelet STATIC
   laurent.cpp
   layout_rows.cpp
   layouts.cpp
+  layout_streaming_decompose.cpp
   lifting_kernels.cpp
   lifting_scheme.cpp
   line_kernels.cpp
