@@ -1,8 +1,10 @@
-// One slice of a store build, made one of three ways: through the reversible
+// One slice of a store build, made one of four ways: through the reversible
 // integer transform, streamed; through the float transform, streamed
-// (balanced layout, padded fit); or whole in memory (other layouts, --fit
-// resample). build_store picks one for the whole build and runs it on every
-// slice; the coefficients go to `put`, rows of a channel as they are done.
+// (balanced layout, padded fit); through the float transform of any layout
+// and fit, streamed (standard, nonstandard, --fit resample); or whole in
+// memory (the reference the streamed ones equal, byte for byte). build_store
+// picks one for the whole build and runs it on every slice; the
+// coefficients go to `put`, rows of a channel as they are done.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -12,6 +14,7 @@
 #include "pipeline/transform_build.h"
 #include "wavelet/balanced_scheme.h"
 #include "wavelet/color_transform.h"
+#include "wavelet/layouts.h"
 
 namespace lw {
 
@@ -46,6 +49,14 @@ void build_integer_slice(RowReader& rows, const BalancedScheme& scheme, const Sl
 // streaming float decomposer per channel.
 void build_float_streaming_slice(RowReader& rows, const BalancedScheme& scheme, const SliceShape& s,
                                  const CoefficientSink<float>& put, const ProgressSink& progress);
+
+// Rows padded by repeating the last column and row (Fit::kPad) or resized
+// band by band to the padded size (Fit::kResample, as build_transform's
+// whole resize, bit for bit), pushed through one streaming float
+// decomposer per channel of `layout`. Memory: a few rows per level, plus
+// (resample) a band of input rows.
+void build_float_layout_slice(RowReader& rows, const BalancedScheme& scheme, Layout layout, Fit fit,
+                              const SliceShape& s, const CoefficientSink<float>& put, const ProgressSink& progress);
 
 // The slice read whole and transformed by build_transform with `o` (its
 // levels resolved), every padded row then handed on. `source` names the

@@ -16,6 +16,7 @@
 #include "pipeline/slice_build.h"
 #include "pipeline/source_errors.h"
 #include "store/store.h"
+#include "store/tile_part.h"
 #include "wavelet/error.h"
 #include "wavelet/parallel.h"
 #include "wavelet/sizing.h"
@@ -84,6 +85,41 @@ void for_each_slice(int first, int last, int threads, const std::function<void(i
       }
     }
   });
+}
+
+// The tiles of a part in the order the whole-slice build finishes them
+// (rows of the layout in order: tile rows top to bottom, left to right).
+std::vector<TileIndex> row_major_tiles(const PartHeader& h) {
+  const int T = h.tile_size, tx = (h.padded_width + T - 1) / T, ty = (h.padded_height + T - 1) / T;
+  std::vector<TileIndex> order;
+  order.reserve(static_cast<size_t>(tx) * ty);
+  for (int y = 0; y < ty; ++y)
+    for (int x = 0; x < tx; ++x) order.emplace_back(x, y);
+  return order;
+}
+
+// A streamed slice of an OpenEXR store: its tiles, coded by OpenEXR as they
+// finish, into a tile part next to the output (removed afterwards), then
+// copied into part `part` of `writer` in the whole-slice build's order, so
+// the file is that build's, byte for byte. Disk: the slice's coded size more.
+void build_exr_slice_in_whole_order(RowReader& rows, const BalancedScheme& scheme, const BuildOptions& b,
+                                    const SliceShape& shape, const PartHeader& header, const std::string& out,
+                                    int part, StoreWriter& writer, const ProgressSink& done) {
+  const std::vector<TileIndex> order = row_major_tiles(header);
+  const std::string path = out + ".slice" + std::to_string(part) + ".tiles";
+  struct Remove {
+    const std::string& path;
+    ~Remove() { std::remove(path.c_str()); }
+  } remove{path};
+  {
+    TilePartWriter tiles(path, header, order);
+    build_float_layout_slice(rows, scheme, b.layout, b.fit, shape, [&](int c, int y, int x, int w, const float* v) {
+      tiles.put(c, y, x, w, v);
+    }, done);
+    tiles.commit();
+  }
+  const TilePartReader reader(path);
+  writer.copy_tile_parts(part, {&reader}, order);
 }
 
 }  // namespace
@@ -256,6 +292,16 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
   } else if (streaming) {
     build_slice = [&](int part, RowReader& rows, const std::string&) {
       build_float_streaming_slice(rows, scheme, shape, [&](int c, int y, int x, int w, const float* v) {
+        writer->put(part, c, y, x, w, v);
+      }, done);
+    };
+  } else if (!o.whole_slices && kind.codec == StoreCodec::kExr) {
+    build_slice = [&](int part, RowReader& rows, const std::string&) {
+      build_exr_slice_in_whole_order(rows, scheme, b, shape, parts[part], out, part, *writer, done);
+    };
+  } else if (!o.whole_slices) {
+    build_slice = [&](int part, RowReader& rows, const std::string&) {
+      build_float_layout_slice(rows, scheme, b.layout, b.fit, shape, [&](int c, int y, int x, int w, const float* v) {
         writer->put(part, c, y, x, w, v);
       }, done);
     };

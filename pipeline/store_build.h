@@ -1,7 +1,11 @@
 // Builds a store from a slice source: the preprocessor behind `lenswave
-// build`. Balanced, padded builds stream (rows in from the reader, tiles out
+// build`. Every layout and fit streams (rows in from the reader, tiles out
 // to the writer), so memory stays a few rows per level plus the unfinished
-// tiles, whatever the image size; slices are built in parallel.
+// tiles, whatever the image size; slices are built in parallel. An OpenEXR
+// store keeps its tiles in the order they were written: a standard,
+// nonstandard or resampled slice finishes them in another order than the
+// whole-slice build wrote them, so its tiles go to a tile part next to the
+// output first and are copied, coded, in that order.
 #pragma once
 #include <array>
 #include <functional>
@@ -33,6 +37,11 @@ struct StoreBuildOptions {
   int depthwise_levels = 0;
   std::string depthwise_filter;
   int depthwise_context = 0;  // the z transform covers the level-D context only (0: everything)
+  // Standard and nonstandard layouts and --fit resample stream by default
+  // (memory: a few rows per level); true builds each slice whole in memory
+  // instead, the reference the streamed build equals byte for byte (tests,
+  // benchmarks).
+  bool whole_slices = false;
 };
 
 struct StoreBuildStats {

@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
 
 #include "common/io_error.h"
 #include "pipeline/store_merge.h"
@@ -200,6 +204,88 @@ TEST(StoreBuild, ChoicesParsedFromWords) {
   EXPECT_EQ(message("zip", "x", "", ""), "s.lws: unknown codec 'x' (lw: the compact store, exr: float32 OpenEXR)");
   EXPECT_EQ(message("zip", "", "x", ""), "s.lws: unknown transform 'x' (integer, float)");
   EXPECT_EQ(message("zip", "", "", "x"), "s.lws: unknown colour transform 'x' (known: rct, ycocg-r, none)");
+}
+
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Issue 20: standard and nonstandard layouts and --fit resample stream; the
+// store is byte for byte the one each slice built whole in memory gives
+// (the reference path), for random sizes, filter sets, depths, layouts,
+// fits, gray and RGB, integer and float input, .lws and .exr, and the
+// OpenEXR build's tile part next to the output is gone afterwards.
+TEST(StoreBuild, StreamedLayoutsEqualTheWholeSliceBuild) {
+  const std::string dir = test::temp_dir("layouts");
+  std::mt19937 rng(2020);
+  const std::vector<FilterSet>& sets = filter_sets();
+  int built = 0;
+  for (int t = 0; t < 24; ++t) {
+    const int w = 24 + static_cast<int>(rng() % 180), h = 24 + static_cast<int>(rng() % 180);
+    const PixelType type = t % 3 == 0 ? PixelType::kFloat : t % 3 == 1 ? PixelType::kUInt8 : PixelType::kUInt16;
+    const int channels = (t / 3) % 2 ? 3 : 1;
+    const std::string case_dir = dir + "/" + std::to_string(t);
+    std::filesystem::create_directories(case_dir);
+    const std::string input = case_dir + (type == PixelType::kFloat ? "/in.exr" : "/in.png");
+    const std::vector<std::string> names = channels == 1 ? std::vector<std::string>{"Y"} : std::vector<std::string>{"R", "G", "B"};
+    write_image(input, test::noise_image(w, h, names, type, 7 + t), type);
+    const auto src = open_slices({input});
+    StoreBuildOptions o;
+    const FilterSet& f = sets[rng() % sets.size()];
+    o.build.filter = f.name;
+    o.build.layout = t % 4 == 3 ? Layout::kBalanced : (t % 2 ? Layout::kNonstandard : Layout::kStandard);
+    o.build.fit = o.build.layout == Layout::kBalanced || rng() % 2 ? Fit::kResample : Fit::kPad;
+    const int most = default_levels(w, h, f.name, type);
+    if (most < 1) continue;  // too small for this filter set
+    o.build.levels = 1 + static_cast<int>(rng() % most);
+    o.build.tile_size = rng() % 2 ? 16 : 32;
+    const std::string ext = t % 5 < 2 ? ".exr" : ".lws";
+    const std::string what = std::string(layout_name(o.build.layout)) + " " + fit_name(o.build.fit) + " " + f.name +
+                             " L=" + std::to_string(o.build.levels) + " " + std::to_string(w) + "x" +
+                             std::to_string(h) + "x" + std::to_string(channels) + " " + pixel_type_name(type) + ext;
+    build_store(*src, case_dir + "/streamed" + ext, o);
+    o.whole_slices = true;
+    build_store(*src, case_dir + "/whole" + ext, o);
+    const std::string a = file_bytes(case_dir + "/streamed" + ext), b = file_bytes(case_dir + "/whole" + ext);
+    EXPECT_FALSE(a.empty()) << what;
+    EXPECT_TRUE(a == b) << what << ": " << a.size() << " vs " << b.size() << " bytes";
+    int files = 0;
+    for (const auto& e : std::filesystem::directory_iterator(case_dir)) files += e.is_regular_file();
+    EXPECT_EQ(files, 3) << what;  // the input and the two stores, no tile part left
+    ++built;
+  }
+  EXPECT_GE(built, 20);  // few sizes too small for their filter set
+}
+
+// Several slices built in parallel, each streamed into an OpenEXR store
+// through its own tile part: every part's tiles equal the whole build's.
+TEST(StoreBuild, StreamedLayoutSlicesInParallel) {
+  const std::string dir = test::temp_dir("layout_slices");
+  const std::string stack = make_stack(dir + "/stack", 4, 70, 45, PixelType::kUInt8, 3);
+  const auto src = open_slices({stack});
+  StoreBuildOptions o;
+  o.build.levels = 2;
+  o.build.layout = Layout::kStandard;
+  o.build.fit = Fit::kResample;
+  o.build.threads = 4;
+  build_store(*src, dir + "/streamed.exr", o);
+  o.whole_slices = true;
+  build_store(*src, dir + "/whole.exr", o);
+  const auto a = open_store(dir + "/streamed.exr"), b = open_store(dir + "/whole.exr");
+  ASSERT_EQ(a->parts(), 4);
+  for (int z = 0; z < 4; ++z) {
+    const PartHeader& h = b->header(z);
+    for (int c = 0; c < 3; ++c) {
+      std::vector<float> x(static_cast<size_t>(h.padded_width) * h.padded_height), y(x.size());
+      a->read(z, c, {0, 0, h.padded_width, h.padded_height}, x.data(), h.padded_width);
+      b->read(z, c, {0, 0, h.padded_width, h.padded_height}, y.data(), h.padded_width);
+      EXPECT_EQ(std::memcmp(x.data(), y.data(), sizeof(float) * x.size()), 0) << z << " " << c;
+    }
+  }
+  EXPECT_FALSE(test::has_temporaries(dir));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/streamed.exr.slice0.tiles"));
 }
 
 }  // namespace
