@@ -34,7 +34,9 @@ constexpr int kSide = 8192;
 // 1.5x the input file, 3/8 of its coefficients. The .lws build takes about
 // 20 MiB of RSS and passes down to 48 MiB (measured with prlimit); the
 // margin is for other machines' libraries. A build that holds the image
-// (--fit resample, which does not stream) takes 1.1 GiB and fails here.
+// (main's standard and nonstandard layouts held the slice) takes 1.1 GiB
+// and fails here. (--fit resample streams too, but OpenImageIO's libraries
+// alone take more address space than this: bench/layout_build_rss.sh.)
 constexpr long long kLimit = 96LL << 20;
 
 // The environment of the child: pools of 8 threads whatever this machine
@@ -96,6 +98,28 @@ TEST(BoundedMemory, BuildOfAnImageLargerThanItsMemory) {
     EXPECT_NE(info.find("8192"), std::string::npos) << info;
     std::remove(out.c_str());
   }
+}
+
+// Issue 20: the standard and nonstandard layouts stream as well (a ring of
+// full-width rows per level for standard), into either store.
+TEST(BoundedMemory, BuildOfOtherLayoutsLargerThanItsMemory) {
+  if (test::kSanitized) GTEST_SKIP() << "RLIMIT_AS does not bound an ASan process";
+  const std::string dir = test::temp_dir("bounded_memory_layouts");
+  const std::string in = raw_image(dir);
+  for (const char* layout : {"standard", "nonstandard"})
+    for (const char* ext : {"lws", "exr"}) {
+      SCOPED_TRACE(std::string(layout) + " " + ext);
+      const std::string out = dir + "/big." + ext;
+      std::vector<std::string> extra = {"--layout", layout};
+      if (ext == std::string("exr")) extra.insert(extra.end(), {"--compression", "none"});
+      const test::ChildResult r = build(in, out, kLimit, extra);
+      ASSERT_TRUE(r.ok()) << "build under a " << (kLimit >> 20) << " MiB address-space limit: " << r.describe();
+      EXPECT_LT(r.max_rss_kib * 1024, kLimit) << r.describe();
+      const auto [code, info] = test::run_command(std::string(LENSWAVE_BIN) + " info " + out);
+      EXPECT_EQ(code, 0) << info;
+      EXPECT_NE(info.find(layout), std::string::npos) << info;
+      std::remove(out.c_str());
+    }
 }
 
 // 4096 x 4096: the whole-slice path took 24 bytes a pixel (400 MB) for
