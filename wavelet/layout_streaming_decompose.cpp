@@ -17,13 +17,17 @@ const LineScheme& parity_scheme(const BalancedScheme& s, int level) { return s.l
 // input rows (for nonstandard, already transformed widthwise).
 struct LayoutStreamingDecomposer::Stage {
   Stage(const BalancedScheme& s, int level, int w, int h)
-      : kern(s.filters(), parity_scheme(s, level)), width(w), height(h), ring(kRing * static_cast<size_t>(w)),
-        ring_row(kRing, -1), c(w), d(w), idx(kern.max_taps()), ptrs(kern.max_taps()) {}
-
-  static constexpr int kRing = 32;  // rows kept: far more than any filter's reach
+      : kern(s.filters(), parity_scheme(s, level)), width(w), height(h), ring_rows(2 * kern.max_taps() + 8),
+        ring(ring_rows * static_cast<size_t>(w)), ring_row(ring_rows, -1), c(w), d(w), idx(kern.max_taps()),
+        ptrs(kern.max_taps()) {}
 
   LineKernel<float> kern;
   int width, height;
+  // Rows kept: an output reads max_taps() consecutive rows (folded back
+  // inwards at the edges), and rows arrive one at a time; twice that and a
+  // margin. (Standard's rings are full width: with 65536-wide RGB they are
+  // a good part of the build's memory.)
+  int ring_rows;
   int received = 0, next_out = 0;
   std::vector<float> ring;
   std::vector<int> ring_row;  // which input row each ring slot holds
@@ -33,7 +37,7 @@ struct LayoutStreamingDecomposer::Stage {
 
   float* slot_for_next() {
     LW_ASSERT(received < height);
-    const int slot = received % kRing;
+    const int slot = received % ring_rows;
     ring_row[slot] = received;
     return ring.data() + static_cast<size_t>(slot) * width;
   }
@@ -43,7 +47,7 @@ struct LayoutStreamingDecomposer::Stage {
     const int taps = kern.analysis_rows(height / 2, i, detail, idx.data());
     for (int t = 0; t < taps; ++t) {
       if (idx[t] >= received) return false;
-      const int slot = idx[t] % kRing;
+      const int slot = idx[t] % ring_rows;
       LW_ASSERT(ring_row[slot] == idx[t]);  // still in the ring
       ptrs[t] = ring.data() + static_cast<size_t>(slot) * width;
     }
