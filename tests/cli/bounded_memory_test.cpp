@@ -100,28 +100,6 @@ TEST(BoundedMemory, BuildOfAnImageLargerThanItsMemory) {
   }
 }
 
-// Issue 20: the standard and nonstandard layouts stream as well (a ring of
-// full-width rows per level for standard), into either store.
-TEST(BoundedMemory, BuildOfOtherLayoutsLargerThanItsMemory) {
-  if (test::kSanitized) GTEST_SKIP() << "RLIMIT_AS does not bound an ASan process";
-  const std::string dir = test::temp_dir("bounded_memory_layouts");
-  const std::string in = raw_image(dir);
-  for (const char* layout : {"standard", "nonstandard"})
-    for (const char* ext : {"lws", "exr"}) {
-      SCOPED_TRACE(std::string(layout) + " " + ext);
-      const std::string out = dir + "/big." + ext;
-      std::vector<std::string> extra = {"--layout", layout};
-      if (ext == std::string("exr")) extra.insert(extra.end(), {"--compression", "none"});
-      const test::ChildResult r = build(in, out, kLimit, extra);
-      ASSERT_TRUE(r.ok()) << "build under a " << (kLimit >> 20) << " MiB address-space limit: " << r.describe();
-      EXPECT_LT(r.max_rss_kib * 1024, kLimit) << r.describe();
-      const auto [code, info] = test::run_command(std::string(LENSWAVE_BIN) + " info " + out);
-      EXPECT_EQ(code, 0) << info;
-      EXPECT_NE(info.find(layout), std::string::npos) << info;
-      std::remove(out.c_str());
-    }
-}
-
 // 4096 x 4096: the whole-slice path took 24 bytes a pixel (400 MB) for
 // either command; by bands they stay under the build's limit.
 constexpr int kReconstructSide = 4096;
@@ -219,8 +197,49 @@ TEST(BoundedMemory, CompressAndRoiKeepOfAStoreLargerThanTheirMemory) {
 // and ~110 MiB).
 constexpr long long kOiio = 544LL << 20, kOiioRss = 128LL << 20;
 
-// The standard and nonstandard layouts and a --fit resample build (whose
-// builds hold the image: made here without a limit) reconstruct and verify
+// Issue 20: the standard and nonstandard layouts stream as well (a ring of
+// full-width rows per level for standard), into either store; so does
+// --fit resample (band by band through OpenImageIO's resize, whose
+// libraries get their allowance on top), where main's whole-slice build
+// held 4 copies of the slice (1 GiB at 8097^2).
+TEST(BoundedMemory, BuildOfOtherLayoutsAndResampledLargerThanItsMemory) {
+  if (test::kSanitized) GTEST_SKIP() << "RLIMIT_AS does not bound an ASan process";
+  const std::string dir = test::temp_dir("bounded_memory_layout_builds");
+  const std::string in = raw_image(dir);
+  for (const char* layout : {"standard", "nonstandard"})
+    for (const char* ext : {"lws", "exr"}) {
+      SCOPED_TRACE(std::string(layout) + " " + ext);
+      const std::string out = dir + "/big." + ext;
+      std::vector<std::string> extra = {"--layout", layout};
+      if (ext == std::string("exr")) extra.insert(extra.end(), {"--compression", "none"});
+      const test::ChildResult r = build(in, out, kLimit, extra);
+      ASSERT_TRUE(r.ok()) << "build under a " << (kLimit >> 20) << " MiB address-space limit: " << r.describe();
+      EXPECT_LT(r.max_rss_kib * 1024, kLimit) << r.describe();
+      const auto [code, info] = test::run_command(std::string(LENSWAVE_BIN) + " info " + out);
+      EXPECT_EQ(code, 0) << info;
+      EXPECT_NE(info.find(layout), std::string::npos) << info;
+      std::remove(out.c_str());
+    }
+  // Resampled: 8097 is resized to 8096 (8192 would stay 8192).
+  const int side = kSide - 95;
+  const std::string small = raw_image(dir, side);
+  const std::string out = dir + "/resampled.lws";
+  test::ChildLimits limits;
+  limits.address_space_bytes = kLimit + kOiio;
+  limits.seconds = 300;  // OpenImageIO's resize: about 30 s of CPU here
+  const test::ChildResult r = test::run_program(
+      {LENSWAVE_BIN, "build", small, "--raw", std::to_string(side) + "x" + std::to_string(side) + "x1:uint8", "-o",
+       out, "--fit", "resample", "--threads", "2", "--quiet"},
+      limits, kEnv);
+  ASSERT_TRUE(r.ok()) << "resampled build under a " << ((kLimit + kOiio) >> 20) << " MiB limit: " << r.describe();
+  EXPECT_LT(r.max_rss_kib * 1024, kLimit + kOiioRss) << r.describe();
+  const auto [code, info] = test::run_command(std::string(LENSWAVE_BIN) + " info " + out);
+  EXPECT_EQ(code, 0) << info;
+  EXPECT_NE(info.find("resample"), std::string::npos) << info;
+}
+
+// The standard and nonstandard layouts and a --fit resample build (built
+// here without a limit) reconstruct and verify
 // by bands too: the whole-slice path needed 24 bytes a pixel (400 MB).
 TEST(BoundedMemory, ReconstructAndVerifyOfOtherLayoutsAndResampledStores) {
   if (test::kSanitized) GTEST_SKIP() << "RLIMIT_AS does not bound an ASan process";
