@@ -37,6 +37,7 @@ run() {
   shift 3
   local out="$work/$name.time"
   if (ulimit -v "$limit"; /usr/bin/time -v "$bin" build "$image" -o "$work/$name.$ext" --quiet "$@") >"$out" 2>&1; then
+    echo "$(grep -m1 'Elapsed (wall' "$out" | awk '{print $NF}') wall" >"$work/$name.wall"
     awk -F': ' '/Maximum resident/ {rss=$2} /User time/ {u=$2} /System time/ {s=$2}
                 END {printf "%d %.2f\n", rss / 1024, u + s}' "$out"
   else
@@ -54,7 +55,8 @@ for c in $cases; do
       cmp -s "$work/new_$c.$ext" "$work/old_$c.$ext" && same=identical || same=DIFFERENT
       echo "${new#* } ${old#* }" | awk '{printf "%.4f\n", $1 / $2}' >>"$work/ratios_$c"
     fi
-    printf '%-12s round %d: new %s MiB %s s CPU | old %s | store %s\n' "$c" "$r" "${new% *}" "${new#* }" "$old" "$same"
+    printf '%-12s round %d: new %s MiB %s s CPU %s | old %s | store %s\n' "$c" "$r" "${new% *}" "${new#* }" \
+      "$(cat "$work/new_$c.wall" 2>/dev/null)" "$old" "$same"
   done
   [ -s "$work/ratios_$c" ] && echo "$c: CPU new/old median $(median <"$work/ratios_$c") over $(wc -l <"$work/ratios_$c") rounds"
   sha256sum "$work/new_$c.$ext" | cut -c1-16
