@@ -34,7 +34,9 @@ constexpr int kSide = 8192;
 // 1.5x the input file, 3/8 of its coefficients. The .lws build takes about
 // 20 MiB of RSS and passes down to 48 MiB (measured with prlimit); the
 // margin is for other machines' libraries. A build that holds the image
-// (--fit resample, which does not stream) takes 1.1 GiB and fails here.
+// (main's standard and nonstandard layouts held the slice) takes 1.1 GiB
+// and fails here. (--fit resample streams too, but OpenImageIO's libraries
+// alone take more address space than this: bench/layout_build_rss.sh.)
 constexpr long long kLimit = 96LL << 20;
 
 // The environment of the child: pools of 8 threads whatever this machine
@@ -195,8 +197,49 @@ TEST(BoundedMemory, CompressAndRoiKeepOfAStoreLargerThanTheirMemory) {
 // and ~110 MiB).
 constexpr long long kOiio = 544LL << 20, kOiioRss = 128LL << 20;
 
-// The standard and nonstandard layouts and a --fit resample build (whose
-// builds hold the image: made here without a limit) reconstruct and verify
+// Issue 20: the standard and nonstandard layouts stream as well (a ring of
+// full-width rows per level for standard), into either store; so does
+// --fit resample (band by band through OpenImageIO's resize, whose
+// libraries get their allowance on top), where main's whole-slice build
+// held 4 copies of the slice (1 GiB at 8097^2).
+TEST(BoundedMemory, BuildOfOtherLayoutsAndResampledLargerThanItsMemory) {
+  if (test::kSanitized) GTEST_SKIP() << "RLIMIT_AS does not bound an ASan process";
+  const std::string dir = test::temp_dir("bounded_memory_layout_builds");
+  const std::string in = raw_image(dir);
+  for (const char* layout : {"standard", "nonstandard"})
+    for (const char* ext : {"lws", "exr"}) {
+      SCOPED_TRACE(std::string(layout) + " " + ext);
+      const std::string out = dir + "/big." + ext;
+      std::vector<std::string> extra = {"--layout", layout};
+      if (ext == std::string("exr")) extra.insert(extra.end(), {"--compression", "none"});
+      const test::ChildResult r = build(in, out, kLimit, extra);
+      ASSERT_TRUE(r.ok()) << "build under a " << (kLimit >> 20) << " MiB address-space limit: " << r.describe();
+      EXPECT_LT(r.max_rss_kib * 1024, kLimit) << r.describe();
+      const auto [code, info] = test::run_command(std::string(LENSWAVE_BIN) + " info " + out);
+      EXPECT_EQ(code, 0) << info;
+      EXPECT_NE(info.find(layout), std::string::npos) << info;
+      std::remove(out.c_str());
+    }
+  // Resampled: 8097 is resized to 8096 (8192 would stay 8192).
+  const int side = kSide - 95;
+  const std::string small = raw_image(dir, side);
+  const std::string out = dir + "/resampled.lws";
+  test::ChildLimits limits;
+  limits.address_space_bytes = kLimit + kOiio;
+  limits.seconds = 300;  // OpenImageIO's resize: about 30 s of CPU here
+  const test::ChildResult r = test::run_program(
+      {LENSWAVE_BIN, "build", small, "--raw", std::to_string(side) + "x" + std::to_string(side) + "x1:uint8", "-o",
+       out, "--fit", "resample", "--threads", "2", "--quiet"},
+      limits, kEnv);
+  ASSERT_TRUE(r.ok()) << "resampled build under a " << ((kLimit + kOiio) >> 20) << " MiB limit: " << r.describe();
+  EXPECT_LT(r.max_rss_kib * 1024, kLimit + kOiioRss) << r.describe();
+  const auto [code, info] = test::run_command(std::string(LENSWAVE_BIN) + " info " + out);
+  EXPECT_EQ(code, 0) << info;
+  EXPECT_NE(info.find("resample"), std::string::npos) << info;
+}
+
+// The standard and nonstandard layouts and a --fit resample build (built
+// here without a limit) reconstruct and verify
 // by bands too: the whole-slice path needed 24 bytes a pixel (400 MB).
 TEST(BoundedMemory, ReconstructAndVerifyOfOtherLayoutsAndResampledStores) {
   if (test::kSanitized) GTEST_SKIP() << "RLIMIT_AS does not bound an ASan process";
