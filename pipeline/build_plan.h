@@ -7,7 +7,8 @@
 // Two kinds of task:
 //  - "slices": slices A-B of a stack, built whole by build_store into their
 //    own store (the --slices build); stacks of at least --tasks slices, and
-//    builds that do not stream (--fit resample, other layouts).
+//    builds with no band cut (--fit resample, other layouts: each of their
+//    slices streams, in bounded memory, on one task).
 //  - "band": rows row0..row1-1 (and columns col0..col1-1: a block) of one
 //    slice at one stage. The transform is local, so a band's tiles come out
 //    exact from its rows plus a halo (read0..read1-1, found by running the
