@@ -167,7 +167,9 @@ std::unique_ptr<ImageFileReader> open_tiff_file(const std::string& path) {
   TIFFOpenOptions* opts = TIFFOpenOptionsAlloc();
   TIFFOpenOptionsSetErrorHandlerExtR(opts, keep_message, why.get());
   TIFFOpenOptionsSetWarningHandlerExtR(opts, drop_warning, nullptr);
-  TIFF* tif = TIFFOpenExt(path.c_str(), "r", opts);
+  // "m": read, not memory-map: a mapped file's pages count as the process's
+  // memory as they are read (a 32768^2 build peaked at the file's size).
+  TIFF* tif = TIFFOpenExt(path.c_str(), "rm", opts);
   TIFFOpenOptionsFree(opts);
   if (!tif) return nullptr;
   const auto refuse = [&]() -> std::unique_ptr<ImageFileReader> {

@@ -315,5 +315,28 @@ TEST(TiffReader, TruncatedFileIsAnErrorNamingIt) {
   }
 }
 
+// The file is read, not memory-mapped: mapped pages count in the process's
+// resident memory as they are read, so a build of a 1 GiB TIFF peaked at
+// the file's size instead of its bands'.
+TEST(TiffReader, ReadsTheFileWithoutMappingIt) {
+  const std::string dir = test::temp_dir("tiff_reader_unmapped");
+  std::mt19937 rng(13);
+  for (int tile : {0, 32}) {
+    TiffSpec s;
+    s.w = 300;
+    s.h = 200;
+    s.tile = tile;
+    const std::string path = dir + "/in" + std::to_string(tile) + ".tif";
+    write_tiff(path, s, random_pixels(s, rng));
+    const auto in = open_tiff_file(path);
+    ASSERT_TRUE(in) << path;
+    std::vector<unsigned char> rows(static_cast<size_t>(s.w) * s.h);
+    in->read_rows(0, s.h, PixelType::kUInt8, rows.data());
+    std::ifstream maps("/proc/self/maps");
+    std::string line;
+    while (std::getline(maps, line)) EXPECT_EQ(line.find(path), std::string::npos) << line;
+  }
+}
+
 }  // namespace
 }  // namespace lw
