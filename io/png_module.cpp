@@ -89,6 +89,11 @@ void open_file(const std::string& path, PngFile* f) {
   f->png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &f->failure, keep_error, drop_warning);
   if (f->png) f->info = png_create_info_struct(f->png);
   if (!f->png || !f->info) throw IoError(path, "cannot read: libpng could not start");
+  // Metadata chunks that libpng holds whole, sized by their declared length,
+  // are skipped unread: none is used, and a text chunk declaring 2 GB in a
+  // 700-byte file took that much memory before the read failed.
+  static const png_byte kSkipped[] = "tEXt\0zTXt\0iTXt\0iCCP\0sPLT\0pCAL\0sCAL\0eXIf\0";
+  png_set_keep_unknown_chunks(f->png, PNG_HANDLE_CHUNK_NEVER, kSkipped, 8);
   if (!guarded(f, read_header, nullptr))
     throw IoError(path, std::string("not a PNG libpng can read: libpng: ") + f->failure.why);
 }
