@@ -10,22 +10,12 @@
 #include <fstream>
 
 #include "common/io_error.h"
+#include "io/tiff_messages.h"
 #include "io/geotiff_tags.h"
 
 namespace lw {
 namespace {
 
-// libtiff's messages, kept per file (TIFFOpenOptions) instead of printed:
-// the first error becomes the IoError's reason.
-int keep_message(TIFF*, void* user, const char* module, const char* fmt, va_list ap) {
-  auto* why = static_cast<std::string*>(user);
-  if (!why->empty()) return 1;
-  char buf[512];
-  std::vsnprintf(buf, sizeof buf, fmt, ap);
-  *why = module && *module ? std::string(module) + ": " + buf : std::string(buf);
-  return 1;
-}
-int drop_warning(TIFF*, void*, const char*, const char*, va_list) { return 1; }
 
 bool has_tiff_magic(const std::string& path) {
   char m[4] = {};
@@ -141,7 +131,7 @@ class TiffReader : public ImageFileReader {
 
   TIFF* tif_;
   std::string path_;
-  std::unique_ptr<std::string> why_;  // libtiff's first error on this file (keep_message writes it)
+  std::unique_ptr<std::string> why_;  // libtiff's first error on this file (keep_first_tiff_error writes it)
   ImageFileInfo info_;
   bool tiled_;
   int strip_rows_, channels_ = 1;
@@ -165,8 +155,8 @@ std::unique_ptr<ImageFileReader> open_tiff_file(const std::string& path) {
   if (!has_tiff_magic(path)) return nullptr;
   auto why = std::make_unique<std::string>();
   TIFFOpenOptions* opts = TIFFOpenOptionsAlloc();
-  TIFFOpenOptionsSetErrorHandlerExtR(opts, keep_message, why.get());
-  TIFFOpenOptionsSetWarningHandlerExtR(opts, drop_warning, nullptr);
+  TIFFOpenOptionsSetErrorHandlerExtR(opts, keep_first_tiff_error, why.get());
+  TIFFOpenOptionsSetWarningHandlerExtR(opts, drop_tiff_warning, nullptr);
   // "m": read, not memory-map: a mapped file's pages count as the process's
   // memory as they are read (a 32768^2 build peaked at the file's size).
   TIFF* tif = TIFFOpenExt(path.c_str(), "rm", opts);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/io_error.h"
+#include "io/tiff_messages.h"
 #include "io/geotiff_tags.h"
 
 namespace lw {
@@ -23,17 +24,6 @@ constexpr int kDeflateLevel = 1;
 
 size_t sample_bytes(PixelType t) { return is_integer(t) ? pixel_type_bits(t) / 8 : sizeof(float); }
 
-// libtiff's messages, kept per file (TIFFOpenOptions) instead of printed:
-// the first error becomes the IoError's reason.
-int keep_message(TIFF*, void* user, const char* module, const char* fmt, va_list ap) {
-  auto* why = static_cast<std::string*>(user);
-  if (!why->empty()) return 1;
-  char buf[512];
-  std::vsnprintf(buf, sizeof buf, fmt, ap);
-  *why = module && *module ? std::string(module) + ": " + buf : std::string(buf);
-  return 1;
-}
-int drop_warning(TIFF*, void*, const char*, const char*, va_list) { return 1; }
 
 class TiffRowSink : public ImageRowSink {
  public:
@@ -43,8 +33,8 @@ class TiffRowSink : public ImageRowSink {
     if (im.geo && im.geo->valid) geo_ = *im.geo;
     const double bytes = static_cast<double>(im.width) * im.height * channels_ * sample_bytes(type_);
     TIFFOpenOptions* opts = TIFFOpenOptionsAlloc();
-    TIFFOpenOptionsSetErrorHandlerExtR(opts, keep_message, &why_);
-    TIFFOpenOptionsSetWarningHandlerExtR(opts, drop_warning, nullptr);
+    TIFFOpenOptionsSetErrorHandlerExtR(opts, keep_first_tiff_error, &why_);
+    TIFFOpenOptionsSetWarningHandlerExtR(opts, drop_tiff_warning, nullptr);
     tif_ = TIFFOpenExt(file.c_str(), bytes > 3.5 * (1ull << 30) ? "w8" : "w", opts);
     TIFFOpenOptionsFree(opts);
     if (!tif_) fail("cannot create the file");
@@ -112,7 +102,7 @@ class TiffRowSink : public ImageRowSink {
   int width_, height_, channels_;
   PixelType type_;
   GeoReference geo_;
-  std::string why_;  // libtiff's first error (keep_message)
+  std::string why_;  // libtiff's first error (keep_first_tiff_error)
   TIFF* tif_ = nullptr;
   size_t row_bytes_ = 0;
   std::vector<unsigned char> strip_;
