@@ -66,24 +66,6 @@ void build_integer_slice(RowReader& rows, const BalancedScheme& scheme, const Sl
   *hi = static_cast<float>(vhi);
 }
 
-void build_float_streaming_slice(RowReader& rows, const BalancedScheme& scheme, const SliceShape& s,
-                                 const CoefficientSink<float>& put, const ProgressSink& progress) {
-  const int W = s.width, H = s.height, PW = s.padded_width, PH = s.padded_height, C = s.channels;
-  std::vector<std::unique_ptr<StreamingDecomposer>> dec;
-  for (int c = 0; c < C; ++c)
-    dec.push_back(std::make_unique<StreamingDecomposer>(
-        scheme, PW, PH, s.levels, [&put, c](int y, int x, int w, const float* v) { put(c, y, x, w, v); }));
-  std::vector<float> row(static_cast<size_t>(W) * C), padded(static_cast<size_t>(PW) * C);
-  for (int y = 0; y < PH; ++y) {
-    if (y < H) {
-      rows.next(row.data());
-      pad_float_row(row.data(), W, PW, C, padded.data());
-    }  // below the image: the last row again
-    for (int c = 0; c < C; ++c) dec[c]->push_row(padded.data() + static_cast<size_t>(c) * PW);
-    if (y % 64 == 63 || y == PH - 1) progress(static_cast<long long>(W) * std::min(64, y % 64 + 1) * H / PH);
-  }
-}
-
 namespace {
 
 // One streaming float decomposer per channel, of either kind.

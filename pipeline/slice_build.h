@@ -45,11 +45,6 @@ void pad_float_row(const float* row, int W, int PW, int C, float* padded);
 void build_integer_slice(RowReader& rows, const BalancedScheme& scheme, const SliceShape& s, ColorTransform color,
                          const CoefficientSink<int32_t>& put, const ProgressSink& progress, float* lo, float* hi);
 
-// Rows padded by repeating the last column and row, pushed through one
-// streaming float decomposer per channel.
-void build_float_streaming_slice(RowReader& rows, const BalancedScheme& scheme, const SliceShape& s,
-                                 const CoefficientSink<float>& put, const ProgressSink& progress);
-
 // Rows padded by repeating the last column and row (Fit::kPad) or resized
 // band by band to the padded size (Fit::kResample, as build_transform's
 // whole resize, bit for bit), pushed through one streaming float

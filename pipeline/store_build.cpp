@@ -289,17 +289,11 @@ StoreBuildStats build_store(const SliceSource& src, const std::string& out, cons
       }, done, &lo, &hi);
       writer->set_value_range(part, lo, hi);
     };
-  } else if (streaming) {
-    build_slice = [&](int part, RowReader& rows, const std::string&) {
-      build_float_streaming_slice(rows, scheme, shape, [&](int c, int y, int x, int w, const float* v) {
-        writer->put(part, c, y, x, w, v);
-      }, done);
-    };
-  } else if (!o.whole_slices && kind.codec == StoreCodec::kExr) {
+  } else if (!streaming && !o.whole_slices && kind.codec == StoreCodec::kExr) {
     build_slice = [&](int part, RowReader& rows, const std::string&) {
       build_exr_slice_in_whole_order(rows, scheme, b, shape, parts[part], out, part, *writer, done);
     };
-  } else if (!o.whole_slices) {
+  } else if (streaming || !o.whole_slices) {  // balanced padded slices into any store; other layouts into a .lws
     build_slice = [&](int part, RowReader& rows, const std::string&) {
       build_float_layout_slice(rows, scheme, b.layout, b.fit, shape, [&](int c, int y, int x, int w, const float* v) {
         writer->put(part, c, y, x, w, v);

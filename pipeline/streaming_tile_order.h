@@ -1,5 +1,5 @@
 // The order in which the one-machine streaming float build (build_store:
-// build_float_streaming_slice into an OpenEXR store's writer) finishes a
+// balanced padded build_float_layout_slice into an OpenEXR store's writer) finishes a
 // slice's tiles. An OpenEXR file keeps its tiles in the order they were
 // written, so a merge of band tasks (store_merge.h) writes them in this
 // order to give the one-machine build's bytes.
